@@ -1,0 +1,213 @@
+//! Physics suite: simulated steps per second of every world scene under
+//! `mjcf/`, through our safe layer, on 1 thread and on all threads (one `Data`
+//! per thread over one shared `Model`), next to Debian's `mujoco-testspeed` on
+//! the same scene, step count and thread count when it is installed.
+//!
+//! Definitions (the same as `mujoco-testspeed`'s): each worker steps `steps`
+//! times with Gaussian control noise (σ = 0.01, precomputed, seeded);
+//! steps/s = threads × steps / mean per-thread wall time.
+
+use std::path::Path;
+use std::process::Command;
+use std::sync::{Arc, Barrier, Mutex};
+use std::time::Instant;
+
+use anyhow::{Context as _, Result};
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use rand_distr::{Distribution, Normal};
+use serde::Serialize;
+
+use super::{plot, Context};
+use crate::mujoco::{Data, MjError, Model};
+use crate::scenes;
+
+/// Control noise σ, as `mujoco-testspeed`'s default `ctrlnoise`.
+pub const CTRL_NOISE: f64 = 0.01;
+
+/// One row of `physics.csv`: one scene × thread count.
+#[derive(Debug, Clone, Serialize)]
+pub struct PhysicsRow {
+    pub scene: String,
+    pub threads: usize,
+    pub steps_per_thread: usize,
+    pub repeats: usize,
+    /// Best over repeats, steps/s summed over threads.
+    pub steps_per_s: f64,
+    /// `mujoco-testspeed` on the same scene/steps/threads (best over repeats), if installed.
+    pub testspeed_steps_per_s: Option<f64>,
+    /// steps_per_s / testspeed_steps_per_s.
+    pub ratio_vs_testspeed: Option<f64>,
+    pub warnings: usize,
+    pub nq: usize,
+    pub nv: usize,
+    pub ngeom: usize,
+    pub timestep: f64,
+    pub seed: u64,
+    pub mujoco_version: String,
+    pub host_cores: usize,
+    pub git_commit: String,
+}
+
+/// Result of one timed run of our stepping loop.
+#[derive(Debug, Clone, Copy)]
+pub struct Throughput {
+    pub steps_per_s: f64,
+    pub warnings: usize,
+}
+
+/// Steps `model` on `threads` workers, each with its own `Data`; returns the
+/// aggregate steps/s. Noise for worker w comes from seed (seed, w) only.
+pub fn measure(model: &Arc<Model>, threads: usize, steps: usize, seed: u64) -> Result<Throughput> {
+    let pool = Context::pool(threads)?;
+    let barrier = Barrier::new(threads);
+    let results: Mutex<Vec<Result<(f64, usize), MjError>>> = Mutex::new(Vec::new());
+    pool.broadcast(|bc| {
+        let r = (|| {
+            let mut data = Data::new(model.clone())?;
+            let nu = model.nu();
+            let mut rng = ChaCha8Rng::seed_from_u64(seed);
+            rng.set_stream(bc.index() as u64);
+            let normal = Normal::new(0.0, CTRL_NOISE).expect("σ > 0");
+            let noise: Vec<f64> = (0..steps * nu).map(|_| normal.sample(&mut rng)).collect();
+            let mut warnings = 0;
+            barrier.wait();
+            let t0 = Instant::now();
+            for i in 0..steps {
+                data.ctrl_mut()
+                    .copy_from_slice(&noise[i * nu..(i + 1) * nu]);
+                match data.step() {
+                    Ok(()) => {}
+                    Err(MjError::Warning { .. }) => {
+                        warnings += 1;
+                        data.reset()?;
+                    }
+                    Err(e) => return Err(e),
+                }
+            }
+            Ok((t0.elapsed().as_secs_f64(), warnings))
+        })();
+        results.lock().expect("no poisoned lock").push(r);
+    });
+    let results = results.into_inner().expect("no poisoned lock");
+    let mut total_time = 0.0;
+    let mut warnings = 0;
+    for r in results {
+        let (t, w) = r?;
+        total_time += t;
+        warnings += w;
+    }
+    let mean_time = total_time / threads as f64;
+    Ok(Throughput {
+        steps_per_s: (threads * steps) as f64 / mean_time.max(1e-12),
+        warnings,
+    })
+}
+
+/// Runs `mujoco-testspeed FILE steps threads 0.01` in a scratch directory and
+/// returns its aggregate steps/s (its per-thread figure × threads), or None if
+/// the tool is not installed or its output cannot be read.
+pub fn testspeed(scene: &Path, steps: usize, threads: usize) -> Option<f64> {
+    let scene = std::fs::canonicalize(scene).ok()?;
+    let scratch = tempfile::tempdir().ok()?;
+    let out = Command::new("mujoco-testspeed")
+        .arg(&scene)
+        .arg(steps.to_string())
+        .arg(threads.to_string())
+        .arg(CTRL_NOISE.to_string())
+        .current_dir(scratch.path())
+        .stdin(std::process::Stdio::null())
+        .output()
+        .ok()?;
+    let text = String::from_utf8_lossy(&out.stdout);
+    let per_thread: f64 = text
+        .lines()
+        .find(|l| l.trim_start().starts_with("Steps per second"))?
+        .split(':')
+        .nth(1)?
+        .trim()
+        .parse()
+        .ok()?;
+    Some(per_thread * threads as f64)
+}
+
+pub fn run(ctx: &Context) -> Result<()> {
+    let scene_files = scenes::world_scenes(&ctx.mjcf)?;
+    anyhow::ensure!(
+        !scene_files.is_empty(),
+        "no world scenes under {}",
+        ctx.mjcf.display()
+    );
+    let (steps, repeats) = if ctx.quick { (4_000, 1) } else { (20_000, 3) };
+    let mut thread_counts = vec![1];
+    if ctx.threads > 1 {
+        thread_counts.push(ctx.threads);
+    }
+    let csv_path = ctx.out.join("physics.csv");
+    let mut rows = Vec::new();
+    for file in &scene_files {
+        let name = scenes::scene_name(&ctx.mjcf, file);
+        let model = Arc::new(Model::from_file(file)?);
+        for &t in &thread_counts {
+            let mut best = 0.0f64;
+            let mut best_ref: Option<f64> = None;
+            let mut warnings = 0;
+            for _ in 0..repeats {
+                let m = measure(&model, t, steps, ctx.seed)
+                    .with_context(|| format!("stepping {}", file.display()))?;
+                best = best.max(m.steps_per_s);
+                warnings += m.warnings;
+                if let Some(r) = testspeed(file, steps, t) {
+                    best_ref = Some(best_ref.map_or(r, |b: f64| b.max(r)));
+                }
+            }
+            let row = PhysicsRow {
+                scene: name.clone(),
+                threads: t,
+                steps_per_thread: steps,
+                repeats,
+                steps_per_s: best.round(),
+                testspeed_steps_per_s: best_ref.map(f64::round),
+                ratio_vs_testspeed: best_ref.map(|r| (best / r * 1000.0).round() / 1000.0),
+                warnings,
+                nq: model.nq(),
+                nv: model.nv(),
+                ngeom: model.ngeom(),
+                timestep: model.timestep(),
+                seed: ctx.seed,
+                mujoco_version: ctx.meta.mujoco_version.clone(),
+                host_cores: ctx.meta.host_cores,
+                git_commit: ctx.meta.git_commit.clone(),
+            };
+            eprintln!(
+                "physics  {:<28} threads {:>2}  {:>9.0} steps/s  (mujoco-testspeed {})",
+                row.scene,
+                row.threads,
+                row.steps_per_s,
+                row.testspeed_steps_per_s
+                    .map_or("not installed".to_string(), |r| format!("{r:.0}"))
+            );
+            rows.push(row);
+        }
+    }
+    write_csv(&csv_path, &rows)?;
+    plot::physics_chart(&ctx.out.join("physics.png"), &rows)?;
+    eprintln!("physics  wrote {} and physics.png", csv_path.display());
+    Ok(())
+}
+
+/// Writes rows as a CSV with a header, atomically (temp file + rename), so a
+/// failed run never leaves a half-written file in place of a good one.
+pub fn write_csv<T: Serialize>(path: &Path, rows: &[T]) -> Result<()> {
+    let tmp = path.with_extension("csv.tmp");
+    {
+        let mut w = csv::Writer::from_path(&tmp)
+            .with_context(|| format!("cannot write {}", tmp.display()))?;
+        for r in rows {
+            w.serialize(r)?;
+        }
+        w.flush()?;
+    }
+    std::fs::rename(&tmp, path).with_context(|| format!("cannot write {}", path.display()))?;
+    Ok(())
+}

@@ -1,0 +1,622 @@
+//! `Data`: one simulation state (`mjData`) bound to a shared `Model`.
+//! One per thread: `Data` is `Send` but not `Sync`.
+
+use std::cell::Cell;
+use std::marker::PhantomData;
+use std::ptr::NonNull;
+use std::sync::Arc;
+
+use nalgebra::{
+    DMatrix, Isometry3, Matrix3, Quaternion, Rotation3, Translation3, UnitQuaternion, Vector3,
+};
+
+use super::error::{MjError, MjResult};
+use super::model::{JointType, Model};
+use super::{ffi, handlers};
+
+/// Names of `mjtWarning`, index = warning id.
+pub const WARNING_NAMES: [&str; 8] = [
+    "near-singular inertia matrix",
+    "contact buffer full (raise <size nconmax>)",
+    "constraint buffer full (raise <size njmax>)",
+    "visual geom buffer full",
+    "bad number in qpos",
+    "bad number in qvel",
+    "bad number in qacc",
+    "bad number in ctrl",
+];
+const NWARN: usize = WARNING_NAMES.len();
+
+/// Everything `mj_step` depends on: restoring it makes the next rollout bitwise
+/// identical to the one that followed the save (shared/MUJOCO-2.2.md).
+#[derive(Debug, Clone, PartialEq)]
+pub struct State {
+    pub time: f64,
+    pub qpos: Vec<f64>,
+    pub qvel: Vec<f64>,
+    pub act: Vec<f64>,
+    pub ctrl: Vec<f64>,
+    pub qfrc_applied: Vec<f64>,
+    pub xfrc_applied: Vec<f64>,
+    pub mocap_pos: Vec<f64>,
+    pub mocap_quat: Vec<f64>,
+    pub qacc_warmstart: Vec<f64>,
+}
+
+/// One active contact, read after `forward`/`step`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Contact {
+    pub geom1: usize,
+    pub geom2: usize,
+    pub body1: usize,
+    pub body2: usize,
+    /// Contact point, world frame (m).
+    pub pos: Vector3<f64>,
+    /// Contact normal, world frame, pointing from geom1 to geom2.
+    pub normal: Vector3<f64>,
+    /// Signed distance (m); negative = penetration.
+    pub dist: f64,
+    /// Force (normal, tangent1, tangent2) and torque in the contact frame (N, N·m).
+    pub force: [f64; 6],
+}
+
+/// A simulation state over a shared model.
+pub struct Data {
+    ptr: NonNull<ffi::mjData>,
+    model: Arc<Model>,
+    poisoned: bool,
+    seen_warnings: [i32; NWARN],
+    _not_sync: PhantomData<Cell<()>>,
+}
+
+// SAFETY: an mjData is only touched through &mut self / &self of its single owner;
+// moving it to another thread is fine (MuJoCo keeps no thread-local state per mjData).
+unsafe impl Send for Data {}
+
+macro_rules! data_slices {
+    ($( $(#[$doc:meta])* $name:ident, $name_mut:ident : $field:ident [ $count:ident * $w:expr ] ;)*) => {
+        impl Data {
+            $(
+                $(#[$doc])*
+                pub fn $name(&self) -> &[f64] {
+                    let len = self.model.raw().$count as usize * $w;
+                    if len == 0 {
+                        return &[];
+                    }
+                    // SAFETY: mj_makeData allocates `$field` with `$count*$w` doubles for
+                    // the life of the mjData; the borrow is tied to &self.
+                    unsafe { std::slice::from_raw_parts(self.raw().$field, len) }
+                }
+                pub fn $name_mut(&mut self) -> &mut [f64] {
+                    let len = self.model.raw().$count as usize * $w;
+                    if len == 0 {
+                        return &mut [];
+                    }
+                    // SAFETY: as above, and &mut self gives exclusive access.
+                    unsafe { std::slice::from_raw_parts_mut(self.raw_mut().$field, len) }
+                }
+            )*
+        }
+    };
+}
+
+data_slices! {
+    /// Generalised positions (nq).
+    qpos, qpos_mut: qpos[nq * 1];
+    /// Generalised velocities (nv).
+    qvel, qvel_mut: qvel[nv * 1];
+    /// Actuator activations (na).
+    act, act_mut: act[na * 1];
+    /// Controls (nu).
+    ctrl, ctrl_mut: ctrl[nu * 1];
+    /// Applied generalised forces (nv).
+    qfrc_applied, qfrc_applied_mut: qfrc_applied[nv * 1];
+    /// Applied Cartesian wrenches (nbody × 6).
+    xfrc_applied, xfrc_applied_mut: xfrc_applied[nbody * 6];
+    /// Mocap positions (nmocap × 3).
+    mocap_pos, mocap_pos_mut: mocap_pos[nmocap * 3];
+    /// Mocap orientations (nmocap × 4, w x y z).
+    mocap_quat, mocap_quat_mut: mocap_quat[nmocap * 4];
+    /// Warm-start accelerations (nv).
+    qacc_warmstart, qacc_warmstart_mut: qacc_warmstart[nv * 1];
+    /// Sensor readings (nsensordata).
+    sensordata, sensordata_mut: sensordata[nsensordata * 1];
+    /// Actuator forces (nu).
+    actuator_force, actuator_force_mut: actuator_force[nu * 1];
+    /// Body frame positions (nbody × 3), valid after `forward`.
+    xpos, xpos_mut: xpos[nbody * 3];
+    /// Body frame orientations (nbody × 4), valid after `forward`.
+    xquat, xquat_mut: xquat[nbody * 4];
+    /// Geom positions (ngeom × 3), valid after `forward`.
+    geom_xpos, geom_xpos_mut: geom_xpos[ngeom * 3];
+    /// Geom orientations (ngeom × 9, row-major), valid after `forward`.
+    geom_xmat, geom_xmat_mut: geom_xmat[ngeom * 9];
+    /// Site positions (nsite × 3), valid after `forward`.
+    site_xpos, site_xpos_mut: site_xpos[nsite * 3];
+    /// Site orientations (nsite × 9, row-major), valid after `forward`.
+    site_xmat, site_xmat_mut: site_xmat[nsite * 9];
+    /// Body velocities in com-based coordinates (nbody × 6: rot, lin).
+    cvel, cvel_mut: cvel[nbody * 6];
+}
+
+fn iso_from_mat(p: &[f64], m: &[f64]) -> Isometry3<f64> {
+    let r = Rotation3::from_matrix_unchecked(Matrix3::from_row_slice(m));
+    Isometry3::from_parts(
+        Translation3::new(p[0], p[1], p[2]),
+        UnitQuaternion::from_rotation_matrix(&r),
+    )
+}
+
+/// MuJoCo (w, x, y, z) → nalgebra unit quaternion.
+pub fn quat_from_mj(q: &[f64]) -> UnitQuaternion<f64> {
+    UnitQuaternion::from_quaternion(Quaternion::new(q[0], q[1], q[2], q[3]))
+}
+
+/// nalgebra unit quaternion → MuJoCo (w, x, y, z).
+pub fn quat_to_mj(q: &UnitQuaternion<f64>) -> [f64; 4] {
+    [q.w, q.i, q.j, q.k]
+}
+
+impl Data {
+    /// A fresh state at the model's reference configuration (after `mj_forward`).
+    pub fn new(model: Arc<Model>) -> MjResult<Data> {
+        // SAFETY: model pointer is valid; mj_makeData returns null on allocation failure.
+        let raw = handlers::guard("mj_makeData", || unsafe {
+            ffi::mj_makeData(model.as_ptr())
+        })?;
+        let ptr = NonNull::new(raw).ok_or_else(|| MjError::Engine {
+            call: "mj_makeData",
+            message: "allocation failed".into(),
+        })?;
+        let mut d = Data {
+            ptr,
+            model,
+            poisoned: false,
+            seen_warnings: [0; NWARN],
+            _not_sync: PhantomData,
+        };
+        d.forward()?;
+        Ok(d)
+    }
+
+    pub fn model(&self) -> &Arc<Model> {
+        &self.model
+    }
+
+    fn raw(&self) -> &ffi::mjData {
+        // SAFETY: ptr came from mj_makeData and lives until Drop.
+        unsafe { self.ptr.as_ref() }
+    }
+
+    fn raw_mut(&mut self) -> &mut ffi::mjData {
+        // SAFETY: as above, with exclusive access through &mut self.
+        unsafe { self.ptr.as_mut() }
+    }
+
+    /// True once an engine error or warning was seen; cleared by `reset`/`restore`.
+    pub fn is_poisoned(&self) -> bool {
+        self.poisoned
+    }
+
+    /// Simulation time (s).
+    pub fn time(&self) -> f64 {
+        self.raw().time
+    }
+
+    pub fn set_time(&mut self, t: f64) {
+        self.raw_mut().time = t;
+    }
+
+    /// Number of active contacts.
+    pub fn ncon(&self) -> usize {
+        self.raw().ncon.max(0) as usize
+    }
+
+    /// Runs one MuJoCo call on this data with error capture and warning polling.
+    fn call(
+        &mut self,
+        name: &'static str,
+        f: impl FnOnce(*const ffi::mjModel, *mut ffi::mjData),
+    ) -> MjResult<()> {
+        if self.poisoned {
+            return Err(MjError::Poisoned);
+        }
+        let (m, d) = (self.model.as_ptr(), self.ptr.as_ptr());
+        if let Err(e) = handlers::guard(name, || f(m, d)) {
+            self.poisoned = true;
+            return Err(e);
+        }
+        self.check_warnings(name)
+    }
+
+    fn check_warnings(&mut self, call: &'static str) -> MjResult<()> {
+        let mut raised = None;
+        for (i, stat) in self.raw().warning.iter().enumerate().take(NWARN) {
+            if stat.number > self.seen_warnings[i] && raised.is_none() {
+                raised = Some((i, stat.lastinfo));
+            }
+        }
+        for i in 0..NWARN {
+            self.seen_warnings[i] = self.raw().warning[i].number;
+        }
+        let _ = handlers::take_last_warning();
+        match raised {
+            None => Ok(()),
+            Some((i, info)) => {
+                self.poisoned = true;
+                Err(MjError::Warning {
+                    call,
+                    warning: WARNING_NAMES[i],
+                    time: self.time(),
+                    info,
+                })
+            }
+        }
+    }
+
+    /// `mj_step`: advance one timestep.
+    pub fn step(&mut self) -> MjResult<()> {
+        // SAFETY: m and d are valid and belong together (d was made from m).
+        self.call("mj_step", |m, d| unsafe { ffi::mj_step(m, d) })
+    }
+
+    /// `n` steps; stops at the first error.
+    pub fn step_n(&mut self, n: usize) -> MjResult<()> {
+        for _ in 0..n {
+            self.step()?;
+        }
+        Ok(())
+    }
+
+    /// `mj_forward`: recompute positions, contacts and forces from the state
+    /// without integrating. Call it before reading poses after `set_*`/`step`.
+    pub fn forward(&mut self) -> MjResult<()> {
+        // SAFETY: m and d are valid and belong together.
+        self.call("mj_forward", |m, d| unsafe { ffi::mj_forward(m, d) })
+    }
+
+    /// `mj_kinematics` + `mj_comPos`: poses and com quantities only (cheaper than
+    /// `forward`; enough for poses and Jacobians, not for contacts or sensors).
+    pub fn kinematics(&mut self) -> MjResult<()> {
+        // SAFETY: m and d are valid and belong together.
+        self.call("mj_kinematics", |m, d| unsafe {
+            ffi::mj_kinematics(m, d);
+            ffi::mj_comPos(m, d);
+        })
+    }
+
+    /// `mj_resetData` + `mj_forward`: back to the model's reference state; clears poisoning.
+    pub fn reset(&mut self) -> MjResult<()> {
+        let (m, d) = (self.model.as_ptr(), self.ptr.as_ptr());
+        // SAFETY: m and d are valid; mj_resetData rebuilds the stack pointer and all
+        // state even after an abandoned call.
+        handlers::guard("mj_resetData", || unsafe { ffi::mj_resetData(m, d) })?;
+        self.poisoned = false;
+        self.seen_warnings = [0; NWARN];
+        self.forward()
+    }
+
+    /// Saves the full simulation state.
+    pub fn save(&self) -> State {
+        State {
+            time: self.time(),
+            qpos: self.qpos().to_vec(),
+            qvel: self.qvel().to_vec(),
+            act: self.act().to_vec(),
+            ctrl: self.ctrl().to_vec(),
+            qfrc_applied: self.qfrc_applied().to_vec(),
+            xfrc_applied: self.xfrc_applied().to_vec(),
+            mocap_pos: self.mocap_pos().to_vec(),
+            mocap_quat: self.mocap_quat().to_vec(),
+            qacc_warmstart: self.qacc_warmstart().to_vec(),
+        }
+    }
+
+    /// Restores a state saved from a Data of the same model (resets first if poisoned).
+    /// Derived quantities (poses, contacts) are stale until `forward`.
+    pub fn restore(&mut self, s: &State) -> MjResult<()> {
+        let check = |what: &str, got: usize, want: usize| {
+            if got == want {
+                Ok(())
+            } else {
+                Err(MjError::InvalidArgument(format!(
+                    "state {what} has {got} values, model needs {want}"
+                )))
+            }
+        };
+        check("qpos", s.qpos.len(), self.qpos().len())?;
+        check("qvel", s.qvel.len(), self.qvel().len())?;
+        check("act", s.act.len(), self.act().len())?;
+        check("ctrl", s.ctrl.len(), self.ctrl().len())?;
+        check(
+            "qfrc_applied",
+            s.qfrc_applied.len(),
+            self.qfrc_applied().len(),
+        )?;
+        check(
+            "xfrc_applied",
+            s.xfrc_applied.len(),
+            self.xfrc_applied().len(),
+        )?;
+        check("mocap_pos", s.mocap_pos.len(), self.mocap_pos().len())?;
+        check("mocap_quat", s.mocap_quat.len(), self.mocap_quat().len())?;
+        check(
+            "qacc_warmstart",
+            s.qacc_warmstart.len(),
+            self.qacc_warmstart().len(),
+        )?;
+        if self.poisoned {
+            let (m, d) = (self.model.as_ptr(), self.ptr.as_ptr());
+            // SAFETY: as in `reset`.
+            handlers::guard("mj_resetData", || unsafe { ffi::mj_resetData(m, d) })?;
+            self.poisoned = false;
+        }
+        self.set_time(s.time);
+        self.qpos_mut().copy_from_slice(&s.qpos);
+        self.qvel_mut().copy_from_slice(&s.qvel);
+        self.act_mut().copy_from_slice(&s.act);
+        self.ctrl_mut().copy_from_slice(&s.ctrl);
+        self.qfrc_applied_mut().copy_from_slice(&s.qfrc_applied);
+        self.xfrc_applied_mut().copy_from_slice(&s.xfrc_applied);
+        self.mocap_pos_mut().copy_from_slice(&s.mocap_pos);
+        self.mocap_quat_mut().copy_from_slice(&s.mocap_quat);
+        self.qacc_warmstart_mut().copy_from_slice(&s.qacc_warmstart);
+        for i in 0..NWARN {
+            self.seen_warnings[i] = self.raw().warning[i].number;
+        }
+        Ok(())
+    }
+
+    fn check_id(&self, what: &str, id: usize, n: usize) -> MjResult<()> {
+        if id < n {
+            Ok(())
+        } else {
+            Err(MjError::InvalidArgument(format!(
+                "{what} id {id} out of range (model has {n})"
+            )))
+        }
+    }
+
+    /// World pose of a body frame (valid after `forward`/`kinematics`).
+    pub fn body_pose(&self, body: usize) -> MjResult<Isometry3<f64>> {
+        self.check_id("body", body, self.model.nbody())?;
+        let p = &self.xpos()[body * 3..body * 3 + 3];
+        let q = &self.xquat()[body * 4..body * 4 + 4];
+        Ok(Isometry3::from_parts(
+            Translation3::new(p[0], p[1], p[2]),
+            quat_from_mj(q),
+        ))
+    }
+
+    /// World pose of a site (valid after `forward`/`kinematics`).
+    pub fn site_pose(&self, site: usize) -> MjResult<Isometry3<f64>> {
+        self.check_id("site", site, self.model.nsite())?;
+        Ok(iso_from_mat(
+            &self.site_xpos()[site * 3..site * 3 + 3],
+            &self.site_xmat()[site * 9..site * 9 + 9],
+        ))
+    }
+
+    /// World pose of a geom (valid after `forward`/`kinematics`).
+    pub fn geom_pose(&self, geom: usize) -> MjResult<Isometry3<f64>> {
+        self.check_id("geom", geom, self.model.ngeom())?;
+        Ok(iso_from_mat(
+            &self.geom_xpos()[geom * 3..geom * 3 + 3],
+            &self.geom_xmat()[geom * 9..geom * 9 + 9],
+        ))
+    }
+
+    fn free_adr(&self, joint: usize) -> MjResult<(usize, usize)> {
+        self.check_id("joint", joint, self.model.njnt())?;
+        if self.model.joint_type(joint) != Some(JointType::Free) {
+            return Err(MjError::InvalidArgument(format!(
+                "joint {} is not a free joint",
+                self.model
+                    .name(super::ObjKind::Joint, joint)
+                    .unwrap_or_else(|| joint.to_string())
+            )));
+        }
+        Ok((
+            self.model.jnt_qposadr()[joint] as usize,
+            self.model.jnt_dofadr()[joint] as usize,
+        ))
+    }
+
+    /// Pose held in a free joint's qpos (world frame for a top-level body).
+    pub fn free_joint_pose(&self, joint: usize) -> MjResult<Isometry3<f64>> {
+        let (a, _) = self.free_adr(joint)?;
+        let q = &self.qpos()[a..a + 7];
+        Ok(Isometry3::from_parts(
+            Translation3::new(q[0], q[1], q[2]),
+            quat_from_mj(&q[3..7]),
+        ))
+    }
+
+    /// Sets a free joint's pose and zeroes its velocity. Call `forward` afterwards.
+    pub fn set_free_joint_pose(&mut self, joint: usize, pose: &Isometry3<f64>) -> MjResult<()> {
+        let (a, v) = self.free_adr(joint)?;
+        let t = pose.translation.vector;
+        let q = quat_to_mj(&pose.rotation);
+        let qpos = self.qpos_mut();
+        qpos[a..a + 3].copy_from_slice(t.as_slice());
+        qpos[a + 3..a + 7].copy_from_slice(&q);
+        self.qvel_mut()[v..v + 6].fill(0.0);
+        Ok(())
+    }
+
+    /// Linear and angular speed of a free joint (m/s, rad/s).
+    pub fn free_joint_speed(&self, joint: usize) -> MjResult<(f64, f64)> {
+        let (_, v) = self.free_adr(joint)?;
+        let qv = &self.qvel()[v..v + 6];
+        let lin = (qv[0] * qv[0] + qv[1] * qv[1] + qv[2] * qv[2]).sqrt();
+        let ang = (qv[3] * qv[3] + qv[4] * qv[4] + qv[5] * qv[5]).sqrt();
+        Ok((lin, ang))
+    }
+
+    /// Active contacts with their forces (valid after `forward`/`step`).
+    pub fn contacts(&self) -> Vec<Contact> {
+        let n = self.ncon();
+        let gb = self.model.geom_bodyid();
+        let mut out = Vec::with_capacity(n);
+        for i in 0..n {
+            // SAFETY: i < ncon ≤ nconmax, the length of d->contact.
+            let c = unsafe { &*self.raw().contact.add(i) };
+            let mut f = [0.0f64; 6];
+            // SAFETY: i is a valid contact index and `f` has the 6 slots MuJoCo writes.
+            unsafe {
+                ffi::mj_contactForce(
+                    self.model.as_ptr(),
+                    self.ptr.as_ptr(),
+                    i as i32,
+                    f.as_mut_ptr(),
+                )
+            };
+            let (g1, g2) = (c.geom1 as usize, c.geom2 as usize);
+            out.push(Contact {
+                geom1: g1,
+                geom2: g2,
+                body1: gb[g1] as usize,
+                body2: gb[g2] as usize,
+                pos: Vector3::new(c.pos[0], c.pos[1], c.pos[2]),
+                normal: Vector3::new(c.frame[0], c.frame[1], c.frame[2]),
+                dist: c.dist,
+                force: f,
+            });
+        }
+        out
+    }
+
+    /// Readings of one sensor (its `dim` values).
+    pub fn sensor(&self, sensor: usize) -> MjResult<&[f64]> {
+        self.check_id("sensor", sensor, self.model.nsensor())?;
+        let adr = self.model.sensor_adr()[sensor] as usize;
+        let dim = self.model.sensor_dim()[sensor] as usize;
+        Ok(&self.sensordata()[adr..adr + dim])
+    }
+
+    /// Sets all controls at once.
+    pub fn set_ctrl(&mut self, ctrl: &[f64]) -> MjResult<()> {
+        if ctrl.len() != self.model.nu() {
+            return Err(MjError::InvalidArgument(format!(
+                "{} controls given, model has {} actuators",
+                ctrl.len(),
+                self.model.nu()
+            )));
+        }
+        self.ctrl_mut().copy_from_slice(ctrl);
+        Ok(())
+    }
+
+    /// `mj_ray`: first geom hit from `origin` along `dir` (need not be unit). Returns
+    /// (distance in units of |dir|, geom id). `groups`: which geom groups count (None = all);
+    /// `include_static`: whether world-body geoms count; `exclude_body`: body to ignore.
+    pub fn ray(
+        &self,
+        origin: &Vector3<f64>,
+        dir: &Vector3<f64>,
+        groups: Option<&[u8; 6]>,
+        include_static: bool,
+        exclude_body: Option<usize>,
+    ) -> Option<(f64, usize)> {
+        let mut geom: i32 = -1;
+        let gp = groups.map_or(std::ptr::null(), |g| g.as_ptr());
+        let ex = exclude_body.map_or(-1, |b| b as i32);
+        // SAFETY: origin/dir point to 3 doubles each; `gp` is null or 6 bytes (mjNGROUP);
+        // mj_ray only reads model and data.
+        let dist = unsafe {
+            ffi::mj_ray(
+                self.model.as_ptr(),
+                self.ptr.as_ptr(),
+                origin.as_ptr(),
+                dir.as_ptr(),
+                gp,
+                include_static as u8,
+                ex,
+                &mut geom,
+            )
+        };
+        (geom >= 0 && dist >= 0.0).then_some((dist, geom as usize))
+    }
+
+    /// Translational and rotational Jacobians (3×nv each) of a world point attached to `body`.
+    pub fn jac_point(
+        &self,
+        body: usize,
+        point: &Vector3<f64>,
+    ) -> MjResult<(DMatrix<f64>, DMatrix<f64>)> {
+        self.check_id("body", body, self.model.nbody())?;
+        let nv = self.model.nv();
+        let (mut jp, mut jr) = (vec![0.0; 3 * nv], vec![0.0; 3 * nv]);
+        // SAFETY: jp/jr hold 3*nv doubles as mj_jac requires; body id checked.
+        unsafe {
+            ffi::mj_jac(
+                self.model.as_ptr(),
+                self.ptr.as_ptr(),
+                jp.as_mut_ptr(),
+                jr.as_mut_ptr(),
+                point.as_ptr(),
+                body as i32,
+            )
+        };
+        Ok((
+            DMatrix::from_row_slice(3, nv, &jp),
+            DMatrix::from_row_slice(3, nv, &jr),
+        ))
+    }
+
+    /// Jacobians of a body frame origin.
+    pub fn jac_body(&self, body: usize) -> MjResult<(DMatrix<f64>, DMatrix<f64>)> {
+        self.check_id("body", body, self.model.nbody())?;
+        let p = Vector3::from_column_slice(&self.xpos()[body * 3..body * 3 + 3]);
+        self.jac_point(body, &p)
+    }
+
+    /// Jacobians of a site.
+    pub fn jac_site(&self, site: usize) -> MjResult<(DMatrix<f64>, DMatrix<f64>)> {
+        self.check_id("site", site, self.model.nsite())?;
+        let nv = self.model.nv();
+        let (mut jp, mut jr) = (vec![0.0; 3 * nv], vec![0.0; 3 * nv]);
+        // SAFETY: jp/jr hold 3*nv doubles; site id checked.
+        unsafe {
+            ffi::mj_jacSite(
+                self.model.as_ptr(),
+                self.ptr.as_ptr(),
+                jp.as_mut_ptr(),
+                jr.as_mut_ptr(),
+                site as i32,
+            )
+        };
+        Ok((
+            DMatrix::from_row_slice(3, nv, &jp),
+            DMatrix::from_row_slice(3, nv, &jr),
+        ))
+    }
+
+    /// Copies the whole state of `src` (same model) into self, like `mj_copyData`.
+    pub fn copy_from(&mut self, src: &Data) -> MjResult<()> {
+        if !Arc::ptr_eq(&self.model, &src.model) {
+            return Err(MjError::InvalidArgument(
+                "copy_from needs Data of the same Model".into(),
+            ));
+        }
+        let s = src.save();
+        self.restore(&s)
+    }
+}
+
+impl Clone for Data {
+    /// A new Data with the same state (derived quantities recomputed).
+    fn clone(&self) -> Data {
+        let mut d = Data::new(self.model.clone()).expect("mj_makeData failed: out of memory");
+        let _ = d.restore(&self.save());
+        let _ = d.forward();
+        d
+    }
+}
+
+impl Drop for Data {
+    fn drop(&mut self) {
+        // SAFETY: we own the mjData; the model it was made from is kept alive by `self.model`.
+        unsafe { ffi::mj_deleteData(self.ptr.as_ptr()) }
+    }
+}

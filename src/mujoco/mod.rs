@@ -1,0 +1,26 @@
+//! The safe layer over MuJoCo 2.2.2 — the only module with `unsafe`.
+//!
+//! * [`Model`] — compiled model, `Send + Sync`, shared read-only (`Arc<Model>`).
+//! * [`Data`] — one simulation state per thread (`Send`, not `Sync`).
+//! * Errors: `mju_error` anywhere inside a call becomes `Err(MjError::Engine)` and
+//!   the process lives on; warnings raised during a call become `Err(MjError::Warning)`.
+//!   Either marks the `Data` poisoned until `reset`/`restore`.
+
+mod data;
+mod error;
+pub mod ffi;
+mod handlers;
+mod model;
+pub mod version;
+
+pub use data::{quat_from_mj, quat_to_mj, Contact, Data, State, WARNING_NAMES};
+pub use error::{MjError, MjResult};
+pub use model::{JointType, Model, ObjKind};
+
+/// Raises `mju_error` with `msg` inside a guarded call: for testing the error path.
+pub fn raise_test_error(msg: &str) -> MjResult<()> {
+    let c = std::ffi::CString::new(msg)
+        .map_err(|_| MjError::InvalidArgument("NUL in message".into()))?;
+    // SAFETY: `c` is NUL-terminated; mju_error does not return (our hook unwinds).
+    handlers::guard("mju_error", || unsafe { ffi::mju_error(c.as_ptr()) })
+}
