@@ -1,0 +1,7 @@
+//! Pushing for physical effects (thesis Ch. 5): a global RRT over object poses
+//! whose edges are found by a local planner that tries N random straight pushes
+//! in MuJoCo and keeps the best.
+
+pub mod pusher;
+
+pub use pusher::Pusher;
