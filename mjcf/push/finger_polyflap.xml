@@ -67,8 +67,8 @@
   </actuator>
 
   <sensor>
-    <framepos name="polyflap_pos" objtype="body" objname="polyflap"/>
-    <framequat name="polyflap_quat" objtype="body" objname="polyflap"/>
+    <framepos name="polyflap_pos" objtype="xbody" objname="polyflap"/>
+    <framequat name="polyflap_quat" objtype="xbody" objname="polyflap"/>
     <touch name="fingertip_touch" site="fingertip"/>
   </sensor>
 </mujoco>

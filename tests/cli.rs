@@ -1,0 +1,173 @@
+//! The `spamplan` binary as a user runs it (issue 2).
+
+use std::path::Path;
+
+use assert_cmd::Command;
+
+fn spamplan(cwd: &Path) -> Command {
+    let mut c = Command::cargo_bin("spamplan").unwrap();
+    c.current_dir(cwd);
+    c
+}
+
+fn scene() -> String {
+    format!(
+        "{}/mjcf/push/finger_polyflap.xml",
+        env!("CARGO_MANIFEST_DIR")
+    )
+}
+
+#[test]
+fn scene_prints_counts_and_speed() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = spamplan(dir.path())
+        .args(["scene", &scene()])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = String::from_utf8_lossy(&out.stdout);
+    for key in [
+        "nq 10",
+        "nv 9",
+        "nbody 3",
+        "ngeom 4",
+        "nu 3",
+        "nsensor 3",
+        "timestep 0.002",
+        "steps/s",
+    ] {
+        assert!(text.contains(key), "missing '{key}' in:\n{text}");
+    }
+    assert!(
+        text.contains("500 steps"),
+        "one simulated second is 500 steps:\n{text}"
+    );
+}
+
+fn one_error_line(out: &std::process::Output) -> String {
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr).to_string();
+    assert_eq!(
+        err.trim_end().lines().count(),
+        1,
+        "expected one line, got:\n{err}"
+    );
+    assert!(err.starts_with("error:"), "{err}");
+    assert!(
+        !err.contains("panicked") && !err.contains("backtrace"),
+        "{err}"
+    );
+    err
+}
+
+#[test]
+fn bad_scene_files_are_one_line_errors_and_leave_no_log() {
+    let dir = tempfile::tempdir().unwrap();
+    let bad = dir.path().join("bad.xml");
+    std::fs::write(&bad, "<mujoco><worldbody><geom size='.1'/>").unwrap();
+    let out = spamplan(dir.path())
+        .args(["scene", bad.to_str().unwrap()])
+        .output()
+        .unwrap();
+    let err = one_error_line(&out);
+    assert!(err.contains("bad.xml") && err.contains("XML"), "{err}");
+
+    let out = spamplan(dir.path())
+        .args(["scene", "missing.xml"])
+        .output()
+        .unwrap();
+    let err = one_error_line(&out);
+    assert!(err.contains("missing.xml"), "{err}");
+    assert!(!dir.path().join("MUJOCO_LOG.TXT").exists());
+}
+
+#[test]
+fn bad_flag_values_are_one_line_errors() {
+    let dir = tempfile::tempdir().unwrap();
+    for args in [
+        vec!["bench", "--threads", "zero"],
+        vec!["bench", "--threads", "0"],
+        vec!["bench", "--suite", "nope"],
+        vec!["scene", &scene(), "--seconds", "-1"],
+        vec!["frobnicate"],
+    ] {
+        let out = spamplan(dir.path()).args(&args).output().unwrap();
+        let err = one_error_line(&out);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+    }
+    let out = spamplan(dir.path())
+        .args(["bench", "--mjcf", "/no/such/dir", "--quick"])
+        .output()
+        .unwrap();
+    let err = one_error_line(&out);
+    assert!(err.contains("/no/such/dir"), "{err}");
+}
+
+#[test]
+fn every_subcommand_has_help() {
+    let dir = tempfile::tempdir().unwrap();
+    for sub in ["scene", "bench"] {
+        let out = spamplan(dir.path()).args([sub, "--help"]).output().unwrap();
+        assert!(out.status.success());
+        assert!(String::from_utf8_lossy(&out.stdout).contains("Usage"));
+    }
+}
+
+#[test]
+fn bench_physics_writes_csv_and_png() {
+    let dir = tempfile::tempdir().unwrap();
+    let out_dir = dir.path().join("res");
+    let out = spamplan(dir.path())
+        .args([
+            "bench",
+            "--suite",
+            "physics",
+            "--quick",
+            "--threads",
+            "2",
+            "--seed",
+            "7",
+            "--out",
+        ])
+        .arg(&out_dir)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let csv = std::fs::read_to_string(out_dir.join("physics.csv")).unwrap();
+    let mut lines = csv.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    for col in [
+        "scene",
+        "threads",
+        "steps_per_s",
+        "seed",
+        "mujoco_version",
+        "host_cores",
+        "git_commit",
+    ] {
+        assert!(header.contains(&col), "column {col} missing: {header:?}");
+    }
+    let rows: Vec<Vec<String>> = lines
+        .map(|l| l.split(',').map(String::from).collect())
+        .collect();
+    let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
+    assert!(rows
+        .iter()
+        .any(|r| r[col("scene")] == "push/finger_polyflap" && r[col("threads")] == "1"));
+    assert!(rows.iter().any(|r| r[col("threads")] == "2"));
+    for r in &rows {
+        assert_eq!(r[col("seed")], "7");
+        assert!(r[col("mujoco_version")].starts_with("2.2"));
+        assert!(r[col("steps_per_s")].parse::<f64>().unwrap() > 1000.0);
+    }
+    let png = std::fs::read(out_dir.join("physics.png")).unwrap();
+    assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n");
+}
