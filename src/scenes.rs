@@ -57,3 +57,25 @@ pub fn scene_name(root: &Path, path: &Path) -> String {
         .to_string_lossy()
         .replace('\\', "/")
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn fragments_are_not_worlds() {
+        let dir = tempfile::tempdir().unwrap();
+        let root = dir.path();
+        std::fs::create_dir_all(root.join("objects")).unwrap();
+        std::fs::create_dir_all(root.join("push")).unwrap();
+        let world = "<mujoco><worldbody/></mujoco>";
+        std::fs::write(root.join("push/a.xml"), world).unwrap();
+        std::fs::write(root.join("push/_part.xml"), world).unwrap();
+        std::fs::write(root.join("objects/jug.xml"), world).unwrap();
+        std::fs::write(root.join("push/notes.txt"), world).unwrap();
+        std::fs::write(root.join("defaults.xml"), "<mujoco><default/></mujoco>").unwrap();
+        let found = world_scenes(root).unwrap();
+        assert_eq!(found, vec![root.join("push/a.xml")]);
+        assert_eq!(scene_name(root, &found[0]), "push/a");
+    }
+}

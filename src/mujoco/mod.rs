@@ -5,6 +5,23 @@
 //! * Errors: `mju_error` anywhere inside a call becomes `Err(MjError::Engine)` and
 //!   the process lives on; warnings raised during a call become `Err(MjError::Warning)`.
 //!   Either marks the `Data` poisoned until `reset`/`restore`.
+//!
+//! ```
+//! use std::sync::Arc;
+//! use spamplan::mujoco::{Data, Model, ObjKind};
+//!
+//! let xml = r#"<mujoco><worldbody><geom type="plane" size="1 1 .1"/>
+//!   <body name="ball" pos="0 0 .5"><freejoint/><geom size=".05"/></body>
+//! </worldbody></mujoco>"#;
+//! let model = Arc::new(Model::from_xml_str(xml, "ball.xml")?);
+//! let ball = model.id(ObjKind::Body, "ball")?;
+//! let mut data = Data::new(model)?;
+//! data.step_n(100)?; // 0.2 s of free fall
+//! data.forward()?;
+//! let z = data.body_pose(ball)?.translation.z;
+//! assert!((z - (0.5 - 0.5 * 9.81 * 0.2f64.powi(2))).abs() < 0.01);
+//! # Ok::<(), spamplan::mujoco::MjError>(())
+//! ```
 
 mod data;
 mod error;
