@@ -445,3 +445,12 @@ fn zeroed_box<T>() -> Box<T> {
         Box::from_raw(p)
     }
 }
+
+// Arrays the Katana pusher needs to read its mounting and link geometry
+// (src/push/katana.rs); same bounds rule as above.
+model_slices! {
+    /// Body frame offsets from the parent body (nbody × 3), m.
+    body_pos: f64 = body_pos[nbody * 3];
+    /// Joint axes in the body frame (njnt × 3).
+    jnt_axis: f64 = jnt_axis[njnt * 3];
+}

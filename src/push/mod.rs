@@ -2,6 +2,8 @@
 //! whose edges are found by a local planner that tries N random straight pushes
 //! in MuJoCo and keeps the best.
 
+pub mod katana;
 pub mod pusher;
 
+pub use katana::Katana;
 pub use pusher::Pusher;
