@@ -34,7 +34,9 @@
 
   Placement: the base stands on the table at x = -0.32 m, looking along +x, so the
   polyflap at the origin is 0.32 m in front of the base axis, in the middle of
-  the envelope where the finger reaches the table pointing down (0.17..0.45 m).
+  the push envelope (0.18..0.48 m from the axis; IK with the finger pointing
+  down reaches 0.16..0.52 m at tip heights 0.005..0.10 m, see
+  examples/katana_reach.rs and katana::Envelope).
 
   Contacts: arm geoms have contype 2 / conaffinity 1: they collide with the
   table and polyflap (contype 1) but never with each other (2 & 1 = 0). The

@@ -62,6 +62,8 @@ const APPROACH_STEP: f64 = 0.02;
 /// Approach check: the pre-pose lifts the tip to at least this height (m),
 /// clear of an upright polyflap flange (0.10 m) plus the tip radius.
 const PRE_HEIGHT: f64 = 0.16;
+/// Approach check: spacing of the IK waypoints of the final descent (m).
+const DESCENT_STEP: f64 = 0.01;
 
 /// The region of tip positions treated as reachable for pushing (§5.4.1).
 ///
@@ -75,7 +77,9 @@ const PRE_HEIGHT: f64 = 0.16;
 /// below horizontal; azimuth does not matter (base yaw ±173°). The defaults
 /// take 2 cm off the inner edge and 4 cm off the outer one, where the arm
 /// nears full stretch (finger ≥ 50° below horizontal inside), and limit the
-/// sector to ±0.9 rad so the envelope stays on the 0.8 m wide table.
+/// sector to ±0.9 rad so the envelope stays on the 0.8 m wide table. The
+/// lowest tip centre is 0.012 m: IK works lower, but a tip (radius 0.01 m)
+/// below that presses into the table, so no approach to it is free.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Envelope {
     pub r_min: f64,
@@ -91,7 +95,7 @@ impl Default for Envelope {
             r_min: 0.18,
             r_max: 0.48,
             half_angle: 0.9,
-            z_min: 0.005,
+            z_min: 0.012,
             z_max: 0.10,
         }
     }
@@ -304,15 +308,30 @@ impl Katana {
         out
     }
 
-    /// The pre-pose of an approach: the tip raised above where `q` puts it.
-    fn pre_pose(&self, scratch: &mut Data, q: &Q) -> MjResult<Option<Q>> {
-        self.set_arm(scratch, q);
+    /// Joint-space waypoints of an approach to `goal`: home, a pre-pose with
+    /// the tip raised above where `goal` puts it, then a straight vertical
+    /// descent solved by IK every [`DESCENT_STEP`] (so the tip does not swing
+    /// below its target as a long joint-space interpolation would), ending at
+    /// `goal` itself. Falls back to home → goal where IK fails.
+    fn approach_path(&self, scratch: &mut Data, goal: &Q) -> MjResult<Vec<Q>> {
+        let home = self.to_q(&HOME);
+        self.set_arm(scratch, goal);
         scratch.kinematics()?;
-        let mut p = self.tip(scratch);
-        p.z = (p.z + 0.08).max(PRE_HEIGHT);
-        Ok(self
-            .solve_ik(scratch, &p, q.as_slice())
-            .map(|v| Q::from_row_slice(&v)))
+        let target = self.tip(scratch);
+        let mut above = target;
+        above.z = (target.z + 0.08).max(PRE_HEIGHT);
+        let Some(pre) = self.solve_ik(scratch, &above, goal.as_slice()) else {
+            return Ok(vec![home, *goal]);
+        };
+        let descent = self.line_trajectory(scratch, &above, &target, DESCENT_STEP, &pre);
+        let mut path = vec![home];
+        match descent {
+            // The last waypoint re-solves `target`; `goal` replaces it.
+            Some(d) => path.extend(d[..d.len() - 1].iter().map(|v| Q::from_row_slice(v))),
+            None => path.push(Q::from_row_slice(&pre)),
+        }
+        path.push(*goal);
+        Ok(path)
     }
 
     /// Sweeps `a → b` in joint space; false at the first sample where an arm
@@ -435,24 +454,24 @@ impl Pusher for Katana {
 
     /// Kinematic sweep standing in for the thesis's PRM (§5.3.2): home → a
     /// pre-pose with the tip raised above its position at `q` (to
-    /// [`PRE_HEIGHT`], at least 8 cm) → `q`, sampled every
-    /// [`APPROACH_STEP`] rad, each sample checked with MuJoCo's collision
-    /// detection on `scratch` (its object pose as given; only the arm joints
-    /// are moved). No arm geom may touch the table or object; the fingertip
-    /// may touch only at `q` itself. If the pre-pose has no IK solution the
-    /// sweep goes straight from home. `scratch` is restored afterwards.
+    /// [`PRE_HEIGHT`], at least 8 cm) → straight down to `q` (see
+    /// `approach_path`), sampled every [`APPROACH_STEP`] rad, each sample
+    /// checked with MuJoCo's collision detection on `scratch` (its object pose
+    /// as given, so copy the world state in first; only the arm joints are
+    /// moved). No arm geom may touch the table or object; the fingertip may
+    /// touch only at `q` itself. `scratch` is restored afterwards.
     fn approach_is_free(&self, scratch: &mut Data, q: &[f64]) -> MjResult<bool> {
         let saved = scratch.save();
         let goal = self.to_q(q);
-        let home = self.to_q(&HOME);
         let result = (|| {
-            Ok(match self.pre_pose(scratch, &goal)? {
-                Some(pre) => {
-                    self.sweep_free(scratch, &home, &pre, false)?
-                        && self.sweep_free(scratch, &pre, &goal, true)?
+            let path = self.approach_path(scratch, &goal)?;
+            for (i, w) in path.windows(2).enumerate() {
+                let last = i + 2 == path.len();
+                if !self.sweep_free(scratch, &w[0], &w[1], last)? {
+                    return Ok(false);
                 }
-                None => self.sweep_free(scratch, &home, &goal, true)?,
-            })
+            }
+            Ok(true)
         })();
         scratch.restore(&saved)?;
         scratch.forward()?;
