@@ -40,7 +40,9 @@
 
   Contacts: arm geoms have contype 2 / conaffinity 1: they collide with the
   table and polyflap (contype 1) but never with each other (2 & 1 = 0). The
-  base plate is welded to the world, so it never touches the table.
+  base plate is welded to the world, so it never touches the table; the yaw
+  column does not collide at all (see there). Six arm geoms take part:
+  plate, upper arm, forearm, wrist, finger shaft, fingertip.
 
   Servos: position actuators, kp sized so a 1 N push (0.2 kg at mu 0.5) costs
   well under a millimetre of tip error; joint damping near critical and motor
@@ -88,7 +90,10 @@
       <geom name="katana_plate" type="cylinder" size="0.07 0.005" pos="0 0 0.005" rgba="0.3 0.3 0.32 1"/>
       <body name="katana_link1" pos="0 0 0">
         <joint name="katana_j1" axis="0 0 1" range="-3.02 3.02" damping="25" armature="0.05"/>
-        <geom name="katana_column" type="capsule" fromto="0 0 0.06 0 0 0.15" size="0.05" mass="0.6"/>
+        <!-- The column only turns about its own axis, so it can never reach the table,
+             and the polyflap stays outside r = 0.05 m in the envelope: no collisions,
+             one narrow-phase test per step saved. -->
+        <geom name="katana_column" type="capsule" fromto="0 0 0.06 0 0 0.15" size="0.05" mass="0.6" contype="0" conaffinity="0"/>
         <body name="katana_link2" pos="0 0 0.2015">
           <joint name="katana_j2" axis="0 1 0" range="-0.598 1.846" damping="40" armature="0.1"/>
           <geom name="katana_upperarm" type="capsule" fromto="0 0 0 0 0 0.19" size="0.03" mass="0.6"/>
@@ -97,10 +102,11 @@
             <geom name="katana_forearm" type="capsule" fromto="0 0 0 0 0 0.139" size="0.025" mass="0.4"/>
             <body name="katana_link4" pos="0 0 0.139">
               <joint name="katana_j4" axis="0 1 0" range="-1.98 2.03" damping="8" armature="0.02"/>
-              <geom name="katana_wrist" type="capsule" fromto="0 0 0 0 0 0.1" size="0.025" mass="0.3"/>
+              <!-- Wrist housing up to the flange; it is coaxial with the roll joint, so it
+                   lives on this body and the arm has one collision geom fewer. -->
+              <geom name="katana_wrist" type="capsule" fromto="0 0 0 0 0 0.1473" size="0.025" mass="0.4"/>
               <body name="katana_link5" pos="0 0 0.1">
                 <joint name="katana_j5" axis="0 0 1" range="-2.985 2.985" damping="2" armature="0.01"/>
-                <geom name="katana_flange" type="capsule" fromto="0 0 0 0 0 0.0473" size="0.02" mass="0.1"/>
                 <geom name="finger" type="capsule" fromto="0 0 0.0473 0 0 0.1473" size="0.006" mass="0.03" rgba="0.9 0.9 0.2 1"/>
                 <geom name="fingertip" type="sphere" size="0.01" pos="0 0 0.1473" mass="0.02" rgba="0.9 0.9 0.2 1"/>
                 <!-- Site z axis = finger axis (wrist -> tip): the IK reads the finger direction here. -->
