@@ -244,3 +244,26 @@ fn approach_check_sees_table_and_object() {
             < 1e-9
     );
 }
+
+#[test]
+fn envelope_is_a_sector_in_front_of_the_base() {
+    let (_, arm, _) = setup();
+    let at = |r: f64, az: f64, z: f64| arm.base() + Vector3::new(r * az.cos(), r * az.sin(), z);
+    assert!(arm.in_envelope(&at(0.32, 0.0, 0.05)));
+    assert!(
+        !arm.in_envelope(&at(0.10, 0.0, 0.05)),
+        "too close to the base axis"
+    );
+    assert!(
+        !arm.in_envelope(&at(0.55, 0.0, 0.05)),
+        "beyond the outer radius"
+    );
+    assert!(!arm.in_envelope(&at(0.32, 2.0, 0.05)), "outside the sector");
+    assert!(
+        !arm.in_envelope(&at(0.32, 0.0, 0.20)),
+        "too high above the table"
+    );
+    assert!(!arm.in_envelope(&at(0.32, 0.0, 0.0)), "tip in the table");
+    // The polyflap's starting place is well inside.
+    assert!(arm.in_envelope(&Vector3::new(0.05, 0.0, 0.05)));
+}

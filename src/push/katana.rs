@@ -269,7 +269,7 @@ impl Katana {
             if dq2.norm() > DOWN_STEP {
                 dq2 *= DOWN_STEP / dq2.norm();
             }
-            if e.norm() < 1e-5 && dq2.norm() < 1e-3 {
+            if e.norm() < 1e-5 && dq2.norm() < 1e-2 {
                 break;
             }
             let mut dq = dq1 + dq2;
