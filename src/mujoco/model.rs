@@ -446,11 +446,9 @@ fn zeroed_box<T>() -> Box<T> {
     }
 }
 
-// Arrays the Katana pusher needs to read its mounting and link geometry
+// Arrays the Katana pusher needs to read where its base is mounted
 // (src/push/katana.rs); same bounds rule as above.
 model_slices! {
     /// Body frame offsets from the parent body (nbody × 3), m.
     body_pos: f64 = body_pos[nbody * 3];
-    /// Joint axes in the body frame (njnt × 3).
-    jnt_axis: f64 = jnt_axis[njnt * 3];
 }
