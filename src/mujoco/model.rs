@@ -445,3 +445,10 @@ fn zeroed_box<T>() -> Box<T> {
         Box::from_raw(p)
     }
 }
+
+// Arrays the Katana pusher needs to read where its base is mounted
+// (src/push/katana.rs); same bounds rule as above.
+model_slices! {
+    /// Body frame offsets from the parent body (nbody × 3), m.
+    body_pos: f64 = body_pos[nbody * 3];
+}
