@@ -30,7 +30,12 @@ pub trait Pusher: Send + Sync {
     /// putting the tip centre at `target` within 1 mm, starting from `guess`,
     /// within joint limits; `None` if unreachable. `scratch` is a Data of the
     /// same model used for kinematics only; its state is overwritten.
-    fn solve_ik(&self, scratch: &mut Data, target: &Vector3<f64>, guess: &[f64]) -> Option<Vec<f64>>;
+    fn solve_ik(
+        &self,
+        scratch: &mut Data,
+        target: &Vector3<f64>,
+        guess: &[f64],
+    ) -> Option<Vec<f64>>;
 
     /// Writes joint targets into `ctrl` (position actuators).
     fn command(&self, data: &mut Data, q: &[f64]);
