@@ -1,7 +1,27 @@
 //! Pushing for physical effects (thesis Ch. 5): a global RRT over object poses
 //! whose edges are found by a local planner that tries N random straight pushes
 //! in MuJoCo and keeps the best.
+//!
+//! * [`world`] — the scene, its workspace and faces, the slide-joint [`Finger`];
+//! * [`actions`] — SAMPLE_RANDOM_ACTIONS (§5.3.2);
+//! * [`simulate`] — SIMULATE_ACTION (Alg. 4);
+//! * [`local`] — LOCAL_PUSH_PLANNER and SELECT_ACTION (Alg. 2–3);
+//! * [`rrt`] — BUILD_RRT (Alg. 1);
+//! * [`params`] — every tunable, with its default and source.
 
+pub mod actions;
+pub mod local;
+pub mod params;
 pub mod pusher;
+pub mod rng;
+pub mod rrt;
+pub mod simulate;
+pub mod world;
 
+pub use actions::{sample_random_actions, Push};
+pub use local::{local_push_planner, select_action, LocalPlan, PushStep};
+pub use params::{PushParams, RrtParams, SettleParams};
 pub use pusher::Pusher;
+pub use rrt::{build_rrt, NodeRecord, Plan, PlanError, PlanStatus};
+pub use simulate::{simulate_action, SimOutcome, SimStatus};
+pub use world::{Aabb, Face, Finger, PushWorld, SurfacePoint, Workspace};

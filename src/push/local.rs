@@ -1,0 +1,179 @@
+//! LOCAL_PUSH_PLANNER (Alg. 2) and SELECT_ACTION (Alg. 3), thesis §5.3.2.
+//!
+//! ```text
+//! x ← x_near; π ← ∅
+//! repeat
+//!     Û ← SAMPLE_RANDOM_ACTIONS(x, N)
+//!     x_best, u_best, ρ_best ← SELECT_ACTION(x, Û, x_rand, Δt)
+//!     if u_best = ∅ then store as failure and goto repeat
+//!     π.add(x_best, u_best, ρ_best); x ← x_best
+//! until ρ_best < ε or ζ2 pushes or ζ3 failures
+//! ```
+//!
+//! ζ2 counts the pushes appended to π, ζ3 the failed iterations (so at most
+//! ζ2 + ζ3 iterations). A push is useful only if it brings the object nearer
+//! to x_rand than it was (§5.3.2: "If no trajectory reduces ρ, then the planner
+//! stores this iteration as a failure").
+//!
+//! Parallelism: the N candidates of one iteration are sampled and simulated
+//! on the current rayon pool, one MuJoCo `Data` per worker. Candidate i of
+//! local iteration j draws from `derive_rng(seed, [j, i])`, fixed before the
+//! parallel section; the best candidate is the lowest ρ, ties to the lowest
+//! index. The result depends only on the seed, never on the thread count.
+
+use nalgebra::Isometry3;
+use rayon::prelude::*;
+
+use crate::mujoco::{Data, MjError, MjResult, State};
+
+use super::actions::{sample_random_actions, Push};
+use super::params::PushParams;
+use super::pusher::Pusher;
+use super::rng::derive_seed;
+use super::simulate::{simulate_action, SimOutcome};
+use super::world::PushWorld;
+
+/// One element of π: the push, the settled pose it led to and ρ to x_rand.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PushStep {
+    pub push: Push,
+    /// x_best: the settled pose after the push.
+    pub pose: Isometry3<f64>,
+    /// ρ(x_rand, x_best).
+    pub rho: f64,
+    /// The full state after the push (the next push starts here).
+    pub state: State,
+    /// Tip path of the push (see [`SimOutcome::finger_path`]).
+    pub finger_path: Vec<nalgebra::Vector3<f64>>,
+}
+
+/// The result of SELECT_ACTION over one set of candidates.
+#[derive(Debug, Clone)]
+pub struct Selection {
+    /// The best useful push, if any.
+    pub best: Option<(usize, Push, SimOutcome)>,
+    /// All outcomes, in candidate order (for statistics).
+    pub outcomes: Vec<SimOutcome>,
+    /// MuJoCo steps over all candidates.
+    pub steps: usize,
+}
+
+/// SELECT_ACTION(x, Û, x_rand, Δt) (Alg. 3): simulate every candidate from
+/// `state` and keep the one with the lowest ρ(x_rand, x'); only pushes that
+/// moved the object and reduced ρ below `rho_now` count.
+pub fn select_action(
+    world: &PushWorld,
+    pusher: &dyn Pusher,
+    state: &State,
+    candidates: &[Push],
+    x_rand: &Isometry3<f64>,
+    rho_now: f64,
+    params: &PushParams,
+) -> MjResult<Selection> {
+    let outcomes: Vec<MjResult<SimOutcome>> = candidates
+        .par_iter()
+        .map_init(
+            || Data::new(world.model.clone()),
+            |data, push| {
+                let data = data.as_mut().map_err(|e: &mut MjError| e.clone())?;
+                Ok(simulate_action(
+                    world, pusher, data, state, push, x_rand, params,
+                ))
+            },
+        )
+        .collect();
+    let outcomes: Vec<SimOutcome> = outcomes.into_iter().collect::<MjResult<_>>()?;
+    let steps = outcomes.iter().map(|o| o.steps).sum();
+    // ρ_best ← ∞; for all u: if ρ' < ρ_best then keep (ties: first index wins).
+    let mut best: Option<usize> = None;
+    for (i, o) in outcomes.iter().enumerate() {
+        if o.is_candidate() && o.rho < rho_now && best.map_or(true, |b| o.rho < outcomes[b].rho) {
+            best = Some(i);
+        }
+    }
+    Ok(Selection {
+        best: best.map(|i| (i, candidates[i].clone(), outcomes[i].clone())),
+        outcomes,
+        steps,
+    })
+}
+
+/// π and what it cost.
+#[derive(Debug, Clone, Default)]
+pub struct LocalPlan {
+    /// π: the pushes found, in order (empty: the tree is not extended).
+    pub steps: Vec<PushStep>,
+    /// Local iterations run (successful + failed).
+    pub iterations: usize,
+    /// Failed iterations (no useful push).
+    pub failures: usize,
+    /// Candidate pushes sampled and simulated.
+    pub candidates: usize,
+    /// MuJoCo steps simulated.
+    pub sim_steps: usize,
+}
+
+impl LocalPlan {
+    /// NEW_STATE(x_near, π): the last pose reached, if any.
+    pub fn last(&self) -> Option<&PushStep> {
+        self.steps.last()
+    }
+}
+
+/// LOCAL_PUSH_PLANNER(x_near, x_rand, Δt) (Alg. 2) from the settled state
+/// `near` (object at x_near). `seed` names this extension's random streams.
+pub fn local_push_planner(
+    world: &PushWorld,
+    pusher: &dyn Pusher,
+    near: &State,
+    x_rand: &Isometry3<f64>,
+    params: &PushParams,
+    seed: u64,
+) -> MjResult<LocalPlan> {
+    let metric = world.metric();
+    let mut plan = LocalPlan::default();
+    // x ← x_near
+    let mut state = near.clone();
+    let mut rho = {
+        let mut d = Data::new(world.model.clone())?;
+        d.restore(&state)?;
+        metric.rho(x_rand, &world.object_pose(&d)?)
+    };
+    loop {
+        if rho < params.epsilon || plan.steps.len() >= params.zeta2 || plan.failures >= params.zeta3
+        {
+            break;
+        }
+        let j = plan.iterations as u64;
+        plan.iterations += 1;
+        // Û ← SAMPLE_RANDOM_ACTIONS(x, N)
+        let candidates = sample_random_actions(
+            world,
+            pusher,
+            &state,
+            params.n,
+            params,
+            derive_seed(seed, &[j]),
+        )?;
+        plan.candidates += candidates.len();
+        // x_best, u_best, ρ_best ← SELECT_ACTION(x, Û, x_rand, Δt)
+        let sel = select_action(world, pusher, &state, &candidates, x_rand, rho, params)?;
+        plan.sim_steps += sel.steps;
+        // if u_best = ∅: store as failure and repeat
+        let Some((_, push, outcome)) = sel.best else {
+            plan.failures += 1;
+            continue;
+        };
+        // π.add(x_best, u_best, ρ_best); x ← x_best
+        rho = outcome.rho;
+        state = outcome.state.clone();
+        plan.steps.push(PushStep {
+            push,
+            pose: outcome.pose,
+            rho: outcome.rho,
+            state: outcome.state,
+            finger_path: outcome.finger_path,
+        });
+    }
+    Ok(plan)
+}

@@ -1,0 +1,366 @@
+//! BUILD_RRT (Alg. 1, §5.3.1): an RRT over object poses whose extensions are
+//! push sequences found by the local planner.
+//!
+//! ```text
+//! T.init(x_init)
+//! repeat
+//!     x_rand ← RANDOM_STATE()
+//!     x_near ← NEAREST_NEIGHBOUR(x_rand, T)
+//!     π ← LOCAL_PUSH_PLANNER(x_near, x_rand, Δt)
+//!     x_new ← NEW_STATE(x_near, π)
+//!     T.add_vertex(x_new); T.add_edge(x_near, x_new, π)
+//! until SATISFIED(x_new, G) or ζ1 nodes
+//! ```
+//!
+//! Choices the thesis leaves open:
+//! * RANDOM_STATE: with probability `goal_bias` the goal; otherwise a position
+//!   uniform over the workspace region's x–y (rejected until inside the
+//!   pusher's envelope) and an orientation drawn uniformly from the polyflap's
+//!   three stable resting classes — flange_a flat, flange_b flat, and the
+//!   inverted V resting on both flange edges — times a uniform yaw in [−π, π);
+//!   the height puts the lowest corner on the table.
+//! * NEAREST_NEIGHBOUR: brute force under ρ (eq. 5.4), ties to the oldest node.
+//! * An empty π (ζ3 failures) adds nothing; the loop draws a new x_rand (§5.3.2).
+//! * SATISFIED is tested on every pose of π, not only the last: if an
+//!   intermediate push already reaches the goal, π is cut there.
+//! * Each node keeps the full MuJoCo state after settling, so the next push
+//!   starts from exactly the physics the planner saw.
+
+use std::f64::consts::PI;
+use std::time::Instant;
+
+use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
+use rand::Rng;
+
+use crate::geometry::PoseError;
+use crate::mujoco::{Data, MjError, State};
+
+use super::actions::{uniform, Push};
+use super::local::{local_push_planner, PushStep};
+use super::params::{PushParams, RrtParams};
+use super::pusher::Pusher;
+use super::rng::{derive_rng, derive_seed};
+use super::world::PushWorld;
+
+/// How planning ended.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum PlanStatus {
+    /// A node satisfies the goal tolerances.
+    Solved,
+    /// ζ1 nodes reached; the path leads to the node nearest the goal (approximate).
+    NodeLimit,
+    /// `max_iterations` reached; approximate path.
+    IterationLimit,
+    /// `max_time` reached; approximate path.
+    TimeLimit,
+}
+
+/// Planning could not start.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum PlanError {
+    #[error("invalid goal pose: {0}")]
+    InvalidGoal(String),
+    #[error("invalid start pose: {0}")]
+    InvalidStart(String),
+    #[error("MuJoCo failed while planning: {0}")]
+    Engine(#[from] MjError),
+}
+
+/// A vertex of T with the edge that reached it.
+#[derive(Debug, Clone)]
+pub struct TreeNode {
+    pub pose: Isometry3<f64>,
+    pub state: State,
+    pub parent: Option<usize>,
+    /// π on the edge parent → this node (empty for the root).
+    pub edge: Vec<PushStep>,
+}
+
+/// What the thesis records at every new node (§5.4.3, Figs. 5.1–5.2).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct NodeRecord {
+    /// Index of the node in the tree.
+    pub node: usize,
+    /// RRT iteration that produced it (0-based).
+    pub iteration: usize,
+    /// Number of nodes on the path root → this node (root = 1).
+    pub depth: usize,
+    /// Errors to the goal: translational (m), rotational (θ/π and degrees), combined ρ.
+    pub error: PoseError,
+    /// Wall time since planning started (s).
+    pub elapsed: f64,
+    /// MuJoCo steps simulated so far (cumulative).
+    pub sim_steps: usize,
+}
+
+/// One step of the solution: the pose reached and the push that reached it
+/// (`None` for the start pose).
+#[derive(Debug, Clone)]
+pub struct PathStep {
+    pub pose: Isometry3<f64>,
+    pub push: Option<Push>,
+}
+
+/// The outcome of BUILD_RRT.
+#[derive(Debug, Clone)]
+pub struct Plan {
+    pub status: PlanStatus,
+    /// The start pose, then the pose after each push, to the node nearest the goal.
+    pub path: Vec<PathStep>,
+    /// The tree.
+    pub nodes: Vec<TreeNode>,
+    /// One record per node added after the root.
+    pub records: Vec<NodeRecord>,
+    /// Index of the node the path leads to.
+    pub best_node: usize,
+    /// Its error to the goal.
+    pub goal_error: PoseError,
+    pub iterations: usize,
+    /// Candidate pushes simulated.
+    pub candidates: usize,
+    pub sim_steps: usize,
+    /// Wall time (s).
+    pub elapsed: f64,
+}
+
+impl Plan {
+    pub fn is_solved(&self) -> bool {
+        self.status == PlanStatus::Solved
+    }
+
+    /// Number of pushes on the path.
+    pub fn pushes(&self) -> usize {
+        self.path.len().saturating_sub(1)
+    }
+}
+
+/// Checks that a pose is finite, has a unit rotation and lies in the envelope.
+pub fn validate_pose(pusher: &dyn Pusher, x: &Isometry3<f64>) -> Result<(), String> {
+    let t = x.translation.vector;
+    let q = x.rotation.quaternion();
+    if !t.iter().chain(q.coords.iter()).all(|v| v.is_finite()) {
+        return Err(format!("pose has a non-finite component: {x:?}"));
+    }
+    if (q.norm() - 1.0).abs() > 1e-6 {
+        return Err(format!(
+            "rotation is not a unit quaternion (|q| = {})",
+            q.norm()
+        ));
+    }
+    if !pusher.in_envelope(&t) {
+        return Err(format!(
+            "position ({:.3}, {:.3}, {:.3}) m is outside the pusher's envelope",
+            t.x, t.y, t.z
+        ));
+    }
+    Ok(())
+}
+
+/// The settled MuJoCo state with the object placed at `x` and the pusher at home.
+pub fn settled_state(
+    world: &PushWorld,
+    pusher: &dyn Pusher,
+    x: &Isometry3<f64>,
+    params: &PushParams,
+) -> Result<(State, Isometry3<f64>), PlanError> {
+    let mut d = Data::new(world.model.clone())?;
+    d.set_free_joint_pose(world.object_joint, x)?;
+    pusher.place(&mut d, &pusher.home());
+    d.forward()?;
+    let (settled, _) = world.settle(&mut d, &params.settle)?;
+    if !settled {
+        return Err(PlanError::InvalidStart(
+            "the object does not come to rest at the start pose".into(),
+        ));
+    }
+    let pose = world.object_pose(&d)?;
+    Ok((d.save(), pose))
+}
+
+/// The polyflap's stable resting orientations before yaw (see the module docs).
+pub fn resting_orientations() -> [UnitQuaternion<f64>; 3] {
+    let y = Vector3::y_axis();
+    [
+        UnitQuaternion::identity(), // flange_a flat, flange_b up
+        UnitQuaternion::from_axis_angle(&y, -PI / 2.0), // flange_b flat, flange_a up
+        UnitQuaternion::from_axis_angle(&y, 3.0 * PI / 4.0), // inverted V on both edges
+    ]
+}
+
+/// RANDOM_STATE(): a resting pose in the workspace (or `None` after `tries`).
+pub fn random_state<R: Rng>(
+    world: &PushWorld,
+    pusher: &dyn Pusher,
+    tries: usize,
+    rng: &mut R,
+) -> Option<Isometry3<f64>> {
+    let r = world.workspace.region;
+    let rest = resting_orientations();
+    for _ in 0..tries {
+        let yaw = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), uniform(rng, -PI, PI));
+        let q = yaw * rest[rng.gen_range(0..rest.len())];
+        let p = Vector3::new(
+            uniform(rng, r.min.x, r.max.x),
+            uniform(rng, r.min.y, r.max.y),
+            world.rest_height(&q),
+        );
+        if pusher.in_envelope(&p) {
+            return Some(Isometry3::from_parts(Translation3::from(p), q));
+        }
+    }
+    None
+}
+
+/// BUILD_RRT(x_init, Δt, G) (Alg. 1) from `start` towards `goal`.
+/// The result depends only on the arguments and `seed` (unless `max_time` cuts it).
+pub fn build_rrt(
+    world: &PushWorld,
+    pusher: &dyn Pusher,
+    start: &Isometry3<f64>,
+    goal: &Isometry3<f64>,
+    push_params: &PushParams,
+    params: &RrtParams,
+    seed: u64,
+) -> Result<Plan, PlanError> {
+    validate_pose(pusher, goal).map_err(PlanError::InvalidGoal)?;
+    validate_pose(pusher, start).map_err(PlanError::InvalidStart)?;
+    let clock = Instant::now();
+    let metric = world.metric();
+    let mut rng = derive_rng(seed, &[0]);
+
+    // T.init(x_init)
+    let (root_state, root_pose) = settled_state(world, pusher, start, push_params)?;
+    let mut nodes = vec![TreeNode {
+        pose: root_pose,
+        state: root_state,
+        parent: None,
+        edge: Vec::new(),
+    }];
+    let mut records = Vec::new();
+    let (mut iterations, mut candidates, mut sim_steps) = (0, 0, 0);
+    let mut status = None;
+    if params.satisfied.test(&root_pose, goal) {
+        status = Some(PlanStatus::Solved);
+    }
+
+    while status.is_none() {
+        if nodes.len() >= params.zeta1 {
+            status = Some(PlanStatus::NodeLimit);
+            break;
+        }
+        if params.max_iterations.is_some_and(|m| iterations >= m) {
+            status = Some(PlanStatus::IterationLimit);
+            break;
+        }
+        if params.max_time.is_some_and(|t| clock.elapsed() >= t) {
+            status = Some(PlanStatus::TimeLimit);
+            break;
+        }
+        let k = iterations;
+        iterations += 1;
+
+        // x_rand ← RANDOM_STATE() (with goal bias)
+        let x_rand = if rng.gen_bool(params.goal_bias.clamp(0.0, 1.0)) {
+            *goal
+        } else {
+            match random_state(world, pusher, params.sample_tries, &mut rng) {
+                Some(x) => x,
+                None => continue,
+            }
+        };
+        // x_near ← NEAREST_NEIGHBOUR(x_rand, T)
+        let near = nodes
+            .iter()
+            .enumerate()
+            .map(|(i, n)| (i, metric.rho(&n.pose, &x_rand)))
+            .fold((0, f64::INFINITY), |b, c| if c.1 < b.1 { c } else { b })
+            .0;
+        // π ← LOCAL_PUSH_PLANNER(x_near, x_rand, Δt)
+        let local = local_push_planner(
+            world,
+            pusher,
+            &nodes[near].state,
+            &x_rand,
+            push_params,
+            derive_seed(seed, &[1, k as u64]),
+        )?;
+        candidates += local.candidates;
+        sim_steps += local.sim_steps;
+        let mut pi = local.steps;
+        if pi.is_empty() {
+            continue;
+        }
+        // SATISFIED on every pose of π; cut π at the first that reaches G.
+        if let Some(s) = pi.iter().position(|p| params.satisfied.test(&p.pose, goal)) {
+            pi.truncate(s + 1);
+            status = Some(PlanStatus::Solved);
+        }
+        // x_new ← NEW_STATE(x_near, π); T.add_vertex(x_new); T.add_edge(x_near, x_new, π)
+        let last = pi.last().expect("π is not empty");
+        let node = TreeNode {
+            pose: last.pose,
+            state: last.state.clone(),
+            parent: Some(near),
+            edge: pi,
+        };
+        let depth = path_to(&nodes, near).len() + 1;
+        records.push(NodeRecord {
+            node: nodes.len(),
+            iteration: k,
+            depth,
+            error: metric.error(&node.pose, goal),
+            elapsed: clock.elapsed().as_secs_f64(),
+            sim_steps,
+        });
+        nodes.push(node);
+    }
+
+    // The path to the node nearest the goal (the satisfying one if solved).
+    let status = status.expect("loop ends with a status");
+    let best_node = if status == PlanStatus::Solved {
+        nodes.len() - 1
+    } else {
+        nodes
+            .iter()
+            .enumerate()
+            .map(|(i, n)| (i, metric.rho(&n.pose, goal)))
+            .fold((0, f64::INFINITY), |b, c| if c.1 < b.1 { c } else { b })
+            .0
+    };
+    let mut path = vec![PathStep {
+        pose: nodes[0].pose,
+        push: None,
+    }];
+    for i in path_to(&nodes, best_node).into_iter().skip(1) {
+        for step in &nodes[i].edge {
+            path.push(PathStep {
+                pose: step.pose,
+                push: Some(step.push.clone()),
+            });
+        }
+    }
+    Ok(Plan {
+        status,
+        path,
+        goal_error: metric.error(&nodes[best_node].pose, goal),
+        best_node,
+        nodes,
+        records,
+        iterations,
+        candidates,
+        sim_steps,
+        elapsed: clock.elapsed().as_secs_f64(),
+    })
+}
+
+/// Node indices root → `node`.
+fn path_to(nodes: &[TreeNode], node: usize) -> Vec<usize> {
+    let mut out = vec![node];
+    let mut i = node;
+    while let Some(p) = nodes[i].parent {
+        out.push(p);
+        i = p;
+    }
+    out.reverse();
+    out
+}

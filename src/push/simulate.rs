@@ -1,0 +1,222 @@
+//! SIMULATE_ACTION (Alg. 4, §5.3.2): run one push in MuJoCo, watching ρ to
+//! x_rand every Δt; stop at the first rise and keep the best configuration;
+//! withdraw the finger and let the object settle into a stable pose.
+//!
+//! ```text
+//! x' ← x
+//! repeat  x ← x';  x' ← f(x, u, Δt)  until ρ(x_rand, x') rises
+//! ```
+//!
+//! The push: the pusher is placed at the start of the line (the approach was
+//! checked collision-free by SAMPLE_RANDOM_ACTIONS) and its position
+//! actuators are driven through the joint-space waypoints, interpolated in
+//! time so the tip moves at `push_speed`. After the best Δt checkpoint the
+//! state there is restored, the tip backs off `withdraw` metres along the line
+//! at push speed, the pusher is parked at home and the object settles.
+
+use nalgebra::{Isometry3, Vector3};
+
+use crate::mujoco::{Data, MjError, State};
+
+use super::actions::Push;
+use super::params::PushParams;
+use super::pusher::Pusher;
+use super::world::PushWorld;
+
+/// Why a simulated push is or is not a usable candidate.
+#[derive(Debug, Clone, PartialEq)]
+pub enum SimStatus {
+    /// The object moved and settled: a candidate.
+    Moved,
+    /// The settled pose is (within `min_effect`) where the object started (§5.3.2).
+    NoEffect,
+    /// The object did not come to rest within `settle.max_time`.
+    Unsettled,
+    /// The object left the table.
+    Fell,
+    /// The settled pose lies outside the pusher's envelope (§5.4: never push
+    /// the object out of reach).
+    OutsideEnvelope,
+    /// MuJoCo raised an error or warning during the push: the rollout is untrustworthy.
+    Engine(MjError),
+}
+
+/// The result of SIMULATE_ACTION.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SimOutcome {
+    pub status: SimStatus,
+    /// The settled object pose x' (the start pose unless the status is `Moved`).
+    pub pose: Isometry3<f64>,
+    /// ρ(x_rand, x').
+    pub rho: f64,
+    /// Full MuJoCo state after settling (with the pusher at home); the next push starts here.
+    pub state: State,
+    /// MuJoCo steps simulated (push + withdraw + settle).
+    pub steps: usize,
+    /// Tip centre at every Δt checkpoint of the push and the withdrawal (world frame).
+    pub finger_path: Vec<Vector3<f64>>,
+}
+
+impl SimOutcome {
+    pub fn is_candidate(&self) -> bool {
+        self.status == SimStatus::Moved
+    }
+}
+
+/// Joint target at arc fraction `s ∈ [0, 1]` along piecewise-linear waypoints.
+fn interpolate(waypoints: &[Vec<f64>], s: f64) -> Vec<f64> {
+    let n = waypoints.len();
+    if n == 1 {
+        return waypoints[0].clone();
+    }
+    let x = s.clamp(0.0, 1.0) * (n - 1) as f64;
+    let i = (x.floor() as usize).min(n - 2);
+    let f = x - i as f64;
+    waypoints[i]
+        .iter()
+        .zip(&waypoints[i + 1])
+        .map(|(a, b)| a + (b - a) * f)
+        .collect()
+}
+
+/// Drives the pusher along `waypoints` (a line of `length` metres) at `speed`,
+/// calling `check` every `k` steps; `check` returns false to stop. Returns steps.
+fn drive(
+    pusher: &dyn Pusher,
+    data: &mut Data,
+    waypoints: &[Vec<f64>],
+    length: f64,
+    params: &PushParams,
+    mut check: impl FnMut(&mut Data) -> Result<bool, MjError>,
+) -> Result<usize, MjError> {
+    let dt = data.model().timestep();
+    let k = ((params.dt / dt).round() as usize).max(1);
+    let duration = length / params.push_speed;
+    let total = (duration / dt).ceil() as usize;
+    let mut steps = 0;
+    while steps < total {
+        for _ in 0..k {
+            steps += 1;
+            let s = (steps as f64 * dt / duration).min(1.0);
+            pusher.command(data, &interpolate(waypoints, s));
+            data.step()?;
+        }
+        if !check(data)? {
+            break;
+        }
+    }
+    Ok(steps)
+}
+
+/// SIMULATE_ACTION(x, u, x_rand, Δt) from `start` (a settled state with the object at x).
+pub fn simulate_action(
+    world: &PushWorld,
+    pusher: &dyn Pusher,
+    data: &mut Data,
+    start: &State,
+    push: &Push,
+    x_rand: &Isometry3<f64>,
+    params: &PushParams,
+) -> SimOutcome {
+    let metric = world.metric();
+    let mut steps = 0;
+    let mut finger_path = Vec::new();
+    let x0 = {
+        let _ = data.restore(start);
+        world
+            .object_pose(data)
+            .unwrap_or_else(|_| Isometry3::identity())
+    };
+    let fail = |status: SimStatus, steps, finger_path| SimOutcome {
+        status,
+        pose: x0,
+        rho: metric.rho(x_rand, &x0),
+        state: start.clone(),
+        steps,
+        finger_path,
+    };
+    let run = (|| -> Result<(Isometry3<f64>, bool, usize), MjError> {
+        data.restore(start)?;
+        // Place the finger at the start of the line (end of the approach).
+        pusher.place(data, push.q_start());
+        data.forward()?;
+        finger_path.push(pusher.tip_position(data));
+
+        // Alg. 4: push in steps of Δt while ρ(x_rand, x') keeps falling.
+        let mut rho_prev = metric.rho(x_rand, &world.object_pose(data)?);
+        let mut best = data.save();
+        let mut best_progress = 0.0;
+        let mut progress = 0.0;
+        let step_len = params.push_speed * data.model().timestep();
+        steps += drive(pusher, data, &push.waypoints, push.length(), params, |d| {
+            progress += step_len * (params.dt / d.model().timestep()).round().max(1.0);
+            d.kinematics()?;
+            finger_path.push(pusher.tip_position(d));
+            let rho = metric.rho(x_rand, &world.object_pose(d)?);
+            if rho > rho_prev + params.rise_tolerance {
+                return Ok(false); // first rise: stop, keep the best
+            }
+            if rho <= rho_prev {
+                best = d.save();
+                best_progress = progress.min(push.length());
+                rho_prev = rho;
+            }
+            Ok(true)
+        })?;
+
+        // Back to the best configuration, then withdraw the finger along the line.
+        data.restore(&best)?;
+        data.kinematics()?;
+        let tip = pusher.tip_position(data);
+        let back = tip - push.direction() * params.withdraw;
+        let q_now = pusher.joints(data);
+        if best_progress > 0.0 {
+            // Without contact yet (best = the start) there is nothing to withdraw from.
+            let mut scratch_ik = Data::new(world.model.clone())?;
+            scratch_ik.restore(&best)?;
+            if let Some(wp) =
+                pusher.line_trajectory(&mut scratch_ik, &tip, &back, params.waypoint_step, &q_now)
+            {
+                steps += drive(pusher, data, &wp, params.withdraw, params, |d| {
+                    d.kinematics()?;
+                    finger_path.push(pusher.tip_position(d));
+                    Ok(true)
+                })?;
+            }
+        }
+        // Park the pusher and let the object settle into a stable pose.
+        pusher.place(data, &pusher.home());
+        data.forward()?;
+        let (settled, n) = world.settle(data, &params.settle)?;
+        steps += n;
+        Ok((world.object_pose(data)?, settled, steps))
+    })();
+
+    match run {
+        Err(e) => fail(SimStatus::Engine(e), steps, finger_path),
+        Ok((pose, settled, steps)) => {
+            let status = if pose.translation.vector.z < world.table_top - 0.05 {
+                SimStatus::Fell
+            } else if !settled {
+                SimStatus::Unsettled
+            } else if !pusher.in_envelope(&pose.translation.vector) {
+                SimStatus::OutsideEnvelope
+            } else if metric.rho(&x0, &pose) < params.min_effect {
+                SimStatus::NoEffect
+            } else {
+                SimStatus::Moved
+            };
+            if status != SimStatus::Moved {
+                return fail(status, steps, finger_path);
+            }
+            SimOutcome {
+                status,
+                pose,
+                rho: metric.rho(x_rand, &pose),
+                state: data.save(),
+                steps,
+                finger_path,
+            }
+        }
+    }
+}
