@@ -267,3 +267,51 @@ fn invalid_goals_are_errors_before_planning() {
     let _ = PI;
     let _ = finger.tip_radius();
 }
+
+#[test]
+fn a_mujoco_warning_inside_a_push_discards_the_candidate() {
+    let (world, finger) = scene();
+    let params = PushParams::default();
+    let (state, x) = settled_state(&world, &finger, &start_pose(), &params).unwrap();
+    let mut push = sample_random_actions(&world, &finger, &state, 1, &params, 5)
+        .unwrap()
+        .remove(0);
+    // A NaN joint target makes MuJoCo raise "bad number in ctrl" mid-push.
+    for q in push.waypoints.iter_mut().skip(1) {
+        q.iter_mut().for_each(|v| *v = f64::NAN);
+    }
+    let mut d = Data::new(world.model.clone()).unwrap();
+    let out = simulate_action(&world, &finger, &mut d, &state, &push, &x, &params);
+    assert!(
+        matches!(out.status, SimStatus::Engine(_)),
+        "{:?}",
+        out.status
+    );
+    assert!(!out.is_candidate());
+    assert_eq!(out.pose, x);
+    // The same Data is usable again for the next candidate.
+    let ok = simulate_action(
+        &world,
+        &finger,
+        &mut d,
+        &state,
+        &push_clean(&world, &finger, &state),
+        &x,
+        &params,
+    );
+    assert!(
+        !matches!(ok.status, SimStatus::Engine(_)),
+        "{:?}",
+        ok.status
+    );
+}
+
+fn push_clean(
+    world: &PushWorld,
+    finger: &Finger,
+    state: &spamplan::mujoco::State,
+) -> spamplan::push::Push {
+    sample_random_actions(world, finger, state, 1, &PushParams::default(), 5)
+        .unwrap()
+        .remove(0)
+}
