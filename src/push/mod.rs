@@ -25,6 +25,6 @@ pub use katana::Katana;
 pub use local::{local_push_planner, select_action, LocalPlan, PushStep};
 pub use params::{PushParams, RrtParams, SettleParams};
 pub use pusher::Pusher;
-pub use rrt::{build_rrt, NodeRecord, Plan, PlanError, PlanStatus};
+pub use rrt::{build_rrt, build_rrt_observed, NodeRecord, Plan, PlanError, PlanStatus};
 pub use simulate::{simulate_action, SimOutcome, SimStatus};
 pub use world::{Aabb, Face, Finger, PushWorld, SurfacePoint, Workspace};

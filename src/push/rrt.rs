@@ -222,6 +222,22 @@ pub fn build_rrt(
     params: &RrtParams,
     seed: u64,
 ) -> Result<Plan, PlanError> {
+    build_rrt_observed(world, pusher, start, goal, push_params, params, seed, &mut |_| {})
+}
+
+/// [`build_rrt`] that reports every new node to `on_node` as it is added
+/// (for progress displays); the plan is the same.
+#[allow(clippy::too_many_arguments)]
+pub fn build_rrt_observed(
+    world: &PushWorld,
+    pusher: &dyn Pusher,
+    start: &Isometry3<f64>,
+    goal: &Isometry3<f64>,
+    push_params: &PushParams,
+    params: &RrtParams,
+    seed: u64,
+    on_node: &mut dyn FnMut(&NodeRecord),
+) -> Result<Plan, PlanError> {
     validate_pose(pusher, goal).map_err(PlanError::InvalidGoal)?;
     validate_pose(pusher, start).map_err(PlanError::InvalidStart)?;
     let clock = Instant::now();
@@ -312,6 +328,7 @@ pub fn build_rrt(
             elapsed: clock.elapsed().as_secs_f64(),
             sim_steps,
         });
+        on_node(records.last().expect("just pushed"));
         nodes.push(node);
     }
 
@@ -354,7 +371,7 @@ pub fn build_rrt(
 }
 
 /// Node indices root → `node`.
-fn path_to(nodes: &[TreeNode], node: usize) -> Vec<usize> {
+pub fn path_to(nodes: &[TreeNode], node: usize) -> Vec<usize> {
     let mut out = vec![node];
     let mut i = node;
     while let Some(p) = nodes[i].parent {
