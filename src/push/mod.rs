@@ -11,9 +11,11 @@
 //! * [`params`] — every tunable, with its default and source.
 
 pub mod actions;
+pub mod execute;
 pub mod katana;
 pub mod local;
 pub mod params;
+pub mod picture;
 pub mod pusher;
 pub mod rng;
 pub mod rrt;
@@ -21,6 +23,7 @@ pub mod simulate;
 pub mod world;
 
 pub use actions::{sample_random_actions, Push};
+pub use execute::{plan_and_execute, ExecParams, ExecReport, ExecStatus, Perturbation};
 pub use katana::Katana;
 pub use local::{local_push_planner, select_action, LocalPlan, PushStep};
 pub use params::{PushParams, RrtParams, SettleParams};

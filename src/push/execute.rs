@@ -1,0 +1,239 @@
+//! Executing a push plan in a "real" world whose physics differ from the
+//! planner's model, with re-planning (thesis §5.3, §1.4.1: "if the observed
+//! object pose at a node deviates from the planned one, re-plan").
+//!
+//! In simulation both worlds are MuJoCo; the real one is the same scene with
+//! the polyflap's friction and mass scaled by a [`Perturbation`], so the
+//! planner's predictions are only approximately right. Each planned push is
+//! executed with the same routine the planner used (Alg. 4, with the planned
+//! node as x_rand, i.e. the finger pushes while the object keeps approaching
+//! the predicted pose), then the object settles and its pose is observed.
+//! If the observed pose deviates from the planned one by more than
+//! [`ExecParams::deviation`], or the path ends short of the goal, the planner
+//! is run again from the observed pose.
+
+use std::sync::Arc;
+
+use nalgebra::Isometry3;
+
+use crate::geometry::{PoseError, Satisfied};
+use crate::mujoco::{Data, MjError, MjResult, Model};
+
+use super::params::{PushParams, RrtParams};
+use super::pusher::Pusher;
+use super::rng::derive_seed;
+use super::rrt::{build_rrt_observed, settled_state, NodeRecord, Plan, PlanError, PlanStatus};
+use super::simulate::{simulate_action, SimStatus};
+use super::world::PushWorld;
+
+/// How the executing world differs from the planner's model (relative changes:
+/// 0.2 = 20 % more). Applied to the polyflap only: its flanges' sliding
+/// friction and its mass (with inertia scaled alike).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Perturbation {
+    pub friction: f64,
+    pub mass: f64,
+}
+
+impl Perturbation {
+    pub const NONE: Perturbation = Perturbation { friction: 0.0, mass: 0.0 };
+
+    /// Friction and mass both scaled by (1 + p).
+    pub fn uniform(p: f64) -> Perturbation {
+        Perturbation { friction: p, mass: p }
+    }
+
+    /// A copy of the planner's model with the perturbation applied.
+    pub fn apply(&self, world: &PushWorld) -> MjResult<Model> {
+        if !(self.friction > -1.0 && self.mass > -1.0) || !self.friction.is_finite() || !self.mass.is_finite() {
+            return Err(MjError::InvalidArgument(format!(
+                "perturbation must keep friction and mass positive: {self:?}"
+            )));
+        }
+        let mut m = (*world.model).clone();
+        for g in world.flanges {
+            m.geom_friction_mut()[g * 3] *= 1.0 + self.friction;
+        }
+        m.scale_body_mass(world.object_body, 1.0 + self.mass)?;
+        Ok(m)
+    }
+}
+
+/// Tunables of execution with re-planning.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ExecParams {
+    /// Re-plan when the observed pose misses the planned node by more than this.
+    /// Default 3 cm / 9°: half the goal's translational tolerance and its full
+    /// rotational one, so a deviation this large would likely cost the goal.
+    pub deviation: Satisfied,
+    /// Give up after this many re-plans.
+    pub max_replans: usize,
+}
+
+impl Default for ExecParams {
+    fn default() -> Self {
+        ExecParams {
+            deviation: Satisfied { trans: 0.03, rot_deg: 9.0 },
+            max_replans: 5,
+        }
+    }
+}
+
+/// How a trial ended.
+#[derive(Debug, Clone, PartialEq)]
+pub enum ExecStatus {
+    /// The observed object pose satisfies the goal.
+    Reached,
+    /// The goal was not reached within `max_replans` re-plans.
+    ReplanLimit,
+    /// The object left the reachable envelope or the table in the real world.
+    LostObject,
+    /// MuJoCo failed in the real world.
+    Engine(MjError),
+}
+
+impl ExecStatus {
+    pub fn name(&self) -> &'static str {
+        match self {
+            ExecStatus::Reached => "reached",
+            ExecStatus::ReplanLimit => "replan_limit",
+            ExecStatus::LostObject => "lost_object",
+            ExecStatus::Engine(_) => "engine_error",
+        }
+    }
+}
+
+/// One executed push: where the plan said the object would go and where it went.
+#[derive(Debug, Clone)]
+pub struct ExecutedPush {
+    /// Index of the plan (0 = the first, 1.. = re-plans) this push came from.
+    pub plan: usize,
+    pub planned: Isometry3<f64>,
+    pub observed: Isometry3<f64>,
+    pub push: super::actions::Push,
+    pub finger_path: Vec<nalgebra::Vector3<f64>>,
+}
+
+/// Everything a trial produced.
+#[derive(Debug, Clone)]
+pub struct ExecReport {
+    pub status: ExecStatus,
+    /// The plans, in order (the first, then one per re-plan).
+    pub plans: Vec<Plan>,
+    pub executed: Vec<ExecutedPush>,
+    pub start: Isometry3<f64>,
+    pub final_pose: Isometry3<f64>,
+    pub final_error: PoseError,
+    pub replans: usize,
+    /// Planning wall time over all plans (s).
+    pub planning_time: f64,
+    /// MuJoCo steps: planning plus execution.
+    pub sim_steps: usize,
+}
+
+impl ExecReport {
+    pub fn reached(&self) -> bool {
+        self.status == ExecStatus::Reached
+    }
+}
+
+/// Plans from `start` to `goal` in `world`, executes in `real`, and re-plans
+/// from the observed pose when the world disagrees with the prediction.
+/// `on_node(plan_index, record)` sees every new RRT node.
+#[allow(clippy::too_many_arguments)]
+pub fn plan_and_execute(
+    world: &PushWorld,
+    real: &PushWorld,
+    pusher: &dyn Pusher,
+    start: &Isometry3<f64>,
+    goal: &Isometry3<f64>,
+    push_params: &PushParams,
+    rrt_params: &RrtParams,
+    exec: &ExecParams,
+    seed: u64,
+    on_node: &mut dyn FnMut(usize, &NodeRecord),
+) -> Result<ExecReport, PlanError> {
+    let metric = world.metric();
+    let (mut state, mut observed) = settled_state(real, pusher, start, push_params)?;
+    let start_pose = observed;
+    let mut data = Data::new(real.model.clone())?;
+    let mut plans: Vec<Plan> = Vec::new();
+    let mut executed = Vec::new();
+    let mut sim_steps = 0;
+    let mut planning_time = 0.0;
+
+    let status = 'trial: loop {
+        if rrt_params.satisfied.test(&observed, goal) {
+            break ExecStatus::Reached;
+        }
+        if plans.len() > exec.max_replans {
+            break ExecStatus::ReplanLimit;
+        }
+        // Plan from the observed pose (a fresh, seed-derived RRT per re-plan).
+        let k = plans.len();
+        let plan = build_rrt_observed(
+            world,
+            pusher,
+            &observed,
+            goal,
+            push_params,
+            rrt_params,
+            derive_seed(seed, &[2, k as u64]),
+            &mut |r| on_node(k, r),
+        )?;
+        planning_time += plan.elapsed;
+        sim_steps += plan.sim_steps;
+        let steps: Vec<_> = plan.path.iter().skip(1).cloned().collect();
+        let solved = plan.status == PlanStatus::Solved;
+        plans.push(plan);
+        if steps.is_empty() && !solved {
+            continue; // nothing to execute: try again with the next seed
+        }
+        // Execute the pushes one by one and watch for deviations.
+        for step in steps {
+            let push = step.push.expect("every path step after the start has a push");
+            let out = simulate_action(real, pusher, &mut data, &state, &push, &step.pose, push_params);
+            sim_steps += out.steps;
+            match &out.status {
+                SimStatus::Engine(e) => break 'trial ExecStatus::Engine(e.clone()),
+                SimStatus::Fell | SimStatus::OutsideEnvelope => {
+                    observed = out.pose;
+                    break 'trial ExecStatus::LostObject;
+                }
+                // A push that did nothing or did not settle leaves the state as it was.
+                SimStatus::NoEffect | SimStatus::Unsettled | SimStatus::Moved => {}
+            }
+            state = out.state.clone();
+            observed = out.pose;
+            executed.push(ExecutedPush {
+                plan: k,
+                planned: step.pose,
+                observed,
+                push,
+                finger_path: out.finger_path,
+            });
+            if rrt_params.satisfied.test(&observed, goal) {
+                break 'trial ExecStatus::Reached;
+            }
+            if !exec.deviation.test(&observed, &step.pose) {
+                continue 'trial; // the world disagrees: re-plan from here
+            }
+        }
+    };
+    Ok(ExecReport {
+        status,
+        replans: plans.len().saturating_sub(1),
+        plans,
+        executed,
+        start: start_pose,
+        final_pose: observed,
+        final_error: metric.error(&observed, goal),
+        planning_time,
+        sim_steps,
+    })
+}
+
+/// The executing world: `world`'s scene with `p` applied.
+pub fn perturbed_world(world: &PushWorld, p: &Perturbation) -> MjResult<PushWorld> {
+    PushWorld::new(Arc::new(p.apply(world)?), world.workspace.clone())
+}
