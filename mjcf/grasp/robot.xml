@@ -48,9 +48,10 @@
     x = palm normal (the side fingers curl to), y = towards the thumb side.
   * palm box 40 x 100 x 110 mm (x, y, z), 0.8 kg; fingers at z = 0.12 in a row
     along y, 28 mm apart (index +0.042, middle +0.014, ring -0.014, little -0.042).
-  * thumb: same finger on a mount 55 mm in front of the palm at z = 0.07,
-    turned 180 deg about z (it curls back towards the fingers) and tilted 30 deg
-    forwards so the open hand spans ~0.1 m.
+  * thumb: same finger on a mount 60 mm in front of the palm at z = 0.10,
+    turned 180 deg about z (it curls back towards the fingers) and tilted 20 deg
+    forwards: the open hand spans ~0.09 m between finger and thumb pads, and with
+    the thumb upright (prox 20 deg) the pads are 42 mm apart.
   * finger links (Golem DLRHandIIChain: L0 55, L1 25, L2 25 mm): proximal 55 mm
     capsule r 10 mm (60 g), middle 25 mm r 9 mm (30 g), distal 25 mm to the tip
     r 9 mm (20 g).  Hand ~1.4 kg (DLR/HIT II: 1.5 kg).
@@ -66,6 +67,9 @@
   Collision filtering: robot geoms contype 2 conaffinity 1, so they never collide
   with each other (2 & 1 = 0) but do with the table and objects (contype 1,
   conaffinity 1, the defaults).  Geom groups: table 0, robot 1, objects 2.
+
+  Friction 0.8 sliding: rubber-coated fingertips on plastic (the push scene's
+  0.5 is cardboard on wood); torsional 0.005, rolling 1e-4.
 
   Solver: as mjcf/push (shared/MUJOCO-2.2.md): dt 2 ms, implicit, elliptic cones,
   Newton 50 iterations, solref 0.004 1, solimp 0.95 0.99 0.001, condim 4.
@@ -133,8 +137,8 @@
                     <site name="hand_base" pos="0 0 0" size="0.005"/>
                     <geom name="hand_wrist" class="robot" type="cylinder" fromto="0 0 0 0 0 0.01" size="0.03" mass="0.05"/>
                     <geom name="palm" class="robot" type="box" size="0.02 0.05 0.055" pos="0 0 0.065" mass="0.8" rgba="0.3 0.3 0.35 1"/>
-                    <geom name="thumb_mount" class="robot" type="box" size="0.0175 0.012 0.012" pos="0.0375 0.02 0.07" mass="0.05" rgba="0.3 0.3 0.35 1"/>
-                <body name="thumb_knuckle" pos="0.055 0.02 0.07" quat="0 0.258819 0 0.965926">
+                    <geom name="thumb_mount" class="robot" type="box" size="0.02 0.012 0.012" pos="0.04 0.02 0.1" mass="0.05" rgba="0.3 0.3 0.35 1"/>
+                <body name="thumb_knuckle" pos="0.06 0.02 0.1" quat="0 0.173648 0 0.984808">
                   <inertial pos="0 0 0" mass="0.01" diaginertia="1e-6 1e-6 1e-6"/>
                   <joint name="thumb_abd" class="abd"/>
                   <body name="thumb_prox">
