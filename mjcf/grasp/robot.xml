@@ -33,8 +33,9 @@
     along +x at the A4 height 0.425 m, palm facing down, fingertips at x ~ 0.55;
     the arm passes >= 0.1 m above the tallest object (0.26 m) anywhere in the
     object region, so a freshly loaded world holds its home pose with ctrl = 0.
-    Keyframe "ready" (A1..A6 = 0 -1.4 1.7 0 1.2 0) points the hand down, wrist
-    centre ~0.66 m above the table, fingertips ~0.35 m above it.
+    "ready" (A1..A6 = 0 -1.4 1.7 0 1.2 0, spamplan::grasp::ARM_READY) points the
+    hand down, wrist centre ~0.66 m above the table, fingertips ~0.35 m above it.
+    No <keyframe>: a key's qpos length would break once an object is composed in.
   * armature 0.05-1 kg m^2 stands for the reflected rotor inertia of the geared
     drives; it also keeps the stiff position servos stable at dt = 2 ms
     (omega*dt <= 0.3 for every joint).
@@ -283,8 +284,4 @@
     <actuatorfrc name="little_mid_torque" actuator="little_mid"/>
   </sensor>
 
-  <keyframe>
-    <key name="ready" qpos="0 -1.4 1.7 0 1.2 0  0 0 0 0  0 0 0 0  0 0 0 0  0 0 0 0  0 0 0 0"
-         ctrl="0 -1.4 1.7 0 1.2 0  0 0 0  0 0 0  0 0 0  0 0 0  0 0 0"/>
-  </keyframe>
 </mujoco>

@@ -1,0 +1,73 @@
+//! Part 2 of the thesis: grasping under object-pose uncertainty (Ch. 6–7).
+//!
+//! This module holds the simulated world: the KUKA KR 5 sixx R850 arm with the
+//! DLR/HIT Hand II (`mjcf/grasp/robot.xml`, 6 + 15 actuated joints = the thesis's
+//! 21 DoF, Sec. 1.3.2), the table, and one object from `mjcf/objects/`
+//! (jug, coke bottle, stapler, spray bottle, Sec. 7.4.2) composed into a single
+//! MuJoCo model at run time.
+//!
+//! * [`object`]: [`ObjectSpec`] (the MJCF fragment + its target grasp file).
+//! * [`world`]: [`GraspWorld`] (composition, ids, random stable placement,
+//!   joint/torque/fingertip helpers).
+//! * [`ik`]: damped least-squares inverse kinematics of the arm for a wrist pose
+//!   (the thesis's `x̂_goal`, Sec. 6.4.1).
+
+pub mod ik;
+pub mod object;
+pub mod world;
+
+use std::path::PathBuf;
+
+use anyhow::Result;
+
+pub use object::{Grasp, GraspSpec, HandJoints, ObjectSpec, PreGrasp};
+pub use world::{GraspWorld, PlacementRegion, RobotIds};
+
+/// Arm joints, base to flange (KR 5 sixx axes A1..A6).
+pub const ARM_JOINTS: [&str; NUM_ARM] = ["a1", "a2", "a3", "a4", "a5", "a6"];
+/// Fingers in the fixed order used by every per-finger array.
+pub const FINGERS: [&str; 5] = ["thumb", "index", "middle", "ring", "little"];
+/// Actuated joints of each finger, in order (abduction, proximal and middle flexion).
+pub const FINGER_JOINTS: [&str; 3] = ["abd", "prox", "mid"];
+/// The 15 actuated hand joints: `FINGERS × FINGER_JOINTS`, finger-major.
+pub const HAND_JOINTS: [&str; NUM_HAND] = [
+    "thumb_abd",
+    "thumb_prox",
+    "thumb_mid",
+    "index_abd",
+    "index_prox",
+    "index_mid",
+    "middle_abd",
+    "middle_prox",
+    "middle_mid",
+    "ring_abd",
+    "ring_prox",
+    "ring_mid",
+    "little_abd",
+    "little_prox",
+    "little_mid",
+];
+pub const NUM_ARM: usize = 6;
+pub const NUM_HAND: usize = 15;
+
+/// Arm home = the zero configuration (arm stretched over the table, palm down);
+/// a freshly loaded world holds it with ctrl = 0 (see robot.xml).
+pub const ARM_HOME: [f64; NUM_ARM] = [0.0; NUM_ARM];
+/// Arm "ready" configuration (documented in robot.xml): hand pointing down,
+/// fingertips ~0.35 m above the table. A good IK seed for top grasps.
+pub const ARM_READY: [f64; NUM_ARM] = [0.0, -1.4, 1.7, 0.0, 1.2, 0.0];
+
+/// `mjcf/grasp/robot.xml` of the crate (absolute).
+pub fn default_robot_scene() -> Result<PathBuf> {
+    Ok(crate::scenes::mjcf_dir("mjcf".as_ref())?.join("grasp/robot.xml"))
+}
+
+/// `mjcf/grasp/table.xml` of the crate (absolute): the table alone.
+pub fn default_table_scene() -> Result<PathBuf> {
+    Ok(crate::scenes::mjcf_dir("mjcf".as_ref())?.join("grasp/table.xml"))
+}
+
+/// `mjcf/objects/` of the crate.
+pub fn default_objects_dir() -> Result<PathBuf> {
+    Ok(crate::scenes::mjcf_dir("mjcf".as_ref())?.join("objects"))
+}
