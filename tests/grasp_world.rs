@@ -56,9 +56,18 @@ fn table_scene_matches_robot_table() {
         a.id(ObjKind::Geom, "table").unwrap(),
         b.id(ObjKind::Geom, "table").unwrap(),
     );
-    assert_eq!(a.geom_size()[3 * ga..3 * ga + 3], b.geom_size()[3 * gb..3 * gb + 3]);
-    assert_eq!(a.geom_pos()[3 * ga..3 * ga + 3], b.geom_pos()[3 * gb..3 * gb + 3]);
-    assert_eq!(a.geom_friction()[3 * ga..3 * ga + 3], b.geom_friction()[3 * gb..3 * gb + 3]);
+    assert_eq!(
+        a.geom_size()[3 * ga..3 * ga + 3],
+        b.geom_size()[3 * gb..3 * gb + 3]
+    );
+    assert_eq!(
+        a.geom_pos()[3 * ga..3 * ga + 3],
+        b.geom_pos()[3 * gb..3 * gb + 3]
+    );
+    assert_eq!(
+        a.geom_friction()[3 * ga..3 * ga + 3],
+        b.geom_friction()[3 * gb..3 * gb + 3]
+    );
     assert_eq!(a.timestep(), b.timestep());
 }
 
@@ -79,7 +88,12 @@ fn distal_joint_follows_middle_and_arm_holds_home() {
     let mid = w.hand_q(&d).unwrap();
     let dist = w.distal_q(&d).unwrap();
     for f in 0..5 {
-        assert!((mid[3 * f + 2] - 0.8).abs() < 0.05, "{} mid {}", FINGERS[f], mid[3 * f + 2]);
+        assert!(
+            (mid[3 * f + 2] - 0.8).abs() < 0.05,
+            "{} mid {}",
+            FINGERS[f],
+            mid[3 * f + 2]
+        );
         assert!(
             (dist[f] - mid[3 * f + 2]).abs() < 0.01,
             "{} dist {} mid {}",
@@ -114,7 +128,11 @@ fn every_object_composes_and_settles_on_the_table() {
         assert!(w.robot.is_some());
         assert!(!w.object_geoms.is_empty());
         for &g in &w.object_geoms {
-            assert_eq!(w.model.geom_group()[g], 2, "{name}: object geoms in group 2");
+            assert_eq!(
+                w.model.geom_group()[g],
+                2,
+                "{name}: object geoms in group 2"
+            );
         }
         let mut d = w.new_data().unwrap();
         let t0 = d.time();
@@ -154,8 +172,11 @@ fn object_only_world_has_no_robot() {
 fn object_copied_outside_mjcf_resolves_by_path() {
     let dir = tempfile::tempdir().unwrap();
     for f in ["stapler.xml", "stapler.grasp.toml"] {
-        std::fs::copy(objects().join(f), dir.path().join(f.replace("stapler", "my_stapler")))
-            .unwrap();
+        std::fs::copy(
+            objects().join(f),
+            dir.path().join(f.replace("stapler", "my_stapler")),
+        )
+        .unwrap();
     }
     let p = dir.path().join("my_stapler.xml");
     let obj = ObjectSpec::resolve(p.to_str().unwrap(), &objects()).unwrap();
@@ -172,7 +193,9 @@ fn object_copied_outside_mjcf_resolves_by_path() {
 
 #[test]
 fn unknown_name_lists_available_objects() {
-    let e = ObjectSpec::resolve("teapot", &objects()).unwrap_err().to_string();
+    let e = ObjectSpec::resolve("teapot", &objects())
+        .unwrap_err()
+        .to_string();
     for n in OBJECTS {
         assert!(e.contains(n), "{e}");
     }
@@ -187,8 +210,8 @@ fn grasp_file_missing_field_names_file_and_field() {
     // Drop the first `index_mid` (the grasp's) line.
     let broken = text.replacen("index_mid =", "# index_mid =", 1);
     std::fs::write(dir.path().join("jug.grasp.toml"), broken).unwrap();
-    let e = ObjectSpec::resolve(dir.path().join("jug.xml").to_str().unwrap(), &objects())
-        .unwrap_err();
+    let e =
+        ObjectSpec::resolve(dir.path().join("jug.xml").to_str().unwrap(), &objects()).unwrap_err();
     let msg = format!("{e:#}");
     assert!(msg.contains("jug.grasp.toml"), "{msg}");
     assert!(msg.contains("index_mid"), "{msg}");
@@ -196,8 +219,7 @@ fn grasp_file_missing_field_names_file_and_field() {
     std::fs::remove_file(dir.path().join("jug.grasp.toml")).unwrap();
     let msg = format!(
         "{:#}",
-        ObjectSpec::resolve(dir.path().join("jug.xml").to_str().unwrap(), &objects())
-            .unwrap_err()
+        ObjectSpec::resolve(dir.path().join("jug.xml").to_str().unwrap(), &objects()).unwrap_err()
     );
     assert!(msg.contains("jug.grasp.toml"), "{msg}");
 }
@@ -211,8 +233,14 @@ fn close_on(name: &str) -> ([bool; 5], Data, GraspWorld) {
     let obj_pose = w.place_at(&mut d, 0.0, 0.0, 0.0).unwrap();
     let g = &w.object.grasp;
     let opt = ik::IkOptions::default();
-    let pre = ik::solve_multi(&w, &d, &(obj_pose * g.pregrasp_wrist_pose()), &grasp::ARM_READY, &opt)
-        .unwrap();
+    let pre = ik::solve_multi(
+        &w,
+        &d,
+        &(obj_pose * g.pregrasp_wrist_pose()),
+        &grasp::ARM_READY,
+        &opt,
+    )
+    .unwrap();
     let at = ik::solve(&w, &d, &(obj_pose * g.wrist_pose()), &pre, &opt).unwrap();
     w.set_hand(&mut d, &g.pregrasp.joints.to_array()).unwrap();
     // Approach: interpolate the arm from pre-grasp to grasp over 0.4 s.
@@ -224,14 +252,39 @@ fn close_on(name: &str) -> ([bool; 5], Data, GraspWorld) {
         let q: [f64; 6] = std::array::from_fn(|i| pre[i] + s * (at[i] - pre[i]));
         w.set_arm_ctrl(&mut d, &q).unwrap();
         d.step().unwrap();
+        if std::env::var("GRASP_DEBUG").is_ok() && k % 20 == 0 {
+            d.forward().unwrap();
+            let c: Vec<String> = w
+                .robot_object_contacts(&d)
+                .unwrap()
+                .iter()
+                .map(|c| {
+                    let n = |g| w.model.name(ObjKind::Geom, g).unwrap_or_default();
+                    format!("{}-{}", n(c.geom1), n(c.geom2))
+                })
+                .collect();
+            let op = w.object_pose(&d).unwrap();
+            eprintln!(
+                "  approach {k}: obj {:.3?} contacts {c:?}",
+                op.translation.vector.as_slice()
+            );
+        }
     }
     d.step_n(100).unwrap();
     let before = w.robot_object_contacts(&d).unwrap().len();
-    w.set_hand_ctrl(&mut d, &g.grasp.joints.to_array()).unwrap();
-    d.step_n(300).unwrap();
+    // Close: ramp the hand targets from pre-grasp to grasp over 0.2 s, then hold 0.4 s.
+    let (open, shut) = (g.pregrasp.joints.to_array(), g.grasp.joints.to_array());
+    for k in 1..=100 {
+        let s = k as f64 / 100.0;
+        let q: [f64; NUM_HAND] = std::array::from_fn(|i| open[i] + s * (shut[i] - open[i]));
+        w.set_hand_ctrl(&mut d, &q).unwrap();
+        d.step().unwrap();
+    }
+    d.step_n(200).unwrap();
     d.forward().unwrap();
     let touching = w.fingertips_touching(&d).unwrap();
-    let moved = (w.object_pose(&d).unwrap().translation.vector - obj_pose.translation.vector).norm();
+    let moved =
+        (w.object_pose(&d).unwrap().translation.vector - obj_pose.translation.vector).norm();
     eprintln!(
         "{name}: contacts before closing {before}, after {}; tips touching {:?}; object moved {:.1} mm; torques {:?}",
         w.robot_object_contacts(&d).unwrap().len(),
@@ -247,7 +300,10 @@ fn closing_the_hand_on_each_object_touches_it_with_the_fingertips() {
     for name in OBJECTS {
         let (touching, _, _) = close_on(name);
         assert!(touching[0], "{name}: thumb must touch");
-        assert!(touching[1..].iter().filter(|&&t| t).count() >= 1, "{name}: {touching:?}");
+        assert!(
+            touching[1..].iter().filter(|&&t| t).count() >= 1,
+            "{name}: {touching:?}"
+        );
     }
 }
 

@@ -101,7 +101,10 @@ impl GraspSpec {
             );
         }
         if spec.model_views == 0 {
-            bail!("grasp file {}: field model_views must be >= 1", file.display());
+            bail!(
+                "grasp file {}: field model_views must be >= 1",
+                file.display()
+            );
         }
         Ok(spec)
     }

@@ -165,11 +165,7 @@ impl RobotIds {
 impl GraspWorld {
     /// Robot scene (a complete world; `mjcf/grasp/robot.xml`, or `table.xml` for no
     /// robot) + `object` placed at `pose` (world frame, object frame origin).
-    pub fn compose(
-        scene: &Path,
-        object: &ObjectSpec,
-        pose: &Isometry3<f64>,
-    ) -> Result<GraspWorld> {
+    pub fn compose(scene: &Path, object: &ObjectSpec, pose: &Isometry3<f64>) -> Result<GraspWorld> {
         let scene_abs = scene
             .canonicalize()
             .with_context(|| format!("scene {} not found", scene.display()))?;
@@ -325,10 +321,9 @@ impl GraspWorld {
     /// Sets the arm joints (qpos) and their servo targets (ctrl) to `q` (rad). Call `forward` after.
     pub fn set_arm(&self, data: &mut Data, q: &[f64; NUM_ARM]) -> Result<()> {
         let rb = self.robot()?;
-        for i in 0..NUM_ARM {
-            let a = self.model.jnt_qposadr()[rb.arm_joints[i]] as usize;
-            data.qpos_mut()[a] = q[i];
-            data.ctrl_mut()[rb.arm_actuators[i]] = q[i];
+        for ((&j, &a), &v) in rb.arm_joints.iter().zip(&rb.arm_actuators).zip(q) {
+            data.qpos_mut()[self.model.jnt_qposadr()[j] as usize] = v;
+            data.ctrl_mut()[a] = v;
         }
         Ok(())
     }
@@ -337,8 +332,8 @@ impl GraspWorld {
     pub fn set_hand(&self, data: &mut Data, q: &[f64; NUM_HAND]) -> Result<()> {
         let rb = self.robot()?;
         let adr = self.model.jnt_qposadr();
-        for i in 0..NUM_HAND {
-            data.qpos_mut()[adr[rb.hand_joints[i]] as usize] = q[i];
+        for (&j, &v) in rb.hand_joints.iter().zip(q) {
+            data.qpos_mut()[adr[j] as usize] = v;
         }
         for f in 0..5 {
             // The equality constraint holds dist = mid; start on the constraint manifold.
@@ -350,8 +345,8 @@ impl GraspWorld {
     /// Sets only the hand servo targets (rad): the hand moves there under simulation.
     pub fn set_hand_ctrl(&self, data: &mut Data, q: &[f64; NUM_HAND]) -> Result<()> {
         let rb = self.robot()?;
-        for i in 0..NUM_HAND {
-            data.ctrl_mut()[rb.hand_actuators[i]] = q[i];
+        for (&a, &v) in rb.hand_actuators.iter().zip(q) {
+            data.ctrl_mut()[a] = v;
         }
         Ok(())
     }
@@ -359,8 +354,8 @@ impl GraspWorld {
     /// Sets only the arm servo targets (rad).
     pub fn set_arm_ctrl(&self, data: &mut Data, q: &[f64; NUM_ARM]) -> Result<()> {
         let rb = self.robot()?;
-        for i in 0..NUM_ARM {
-            data.ctrl_mut()[rb.arm_actuators[i]] = q[i];
+        for (&a, &v) in rb.arm_actuators.iter().zip(q) {
+            data.ctrl_mut()[a] = v;
         }
         Ok(())
     }
