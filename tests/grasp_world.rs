@@ -298,7 +298,17 @@ fn close_on(name: &str) -> ([bool; 5], Data, GraspWorld) {
 #[test]
 fn closing_the_hand_on_each_object_touches_it_with_the_fingertips() {
     for name in OBJECTS {
-        let (touching, _, _) = close_on(name);
+        let (touching, d, w) = close_on(name);
+        if name == "jug" {
+            // Rim grasp: the thumb tip is inside the jug (inside its convex hull), below the rim.
+            let t = w.object_pose(&d).unwrap().inverse() * w.fingertip_poses(&d).unwrap()[0];
+            let r = t.translation.vector.xy().norm();
+            assert!(
+                r < 0.06 && t.translation.z < 0.17,
+                "thumb tip at r {r}, z {}",
+                t.translation.z
+            );
+        }
         assert!(touching[0], "{name}: thumb must touch");
         assert!(
             touching[1..].iter().filter(|&&t| t).count() >= 1,
