@@ -8,5 +8,6 @@ pub mod bench;
 pub mod cli;
 pub mod geometry;
 pub mod mujoco;
+pub mod perception;
 pub mod push;
 pub mod scenes;

@@ -1,0 +1,213 @@
+//! One pose from a belief: mean-shift (§6.3.2) or mean-shift + hierarchical
+//! clustering (§7.3.1); errors against ground truth.
+
+use nalgebra::{Isometry3, Matrix6, Vector6};
+
+use super::belief::Belief;
+use super::params::EstimateParams;
+use super::se3::{quaternion_distance, rotation_angle, weighted_mean, PoseKernel};
+
+/// Which estimator to use.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Estimator {
+    /// Ch. 6 (§6.3.2): the densest weighted mean-shift mode of the particles.
+    MeanShift,
+    /// Ch. 7 (§7.3.1): mean-shift modes agglomerated into clusters; the mean of
+    /// the cluster maximising |C|/Σ|C_j| · s_C.
+    MeanShiftClustering,
+}
+
+/// A cluster of particles (§7.3.1).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Cluster {
+    /// Centre c: the densest mean-shift mode merged into the cluster.
+    pub centre: Isometry3<f64>,
+    /// Weighted mean of the members.
+    pub mean: Isometry3<f64>,
+    /// Indices of member particles.
+    pub members: Vec<usize>,
+    /// s_C = Σ_k w_k exp(−½ Δ(c,p_k)ᵀ Q⁻¹ Δ(c,p_k)) over all particles.
+    pub score: f64,
+}
+
+/// An estimate and, for [`Estimator::MeanShiftClustering`], the clusters
+/// (best first).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Estimate {
+    pub pose: Isometry3<f64>,
+    pub clusters: Vec<Cluster>,
+}
+
+/// Pose error against ground truth.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PoseError {
+    /// ‖t − t_true‖ (m).
+    pub linear: f64,
+    /// The thesis's quaternion distance 1 − |⟨q, q_true⟩| ∈ [0, 1] (Fig. 7.8).
+    pub quaternion: f64,
+    /// Rotation angle between the two (degrees).
+    pub angle_deg: f64,
+}
+
+/// Error of `estimate` w.r.t. `truth` (both object → world).
+pub fn pose_error(estimate: &Isometry3<f64>, truth: &Isometry3<f64>) -> PoseError {
+    PoseError {
+        linear: (estimate.translation.vector - truth.translation.vector).norm(),
+        quaternion: quaternion_distance(&estimate.rotation, &truth.rotation),
+        angle_deg: rotation_angle(&estimate.rotation, &truth.rotation).to_degrees(),
+    }
+}
+
+/// 6-D difference of `p` from `c`: (position offset m, rotation vector of
+/// c⁻¹·p rad).
+fn delta(c: &Isometry3<f64>, p: &Isometry3<f64>) -> Vector6<f64> {
+    let t = p.translation.vector - c.translation.vector;
+    let r = (c.rotation.inverse() * p.rotation).scaled_axis();
+    Vector6::new(t.x, t.y, t.z, r.x, r.y, r.z)
+}
+
+/// Normalised distance between two poses for merging: max(Δt / merge_pos, θ / merge_rot).
+fn merge_dist(a: &Isometry3<f64>, b: &Isometry3<f64>, p: &EstimateParams) -> f64 {
+    let dt = (a.translation.vector - b.translation.vector).norm() / p.merge_pos;
+    let dr = rotation_angle(&a.rotation, &b.rotation) / p.merge_rot_deg.to_radians();
+    dt.max(dr)
+}
+
+/// Mean-shift modes started from the `params.starts` heaviest particles, as
+/// (mode, density), densest first.
+fn modes(belief: &Belief, params: &EstimateParams) -> Vec<(Isometry3<f64>, f64)> {
+    let kernel = PoseKernel {
+        h_pos: params.bandwidth_pos,
+        h_rot: params.bandwidth_rot_deg.to_radians(),
+    };
+    let (poses, weights) = (belief.poses(), belief.weights());
+    let mut out: Vec<_> = belief
+        .top(params.starts)
+        .iter()
+        .map(|s| kernel.mean_shift(&poses, &weights, s.pose, params.iters))
+        .collect();
+    out.sort_by(|a, b| b.1.total_cmp(&a.1));
+    out
+}
+
+/// Estimates one pose from `belief`. None for an empty belief.
+pub fn estimate(
+    belief: &Belief,
+    estimator: Estimator,
+    params: &EstimateParams,
+) -> Option<Estimate> {
+    if belief.is_empty() {
+        return None;
+    }
+    let modes = modes(belief, params);
+    match estimator {
+        Estimator::MeanShift => Some(Estimate {
+            pose: modes.first()?.0,
+            clusters: Vec::new(),
+        }),
+        Estimator::MeanShiftClustering => {
+            let clusters = clusters(belief, &modes, params);
+            Some(Estimate {
+                pose: clusters.first()?.mean,
+                clusters,
+            })
+        }
+    }
+}
+
+/// §7.3.1. Agglomerative (hierarchical) clustering of the modes: repeatedly
+/// merge the two closest clusters while their centres are within the merge
+/// thresholds; each particle then joins the nearest centre. Clusters come back
+/// sorted by |C|/Σ|C_j| · s_C, best first.
+///
+/// The thesis prints s_C = Σ_k w_k exp(+‖c − p_k‖_Q) with ‖a‖_Q = aᵀQa and Q the
+/// particle covariance. Taken literally the exponent grows with distance, so
+/// the cluster *farthest* from the particles would score best, and aᵀQa has
+/// units of m⁴ — contradicting the text ("how well the estimate represents the
+/// entire set of particles"). We implement the Gaussian it evidently means:
+/// s_C = Σ_k w_k exp(−½ Δᵀ Q⁻¹ Δ), Δ = Δ(c, p_k) in (m, rad), Q the weighted
+/// 6×6 covariance of the particles about their weighted mean, plus a small
+/// ridge (1 mm², 1°²) so a collapsed belief stays invertible.
+fn clusters(
+    belief: &Belief,
+    modes: &[(Isometry3<f64>, f64)],
+    params: &EstimateParams,
+) -> Vec<Cluster> {
+    // Agglomerate: each group keeps its densest mode as centre.
+    let mut groups: Vec<Isometry3<f64>> = modes.iter().map(|m| m.0).collect();
+    loop {
+        let mut best: Option<(usize, usize, f64)> = None;
+        for i in 0..groups.len() {
+            for j in i + 1..groups.len() {
+                let d = merge_dist(&groups[i], &groups[j], params);
+                if d < 1.0 && best.map_or(true, |b| d < b.2) {
+                    best = Some((i, j, d));
+                }
+            }
+        }
+        let Some((_, j, _)) = best else { break };
+        // i < j and modes are densest first, so group i keeps its centre.
+        groups.remove(j);
+    }
+    // Assign particles to the nearest centre.
+    let mut members = vec![Vec::new(); groups.len()];
+    for (k, p) in belief.particles.iter().enumerate() {
+        let c = (0..groups.len())
+            .min_by(|&a, &b| {
+                merge_dist(&groups[a], &p.pose, params)
+                    .total_cmp(&merge_dist(&groups[b], &p.pose, params))
+            })
+            .expect("at least one mode");
+        members[c].push(k);
+    }
+    // Particle covariance Q (6×6) about the weighted mean.
+    let best = belief.best().expect("non-empty belief").pose;
+    let mean = weighted_mean(
+        belief.particles.iter().map(|p| (p.pose, p.weight)),
+        &best.rotation,
+    )
+    .unwrap_or(best);
+    let mut q = Matrix6::zeros();
+    for p in &belief.particles {
+        let d = delta(&mean, &p.pose);
+        q += d * d.transpose() * p.weight;
+    }
+    let ridge = Vector6::new(1e-6, 1e-6, 1e-6, 3e-4, 3e-4, 3e-4);
+    q += Matrix6::from_diagonal(&ridge);
+    let q_inv = q.try_inverse().unwrap_or_else(Matrix6::identity);
+    let total = belief.len() as f64;
+    let mut out: Vec<(f64, Cluster)> = groups
+        .into_iter()
+        .zip(members)
+        .filter(|(_, m)| !m.is_empty())
+        .map(|(centre, members)| {
+            let score: f64 = belief
+                .particles
+                .iter()
+                .map(|p| {
+                    let d = delta(&centre, &p.pose);
+                    p.weight * (-0.5 * (d.transpose() * q_inv * d)[(0, 0)]).exp()
+                })
+                .sum();
+            let mean = weighted_mean(
+                members
+                    .iter()
+                    .map(|&k| (belief.particles[k].pose, belief.particles[k].weight)),
+                &centre.rotation,
+            )
+            .unwrap_or(centre);
+            let rank = members.len() as f64 / total * score;
+            (
+                rank,
+                Cluster {
+                    centre,
+                    mean,
+                    members,
+                    score,
+                },
+            )
+        })
+        .collect();
+    out.sort_by(|a, b| b.0.total_cmp(&a.0));
+    out.into_iter().map(|(_, c)| c).collect()
+}

@@ -1,0 +1,421 @@
+//! Perception pipeline against real MuJoCo on the test scenes in
+//! tests/data/perception/ (independent of the grasp world's files).
+
+use std::f64::consts::PI;
+use std::sync::Arc;
+
+use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use spamplan::mujoco::{Data, Model, ObjKind};
+use spamplan::perception::*;
+
+struct Scene {
+    data: Data,
+    geoms: Vec<usize>,
+    joint: usize,
+    canonical: Isometry3<f64>,
+}
+
+fn scene(name: &str) -> Scene {
+    let path = format!(
+        "{}/tests/data/perception/{name}",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    let model = Arc::new(Model::from_file(&path).expect("test scene loads"));
+    let body = model.id(ObjKind::Body, "object").unwrap();
+    let joint = model.id(ObjKind::Joint, "object_free").unwrap();
+    let data = Data::new(model).unwrap();
+    let geoms = body_geoms(&data, body);
+    let canonical = data.free_joint_pose(joint).unwrap();
+    Scene {
+        data,
+        geoms,
+        joint,
+        canonical,
+    }
+}
+
+impl Scene {
+    fn place(&mut self, pose: &Isometry3<f64>) {
+        self.data.set_free_joint_pose(self.joint, pose).unwrap();
+        self.data.forward().unwrap();
+    }
+}
+
+fn noiseless() -> DepthCamera {
+    DepthCamera::new(CameraParams {
+        noise_sigma: 0.0,
+        ..CameraParams::default()
+    })
+}
+
+/// Ray / axis-aligned box intersection (slab method): entry distance, if any.
+fn ray_aabb(o: &Vector3<f64>, d: &Vector3<f64>, lo: Vector3<f64>, hi: Vector3<f64>) -> Option<f64> {
+    let (mut t0, mut t1) = (0.0f64, f64::INFINITY);
+    for a in 0..3 {
+        let (ta, tb) = ((lo[a] - o[a]) / d[a], (hi[a] - o[a]) / d[a]);
+        t0 = t0.max(ta.min(tb));
+        t1 = t1.min(ta.max(tb));
+    }
+    (t0 <= t1).then_some(t0)
+}
+
+const BOX_C: Vector3<f64> = Vector3::new(0.0, 0.0, 0.43);
+const BOX_H: Vector3<f64> = Vector3::new(0.05, 0.04, 0.03);
+
+#[test]
+fn rays_hit_the_object_at_the_right_distance_and_nothing_else() {
+    let s = scene("box.xml");
+    let cam = noiseless();
+    // Looking along +x at the box's -x face from 0.5 m, from slightly above so
+    // the table is in view too (its rays must give nothing).
+    let eye = Point3::new(-0.5, 0.0, 0.5);
+    let pose = look_at(&eye, &Point3::from(BOX_C), &Vector3::z());
+    let view = cam.capture(&s.data, &pose, &s.geoms, &mut ChaCha8Rng::seed_from_u64(1));
+    let mut expected = 0;
+    for v in 0..cam.params.height {
+        for u in 0..cam.params.width {
+            let d = pose.rotation * cam.pixel_dir(u, v);
+            if ray_aabb(&eye.coords, &d, BOX_C - BOX_H, BOX_C + BOX_H).is_some() {
+                expected += 1;
+            }
+        }
+    }
+    assert!(expected > 100, "the box should fill part of the image");
+    assert_eq!(
+        view.points.len(),
+        expected,
+        "one point per pixel whose ray meets the box"
+    );
+    for p in &view.points {
+        let q = p.coords - BOX_C;
+        let inside = (0..3).all(|a| q[a].abs() <= BOX_H[a] + 1e-9);
+        let on_face = (0..3).any(|a| (q[a].abs() - BOX_H[a]).abs() < 1e-9);
+        assert!(inside && on_face, "point {p} is not on the box surface");
+        // Only the -x face and the top face are visible from there.
+        assert!(
+            (q.x + BOX_H.x).abs() < 1e-9 || (q.z - BOX_H.z).abs() < 1e-9,
+            "point {p} on a hidden face"
+        );
+    }
+    // A camera looking away from the object sees nothing (table geoms only).
+    let away = look_at(&eye, &Point3::new(-1.0, 0.0, 0.0), &Vector3::z());
+    let none = cam.capture(&s.data, &away, &s.geoms, &mut ChaCha8Rng::seed_from_u64(1));
+    assert!(
+        none.points.is_empty(),
+        "rays that miss the object give no points"
+    );
+}
+
+#[test]
+fn occlusion_by_non_object_geoms_is_respected() {
+    let s = scene("box.xml");
+    let cam = noiseless();
+    // From -y through the occluder plate at y = -0.25.
+    let eye = Point3::new(0.0, -0.6, 0.43);
+    let pose = look_at(&eye, &Point3::from(BOX_C), &Vector3::z());
+    let view = cam.capture(&s.data, &pose, &s.geoms, &mut ChaCha8Rng::seed_from_u64(1));
+    let (oc, oh) = (
+        Vector3::new(0.0, -0.25, 0.43),
+        Vector3::new(0.02, 0.005, 0.015),
+    );
+    let (mut expected, mut blocked) = (0, 0);
+    for v in 0..cam.params.height {
+        for u in 0..cam.params.width {
+            let d = pose.rotation * cam.pixel_dir(u, v);
+            let hit = ray_aabb(&eye.coords, &d, BOX_C - BOX_H, BOX_C + BOX_H);
+            let occ = ray_aabb(&eye.coords, &d, oc - oh, oc + oh);
+            match (hit, occ) {
+                (Some(_), Some(_)) => blocked += 1,
+                (Some(_), None) => expected += 1,
+                _ => {}
+            }
+        }
+    }
+    assert!(
+        blocked > 20,
+        "the occluder should hide part of the box ({blocked} pixels)"
+    );
+    assert_eq!(
+        view.points.len(),
+        expected,
+        "occluded pixels must give no point"
+    );
+    for p in &view.points {
+        let occ = ray_aabb(&eye.coords, &(p - eye).normalize(), oc - oh, oc + oh);
+        assert!(occ.is_none(), "point {p} lies behind the occluder");
+    }
+}
+
+#[test]
+fn normals_face_the_camera_and_match_the_box_face() {
+    let s = scene("box.xml");
+    let eye = Point3::new(-0.5, 0.0, 0.43);
+    let pose = look_at(&eye, &Point3::from(BOX_C), &Vector3::z());
+    for (sigma, tol_deg) in [(0.0, 1.0), (0.002, 8.0)] {
+        let cam = DepthCamera::new(CameraParams {
+            noise_sigma: sigma,
+            ..CameraParams::default()
+        });
+        let view = cam.capture(&s.data, &pose, &s.geoms, &mut ChaCha8Rng::seed_from_u64(2));
+        let cloud = Cloud::from_view(&view, &CloudParams::default());
+        let mut errs = Vec::new();
+        for (p, n) in cloud.points.iter().zip(&cloud.normals) {
+            assert!(
+                n.dot(&(eye - p)) > 0.0,
+                "normal at {p} faces away from the camera"
+            );
+            // Interior of the -x face (away from its edges, where PCA patches bend).
+            let q = p.coords - BOX_C;
+            if q.y.abs() < BOX_H.y - 0.015 && q.z.abs() < BOX_H.z - 0.015 {
+                errs.push(n.angle(&-Vector3::x()).to_degrees());
+            }
+        }
+        errs.sort_by(f64::total_cmp);
+        let median = errs[errs.len() / 2];
+        assert!(errs.len() > 20, "face interior has points");
+        assert!(
+            median < tol_deg,
+            "σ={sigma}: median normal error {median:.2}° ≥ {tol_deg}°"
+        );
+        eprintln!(
+            "normals σ={sigma}: median error {median:.2}° over {} points",
+            errs.len()
+        );
+    }
+}
+
+#[test]
+fn kd_tree_queries_match_brute_force() {
+    let mut rng = ChaCha8Rng::seed_from_u64(7);
+    let pts: Vec<Point3<f64>> = (0..3000)
+        .map(|_| Point3::new(rng.gen(), rng.gen(), rng.gen::<f64>() * 0.2))
+        .collect();
+    let index = PointIndex::new(&pts);
+    for _ in 0..200 {
+        let q = Point3::new(rng.gen(), rng.gen(), rng.gen::<f64>() * 0.2);
+        let mut brute: Vec<(usize, f64)> = pts
+            .iter()
+            .enumerate()
+            .map(|(i, p)| (i, (p - q).norm_squared()))
+            .collect();
+        brute.sort_by(|a, b| a.1.total_cmp(&b.1));
+        let knn = index.nearest_k(&q, 10);
+        for (a, b) in knn.iter().zip(&brute[..10]) {
+            assert!(
+                (a.1 - b.1).abs() < 1e-12,
+                "k-NN distance {} vs brute {}",
+                a.1,
+                b.1
+            );
+        }
+        assert_eq!(index.nearest(&q).0, brute[0].0, "nearest point");
+        let r = 0.05;
+        let mut within: Vec<usize> = index.within(&q, r).into_iter().map(|n| n.0).collect();
+        let mut expect: Vec<usize> = brute.iter().filter(|b| b.1 <= r * r).map(|b| b.0).collect();
+        within.sort_unstable();
+        expect.sort_unstable();
+        assert_eq!(within, expect, "within radius {r} (kiddo takes r²)");
+    }
+}
+
+/// The jug's model (object frame) from the default 7-view layout at its
+/// canonical pose, and its table.
+fn jug_model(s: &Scene, params: &PerceptionParams) -> Cloud {
+    let cam = DepthCamera::new(params.camera.clone());
+    model_cloud(
+        &s.data,
+        &cam,
+        &params.layout,
+        &s.geoms,
+        &s.canonical,
+        &params.cloud,
+        &mut ChaCha8Rng::seed_from_u64(11),
+    )
+}
+
+fn trial_pose(s: &Scene, yaw_deg: f64) -> Isometry3<f64> {
+    Isometry3::from_parts(
+        Translation3::from(s.canonical.translation.vector + Vector3::new(0.08, -0.05, 0.0)),
+        UnitQuaternion::from_axis_angle(&Vector3::z_axis(), yaw_deg.to_radians()),
+    )
+}
+
+#[test]
+fn coverage_rises_with_the_number_of_views() {
+    let params = PerceptionParams::default();
+    let mut s = scene("jug.xml");
+    let model = jug_model(&s, &params);
+    let truth = trial_pose(&s, 70.0);
+    s.place(&truth);
+    let cam = DepthCamera::new(params.camera.clone());
+    let target = Point3::from(truth.translation.vector);
+    let views = cam.capture_layout(
+        &s.data,
+        &params.layout,
+        &target,
+        &s.geoms,
+        &mut ChaCha8Rng::seed_from_u64(3),
+    );
+    // Nested subsets in a shuffled order, so more views ⊇ fewer views.
+    let order = [4usize, 1, 6, 2, 5, 0, 3];
+    let mut last = 0.0;
+    for k in [1usize, 3, 5, 7] {
+        let sub: Vec<View> = order[..k].iter().map(|&i| views[i].clone()).collect();
+        let q = merge_views(&sub, &params.cloud);
+        let c = coverage(&model, &q, &truth, params.cloud.coverage_radius);
+        eprintln!(
+            "coverage with {k} views: {:.1}% ({} query points, {} model)",
+            100.0 * c,
+            q.len(),
+            model.len()
+        );
+        // Strictly more until the model is fully covered.
+        assert!(
+            c > last || (c >= last && last > 0.99),
+            "coverage {c:.3} with {k} views not above {last:.3}"
+        );
+        last = c;
+    }
+    assert!(
+        last > 0.85,
+        "7 views cover {:.1}% of the model",
+        100.0 * last
+    );
+}
+
+fn jug_belief(views: &[usize], yaw_deg: f64, seed: u64) -> (Belief, Isometry3<f64>, ModelTable) {
+    let params = PerceptionParams::default();
+    let mut s = scene("jug.xml");
+    let model = jug_model(&s, &params);
+    let table = ModelTable::build(model, &params.fitting, 5);
+    let truth = trial_pose(&s, yaw_deg);
+    s.place(&truth);
+    let cam = DepthCamera::new(params.camera.clone());
+    let poses = params
+        .layout
+        .camera_poses(&Point3::from(truth.translation.vector));
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let vs: Vec<View> = views
+        .iter()
+        .map(|&i| cam.capture(&s.data, &poses[i], &s.geoms, &mut rng))
+        .collect();
+    let query = merge_views(&vs, &params.cloud);
+    (table.belief(&query, seed), truth, table)
+}
+
+#[test]
+fn seven_views_recover_the_pose_of_a_non_symmetric_object() {
+    let params = EstimateParams::default();
+    for (yaw, seed) in [(70.0, 1u64), (-130.0, 2)] {
+        let (belief, truth, _) = jug_belief(&[0, 1, 2, 3, 4, 5, 6], yaw, seed);
+        for est in [Estimator::MeanShift, Estimator::MeanShiftClustering] {
+            let e = estimate(&belief, est, &params).expect("non-empty belief");
+            let err = pose_error(&e.pose, &truth);
+            let spread = belief.spread(&e.pose);
+            eprintln!(
+                "yaw {yaw}° {est:?}: {:.1} mm, {:.2}° (quat dist {:.5}); spread {:.1} mm, {:.1}°; {} particles",
+                err.linear * 1e3, err.angle_deg, err.quaternion,
+                spread.position_std * 1e3, spread.mean_angle_deg, belief.len()
+            );
+            assert!(
+                err.linear < 0.01,
+                "{est:?}: linear error {:.1} mm",
+                err.linear * 1e3
+            );
+            assert!(
+                err.angle_deg < 5.0,
+                "{est:?}: rotation error {:.2}°",
+                err.angle_deg
+            );
+        }
+    }
+}
+
+#[test]
+fn a_view_hiding_the_handle_gives_a_wider_belief_than_seven_views() {
+    let params = EstimateParams::default();
+    // Yaw 0: the handle points to +x; view 3 (azimuth 180°) looks from -x.
+    let (all, truth, _) = jug_belief(&[0, 1, 2, 3, 4, 5, 6], 0.0, 3);
+    let (hidden, _, _) = jug_belief(&[3], 0.0, 3);
+    let s_all = all.spread(&estimate(&all, Estimator::MeanShift, &params).unwrap().pose);
+    let s_hid = hidden.spread(
+        &estimate(&hidden, Estimator::MeanShift, &params)
+            .unwrap()
+            .pose,
+    );
+    let e_hid = pose_error(
+        &estimate(&hidden, Estimator::MeanShiftClustering, &params)
+            .unwrap()
+            .pose,
+        &truth,
+    );
+    eprintln!(
+        "spread 7 views: {:.1} mm {:.1}°; handle hidden: {:.1} mm {:.1}° (clustered estimate off by {:.1}°)",
+        s_all.position_std * 1e3, s_all.mean_angle_deg,
+        s_hid.position_std * 1e3, s_hid.mean_angle_deg, e_hid.angle_deg
+    );
+    assert!(
+        s_hid.mean_angle_deg > 2.0 * s_all.mean_angle_deg + 5.0,
+        "hidden handle: {:.1}° vs 7 views {:.1}°",
+        s_hid.mean_angle_deg,
+        s_all.mean_angle_deg
+    );
+}
+
+#[test]
+fn same_seed_gives_the_same_belief_on_one_and_two_threads() {
+    let params = PerceptionParams::default();
+    let mut s = scene("jug.xml");
+    let model = jug_model(&s, &params);
+    let fitting = FittingParams {
+        particles: 60,
+        ..params.fitting.clone()
+    };
+    let table = ModelTable::build(model, &fitting, 5);
+    let truth = trial_pose(&s, 30.0);
+    s.place(&truth);
+    let cam = DepthCamera::new(params.camera.clone());
+    let (query, _) = query_cloud(
+        &s.data,
+        &cam,
+        &params.layout,
+        &s.geoms,
+        &Point3::from(truth.translation.vector),
+        3,
+        &params.cloud,
+        &mut ChaCha8Rng::seed_from_u64(9),
+    );
+    let run = |threads| {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap()
+            .install(|| table.belief(&query, 42))
+    };
+    let (one, two) = (run(1), run(2));
+    assert_eq!(one.len(), 60);
+    assert_eq!(one, two, "belief depends on the thread count");
+    assert_ne!(
+        one.particles[0].pose, one.particles[1].pose,
+        "particles should differ"
+    );
+}
+
+#[test]
+fn ply_has_a_valid_header_and_one_row_per_point() {
+    let c = Cloud::new(
+        vec![Point3::new(0.0, 0.0, 0.0), Point3::new(1.0, 2.0, 3.0)],
+        vec![Vector3::z(), Vector3::x()],
+    );
+    let bare = Cloud::new(vec![Point3::new(PI, 0.0, 0.0)], Vec::new());
+    let s = ply_string(&[(&c, [255, 0, 0]), (&bare, [0, 0, 255])]);
+    let (head, body) = s.split_once("end_header\n").unwrap();
+    assert!(head.starts_with("ply\nformat ascii 1.0\n"));
+    assert!(head.contains("element vertex 3\n"));
+    let rows: Vec<&str> = body.lines().collect();
+    assert_eq!(rows.len(), 3);
+    assert!(rows.iter().all(|r| r.split_whitespace().count() == 9));
+    assert!(rows[2].ends_with("0 0 255"));
+}
