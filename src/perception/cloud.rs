@@ -115,6 +115,11 @@ pub fn pca_normals(
         .collect()
 }
 
+/// Voxel indices (x, y, z) and normal bin.
+type VoxelKey = (i64, i64, i64, u8);
+/// Sum of points, sum of normals, count.
+type VoxelSum = (Vector3<f64>, Vector3<f64>, usize);
+
 /// Which of the six ±axis directions a normal points closest to (0..6).
 fn normal_bin(n: &Vector3<f64>) -> u8 {
     let a = n.iamax();
@@ -154,8 +159,7 @@ impl Cloud {
     /// in voxel order (deterministic).
     pub fn voxel_downsample(&self, voxel: f64) -> Cloud {
         let has_n = !self.normals.is_empty();
-        let mut cells: BTreeMap<(i64, i64, i64, u8), (Vector3<f64>, Vector3<f64>, usize)> =
-            BTreeMap::new();
+        let mut cells: BTreeMap<VoxelKey, VoxelSum> = BTreeMap::new();
         for (i, p) in self.points.iter().enumerate() {
             let n = if has_n {
                 self.normals[i]
