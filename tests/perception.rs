@@ -419,3 +419,31 @@ fn ply_has_a_valid_header_and_one_row_per_point() {
     assert!(rows.iter().all(|r| r.split_whitespace().count() == 9));
     assert!(rows[2].ends_with("0 0 255"));
 }
+
+#[test]
+fn write_fit_writes_the_five_files() {
+    let model = Cloud::new(vec![Point3::new(0.01, 0.0, 0.0)], vec![Vector3::z()]);
+    let belief = Belief::new(vec![Particle {
+        pose: Isometry3::translation(0.0, 0.0, 0.4),
+        weight: 1.0,
+    }]);
+    let truth = Isometry3::translation(0.0, 0.0, 0.4);
+    let query = model.transformed(&truth);
+    let dir = tempfile::tempdir().unwrap();
+    write_fit(dir.path(), &model, &query, &truth, &belief, 5).unwrap();
+    for f in [
+        "model",
+        "query",
+        "model_at_truth",
+        "top_particles",
+        "overlay",
+    ] {
+        let s = std::fs::read_to_string(dir.path().join(format!("{f}.ply"))).unwrap();
+        assert!(s.starts_with("ply\n"), "{f}.ply is not PLY");
+    }
+    let overlay = std::fs::read_to_string(dir.path().join("overlay.ply")).unwrap();
+    assert!(
+        overlay.contains("element vertex 3\n"),
+        "overlay = query + truth + 1 particle"
+    );
+}

@@ -26,4 +26,4 @@ pub use fitting::{pair_feature, pair_frame, ModelTable};
 pub use params::{
     CameraParams, CloudParams, EstimateParams, FittingParams, PerceptionParams, ViewLayout,
 };
-pub use ply::{ply_string, posed_top_particles, write_ply};
+pub use ply::{ply_string, posed_top_particles, write_fit, write_ply};

@@ -47,3 +47,39 @@ pub fn posed_top_particles(model: &Cloud, belief: &Belief, n: usize) -> Cloud {
         .collect();
     Cloud::merge(&posed)
 }
+
+/// Colours of [`write_fit`]'s files.
+pub const MODEL_RGB: [u8; 3] = [160, 160, 160];
+pub const QUERY_RGB: [u8; 3] = [30, 110, 230];
+pub const TRUTH_RGB: [u8; 3] = [20, 20, 20];
+pub const PARTICLE_RGB: [u8; 3] = [230, 60, 40];
+
+/// Writes one fit for viewing, into `dir`: `model.ply` (object frame),
+/// `query.ply` (world), `model_at_truth.ply` (the model at the ground-truth
+/// pose, world), `top_particles.ply` (the model at each of the `top` heaviest
+/// particles, world) and `overlay.ply` (query + truth + top particles).
+pub fn write_fit(
+    dir: impl AsRef<Path>,
+    model: &Cloud,
+    query: &Cloud,
+    truth: &nalgebra::Isometry3<f64>,
+    belief: &Belief,
+    top: usize,
+) -> io::Result<()> {
+    let dir = dir.as_ref();
+    std::fs::create_dir_all(dir)?;
+    let at_truth = model.transformed(truth);
+    let particles = posed_top_particles(model, belief, top);
+    write_ply(dir.join("model.ply"), &[(model, MODEL_RGB)])?;
+    write_ply(dir.join("query.ply"), &[(query, QUERY_RGB)])?;
+    write_ply(dir.join("model_at_truth.ply"), &[(&at_truth, TRUTH_RGB)])?;
+    write_ply(dir.join("top_particles.ply"), &[(&particles, PARTICLE_RGB)])?;
+    write_ply(
+        dir.join("overlay.ply"),
+        &[
+            (query, QUERY_RGB),
+            (&at_truth, TRUTH_RGB),
+            (&particles, PARTICLE_RGB),
+        ],
+    )
+}
