@@ -7,6 +7,7 @@
 //! (default 5 trials per k; with `ply_dir`, the last trial of each k is
 //! written there as PLY via `write_fit`).
 
+use std::f64::consts::PI;
 use std::sync::Arc;
 use std::time::Instant;
 
@@ -58,7 +59,7 @@ fn main() -> anyhow::Result<()> {
                     canonical.translation.vector
                         + Vector3::new(r.gen_range(-0.1..0.1), r.gen_range(-0.1..0.1), 0.0),
                 ),
-                UnitQuaternion::from_axis_angle(&Vector3::z_axis(), r.gen_range(-3.14..3.14)),
+                UnitQuaternion::from_axis_angle(&Vector3::z_axis(), r.gen_range(-PI..PI)),
             );
             data.set_free_joint_pose(joint, &truth)?;
             data.forward()?;

@@ -73,21 +73,29 @@ fn rays_hit_the_object_at_the_right_distance_and_nothing_else() {
     let eye = Point3::new(-0.5, 0.0, 0.5);
     let pose = look_at(&eye, &Point3::from(BOX_C), &Vector3::z());
     let view = cam.capture(&s.data, &pose, &s.geoms, &mut ChaCha8Rng::seed_from_u64(1));
-    let mut expected = 0;
+    // Analytic hits in pixel order, like the camera's output.
+    let mut expected = Vec::new();
     for v in 0..cam.params.height {
         for u in 0..cam.params.width {
             let d = pose.rotation * cam.pixel_dir(u, v);
-            if ray_aabb(&eye.coords, &d, BOX_C - BOX_H, BOX_C + BOX_H).is_some() {
-                expected += 1;
+            if let Some(t) = ray_aabb(&eye.coords, &d, BOX_C - BOX_H, BOX_C + BOX_H) {
+                expected.push(t);
             }
         }
     }
-    assert!(expected > 100, "the box should fill part of the image");
+    assert!(
+        expected.len() > 100,
+        "the box should fill part of the image"
+    );
     assert_eq!(
         view.points.len(),
-        expected,
+        expected.len(),
         "one point per pixel whose ray meets the box"
     );
+    for (p, t) in view.points.iter().zip(&expected) {
+        let r = (p - eye).norm();
+        assert!((r - t).abs() < 1e-9, "hit at {r:.6} m, analytic {t:.6} m");
+    }
     for p in &view.points {
         let q = p.coords - BOX_C;
         let inside = (0..3).all(|a| q[a].abs() <= BOX_H[a] + 1e-9);
@@ -445,5 +453,40 @@ fn write_fit_writes_the_five_files() {
     assert!(
         overlay.contains("element vertex 3\n"),
         "overlay = query + truth + 1 particle"
+    );
+}
+
+#[test]
+fn object_geoms_and_hypotheses() {
+    let s = scene("jug.xml");
+    let body = s.data.model().id(ObjKind::Body, "object").unwrap();
+    assert_eq!(s.geoms.len(), 4, "jug body + 3 handle boxes");
+    assert_eq!(subtree_geoms(&s.data, body), s.geoms);
+    assert_eq!(
+        subtree_geoms(&s.data, 0).len(),
+        5,
+        "world subtree holds every geom"
+    );
+    let belief = Belief::new(vec![
+        Particle {
+            pose: Isometry3::translation(0.0, 0.0, 0.0),
+            weight: 0.0,
+        },
+        Particle {
+            pose: Isometry3::translation(1.0, 0.0, 0.0),
+            weight: 3.0,
+        },
+    ]);
+    assert!(
+        (belief.particles[1].weight - 1.0).abs() < 1e-12,
+        "weights normalised"
+    );
+    let est = Isometry3::translation(0.5, 0.0, 0.0);
+    let h = belief.hypotheses(&est, 5, &mut ChaCha8Rng::seed_from_u64(1));
+    assert_eq!(h.len(), 5);
+    assert_eq!(h[0], est, "p¹ is the estimate");
+    assert!(
+        h[1..].iter().all(|p| p.translation.x == 1.0),
+        "zero-weight particle never drawn"
     );
 }

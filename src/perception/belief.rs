@@ -1,6 +1,8 @@
 //! The belief over the object pose: weighted particles (§6.3.2, §7.3.1).
 
 use nalgebra::{Isometry3, Vector3};
+use rand::distributions::{Distribution, WeightedIndex};
+use rand::Rng;
 
 use super::se3::{rotation_angle, weighted_mean};
 
@@ -71,6 +73,32 @@ impl Belief {
         v.sort_by(|a, b| b.weight.total_cmp(&a.weight));
         v.truncate(n);
         v
+    }
+
+    /// `n` poses drawn with replacement in proportion to the weights.
+    pub fn sample_poses(&self, n: usize, rng: &mut impl Rng) -> Vec<Isometry3<f64>> {
+        let Ok(dist) = WeightedIndex::new(self.particles.iter().map(|p| p.weight)) else {
+            return Vec::new();
+        };
+        (0..n)
+            .map(|_| self.particles[dist.sample(rng)].pose)
+            .collect()
+    }
+
+    /// The k planning hypotheses of §6.3.1 / SPEC Part 2: p¹ = `estimate`,
+    /// p²…pᵏ drawn from the belief by weight (the thesis uses k = 5).
+    pub fn hypotheses(
+        &self,
+        estimate: &Isometry3<f64>,
+        k: usize,
+        rng: &mut impl Rng,
+    ) -> Vec<Isometry3<f64>> {
+        if k == 0 {
+            return Vec::new();
+        }
+        let mut h = vec![*estimate];
+        h.extend(self.sample_poses(k - 1, rng));
+        h
     }
 
     /// Spread around `reference` (e.g. the estimate): weighted position std about

@@ -162,7 +162,29 @@ impl DepthCamera {
     }
 }
 
-/// Ids of the geoms attached to `body` (e.g. the `object` body).
+/// Ids of the geoms attached to `body` and to all bodies below it (e.g. the
+/// `object` body of an MJCF object file), ascending.
+pub fn subtree_geoms(data: &Data, body: usize) -> Vec<usize> {
+    let m = data.model();
+    let parent = m.body_parentid();
+    let in_subtree = |mut b: usize| loop {
+        if b == body {
+            return true;
+        }
+        if b == 0 {
+            return false;
+        }
+        b = parent[b] as usize;
+    };
+    m.geom_bodyid()
+        .iter()
+        .enumerate()
+        .filter(|(_, &b)| in_subtree(b as usize))
+        .map(|(g, _)| g)
+        .collect()
+}
+
+/// Ids of the geoms attached to `body` itself (e.g. the `object` body).
 pub fn body_geoms(data: &Data, body: usize) -> Vec<usize> {
     data.model()
         .geom_bodyid()

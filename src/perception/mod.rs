@@ -19,7 +19,7 @@ pub mod ply;
 pub mod se3;
 
 pub use belief::{Belief, Particle, Spread};
-pub use camera::{body_geoms, look_at, DepthCamera, View};
+pub use camera::{body_geoms, look_at, subtree_geoms, DepthCamera, View};
 pub use cloud::{coverage, merge_views, model_cloud, pca_normals, query_cloud, Cloud, PointIndex};
 pub use estimate::{estimate, pose_error, Cluster, Estimate, Estimator, PoseError};
 pub use fitting::{pair_feature, pair_frame, ModelTable};
