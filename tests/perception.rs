@@ -490,3 +490,79 @@ fn object_geoms_and_hypotheses() {
         "zero-weight particle never drawn"
     );
 }
+
+fn random_iso(rng: &mut ChaCha8Rng) -> Isometry3<f64> {
+    let axis = Vector3::new(
+        rng.gen::<f64>() - 0.5,
+        rng.gen::<f64>() - 0.5,
+        rng.gen::<f64>() - 0.5,
+    );
+    Isometry3::from_parts(
+        Translation3::new(rng.gen(), rng.gen(), rng.gen()),
+        UnitQuaternion::from_scaled_axis(axis.normalize() * rng.gen_range(0.0..PI)),
+    )
+}
+
+#[test]
+fn pair_features_are_invariant_and_pair_frames_recover_rigid_motions() {
+    let mut rng = ChaCha8Rng::seed_from_u64(21);
+    let mut checked = 0;
+    for _ in 0..500 {
+        let unit = |r: &mut ChaCha8Rng| {
+            Vector3::new(
+                r.gen::<f64>() - 0.5,
+                r.gen::<f64>() - 0.5,
+                r.gen::<f64>() - 0.5,
+            )
+            .normalize()
+        };
+        let (p1, p2) = (
+            Point3::new(rng.gen(), rng.gen(), rng.gen()),
+            Point3::new(rng.gen(), rng.gen(), rng.gen()),
+        );
+        let (n1, n2) = (unit(&mut rng), unit(&mut rng));
+        let t = random_iso(&mut rng);
+        let (q1, q2, m1, m2) = (t * p1, t * p2, t.rotation * n1, t.rotation * n2);
+        let (f, g) = (
+            pair_feature(&p1, &n1, &p2, &n2),
+            pair_feature(&q1, &m1, &q2, &m2),
+        );
+        for i in 0..4 {
+            assert!(
+                (f[i] - g[i]).abs() < 1e-9,
+                "feature {i} changed under a rigid motion"
+            );
+        }
+        let (Some(fm), Some(fq)) = (pair_frame(&p1, &n1, &p2), pair_frame(&q1, &m1, &q2)) else {
+            continue;
+        };
+        let est = fq * fm.inverse();
+        let e = pose_error(&est, &t);
+        // acos near 1 limits the angle's precision to ~1e-6 rad.
+        assert!(
+            e.linear < 1e-9 && e.angle_deg < 1e-4,
+            "pair frames off by {e:?}"
+        );
+        checked += 1;
+    }
+    assert!(
+        checked > 400,
+        "most random pairs have a well-defined frame ({checked})"
+    );
+}
+
+#[test]
+fn quaternion_distance_and_angle_agree_with_the_thesis_scale() {
+    let mut rng = ChaCha8Rng::seed_from_u64(22);
+    for _ in 0..200 {
+        let (a, b) = (random_iso(&mut rng), random_iso(&mut rng));
+        let e = pose_error(&a, &b);
+        let d = 1.0 - (e.angle_deg.to_radians() / 2.0).cos();
+        assert!((e.quaternion - d).abs() < 1e-9, "1 − |q·q'| = 1 − cos(θ/2)");
+        assert!((0.0..=1.0).contains(&e.quaternion));
+        assert!(pose_error(&a, &a).quaternion < 1e-12);
+    }
+    let half_turn = Isometry3::rotation(Vector3::z() * PI);
+    let e = pose_error(&half_turn, &Isometry3::identity());
+    assert!((e.quaternion - 1.0).abs() < 1e-12 && (e.angle_deg - 180.0).abs() < 1e-9);
+}
