@@ -70,6 +70,9 @@ pub struct ModelTable {
     table: HashMap<u64, Vec<(u32, u32)>>,
     /// Pairs stored.
     pub pairs: usize,
+    /// The parameters. The per-particle fields (`query_pairs` … `particles`)
+    /// may be changed after building; the pair and bin fields (`model_pairs`,
+    /// `*_pair_dist`, `*_bin*`) were baked into the table and must not be.
     pub params: FittingParams,
 }
 

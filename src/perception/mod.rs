@@ -8,6 +8,37 @@
 //! * [`estimate`] — mean-shift (§6.3.2) and mean-shift + clustering (§7.3.1).
 //! * [`ply`] — ASCII PLY export.
 //! * [`params`] — every tunable with its default.
+//!
+//! ```no_run
+//! use std::sync::Arc;
+//! use rand::SeedableRng;
+//! use rand_chacha::ChaCha8Rng;
+//! use nalgebra::Point3;
+//! use spamplan::mujoco::{Data, Model, ObjKind};
+//! use spamplan::perception::*;
+//!
+//! let model = Arc::new(Model::from_file("tests/data/perception/jug.xml")?);
+//! let body = model.id(ObjKind::Body, "object")?;
+//! let joint = model.id(ObjKind::Joint, "object_free")?;
+//! let mut data = Data::new(model)?;
+//! let geoms = subtree_geoms(&data, body);
+//! let p = PerceptionParams::default();
+//! let cam = DepthCamera::new(p.camera.clone());
+//! let mut rng = ChaCha8Rng::seed_from_u64(1);
+//! // Model: 7 views at the canonical pose, object frame.
+//! let canonical = data.free_joint_pose(joint)?;
+//! let cloud = model_cloud(&data, &cam, &p.layout, &geoms, &canonical, &p.cloud, &mut rng);
+//! let table = ModelTable::build(cloud, &p.fitting, 1);
+//! // Query: 3 random views of the object wherever it is now (world frame).
+//! data.forward()?;
+//! let at = Point3::from(data.free_joint_pose(joint)?.translation.vector);
+//! let (query, _views) = query_cloud(&data, &cam, &p.layout, &geoms, &at, 3, &p.cloud, &mut rng);
+//! let belief = table.belief(&query, 7);
+//! let est = estimate(&belief, Estimator::MeanShiftClustering, &p.estimate).unwrap();
+//! let hypotheses = belief.hypotheses(&est.pose, 5, &mut rng);
+//! # let _ = hypotheses;
+//! # Ok::<(), spamplan::mujoco::MjError>(())
+//! ```
 
 pub mod belief;
 pub mod camera;
