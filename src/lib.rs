@@ -9,5 +9,6 @@ pub mod cli;
 pub mod geometry;
 pub mod grasp;
 pub mod mujoco;
+pub mod perception;
 pub mod push;
 pub mod scenes;
