@@ -6,13 +6,22 @@ use std::time::Instant;
 use anyhow::{Context, Result};
 
 use crate::bench;
-use crate::cli::{BenchArgs, Cli, Command, SceneArgs};
+use crate::cli::{BenchArgs, Cli, Command, RobotName, SceneArgs};
+use crate::push::trial::Robot;
 use crate::mujoco::{Data, MjError, Model};
 
 pub fn run(cli: Cli) -> Result<()> {
     match cli.command {
         Command::Scene(a) => scene(a),
         Command::Bench(a) => bench_cmd(a),
+        Command::Push(a) => crate::push::command::run(a),
+    }
+}
+
+/// The robot a CLI name stands for.
+pub fn robot(r: RobotName) -> Robot {
+    match r {
+        RobotName::Finger => Robot::Finger,
     }
 }
 

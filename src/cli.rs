@@ -18,6 +18,64 @@ pub enum Command {
     Scene(SceneArgs),
     /// Run the benchmark suites and write CSV + PNG charts (the main job).
     Bench(BenchArgs),
+    /// Plan and execute one push trial (thesis Ch. 5) and draw its solution.
+    Push(PushArgs),
+}
+
+/// Which robot pushes the polyflap.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum RobotName {
+    /// The Cartesian slide-joint fingertip (mjcf/push/finger_polyflap.xml).
+    Finger,
+}
+
+#[derive(Debug, clap::Args)]
+pub struct PushArgs {
+    /// N: random pushes tried per local-planner iteration (thesis: 4, 8, 12).
+    #[arg(long, default_value_t = 8, value_parser = clap::value_parser!(u32).range(1..=256))]
+    pub n: u32,
+    /// Seed of the trial (task, planner and execution).
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Start pose "x,y,yaw_deg[,a|b|v]" (m, m, degrees; resting on flange a, b or the V); random from the seed if absent.
+    #[arg(long, allow_hyphen_values = true)]
+    pub start: Option<String>,
+    /// Goal pose, same format as --start; random from the seed if absent.
+    #[arg(long, allow_hyphen_values = true)]
+    pub goal: Option<String>,
+    /// The naive RRT baseline (one push per extension, ζ2 = 1).
+    #[arg(long)]
+    pub naive: bool,
+    /// Relative change of the executing world's object friction and mass (0.1 = +10 %).
+    #[arg(long, default_value_t = 0.1, allow_hyphen_values = true, value_parser = perturbation)]
+    pub perturb: f64,
+    /// Robot.
+    #[arg(long, value_enum, default_value_t = RobotName::Finger)]
+    pub robot: RobotName,
+    /// ζ1: node limit of the RRT (thesis: 2000).
+    #[arg(long, default_value_t = 2000, value_parser = clap::value_parser!(u32).range(2..))]
+    pub max_nodes: u32,
+    /// Cap on RRT iterations per plan.
+    #[arg(long, default_value_t = 1000, value_parser = clap::value_parser!(u32).range(1..))]
+    pub max_iterations: u32,
+    /// Worker threads for the candidate pushes (default: all cores).
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..=1024))]
+    pub threads: Option<u32>,
+    /// Directory for push_trial_nodes.csv and push_trial.png.
+    #[arg(long, default_value = "results")]
+    pub out: PathBuf,
+    /// Directory holding the MJCF scenes.
+    #[arg(long, default_value = "mjcf")]
+    pub mjcf: PathBuf,
+}
+
+fn perturbation(s: &str) -> Result<f64, String> {
+    let v: f64 = s.parse().map_err(|_| format!("'{s}' is not a number"))?;
+    if v > -1.0 && v < 10.0 {
+        Ok(v)
+    } else {
+        Err(format!("'{s}' must lie in (-1, 10)"))
+    }
 }
 
 #[derive(Debug, clap::Args)]
@@ -34,6 +92,8 @@ pub struct SceneArgs {
 pub enum SuiteName {
     /// Simulated steps per second of every world scene under mjcf/, on 1 and on all threads.
     Physics,
+    /// The push planner sweep over N ∈ {4, 8, 12} and the naive RRT (thesis §5.4.3, Figs. 5.1–5.2).
+    Push,
     /// Every suite.
     All,
 }
@@ -56,8 +116,20 @@ pub struct BenchArgs {
     #[arg(long, default_value = "mjcf")]
     pub mjcf: PathBuf,
     /// A short run (fewer steps/trials) for CI and smoke tests.
-    #[arg(long)]
+    #[arg(long, conflicts_with = "full")]
     pub quick: bool,
+    /// The thesis-sized run: 10 push trials per configuration.
+    #[arg(long)]
+    pub full: bool,
+    /// Push trials per configuration (overrides the default of 2 and --full's 10).
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..))]
+    pub trials: Option<u32>,
+    /// Robot for the push suite.
+    #[arg(long, value_enum, default_value_t = RobotName::Finger)]
+    pub robot: RobotName,
+    /// Push suite: relative change of the executing world's object friction and mass.
+    #[arg(long, default_value_t = 0.1, allow_hyphen_values = true, value_parser = perturbation)]
+    pub perturb: f64,
 }
 
 fn positive_f64(s: &str) -> Result<f64, String> {

@@ -74,8 +74,11 @@
 
   <worldbody>
     <light pos="0 0 1.5" dir="0 0 -1" directional="true"/>
-    <!-- Table: 1.2 x 0.8 m top, its upper face at z = 0. -->
-    <geom name="table" type="box" size="0.6 0.4 0.02" pos="0 0 -0.02" material="wood"/>
+    <!-- Table: its upper face is the plane z = 0 (drawn 1.2 x 0.8 m). A plane, not a box:
+         MuJoCo 2.2.2's box-box collider produced a spurious 0.7 m-deep contact between
+         the table box and a flat flange, launching the polyflap (seen with the polyflap
+         resting on flange_b); plane-box contacts are robust. -->
+    <geom name="table" type="plane" size="0.6 0.4 0.01" material="wood"/>
 
     <!-- Polyflap: body frame on the fold line, flange_a flat along +x, flange_b up along +z. -->
     <body name="polyflap" pos="0 0 0">

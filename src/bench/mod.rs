@@ -5,6 +5,7 @@
 pub mod meta;
 pub mod physics;
 pub mod plot;
+pub mod push;
 
 use std::path::PathBuf;
 
@@ -23,6 +24,7 @@ pub struct Context {
     pub seed: u64,
     pub quick: bool,
     pub meta: RunMeta,
+    pub push: push::PushOptions,
 }
 
 impl Context {
@@ -41,6 +43,20 @@ impl Context {
             seed: a.seed,
             quick: a.quick,
             meta: RunMeta::collect(a.seed, threads),
+            push: push::PushOptions {
+                robot: crate::app::robot(a.robot),
+                size: {
+                    let base = if a.quick {
+                        push::SweepSize::QUICK
+                    } else if a.full {
+                        push::SweepSize::FULL
+                    } else {
+                        push::SweepSize::DEFAULT
+                    };
+                    push::SweepSize { trials: a.trials.map_or(base.trials, |t| t as usize), ..base }
+                },
+                perturb: a.perturb,
+            },
         })
     }
 
@@ -55,8 +71,11 @@ impl Context {
 
 /// Runs the chosen suite(s).
 pub fn run(ctx: &Context, suite: SuiteName) -> Result<()> {
-    match suite {
-        SuiteName::Physics | SuiteName::All => physics::run(ctx)?,
+    if matches!(suite, SuiteName::Physics | SuiteName::All) {
+        physics::run(ctx)?;
+    }
+    if matches!(suite, SuiteName::Push | SuiteName::All) {
+        push::run(ctx, &ctx.push)?;
     }
     Ok(())
 }

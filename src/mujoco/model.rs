@@ -365,6 +365,11 @@ impl Model {
         })
     }
 
+    /// Whether geom `id` is an (infinite) plane.
+    pub fn geom_is_plane(&self, id: usize) -> bool {
+        self.geom_type().get(id).is_some_and(|&t| t as u32 == ffi::mjtGeom_::mjGEOM_PLANE)
+    }
+
     /// Mutable sliding/torsional/rolling friction per geom (3 per geom), for
     /// perturbing a model before it is shared.
     pub fn geom_friction_mut(&mut self) -> &mut [f64] {

@@ -11,6 +11,7 @@
 //! * [`params`] — every tunable, with its default and source.
 
 pub mod actions;
+pub mod command;
 pub mod execute;
 pub mod katana;
 pub mod local;
@@ -20,6 +21,7 @@ pub mod pusher;
 pub mod rng;
 pub mod rrt;
 pub mod simulate;
+pub mod trial;
 pub mod world;
 
 pub use actions::{sample_random_actions, Push};

@@ -129,8 +129,10 @@ impl PushWorld {
         ];
         let table = model.id(ObjKind::Geom, "table")?;
         let data = Data::new(model.clone())?;
-        let table_top =
-            data.geom_pose(table)?.translation.vector.z + model.geom_size()[table * 3 + 2];
+        // A plane's surface is its frame; a box's is half its height above.
+        let is_plane = model.geom_is_plane(table);
+        let half_height = if is_plane { 0.0 } else { model.geom_size()[table * 3 + 2] };
+        let table_top = data.geom_pose(table)?.translation.vector.z + half_height;
         if workspace.l().is_nan() || workspace.l() <= 0.0 {
             return Err(MjError::InvalidArgument(
                 "workspace region must have a positive extent".into(),

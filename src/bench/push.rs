@@ -1,0 +1,333 @@
+//! Push suite (thesis §5.4.3): N ∈ {4, 8, 12} plus the naive RRT, T trials
+//! each from random start/goal pairs drawn from the seed (the same T tasks for
+//! every configuration, so they are compared on equal terms). Each trial plans
+//! in the nominal scene and executes in a perturbed one, re-planning when the
+//! two disagree.
+//!
+//! Outputs (appended and flushed trial by trial, so an interrupted run keeps
+//! every finished trial): `push_runs.csv`, `push_nodes.csv`, `push_meta.json`,
+//! and the charts `push_fig5_1.png` (translational and rotational error vs
+//! nodes in the solution path) and `push_fig5_2.png` (combined cost and
+//! computation time vs nodes).
+
+use std::collections::BTreeMap;
+use std::fs::File;
+use std::path::Path;
+
+use anyhow::{Context as _, Result};
+use serde::{Deserialize, Serialize};
+
+use super::plot::{band_panels, mean_band, BandSeries, Panel};
+use super::Context;
+use crate::push::execute::{ExecParams, ExecReport, Perturbation};
+use crate::push::rng::derive_seed;
+use crate::push::rrt::path_to;
+use crate::push::trial::{run_trial, Config, Robot, Setup, Task, TrialSpec};
+use crate::push::RrtParams;
+
+/// One row of `push_runs.csv`: one trial. Timing columns: `planning_time_s`, `steps_per_s`.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct PushRunRow {
+    pub config: String,
+    pub trial: usize,
+    pub seed: u64,
+    pub robot: String,
+    /// The executed object pose satisfies the goal (6 cm, 9°).
+    pub success: bool,
+    /// reached | replan_limit | lost_object | engine_error | plan_error: …
+    pub status: String,
+    /// Status of the first plan: Solved, NodeLimit, IterationLimit, TimeLimit.
+    pub first_plan: String,
+    /// RRT nodes over all plans (roots included).
+    pub nodes: usize,
+    /// RRT iterations over all plans.
+    pub iterations: usize,
+    /// Pushes on the first plan's path.
+    pub planned_pushes: usize,
+    /// Pushes executed in the real world.
+    pub pushes: usize,
+    pub replans: usize,
+    pub final_trans_err_m: f64,
+    pub final_rot_err_deg: f64,
+    pub final_rho: f64,
+    pub start_trans_err_m: f64,
+    pub start_rot_err_deg: f64,
+    pub planning_time_s: f64,
+    pub sim_steps: usize,
+    pub steps_per_s: f64,
+    pub perturb: f64,
+}
+
+/// One row of `push_nodes.csv`: one new RRT node (plus each plan's root).
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct PushNodeRow {
+    pub config: String,
+    pub trial: usize,
+    pub seed: u64,
+    /// 0 = the first plan, k = the k-th re-plan.
+    pub plan: usize,
+    pub node: usize,
+    pub iteration: usize,
+    /// Nodes on the path root → this node (root = 1): the x axis of Figs. 5.1–5.2.
+    pub depth: usize,
+    /// Whether the node lies on the plan's solution path.
+    pub on_path: bool,
+    pub trans_err_m: f64,
+    pub rot_err_deg: f64,
+    pub rho: f64,
+    pub elapsed_s: f64,
+    pub sim_steps: usize,
+}
+
+/// Sizes of a push sweep.
+#[derive(Debug, Clone, Copy)]
+pub struct SweepSize {
+    pub trials: usize,
+    pub max_iterations: usize,
+}
+
+impl SweepSize {
+    /// `--quick`: one trial per configuration, 25 RRT iterations (a smoke test).
+    pub const QUICK: SweepSize = SweepSize { trials: 1, max_iterations: 25 };
+    /// Default: 2 trials per configuration, ≤ 300 RRT iterations per plan (minutes).
+    pub const DEFAULT: SweepSize = SweepSize { trials: 2, max_iterations: 300 };
+    /// `--full`: the thesis's 10 trials per configuration; ≤ 1000 iterations per
+    /// plan so a hopeless trial ends (ζ1 = 2000 nodes stays the node limit).
+    pub const FULL: SweepSize = SweepSize { trials: 10, max_iterations: 1000 };
+}
+
+/// Turns a trial's report into its CSV rows.
+pub fn rows(spec: &TrialSpec, setup: &Setup, report: &ExecReport) -> (PushRunRow, Vec<PushNodeRow>) {
+    let metric = setup.world.metric();
+    let mut nodes = Vec::new();
+    for (k, plan) in report.plans.iter().enumerate() {
+        let on_path: std::collections::HashSet<usize> = path_to(&plan.nodes, plan.best_node).into_iter().collect();
+        let root_err = metric.error(&plan.nodes[0].pose, &spec.task.goal);
+        nodes.push(PushNodeRow {
+            config: spec.config.label.clone(),
+            trial: spec.trial,
+            seed: spec.seed,
+            plan: k,
+            node: 0,
+            iteration: 0,
+            depth: 1,
+            on_path: true,
+            trans_err_m: root_err.trans,
+            rot_err_deg: root_err.rot_deg,
+            rho: root_err.rho,
+            elapsed_s: 0.0,
+            sim_steps: 0,
+        });
+        for r in &plan.records {
+            nodes.push(PushNodeRow {
+                config: spec.config.label.clone(),
+                trial: spec.trial,
+                seed: spec.seed,
+                plan: k,
+                node: r.node,
+                iteration: r.iteration,
+                depth: r.depth,
+                on_path: on_path.contains(&r.node),
+                trans_err_m: r.error.trans,
+                rot_err_deg: r.error.rot_deg,
+                rho: r.error.rho,
+                elapsed_s: r.elapsed,
+                sim_steps: r.sim_steps,
+            });
+        }
+    }
+    let start_err = metric.error(&spec.task.start, &spec.task.goal);
+    let first = report.plans.first();
+    let run = PushRunRow {
+        config: spec.config.label.clone(),
+        trial: spec.trial,
+        seed: spec.seed,
+        robot: setup.robot.name().into(),
+        success: report.reached(),
+        status: report.status.name().into(),
+        first_plan: first.map_or("none".into(), |p| format!("{:?}", p.status)),
+        nodes: report.plans.iter().map(|p| p.nodes.len()).sum(),
+        iterations: report.plans.iter().map(|p| p.iterations).sum(),
+        planned_pushes: first.map_or(0, |p| p.pushes()),
+        pushes: report.executed.len(),
+        replans: report.replans,
+        final_trans_err_m: report.final_error.trans,
+        final_rot_err_deg: report.final_error.rot_deg,
+        final_rho: report.final_error.rho,
+        start_trans_err_m: start_err.trans,
+        start_rot_err_deg: start_err.rot_deg,
+        planning_time_s: report.planning_time,
+        sim_steps: report.sim_steps,
+        steps_per_s: report.sim_steps as f64 / report.planning_time.max(1e-9),
+        perturb: spec.perturbation.friction,
+    };
+    (run, nodes)
+}
+
+/// A CSV file that gets one flushed row at a time.
+struct Appender(csv::Writer<File>);
+
+impl Appender {
+    fn create(path: &Path) -> Result<Appender> {
+        Ok(Appender(csv::Writer::from_path(path).with_context(|| format!("cannot write {}", path.display()))?))
+    }
+    fn push<T: Serialize>(&mut self, row: &T) -> Result<()> {
+        self.0.serialize(row)?;
+        self.0.flush()?;
+        Ok(())
+    }
+}
+
+/// Options of the push suite beyond the common ones.
+#[derive(Debug, Clone, Copy)]
+pub struct PushOptions {
+    pub robot: Robot,
+    pub size: SweepSize,
+    pub perturb: f64,
+}
+
+pub fn run(ctx: &Context, opts: &PushOptions) -> Result<()> {
+    let setup = Setup::load(opts.robot, &ctx.mjcf)?;
+    let pool = Context::pool(ctx.threads)?;
+    let mut runs = Appender::create(&ctx.out.join("push_runs.csv"))?;
+    let mut node_csv = Appender::create(&ctx.out.join("push_nodes.csv"))?;
+    let meta = serde_json::json!({
+        "suite": "push",
+        "meta": ctx.meta,
+        "robot": opts.robot.name(),
+        "trials_per_config": opts.size.trials,
+        "max_iterations": opts.size.max_iterations,
+        "perturb": opts.perturb,
+        "configs": Config::thesis().iter().map(|c| serde_json::json!({
+            "label": c.label, "n": c.push.n, "epsilon": c.push.epsilon,
+            "zeta2": c.push.zeta2, "zeta3": c.push.zeta3,
+        })).collect::<Vec<_>>(),
+    });
+    std::fs::write(ctx.out.join("push_meta.json"), serde_json::to_string_pretty(&meta)?)?;
+    let mut all_runs = Vec::new();
+    let mut all_nodes = Vec::new();
+    // The same T tasks for every configuration.
+    let tasks: Vec<Task> = (0..opts.size.trials)
+        .map(|t| Task::random(&setup, derive_seed(ctx.seed, &[10, t as u64])))
+        .collect::<Result<_>>()?;
+    for (c, config) in Config::thesis().into_iter().enumerate() {
+        for (t, task) in tasks.iter().enumerate() {
+            let spec = TrialSpec {
+                config: config.clone(),
+                trial: t,
+                seed: derive_seed(ctx.seed, &[11, c as u64, t as u64]),
+                task: *task,
+                perturbation: Perturbation::uniform(opts.perturb),
+                rrt: RrtParams { max_iterations: Some(opts.size.max_iterations), ..RrtParams::default() },
+                exec: ExecParams::default(),
+            };
+            let result = pool.install(|| run_trial(&setup, &spec, &mut |_, _| {}));
+            let (run, nodes) = match result {
+                Ok(report) => rows(&spec, &setup, &report),
+                Err(e) => (error_row(&spec, &setup, &e.to_string()), Vec::new()),
+            };
+            eprintln!(
+                "push  {:<5} trial {:>2}  {:<12} nodes {:>4}  pushes {:>2}  re-plans {}  error {:.3} m / {:.1}°  {:.1} s",
+                run.config, run.trial, run.status, run.nodes, run.pushes, run.replans,
+                run.final_trans_err_m, run.final_rot_err_deg, run.planning_time_s
+            );
+            runs.push(&run)?;
+            for n in &nodes {
+                node_csv.push(n)?;
+            }
+            all_runs.push(run);
+            all_nodes.extend(nodes);
+        }
+    }
+    charts(&ctx.out, &all_nodes)?;
+    summary_line(&all_runs);
+    Ok(())
+}
+
+fn error_row(spec: &TrialSpec, setup: &Setup, msg: &str) -> PushRunRow {
+    let e = setup.world.metric().error(&spec.task.start, &spec.task.goal);
+    PushRunRow {
+        config: spec.config.label.clone(),
+        trial: spec.trial,
+        seed: spec.seed,
+        robot: setup.robot.name().into(),
+        success: false,
+        status: format!("plan_error: {}", msg.replace(['\n', ','], " ")),
+        first_plan: "none".into(),
+        nodes: 0,
+        iterations: 0,
+        planned_pushes: 0,
+        pushes: 0,
+        replans: 0,
+        final_trans_err_m: e.trans,
+        final_rot_err_deg: e.rot_deg,
+        final_rho: e.rho,
+        start_trans_err_m: e.trans,
+        start_rot_err_deg: e.rot_deg,
+        planning_time_s: 0.0,
+        sim_steps: 0,
+        steps_per_s: 0.0,
+        perturb: spec.perturbation.friction,
+    }
+}
+
+fn summary_line(runs: &[PushRunRow]) {
+    let mut by: BTreeMap<&str, (usize, usize, usize)> = BTreeMap::new();
+    for r in runs {
+        let e = by.entry(r.config.as_str()).or_default();
+        e.0 += r.success as usize;
+        e.1 += 1;
+        e.2 += r.nodes;
+    }
+    for (c, (ok, n, nodes)) in by {
+        eprintln!("push  {c:<5} success {ok}/{n}, mean nodes {:.1}", nodes as f64 / n.max(1) as f64);
+    }
+}
+
+/// Figs. 5.1 and 5.2 from the node rows: per configuration, the mean (and a
+/// ±1 sd band) over trials of each quantity at the k-th node of the first
+/// plan's solution path.
+pub fn charts(out: &Path, nodes: &[PushNodeRow]) -> Result<()> {
+    let mut configs: Vec<&str> = Vec::new();
+    for n in nodes {
+        if !configs.contains(&n.config.as_str()) {
+            configs.push(&n.config);
+        }
+    }
+    let series = |f: &dyn Fn(&PushNodeRow) -> f64| -> Vec<BandSeries> {
+        configs
+            .iter()
+            .map(|c| {
+                let mut by_depth: BTreeMap<usize, Vec<f64>> = BTreeMap::new();
+                for n in nodes.iter().filter(|n| n.config == *c && n.plan == 0 && n.on_path) {
+                    by_depth.entry(n.depth).or_default().push(f(n));
+                }
+                BandSeries {
+                    label: c.to_string(),
+                    points: by_depth
+                        .into_iter()
+                        .filter_map(|(d, v)| mean_band(&v).map(|(m, lo, hi)| (d as f64, m, lo, hi)))
+                        .collect(),
+                }
+            })
+            .collect()
+    };
+    let x = "nodes in the solution path";
+    band_panels(
+        &out.join("push_fig5_1.png"),
+        "Fig. 5.1 — error to the goal along the solution path (mean ± sd over trials)",
+        &[
+            Panel { title: "(a) translational error".into(), x_label: x.into(), y_label: "m".into(), series: series(&|n| n.trans_err_m) },
+            Panel { title: "(b) rotational error".into(), x_label: x.into(), y_label: "degrees".into(), series: series(&|n| n.rot_err_deg) },
+        ],
+    )?;
+    band_panels(
+        &out.join("push_fig5_2.png"),
+        "Fig. 5.2 — combined cost and computation time along the solution path",
+        &[
+            Panel { title: "(a) combined cost ρ (eq. 5.4)".into(), x_label: x.into(), y_label: "ρ".into(), series: series(&|n| n.rho) },
+            Panel { title: "(b) computation time".into(), x_label: x.into(), y_label: "s".into(), series: series(&|n| n.elapsed_s) },
+        ],
+    )?;
+    Ok(())
+}
