@@ -7,6 +7,7 @@ pub mod app;
 pub mod bench;
 pub mod cli;
 pub mod geometry;
+pub mod grasp;
 pub mod mujoco;
 pub mod push;
 pub mod scenes;

@@ -1,0 +1,601 @@
+//! The hierarchical PRM of §6.4.3 with the A* cost of §6.4.2 (eqs. 6.4–6.7).
+//!
+//! ```text
+//! PLAN(x_root, x̂_goal):
+//!   1. arm roadmap: sample the first n_arm joints; the hand joints follow the
+//!      straight line x_root → x̂_goal (by progress along the arm); A* over it
+//!   2. full roadmap: sample all joints around the arm path; A* again
+//!   3. smooth: cost-aware shortcuts, each checked densely for collision
+//! ```
+//!
+//! Roadmaps are built lazily (Lazy PRM): nodes are checked when sampled,
+//! edges only when A* relaxes them, and each edge check walks the straight
+//! segment in steps of at most `edge_resolution` of every joint's range.
+//! The planner is generic over a [`ValidityChecker`] and [`RobotFeatures`],
+//! returns a [`PlanStatus`] and never panics. Everything random comes from
+//! one `ChaCha8Rng` seeded with [`PrmParams::seed`]; the planner is
+//! single-threaded, so results do not depend on the thread count.
+
+use std::cmp::Ordering;
+use std::collections::{BinaryHeap, HashMap};
+use std::time::Instant;
+
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use rand_distr::{Distribution, StandardNormal};
+
+use super::cost::{Cost, Features, NodeCost};
+
+/// Answers one question: is configuration `q` collision-free?
+pub trait ValidityChecker {
+    fn valid(&mut self, q: &[f64]) -> bool;
+    /// Number of `valid` calls so far.
+    fn checks(&self) -> usize;
+}
+
+/// Workspace features (wrist pose, fingertip poses) of a configuration;
+/// `None` if kinematics failed (the configuration is then unusable).
+pub trait RobotFeatures {
+    fn features(&mut self, q: &[f64]) -> Option<Features>;
+}
+
+/// Outcome of a plan, OMPL style.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum PlanStatus {
+    /// A collision-free path from start to goal.
+    Exact,
+    /// No path to the goal; the trajectory ends at the reachable node with
+    /// the smallest goal distance.
+    Approximate,
+    /// Nothing reachable from the start is closer to the goal.
+    NoPath,
+    /// Goal of the wrong size, outside the joint ranges or in collision.
+    InvalidGoal,
+    /// Start of the wrong size, outside the joint ranges or in collision.
+    InvalidStart,
+}
+
+/// Tunables of the planner — defaults sum to the thesis's ~1,000 samples.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PrmParams {
+    /// The first `n_arm` coordinates are the arm (level 1); 0 or ≥ dim plans
+    /// everything at level 1 and skips level 2.
+    pub n_arm: usize,
+    /// Samples of the arm roadmap (level 1).
+    pub arm_samples: usize,
+    /// Samples of the full roadmap around the arm path (level 2).
+    pub full_samples: usize,
+    /// Candidate neighbours per node (nearest in range-normalised joint space).
+    pub k_neighbours: usize,
+    /// Largest step of an edge check, as a fraction of every joint's range.
+    pub edge_resolution: f64,
+    /// σ of level-2 samples around the arm path, as a fraction of each range.
+    pub path_spread: f64,
+    /// Shortcut attempts of the smoother.
+    pub smoothing_iterations: usize,
+    pub seed: u64,
+}
+
+impl Default for PrmParams {
+    fn default() -> Self {
+        PrmParams {
+            n_arm: 0,
+            arm_samples: 600,
+            full_samples: 400,
+            k_neighbours: 15,
+            edge_resolution: 0.0025,
+            path_spread: 0.05,
+            smoothing_iterations: 200,
+            seed: 0,
+        }
+    }
+}
+
+/// What a plan cost and produced.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct PlanStats {
+    /// Configurations sampled (both levels).
+    pub samples: usize,
+    /// Sampled configurations that were valid and became nodes.
+    pub nodes: usize,
+    /// Candidate edges in both roadmaps (finite d_bound).
+    pub edges: usize,
+    /// Edges checked for collision by the lazy search and the smoother.
+    pub edges_checked: usize,
+    /// Calls to the validity checker during this plan.
+    pub collision_checks: usize,
+    /// Wall-clock time (s).
+    pub time: f64,
+    /// Σ‖Δq‖ along the trajectory (joint units).
+    pub path_length: f64,
+    /// Σ(1 − J) over the trajectory sampled at `edge_resolution`
+    /// (0 without hypotheses): how much it is expected to tell them apart.
+    pub information: f64,
+    /// Waypoints of the arm-level path.
+    pub arm_path_nodes: usize,
+}
+
+/// Trajectory (waypoints, straight segments between them) and its status.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Plan {
+    pub status: PlanStatus,
+    pub trajectory: Vec<Vec<f64>>,
+    pub stats: PlanStats,
+}
+
+struct Node {
+    q: Vec<f64>,
+    f: Features,
+    c: NodeCost,
+}
+
+/// A roadmap with lazily validated edges.
+struct Roadmap {
+    nodes: Vec<Node>,
+    adj: Vec<Vec<usize>>,
+    edge_ok: HashMap<(usize, usize), bool>,
+}
+
+#[derive(PartialEq)]
+struct Open(f64, usize);
+impl Eq for Open {}
+impl PartialOrd for Open {
+    fn partial_cmp(&self, o: &Self) -> Option<Ordering> {
+        Some(self.cmp(o))
+    }
+}
+impl Ord for Open {
+    fn cmp(&self, o: &Self) -> Ordering {
+        // min-heap on f, ties by index for determinism
+        o.0.total_cmp(&self.0).then_with(|| o.1.cmp(&self.1))
+    }
+}
+
+struct Planner<'a, V, K> {
+    cost: &'a Cost,
+    validity: &'a mut V,
+    kin: &'a mut K,
+    params: PrmParams,
+    ranges: Vec<(f64, f64)>,
+    goal_f: Features,
+    stats: PlanStats,
+}
+
+fn in_ranges(q: &[f64], ranges: &[(f64, f64)]) -> bool {
+    q.len() == ranges.len()
+        && q.iter()
+            .zip(ranges)
+            .all(|(v, (lo, hi))| v.is_finite() && *v >= *lo && *v <= *hi)
+}
+
+/// Plans from `start` to the goal configuration `goal` (x̂_goal, e.g. from IK
+/// of the target grasp at p¹). `cost.ranges()` is the configuration space.
+pub fn plan<V: ValidityChecker, K: RobotFeatures>(
+    start: &[f64],
+    goal: &[f64],
+    cost: &Cost,
+    validity: &mut V,
+    kin: &mut K,
+    params: &PrmParams,
+) -> Plan {
+    let t0 = Instant::now();
+    let checks0 = validity.checks();
+    let ranges = cost.ranges().to_vec();
+    let fail = |status, validity: &V| Plan {
+        status,
+        trajectory: Vec::new(),
+        stats: PlanStats {
+            collision_checks: validity.checks() - checks0,
+            time: t0.elapsed().as_secs_f64(),
+            ..Default::default()
+        },
+    };
+    // validate the query
+    if ranges.is_empty() || !in_ranges(start, &ranges) || !validity.valid(start) {
+        return fail(PlanStatus::InvalidStart, validity);
+    }
+    if !in_ranges(goal, &ranges) || !validity.valid(goal) {
+        return fail(PlanStatus::InvalidGoal, validity);
+    }
+    let Some(goal_f) = kin.features(goal) else {
+        return fail(PlanStatus::InvalidGoal, validity);
+    };
+    if kin.features(start).is_none() {
+        return fail(PlanStatus::InvalidStart, validity);
+    }
+    let mut p = Planner {
+        cost,
+        validity,
+        kin,
+        params: *params,
+        ranges,
+        goal_f,
+        stats: PlanStats::default(),
+    };
+    let mut rng = ChaCha8Rng::seed_from_u64(params.seed);
+    let (status, traj) = p.solve(start, goal, &mut rng);
+    let mut stats = p.finish_stats(&traj);
+    stats.collision_checks = p.validity.checks() - checks0;
+    stats.time = t0.elapsed().as_secs_f64();
+    Plan {
+        status,
+        trajectory: traj,
+        stats,
+    }
+}
+
+impl<V: ValidityChecker, K: RobotFeatures> Planner<'_, V, K> {
+    fn dim(&self) -> usize {
+        self.ranges.len()
+    }
+
+    /// Range-normalised Euclidean distance over coordinates `0..n`.
+    fn qdist(&self, a: &[f64], b: &[f64], n: usize) -> f64 {
+        (0..n)
+            .map(|j| {
+                let s = (self.ranges[j].1 - self.ranges[j].0).max(1e-12);
+                ((a[j] - b[j]) / s).powi(2)
+            })
+            .sum::<f64>()
+            .sqrt()
+    }
+
+    fn make_node(&mut self, q: Vec<f64>) -> Option<Node> {
+        let f = self.kin.features(&q)?;
+        let c = self.cost.node(&q, &f, &self.goal_f);
+        Some(Node { q, f, c })
+    }
+
+    /// Dense check of the open segment a → b (end points are known valid).
+    fn segment_valid(&mut self, a: &[f64], b: &[f64]) -> bool {
+        let res = self.params.edge_resolution.max(1e-6);
+        let steps = (0..self.dim())
+            .map(|j| {
+                let s = (self.ranges[j].1 - self.ranges[j].0).max(1e-12);
+                ((b[j] - a[j]).abs() / s / res).ceil() as usize
+            })
+            .max()
+            .unwrap_or(1)
+            .max(1);
+        let mut q = vec![0.0; self.dim()];
+        for i in 1..steps {
+            let t = i as f64 / steps as f64;
+            for j in 0..q.len() {
+                q[j] = a[j] + t * (b[j] - a[j]);
+            }
+            if !self.validity.valid(&q) {
+                return false;
+            }
+        }
+        true
+    }
+
+    /// Candidate edges: each node's k nearest (over coordinates `0..n`), made
+    /// symmetric, kept if d_bound is finite.
+    fn connect(&mut self, rm: &mut Roadmap, n: usize) {
+        let m = rm.nodes.len();
+        let k = self.params.k_neighbours.max(1);
+        let mut adj = vec![Vec::new(); m];
+        for i in 0..m {
+            let mut d: Vec<(f64, usize)> = (0..m)
+                .filter(|&j| j != i)
+                .map(|j| (self.qdist(&rm.nodes[i].q, &rm.nodes[j].q, n), j))
+                .collect();
+            d.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+            for &(_, j) in d.iter().take(k) {
+                if self
+                    .cost
+                    .d_bound(&rm.nodes[i].f, &rm.nodes[j].f)
+                    .is_finite()
+                {
+                    adj[i].push(j);
+                    adj[j].push(i);
+                }
+            }
+        }
+        for a in adj.iter_mut() {
+            a.sort_unstable();
+            a.dedup();
+        }
+        self.stats.edges += adj.iter().map(Vec::len).sum::<usize>() / 2;
+        for (i, a) in adj.into_iter().enumerate() {
+            rm.adj[i].extend(a);
+            rm.adj[i].sort_unstable();
+            rm.adj[i].dedup();
+        }
+    }
+
+    fn edge_valid(&mut self, rm: &mut Roadmap, u: usize, v: usize) -> bool {
+        let key = (u.min(v), u.max(v));
+        if let Some(&ok) = rm.edge_ok.get(&key) {
+            return ok;
+        }
+        self.stats.edges_checked += 1;
+        let (a, b) = (rm.nodes[u].q.clone(), rm.nodes[v].q.clone());
+        let ok = self.segment_valid(&a, &b);
+        rm.edge_ok.insert(key, ok);
+        ok
+    }
+
+    /// A* with the cost of eq. 6.4 from node 0 to node 1; lazy edge checks.
+    /// Returns the node path and whether it reaches the goal.
+    fn astar(&mut self, rm: &mut Roadmap) -> (Vec<usize>, bool) {
+        let m = rm.nodes.len();
+        let mut g = vec![f64::INFINITY; m];
+        let mut parent = vec![usize::MAX; m];
+        let mut closed = vec![false; m];
+        let mut heap = BinaryHeap::new();
+        g[0] = 0.0;
+        heap.push(Open(rm.nodes[0].c.to_goal, 0));
+        let mut best = 0;
+        while let Some(Open(_, u)) = heap.pop() {
+            if closed[u] {
+                continue;
+            }
+            closed[u] = true;
+            // remember the closest reachable node for an approximate answer
+            if rm.nodes[u].c.to_goal < rm.nodes[best].c.to_goal {
+                best = u;
+            }
+            if u == 1 {
+                best = 1;
+                break;
+            }
+            for vi in 0..rm.adj[u].len() {
+                let v = rm.adj[u][vi];
+                if closed[v] {
+                    continue;
+                }
+                // c1(x) + α·[J]·d_bound + γ·d_cfg(x')
+                let w = self
+                    .cost
+                    .edge(&rm.nodes[u].f, &rm.nodes[v].f, &rm.nodes[v].c, true);
+                let gv = g[u] + w;
+                if !gv.is_finite() || gv >= g[v] {
+                    continue;
+                }
+                if !self.edge_valid(rm, u, v) {
+                    continue;
+                }
+                g[v] = gv;
+                parent[v] = u;
+                // + β·d(x', x̂_goal)
+                heap.push(Open(gv + rm.nodes[v].c.to_goal, v));
+            }
+        }
+        let mut path = vec![best];
+        while let Some(&u) = path.last() {
+            if u == 0 {
+                break;
+            }
+            path.push(parent[u]);
+        }
+        path.reverse();
+        (path, best == 1)
+    }
+
+    fn sample_uniform(&self, rng: &mut ChaCha8Rng, j: usize) -> f64 {
+        let (lo, hi) = self.ranges[j];
+        if hi > lo {
+            rng.gen_range(lo..=hi)
+        } else {
+            lo
+        }
+    }
+
+    fn solve(
+        &mut self,
+        start: &[f64],
+        goal: &[f64],
+        rng: &mut ChaCha8Rng,
+    ) -> (PlanStatus, Vec<Vec<f64>>) {
+        let dim = self.dim();
+        let n_arm = if self.params.n_arm == 0 || self.params.n_arm >= dim {
+            dim
+        } else {
+            self.params.n_arm
+        };
+        let (Some(s), Some(g)) = (
+            self.make_node(start.to_vec()),
+            self.make_node(goal.to_vec()),
+        ) else {
+            return (PlanStatus::InvalidStart, Vec::new());
+        };
+        // 1. arm roadmap, hand joints interpolated start → goal
+        let mut rm = Roadmap {
+            nodes: vec![s, g],
+            adj: vec![Vec::new(); 2],
+            edge_ok: HashMap::new(),
+        };
+        for _ in 0..self.params.arm_samples {
+            self.stats.samples += 1;
+            let mut q: Vec<f64> = (0..n_arm).map(|j| self.sample_uniform(rng, j)).collect();
+            let da = self.qdist(&q, start, n_arm);
+            let db = self.qdist(&q, goal, n_arm);
+            let t = if da + db > 0.0 { da / (da + db) } else { 0.0 };
+            q.extend((n_arm..dim).map(|j| start[j] + t * (goal[j] - start[j])));
+            if !self.validity.valid(&q) {
+                continue;
+            }
+            if let Some(n) = self.make_node(q) {
+                rm.nodes.push(n);
+            }
+        }
+        self.stats.nodes += rm.nodes.len() - 2;
+        rm.adj = vec![Vec::new(); rm.nodes.len()];
+        self.connect(&mut rm, n_arm);
+        let (path, exact) = self.astar(&mut rm);
+        self.stats.arm_path_nodes = path.len();
+        if path.len() < 2 {
+            return (PlanStatus::NoPath, Vec::new());
+        }
+        let mut waypoints: Vec<Node> = Vec::new();
+        let mut chosen = path;
+        if exact && n_arm < dim {
+            // 2. full roadmap around the arm path: path nodes + Gaussian samples
+            let arm_path: Vec<Vec<f64>> = chosen.iter().map(|&i| rm.nodes[i].q.clone()).collect();
+            let mut full = Roadmap {
+                nodes: Vec::new(),
+                adj: Vec::new(),
+                edge_ok: HashMap::new(),
+            };
+            // start = 0, goal = 1, then the interior of the arm path
+            let order: Vec<usize> = std::iter::once(0)
+                .chain(std::iter::once(arm_path.len() - 1))
+                .chain(1..arm_path.len() - 1)
+                .collect();
+            for &i in &order {
+                if let Some(n) = self.make_node(arm_path[i].clone()) {
+                    full.nodes.push(n);
+                }
+            }
+            // arm path edges are already validated
+            let idx = |i: usize| order.iter().position(|&o| o == i).unwrap_or(0);
+            let mut forced = Vec::new();
+            for w in 0..arm_path.len() - 1 {
+                let (a, b) = (idx(w), idx(w + 1));
+                full.edge_ok.insert((a.min(b), a.max(b)), true);
+                forced.push((a, b));
+            }
+            let lens: Vec<f64> = arm_path
+                .windows(2)
+                .map(|w| self.qdist(&w[0], &w[1], dim).max(1e-9))
+                .collect();
+            let total: f64 = lens.iter().sum();
+            for _ in 0..self.params.full_samples {
+                self.stats.samples += 1;
+                // a point uniformly along the path's length, then spread
+                let mut s = rng.gen_range(0.0..total.max(1e-9));
+                let mut seg = 0;
+                while seg + 1 < lens.len() && s > lens[seg] {
+                    s -= lens[seg];
+                    seg += 1;
+                }
+                let t = (s / lens[seg]).clamp(0.0, 1.0);
+                let q: Vec<f64> = (0..dim)
+                    .map(|j| {
+                        let (lo, hi) = self.ranges[j];
+                        let c = arm_path[seg][j] + t * (arm_path[seg + 1][j] - arm_path[seg][j]);
+                        let z: f64 = StandardNormal.sample(rng);
+                        (c + z * self.params.path_spread * (hi - lo)).clamp(lo, hi)
+                    })
+                    .collect();
+                if !self.validity.valid(&q) {
+                    continue;
+                }
+                if let Some(n) = self.make_node(q) {
+                    full.nodes.push(n);
+                    self.stats.nodes += 1;
+                }
+            }
+            full.adj = vec![Vec::new(); full.nodes.len()];
+            for (a, b) in forced {
+                full.adj[a].push(b);
+                full.adj[b].push(a);
+            }
+            self.connect(&mut full, dim);
+            let (p2, exact2) = self.astar(&mut full);
+            if exact2 {
+                chosen = p2;
+                rm = full;
+            }
+        }
+        for &i in &chosen {
+            let n = &rm.nodes[i];
+            waypoints.push(Node {
+                q: n.q.clone(),
+                f: n.f.clone(),
+                c: n.c,
+            });
+        }
+        // 3. cost-aware shortcut smoothing, checked densely
+        self.smooth(&mut waypoints, rng);
+        let status = if exact {
+            PlanStatus::Exact
+        } else {
+            PlanStatus::Approximate
+        };
+        (status, waypoints.into_iter().map(|n| n.q).collect())
+    }
+
+    /// Replaces a sub-path i..j by the straight segment when that segment is
+    /// collision-free and costs no more under the same edge cost (so an IG
+    /// detour that buys information survives smoothing).
+    fn smooth(&mut self, path: &mut Vec<Node>, rng: &mut ChaCha8Rng) {
+        for _ in 0..self.params.smoothing_iterations {
+            if path.len() < 3 {
+                return;
+            }
+            let i = rng.gen_range(0..path.len() - 2);
+            let j = rng.gen_range(i + 2..path.len());
+            let old: f64 = (i..j)
+                .map(|k| {
+                    self.cost
+                        .edge(&path[k].f, &path[k + 1].f, &path[k + 1].c, false)
+                })
+                .sum();
+            let new = self.cost.edge(&path[i].f, &path[j].f, &path[j].c, false);
+            if new > old {
+                continue;
+            }
+            self.stats.edges_checked += 1;
+            let (a, b) = (path[i].q.clone(), path[j].q.clone());
+            if self.segment_valid(&a, &b) {
+                path.drain(i + 1..j);
+            }
+        }
+    }
+
+    fn finish_stats(&mut self, traj: &[Vec<f64>]) -> PlanStats {
+        let mut st = std::mem::take(&mut self.stats);
+        st.path_length = traj
+            .windows(2)
+            .map(|w| {
+                w[0].iter()
+                    .zip(&w[1])
+                    .map(|(a, b)| (a - b).powi(2))
+                    .sum::<f64>()
+                    .sqrt()
+            })
+            .sum();
+        if self.cost.has_information() {
+            for q in densify(traj, &self.ranges, self.params.edge_resolution) {
+                if let Some(f) = self.kin.features(&q) {
+                    st.information += 1.0 - self.cost.information(&f);
+                }
+            }
+        }
+        st
+    }
+}
+
+/// The trajectory sampled along its straight segments with steps of at most
+/// `resolution` of every joint's range (end points included).
+pub fn densify(traj: &[Vec<f64>], ranges: &[(f64, f64)], resolution: f64) -> Vec<Vec<f64>> {
+    let mut out = Vec::new();
+    let res = resolution.max(1e-6);
+    for (k, w) in traj.windows(2).enumerate() {
+        let steps = w[0]
+            .iter()
+            .zip(&w[1])
+            .zip(ranges)
+            .map(|((a, b), (lo, hi))| ((b - a).abs() / (hi - lo).max(1e-12) / res).ceil() as usize)
+            .max()
+            .unwrap_or(1)
+            .max(1);
+        let first = if k == 0 { 0 } else { 1 };
+        for i in first..=steps {
+            let t = i as f64 / steps as f64;
+            out.push(
+                w[0].iter()
+                    .zip(&w[1])
+                    .map(|(a, b)| a + t * (b - a))
+                    .collect(),
+            );
+        }
+    }
+    if traj.len() == 1 {
+        out.push(traj[0].clone());
+    }
+    out
+}
