@@ -464,3 +464,34 @@ fn information_gain_and_plain_paths_differ() {
     let mut k = kinematics(&s.m);
     assert!(k.features(&ig.trajectory[0]).is_some());
 }
+
+#[test]
+fn literal_thesis_neighbour_threshold_disconnects_roadmap() {
+    // cost.rs documents that a 0.01 m neighbour ball holds no neighbours at
+    // ~1,000 samples; this is the measurement behind that note.
+    let s = pillar_scene();
+    let ranges = robot(&s.m).ranges().to_vec();
+    let cost = Cost::new(
+        CostParams {
+            neighbour_distance: 0.01,
+            ..CostParams::default()
+        },
+        ranges,
+        None,
+    );
+    let mut v = validity(&s, s.pose);
+    let p = plan(
+        &s.start,
+        &s.goal,
+        &cost,
+        &mut v,
+        &mut kinematics(&s.m),
+        &prm_params(),
+    );
+    println!("threshold 0.01: {:?} {:?}", p.status, p.stats);
+    assert_ne!(p.status, PlanStatus::Exact);
+    assert!(matches!(
+        p.status,
+        PlanStatus::NoPath | PlanStatus::Approximate
+    ));
+}

@@ -25,8 +25,9 @@
 //!
 //! Neighbours (d_bound): the thesis fixes the threshold to 0.01 on Golem's
 //! internal scale, which we cannot reproduce; in metres a 0.01 ball holds no
-//! roadmap neighbour at ~1,000 samples (measured: the arm roadmap of the test
-//! scene is disconnected). We therefore implement `Neighbour(x)` as the
+//! roadmap neighbour at ~1,000 samples (measured on the test arm: 0 edges
+//! among 476 arm-roadmap nodes, status `NoPath`; test
+//! `literal_thesis_neighbour_threshold_disconnects_roadmap`). We therefore implement `Neighbour(x)` as the
 //! `k_neighbours` nearest roadmap nodes in configuration space (see `prm`)
 //! **whose wrist distance d is ≤ [`CostParams::neighbour_distance`]**;
 //! `d_bound = d` for those and `+∞` otherwise. Setting

@@ -557,7 +557,7 @@ impl<V: ValidityChecker, K: RobotFeatures> Planner<'_, V, K> {
                     .sum::<f64>()
                     .sqrt()
             })
-            .sum();
+            .fold(0.0, |a, b| a + b);
         if self.cost.has_information() {
             for q in densify(traj, &self.ranges, self.params.edge_resolution) {
                 if let Some(f) = self.kin.features(&q) {
