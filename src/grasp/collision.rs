@@ -589,3 +589,57 @@ impl super::prm::RobotFeatures for MujocoKinematics {
         Some(super::cost::Features { wrist, fingertips })
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::{Rng, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
+
+    /// Every tree query against brute force, on random data and on the flat
+    /// grid with duplicates that kiddo's immutable tree cannot take directly.
+    #[test]
+    fn tree_queries_match_brute_force() {
+        let mut rng = ChaCha8Rng::seed_from_u64(9);
+        let random: Vec<Point3<f64>> = (0..2000)
+            .map(|_| Point3::from(Vector3::from_fn(|_, _| rng.gen_range(-0.2..0.2))))
+            .collect();
+        let mut grid = Vec::new();
+        for i in 0..40 {
+            for j in 0..40 {
+                grid.push(Point3::new(i as f64 * 0.01, j as f64 * 0.01, 0.0));
+            }
+        }
+        grid.extend(grid.clone()); // exact duplicates
+        for cloud in [random, grid] {
+            let t = CloudTree::new(&cloud, &[]).unwrap();
+            for _ in 0..200 {
+                let q = Point3::from(Vector3::from_fn(|_, _| rng.gen_range(-0.25..0.45)));
+                let r = rng.gen_range(0.0..0.1);
+                let mut got = t.within(&q, r);
+                got.sort_unstable();
+                let want: Vec<usize> = (0..t.points().len())
+                    .filter(|&i| (t.points()[i] - q).norm() <= r)
+                    .collect();
+                // boundary points may differ by rounding only
+                for i in got.iter().filter(|i| !want.contains(i)) {
+                    assert!(((t.points()[*i] - q).norm() - r).abs() < 1e-12);
+                }
+                for i in want.iter().filter(|i| !got.contains(i)) {
+                    assert!(((t.points()[*i] - q).norm() - r).abs() < 1e-12);
+                }
+                let (i, d) = t.nearest(&q);
+                let best = t
+                    .points()
+                    .iter()
+                    .map(|p| (p - q).norm())
+                    .fold(f64::INFINITY, f64::min);
+                assert!(
+                    (d - best).abs() < 1e-12 && ((t.points()[i] - q).norm() - best).abs() < 1e-12
+                );
+            }
+        }
+        assert!(CloudTree::new(&[], &[]).is_none());
+        assert!(CloudTree::new(&[Point3::origin()], &[Vector3::z(), Vector3::x()]).is_none());
+    }
+}

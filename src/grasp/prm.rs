@@ -599,3 +599,23 @@ pub fn densify(traj: &[Vec<f64>], ranges: &[(f64, f64)], resolution: f64) -> Vec
     }
     out
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn densify_keeps_end_points_and_step() {
+        let r = vec![(-1.0, 1.0), (0.0, 4.0)];
+        let t = vec![vec![0.0, 0.0], vec![0.5, 1.0], vec![-1.0, 4.0]];
+        let d = densify(&t, &r, 0.01);
+        assert_eq!(d.first(), Some(&t[0]));
+        assert_eq!(d.last(), Some(&t[2]));
+        assert!(d.contains(&t[1]));
+        for w in d.windows(2) {
+            assert!((w[1][0] - w[0][0]).abs() / 2.0 <= 0.01 + 1e-12);
+            assert!((w[1][1] - w[0][1]).abs() / 4.0 <= 0.01 + 1e-12);
+        }
+        assert_eq!(densify(&t[..1], &r, 0.01), vec![t[0].clone()]);
+    }
+}
