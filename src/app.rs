@@ -7,8 +7,8 @@ use anyhow::{Context, Result};
 
 use crate::bench;
 use crate::cli::{BenchArgs, Cli, Command, RobotName, SceneArgs};
-use crate::push::trial::Robot;
 use crate::mujoco::{Data, MjError, Model};
+use crate::push::trial::Robot;
 
 pub fn run(cli: Cli) -> Result<()> {
     match cli.command {

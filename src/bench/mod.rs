@@ -53,7 +53,10 @@ impl Context {
                     } else {
                         push::SweepSize::DEFAULT
                     };
-                    push::SweepSize { trials: a.trials.map_or(base.trials, |t| t as usize), ..base }
+                    push::SweepSize {
+                        trials: a.trials.map_or(base.trials, |t| t as usize),
+                        ..base
+                    }
                 },
                 perturb: a.perturb,
             },

@@ -88,20 +88,34 @@ pub struct SweepSize {
 
 impl SweepSize {
     /// `--quick`: one trial per configuration, 25 RRT iterations (a smoke test).
-    pub const QUICK: SweepSize = SweepSize { trials: 1, max_iterations: 25 };
+    pub const QUICK: SweepSize = SweepSize {
+        trials: 1,
+        max_iterations: 25,
+    };
     /// Default: 2 trials per configuration, ≤ 300 RRT iterations per plan (minutes).
-    pub const DEFAULT: SweepSize = SweepSize { trials: 2, max_iterations: 300 };
+    pub const DEFAULT: SweepSize = SweepSize {
+        trials: 2,
+        max_iterations: 300,
+    };
     /// `--full`: the thesis's 10 trials per configuration; ≤ 1000 iterations per
     /// plan so a hopeless trial ends (ζ1 = 2000 nodes stays the node limit).
-    pub const FULL: SweepSize = SweepSize { trials: 10, max_iterations: 1000 };
+    pub const FULL: SweepSize = SweepSize {
+        trials: 10,
+        max_iterations: 1000,
+    };
 }
 
 /// Turns a trial's report into its CSV rows.
-pub fn rows(spec: &TrialSpec, setup: &Setup, report: &ExecReport) -> (PushRunRow, Vec<PushNodeRow>) {
+pub fn rows(
+    spec: &TrialSpec,
+    setup: &Setup,
+    report: &ExecReport,
+) -> (PushRunRow, Vec<PushNodeRow>) {
     let metric = setup.world.metric();
     let mut nodes = Vec::new();
     for (k, plan) in report.plans.iter().enumerate() {
-        let on_path: std::collections::HashSet<usize> = path_to(&plan.nodes, plan.best_node).into_iter().collect();
+        let on_path: std::collections::HashSet<usize> =
+            path_to(&plan.nodes, plan.best_node).into_iter().collect();
         let root_err = metric.error(&plan.nodes[0].pose, &spec.task.goal);
         nodes.push(PushNodeRow {
             config: spec.config.label.clone(),
@@ -169,7 +183,9 @@ struct Appender(csv::Writer<File>);
 
 impl Appender {
     fn create(path: &Path) -> Result<Appender> {
-        Ok(Appender(csv::Writer::from_path(path).with_context(|| format!("cannot write {}", path.display()))?))
+        Ok(Appender(csv::Writer::from_path(path).with_context(
+            || format!("cannot write {}", path.display()),
+        )?))
     }
     fn push<T: Serialize>(&mut self, row: &T) -> Result<()> {
         self.0.serialize(row)?;
@@ -203,7 +219,10 @@ pub fn run(ctx: &Context, opts: &PushOptions) -> Result<()> {
             "zeta2": c.push.zeta2, "zeta3": c.push.zeta3,
         })).collect::<Vec<_>>(),
     });
-    std::fs::write(ctx.out.join("push_meta.json"), serde_json::to_string_pretty(&meta)?)?;
+    std::fs::write(
+        ctx.out.join("push_meta.json"),
+        serde_json::to_string_pretty(&meta)?,
+    )?;
     let mut all_runs = Vec::new();
     let mut all_nodes = Vec::new();
     // The same T tasks for every configuration.
@@ -218,7 +237,10 @@ pub fn run(ctx: &Context, opts: &PushOptions) -> Result<()> {
                 seed: derive_seed(ctx.seed, &[11, c as u64, t as u64]),
                 task: *task,
                 perturbation: Perturbation::uniform(opts.perturb),
-                rrt: RrtParams { max_iterations: Some(opts.size.max_iterations), ..RrtParams::default() },
+                rrt: RrtParams {
+                    max_iterations: Some(opts.size.max_iterations),
+                    ..RrtParams::default()
+                },
                 exec: ExecParams::default(),
             };
             let result = pool.install(|| run_trial(&setup, &spec, &mut |_, _| {}));
@@ -245,7 +267,10 @@ pub fn run(ctx: &Context, opts: &PushOptions) -> Result<()> {
 }
 
 fn error_row(spec: &TrialSpec, setup: &Setup, msg: &str) -> PushRunRow {
-    let e = setup.world.metric().error(&spec.task.start, &spec.task.goal);
+    let e = setup
+        .world
+        .metric()
+        .error(&spec.task.start, &spec.task.goal);
     PushRunRow {
         config: spec.config.label.clone(),
         trial: spec.trial,
@@ -280,7 +305,10 @@ fn summary_line(runs: &[PushRunRow]) {
         e.2 += r.nodes;
     }
     for (c, (ok, n, nodes)) in by {
-        eprintln!("push  {c:<5} success {ok}/{n}, mean nodes {:.1}", nodes as f64 / n.max(1) as f64);
+        eprintln!(
+            "push  {c:<5} success {ok}/{n}, mean nodes {:.1}",
+            nodes as f64 / n.max(1) as f64
+        );
     }
 }
 
@@ -299,7 +327,10 @@ pub fn charts(out: &Path, nodes: &[PushNodeRow]) -> Result<()> {
             .iter()
             .map(|c| {
                 let mut by_depth: BTreeMap<usize, Vec<f64>> = BTreeMap::new();
-                for n in nodes.iter().filter(|n| n.config == *c && n.plan == 0 && n.on_path) {
+                for n in nodes
+                    .iter()
+                    .filter(|n| n.config == *c && n.plan == 0 && n.on_path)
+                {
                     by_depth.entry(n.depth).or_default().push(f(n));
                 }
                 BandSeries {
@@ -317,16 +348,36 @@ pub fn charts(out: &Path, nodes: &[PushNodeRow]) -> Result<()> {
         &out.join("push_fig5_1.png"),
         "Fig. 5.1 — error to the goal along the solution path (mean ± sd over trials)",
         &[
-            Panel { title: "(a) translational error".into(), x_label: x.into(), y_label: "m".into(), series: series(&|n| n.trans_err_m) },
-            Panel { title: "(b) rotational error".into(), x_label: x.into(), y_label: "degrees".into(), series: series(&|n| n.rot_err_deg) },
+            Panel {
+                title: "(a) translational error".into(),
+                x_label: x.into(),
+                y_label: "m".into(),
+                series: series(&|n| n.trans_err_m),
+            },
+            Panel {
+                title: "(b) rotational error".into(),
+                x_label: x.into(),
+                y_label: "degrees".into(),
+                series: series(&|n| n.rot_err_deg),
+            },
         ],
     )?;
     band_panels(
         &out.join("push_fig5_2.png"),
         "Fig. 5.2 — combined cost and computation time along the solution path",
         &[
-            Panel { title: "(a) combined cost ρ (eq. 5.4)".into(), x_label: x.into(), y_label: "ρ".into(), series: series(&|n| n.rho) },
-            Panel { title: "(b) computation time".into(), x_label: x.into(), y_label: "s".into(), series: series(&|n| n.elapsed_s) },
+            Panel {
+                title: "(a) combined cost ρ (eq. 5.4)".into(),
+                x_label: x.into(),
+                y_label: "ρ".into(),
+                series: series(&|n| n.rho),
+            },
+            Panel {
+                title: "(b) computation time".into(),
+                x_label: x.into(),
+                y_label: "s".into(),
+                series: series(&|n| n.elapsed_s),
+            },
         ],
     )?;
     Ok(())

@@ -367,7 +367,9 @@ impl Model {
 
     /// Whether geom `id` is an (infinite) plane.
     pub fn geom_is_plane(&self, id: usize) -> bool {
-        self.geom_type().get(id).is_some_and(|&t| t as u32 == ffi::mjtGeom_::mjGEOM_PLANE)
+        self.geom_type()
+            .get(id)
+            .is_some_and(|&t| t as u32 == ffi::mjtGeom_::mjGEOM_PLANE)
     }
 
     /// Mutable sliding/torsional/rolling friction per geom (3 per geom), for

@@ -33,7 +33,11 @@ pub fn run(a: PushArgs) -> Result<()> {
     // Bad goals are refused before any planning starts.
     validate_pose(setup.pusher.as_ref(), &goal).map_err(|e| anyhow::anyhow!("--goal: {e}"))?;
     validate_pose(setup.pusher.as_ref(), &start).map_err(|e| anyhow::anyhow!("--start: {e}"))?;
-    let mut config = if a.naive { Config::nrrt() } else { Config::rrt(a.n as usize) };
+    let mut config = if a.naive {
+        Config::nrrt()
+    } else {
+        Config::rrt(a.n as usize)
+    };
     config.push.n = a.n as usize;
     let spec = TrialSpec {
         config,
@@ -89,18 +93,39 @@ pub fn run(a: PushArgs) -> Result<()> {
     }
     let (run, nodes) = rows(&spec, &setup, &report);
     println!("status          {}", run.status);
-    println!("final error     {:.4} m, {:.2}° (ρ {:.4})", run.final_trans_err_m, run.final_rot_err_deg, run.final_rho);
-    println!("nodes           {} (over {} plan(s)), {} RRT iterations", run.nodes, report.plans.len(), run.iterations);
-    println!("pushes          {} executed ({} on the first plan)", run.pushes, run.planned_pushes);
+    println!(
+        "final error     {:.4} m, {:.2}° (ρ {:.4})",
+        run.final_trans_err_m, run.final_rot_err_deg, run.final_rho
+    );
+    println!(
+        "nodes           {} (over {} plan(s)), {} RRT iterations",
+        run.nodes,
+        report.plans.len(),
+        run.iterations
+    );
+    println!(
+        "pushes          {} executed ({} on the first plan)",
+        run.pushes, run.planned_pushes
+    );
     println!("re-plans        {}", run.replans);
     println!("planning time   {:.2} s", run.planning_time_s);
-    println!("simulated       {} steps, {:.0} steps/s while planning", run.sim_steps, run.steps_per_s);
+    println!(
+        "simulated       {} steps, {:.0} steps/s while planning",
+        run.sim_steps, run.steps_per_s
+    );
 
-    std::fs::create_dir_all(&a.out).with_context(|| format!("cannot create {}", a.out.display()))?;
+    std::fs::create_dir_all(&a.out)
+        .with_context(|| format!("cannot create {}", a.out.display()))?;
     let csv = a.out.join("push_trial_nodes.csv");
     write_csv(&csv, &nodes)?;
-    let mut frames = vec![Frame { pose: report.start, push: None }];
-    frames.extend(report.executed.iter().map(|e| Frame { pose: e.observed, push: Some((e.push.start, e.push.end)) }));
+    let mut frames = vec![Frame {
+        pose: report.start,
+        push: None,
+    }];
+    frames.extend(report.executed.iter().map(|e| Frame {
+        pose: e.observed,
+        push: Some((e.push.start, e.push.end)),
+    }));
     let png = a.out.join("push_trial.png");
     draw_solution(
         &png,

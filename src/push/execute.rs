@@ -36,16 +36,25 @@ pub struct Perturbation {
 }
 
 impl Perturbation {
-    pub const NONE: Perturbation = Perturbation { friction: 0.0, mass: 0.0 };
+    pub const NONE: Perturbation = Perturbation {
+        friction: 0.0,
+        mass: 0.0,
+    };
 
     /// Friction and mass both scaled by (1 + p).
     pub fn uniform(p: f64) -> Perturbation {
-        Perturbation { friction: p, mass: p }
+        Perturbation {
+            friction: p,
+            mass: p,
+        }
     }
 
     /// A copy of the planner's model with the perturbation applied.
     pub fn apply(&self, world: &PushWorld) -> MjResult<Model> {
-        if !(self.friction > -1.0 && self.mass > -1.0) || !self.friction.is_finite() || !self.mass.is_finite() {
+        if !(self.friction > -1.0 && self.mass > -1.0)
+            || !self.friction.is_finite()
+            || !self.mass.is_finite()
+        {
             return Err(MjError::InvalidArgument(format!(
                 "perturbation must keep friction and mass positive: {self:?}"
             )));
@@ -73,7 +82,10 @@ pub struct ExecParams {
 impl Default for ExecParams {
     fn default() -> Self {
         ExecParams {
-            deviation: Satisfied { trans: 0.03, rot_deg: 9.0 },
+            deviation: Satisfied {
+                trans: 0.03,
+                rot_deg: 9.0,
+            },
             max_replans: 5,
         }
     }
@@ -191,8 +203,18 @@ pub fn plan_and_execute(
         }
         // Execute the pushes one by one and watch for deviations.
         for step in steps {
-            let push = step.push.expect("every path step after the start has a push");
-            let out = simulate_action(real, pusher, &mut data, &state, &push, &step.pose, push_params);
+            let push = step
+                .push
+                .expect("every path step after the start has a push");
+            let out = simulate_action(
+                real,
+                pusher,
+                &mut data,
+                &state,
+                &push,
+                &step.pose,
+                push_params,
+            );
             sim_steps += out.steps;
             match &out.status {
                 SimStatus::Engine(e) => break 'trial ExecStatus::Engine(e.clone()),

@@ -50,7 +50,9 @@ fn hull(mut pts: Vec<(f64, f64)>) -> Vec<(f64, f64)> {
     if pts.len() < 3 {
         return pts;
     }
-    let cross = |o: (f64, f64), a: (f64, f64), b: (f64, f64)| (a.0 - o.0) * (b.1 - o.1) - (a.1 - o.1) * (b.0 - o.0);
+    let cross = |o: (f64, f64), a: (f64, f64), b: (f64, f64)| {
+        (a.0 - o.0) * (b.1 - o.1) - (a.1 - o.1) * (b.0 - o.0)
+    };
     let mut lower: Vec<(f64, f64)> = Vec::new();
     for &p in &pts {
         while lower.len() >= 2 && cross(lower[lower.len() - 2], lower[lower.len() - 1], p) <= 0.0 {
@@ -74,14 +76,23 @@ fn hull(mut pts: Vec<(f64, f64)>) -> Vec<(f64, f64)> {
 const FLANGE_COLOURS: [RGBColor; 2] = [RGBColor(217, 51, 51), RGBColor(51, 89, 217)];
 
 /// Draws `frames` (start first) and the `goal` phantom in top (x–y) and side (x–z) views.
-pub fn draw_solution(path: &Path, title: &str, world: &PushWorld, frames: &[Frame], goal: &Isometry3<f64>) -> Result<()> {
+pub fn draw_solution(
+    path: &Path,
+    title: &str,
+    world: &PushWorld,
+    frames: &[Frame],
+    goal: &Isometry3<f64>,
+) -> Result<()> {
     ensure_font()?;
     let root = BitMapBackend::new(path, (1200, 560)).into_drawing_area();
     root.fill(&WHITE)?;
     let root = root.titled(title, ("sans-serif", 20))?;
     let panels = root.split_evenly((1, 2));
     // Axes: (0,1) = top view x–y, (0,2) = side view x–z.
-    for (panel, (axis, name)) in panels.iter().zip([(1usize, "top view (x–y)"), (2, "side view (x–z)")]) {
+    for (panel, (axis, name)) in panels
+        .iter()
+        .zip([(1usize, "top view (x–y)"), (2, "side view (x–z)")])
+    {
         let mut xs = Vec::new();
         let mut ys = Vec::new();
         for f in frames.iter().map(|f| f.pose).chain(std::iter::once(*goal)) {
@@ -101,7 +112,11 @@ pub fn draw_solution(path: &Path, title: &str, world: &PushWorld, frames: &[Fram
         // Equal scale on both axes.
         let span = (x1 - x0).max(y1 - y0) * 1.1 + 0.02;
         let (cx, cy) = ((x0 + x1) / 2.0, (y0 + y1) / 2.0);
-        let yr = if axis == 2 { (world.table_top - 0.01)..(world.table_top - 0.01 + span * 0.9) } else { (cy - span / 2.0)..(cy + span / 2.0) };
+        let yr = if axis == 2 {
+            (world.table_top - 0.01)..(world.table_top - 0.01 + span * 0.9)
+        } else {
+            (cy - span / 2.0)..(cy + span / 2.0)
+        };
         let mut chart = ChartBuilder::on(panel)
             .caption(name, ("sans-serif", 16))
             .margin(10)
@@ -126,15 +141,26 @@ pub fn draw_solution(path: &Path, title: &str, world: &PushWorld, frames: &[Fram
             for (k, corners) in flange_corners(world, &f.pose).iter().enumerate() {
                 let poly = hull(corners.iter().map(|c| (c.x, c[axis])).collect());
                 let col = FLANGE_COLOURS[k];
-                chart.draw_series(std::iter::once(Polygon::new(poly.clone(), col.mix(alpha * 0.35).filled())))?;
+                chart.draw_series(std::iter::once(Polygon::new(
+                    poly.clone(),
+                    col.mix(alpha * 0.35).filled(),
+                )))?;
                 let mut ring = poly;
                 if let Some(&p0) = ring.first() {
                     ring.push(p0);
                 }
-                chart.draw_series(std::iter::once(PathElement::new(ring, col.mix(alpha).stroke_width(1))))?;
+                chart.draw_series(std::iter::once(PathElement::new(
+                    ring,
+                    col.mix(alpha).stroke_width(1),
+                )))?;
             }
             if let Some((a, b)) = f.push {
-                arrow(&mut chart, (a.x, a[axis]), (b.x, b[axis]), RGBColor(0, 140, 90))?;
+                arrow(
+                    &mut chart,
+                    (a.x, a[axis]),
+                    (b.x, b[axis]),
+                    RGBColor(0, 140, 90),
+                )?;
             }
         }
         // The goal phantom: outline only, dashed look by a light grey stroke.
@@ -143,16 +169,28 @@ pub fn draw_solution(path: &Path, title: &str, world: &PushWorld, frames: &[Fram
             if let Some(&p0) = ring.first() {
                 ring.push(p0);
             }
-            chart.draw_series(std::iter::once(PathElement::new(ring, BLACK.mix(0.6).stroke_width(2))))?;
+            chart.draw_series(std::iter::once(PathElement::new(
+                ring,
+                BLACK.mix(0.6).stroke_width(2),
+            )))?;
         }
         if let Some(f0) = frames.first() {
             let p = f0.pose.translation.vector;
-            chart.draw_series(std::iter::once(Text::new("start", (p.x, p[axis]), ("sans-serif", 13))))?;
+            chart.draw_series(std::iter::once(Text::new(
+                "start",
+                (p.x, p[axis]),
+                ("sans-serif", 13),
+            )))?;
         }
         let g = goal.translation.vector;
-        chart.draw_series(std::iter::once(Text::new("goal", (g.x, g[axis]), ("sans-serif", 13))))?;
+        chart.draw_series(std::iter::once(Text::new(
+            "goal",
+            (g.x, g[axis]),
+            ("sans-serif", 13),
+        )))?;
     }
-    root.present().with_context(|| format!("cannot write {}", path.display()))?;
+    root.present()
+        .with_context(|| format!("cannot write {}", path.display()))?;
     Ok(())
 }
 
@@ -167,7 +205,11 @@ fn bounds(v: &[f64]) -> (f64, f64) {
 }
 
 fn arrow<DB: DrawingBackend>(
-    chart: &mut ChartContext<'_, DB, Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>>,
+    chart: &mut ChartContext<
+        '_,
+        DB,
+        Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
+    >,
     a: (f64, f64),
     b: (f64, f64),
     colour: RGBColor,
@@ -176,7 +218,10 @@ where
     DB::ErrorType: 'static,
 {
     chart
-        .draw_series(std::iter::once(PathElement::new(vec![a, b], colour.stroke_width(2))))
+        .draw_series(std::iter::once(PathElement::new(
+            vec![a, b],
+            colour.stroke_width(2),
+        )))
         .map_err(|e| anyhow::anyhow!("{e}"))?;
     let (dx, dy) = (b.0 - a.0, b.1 - a.1);
     let len = (dx * dx + dy * dy).sqrt();
@@ -186,7 +231,10 @@ where
         let left = (b.0 - h * (ux - 0.5 * uy), b.1 - h * (uy + 0.5 * ux));
         let right = (b.0 - h * (ux + 0.5 * uy), b.1 - h * (uy - 0.5 * ux));
         chart
-            .draw_series(std::iter::once(Polygon::new(vec![b, left, right], colour.filled())))
+            .draw_series(std::iter::once(Polygon::new(
+                vec![b, left, right],
+                colour.filled(),
+            )))
             .map_err(|e| anyhow::anyhow!("{e}"))?;
     }
     Ok(())
@@ -198,7 +246,13 @@ mod tests {
 
     #[test]
     fn hull_of_a_square_with_an_inner_point() {
-        let h = hull(vec![(0.0, 0.0), (1.0, 0.0), (1.0, 1.0), (0.0, 1.0), (0.5, 0.5)]);
+        let h = hull(vec![
+            (0.0, 0.0),
+            (1.0, 0.0),
+            (1.0, 1.0),
+            (0.0, 1.0),
+            (0.5, 0.5),
+        ]);
         assert_eq!(h.len(), 4);
         assert!(!h.contains(&(0.5, 0.5)));
     }

@@ -222,7 +222,16 @@ pub fn build_rrt(
     params: &RrtParams,
     seed: u64,
 ) -> Result<Plan, PlanError> {
-    build_rrt_observed(world, pusher, start, goal, push_params, params, seed, &mut |_| {})
+    build_rrt_observed(
+        world,
+        pusher,
+        start,
+        goal,
+        push_params,
+        params,
+        seed,
+        &mut |_| {},
+    )
 }
 
 /// [`build_rrt`] that reports every new node to `on_node` as it is added

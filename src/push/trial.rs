@@ -56,7 +56,11 @@ impl Setup {
                 (PushWorld::new(model, f.workspace())?, Box::new(f))
             }
         };
-        Ok(Setup { robot, world, pusher })
+        Ok(Setup {
+            robot,
+            world,
+            pusher,
+        })
     }
 }
 
@@ -71,17 +75,31 @@ pub struct Config {
 impl Config {
     /// RRT with N random pushes per local iteration (ζ2 = 3).
     pub fn rrt(n: usize) -> Config {
-        Config { label: format!("N={n}"), push: PushParams { n, ..PushParams::default() } }
+        Config {
+            label: format!("N={n}"),
+            push: PushParams {
+                n,
+                ..PushParams::default()
+            },
+        }
     }
 
     /// The naive RRT baseline: ζ2 = 1, N = 8.
     pub fn nrrt() -> Config {
-        Config { label: "nRRT".into(), push: PushParams::nrrt() }
+        Config {
+            label: "nRRT".into(),
+            push: PushParams::nrrt(),
+        }
     }
 
     /// The thesis's four configurations.
     pub fn thesis() -> Vec<Config> {
-        vec![Config::rrt(4), Config::rrt(8), Config::rrt(12), Config::nrrt()]
+        vec![
+            Config::rrt(4),
+            Config::rrt(8),
+            Config::rrt(12),
+            Config::nrrt(),
+        ]
     }
 }
 
@@ -108,7 +126,8 @@ impl Task {
             let g = random_state(&setup.world, setup.pusher.as_ref(), 1000, &mut rng);
             if let (Some(start), Some(goal)) = (s, g) {
                 if trans_distance(&start, &goal) >= RANDOM_TASK_MIN_TRANS
-                    || rot_angle(&start.rotation, &goal.rotation).to_degrees() >= RANDOM_TASK_MIN_ROT_DEG
+                    || rot_angle(&start.rotation, &goal.rotation).to_degrees()
+                        >= RANDOM_TASK_MIN_ROT_DEG
                 {
                     return Ok(Task { start, goal });
                 }
@@ -126,13 +145,19 @@ pub fn parse_pose(text: &str, world: &PushWorld) -> Result<Isometry3<f64>> {
         bail!("pose '{text}' must be x,y,yaw_deg[,a|b|v]");
     }
     let num = |s: &str, what: &str| -> Result<f64> {
-        let v: f64 = s.parse().with_context(|| format!("pose '{text}': {what} '{s}' is not a number"))?;
+        let v: f64 = s
+            .parse()
+            .with_context(|| format!("pose '{text}': {what} '{s}' is not a number"))?;
         if !v.is_finite() {
             bail!("pose '{text}': {what} must be finite");
         }
         Ok(v)
     };
-    let (x, y, yaw) = (num(parts[0], "x")?, num(parts[1], "y")?, num(parts[2], "yaw")?);
+    let (x, y, yaw) = (
+        num(parts[0], "x")?,
+        num(parts[1], "y")?,
+        num(parts[2], "yaw")?,
+    );
     let rest = resting_orientations();
     let r = match parts.get(3).copied().unwrap_or("a") {
         "a" => rest[0],
@@ -141,7 +166,10 @@ pub fn parse_pose(text: &str, world: &PushWorld) -> Result<Isometry3<f64>> {
         other => bail!("pose '{text}': resting class '{other}' must be a, b or v"),
     };
     let q = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), yaw.to_radians()) * r;
-    Ok(Isometry3::from_parts(Translation3::new(x, y, world.rest_height(&q)), q))
+    Ok(Isometry3::from_parts(
+        Translation3::new(x, y, world.rest_height(&q)),
+        q,
+    ))
 }
 
 /// One trial's inputs.
