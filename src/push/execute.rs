@@ -51,10 +51,8 @@ impl Perturbation {
 
     /// A copy of the planner's model with the perturbation applied.
     pub fn apply(&self, world: &PushWorld) -> MjResult<Model> {
-        if !(self.friction > -1.0 && self.mass > -1.0)
-            || !self.friction.is_finite()
-            || !self.mass.is_finite()
-        {
+        let ok = |v: f64| v > -1.0 && v.is_finite();
+        if !(ok(self.friction) && ok(self.mass)) {
             return Err(MjError::InvalidArgument(format!(
                 "perturbation must keep friction and mass positive: {self:?}"
             )));
@@ -257,5 +255,5 @@ pub fn plan_and_execute(
 
 /// The executing world: `world`'s scene with `p` applied.
 pub fn perturbed_world(world: &PushWorld, p: &Perturbation) -> MjResult<PushWorld> {
-    PushWorld::new(Arc::new(p.apply(world)?), world.workspace.clone())
+    PushWorld::new(Arc::new(p.apply(world)?), world.workspace)
 }
