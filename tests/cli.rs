@@ -171,3 +171,69 @@ fn bench_physics_writes_csv_and_png() {
     let png = std::fs::read(out_dir.join("physics.png")).unwrap();
     assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n");
 }
+
+#[test]
+fn push_rejects_bad_goals_before_planning() {
+    let dir = tempfile::tempdir().unwrap();
+    for (goal, needle) in [
+        ("5,5,0", "envelope"),
+        ("nan,0,0", "finite"),
+        ("0.1,0", "x,y,yaw"),
+        ("0.1,0.0,0,q", "resting class"),
+    ] {
+        let out = spamplan(dir.path())
+            .args(["push", "--goal", goal, "--out"])
+            .arg(dir.path())
+            .output()
+            .unwrap();
+        let err = one_error_line(&out);
+        assert!(err.contains(needle), "goal {goal}: {err}");
+    }
+    assert!(
+        !dir.path().join("push_trial.png").exists(),
+        "nothing is planned for a bad goal"
+    );
+}
+
+#[test]
+fn push_trial_writes_nodes_and_picture() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = spamplan(dir.path())
+        .args([
+            "push",
+            "--seed",
+            "2",
+            "--start",
+            "0,0,0",
+            "--goal",
+            "0.1,0.02,20",
+            "--max-iterations",
+            "4",
+            "--out",
+        ])
+        .arg(dir.path())
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = String::from_utf8_lossy(&out.stdout);
+    for key in [
+        "status",
+        "final error",
+        "nodes",
+        "pushes",
+        "re-plans",
+        "planning time",
+        "steps/s",
+    ] {
+        assert!(text.contains(key), "missing '{key}':\n{text}");
+    }
+    let csv = std::fs::read_to_string(dir.path().join("push_trial_nodes.csv")).unwrap();
+    assert!(csv.starts_with("config,trial,seed,plan,node"), "{csv}");
+    assert!(csv.lines().count() >= 2);
+    let png = std::fs::read(dir.path().join("push_trial.png")).unwrap();
+    assert_eq!(&png[..4], b"\x89PNG");
+}

@@ -5,9 +5,10 @@
 //! In simulation both worlds are MuJoCo; the real one is the same scene with
 //! the polyflap's friction and mass scaled by a [`Perturbation`], so the
 //! planner's predictions are only approximately right. Each planned push is
-//! executed with the same routine the planner used (Alg. 4, with the planned
-//! node as x_rand, i.e. the finger pushes while the object keeps approaching
-//! the predicted pose), then the object settles and its pose is observed.
+//! executed as planned: the same fingertip line for the same number of Δt
+//! steps as in the planner's rollout (open loop, as a robot replays a planned
+//! motion), then the finger withdraws, the object settles and its pose is
+//! observed. With no perturbation the execution reproduces the plan exactly.
 //! If the observed pose deviates from the planned one by more than
 //! [`ExecParams::deviation`], or the path ends short of the goal, the planner
 //! is run again from the observed pose.
@@ -23,7 +24,7 @@ use super::params::{PushParams, RrtParams};
 use super::pusher::Pusher;
 use super::rng::derive_seed;
 use super::rrt::{build_rrt_observed, settled_state, NodeRecord, Plan, PlanError, PlanStatus};
-use super::simulate::{simulate_action, SimStatus};
+use super::simulate::{simulate_push, SimStatus, StopRule};
 use super::world::PushWorld;
 
 /// How the executing world differs from the planner's model (relative changes:
@@ -204,13 +205,14 @@ pub fn plan_and_execute(
             let push = step
                 .push
                 .expect("every path step after the start has a push");
-            let out = simulate_action(
+            let out = simulate_push(
                 real,
                 pusher,
                 &mut data,
                 &state,
                 &push,
                 &step.pose,
+                StopRule::After(step.checkpoints),
                 push_params,
             );
             sim_steps += out.steps;

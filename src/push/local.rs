@@ -43,6 +43,8 @@ pub struct PushStep {
     pub rho: f64,
     /// The full state after the push (the next push starts here).
     pub state: State,
+    /// Δt checkpoints the push ran for (see [`SimOutcome::checkpoints`]).
+    pub checkpoints: usize,
     /// Tip path of the push (see [`SimOutcome::finger_path`]).
     pub finger_path: Vec<nalgebra::Vector3<f64>>,
 }
@@ -172,6 +174,7 @@ pub fn local_push_planner(
             pose: outcome.pose,
             rho: outcome.rho,
             state: outcome.state,
+            checkpoints: outcome.checkpoints,
             finger_path: outcome.finger_path,
         });
     }

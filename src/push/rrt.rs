@@ -99,6 +99,8 @@ pub struct NodeRecord {
 pub struct PathStep {
     pub pose: Isometry3<f64>,
     pub push: Option<Push>,
+    /// Δt checkpoints the push ran for in the planner (0 for the start).
+    pub checkpoints: usize,
 }
 
 /// The outcome of BUILD_RRT.
@@ -356,12 +358,14 @@ pub fn build_rrt_observed(
     let mut path = vec![PathStep {
         pose: nodes[0].pose,
         push: None,
+        checkpoints: 0,
     }];
     for i in path_to(&nodes, best_node).into_iter().skip(1) {
         for step in &nodes[i].edge {
             path.push(PathStep {
                 pose: step.pose,
                 push: Some(step.push.clone()),
+                checkpoints: step.checkpoints,
             });
         }
     }

@@ -55,6 +55,18 @@ pub struct SimOutcome {
     pub steps: usize,
     /// Tip centre at every Δt checkpoint of the push and the withdrawal (world frame).
     pub finger_path: Vec<Vector3<f64>>,
+    /// Δt checkpoints of the push up to the best configuration (0 = none):
+    /// replaying the push for this many Δt reproduces the planned action.
+    pub checkpoints: usize,
+}
+
+/// When the push ends.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum StopRule {
+    /// Alg. 4: at the first rise of ρ to x_rand (planning).
+    FirstRise,
+    /// After exactly this many Δt checkpoints (executing a planned push as planned).
+    After(usize),
 }
 
 impl SimOutcome {
@@ -118,6 +130,31 @@ pub fn simulate_action(
     x_rand: &Isometry3<f64>,
     params: &PushParams,
 ) -> SimOutcome {
+    simulate_push(
+        world,
+        pusher,
+        data,
+        start,
+        push,
+        x_rand,
+        StopRule::FirstRise,
+        params,
+    )
+}
+
+/// The push of [`simulate_action`] with an explicit stopping rule; with
+/// [`StopRule::After`] it executes a planned push exactly as far as planned.
+#[allow(clippy::too_many_arguments)]
+pub fn simulate_push(
+    world: &PushWorld,
+    pusher: &dyn Pusher,
+    data: &mut Data,
+    start: &State,
+    push: &Push,
+    x_rand: &Isometry3<f64>,
+    stop: StopRule,
+    params: &PushParams,
+) -> SimOutcome {
     let metric = world.metric();
     let mut steps = 0;
     let mut finger_path = Vec::new();
@@ -127,13 +164,15 @@ pub fn simulate_action(
             .object_pose(data)
             .unwrap_or_else(|_| Isometry3::identity())
     };
-    let fail = |status: SimStatus, steps, finger_path| SimOutcome {
+    let mut best_checkpoint = 0;
+    let fail = |status: SimStatus, steps, finger_path, checkpoints| SimOutcome {
         status,
         pose: x0,
         rho: metric.rho(x_rand, &x0),
         state: start.clone(),
         steps,
         finger_path,
+        checkpoints,
     };
     let run = (|| -> Result<(Isometry3<f64>, bool, usize), MjError> {
         data.restore(start)?;
@@ -148,10 +187,21 @@ pub fn simulate_action(
         let mut best_progress = 0.0;
         let mut progress = 0.0;
         let step_len = params.push_speed * data.model().timestep();
+        let mut checkpoint = 0;
         steps += drive(pusher, data, &push.waypoints, push.length(), params, |d| {
+            checkpoint += 1;
             progress += step_len * (params.dt / d.model().timestep()).round().max(1.0);
             d.kinematics()?;
             finger_path.push(pusher.tip_position(d));
+            if let StopRule::After(n) = stop {
+                if checkpoint >= n {
+                    best = d.save();
+                    best_progress = progress.min(push.length());
+                    best_checkpoint = checkpoint;
+                    return Ok(false);
+                }
+                return Ok(true);
+            }
             let rho = metric.rho(x_rand, &world.object_pose(d)?);
             if rho > rho_prev + params.rise_tolerance {
                 return Ok(false); // first rise: stop, keep the best
@@ -159,6 +209,7 @@ pub fn simulate_action(
             if rho <= rho_prev {
                 best = d.save();
                 best_progress = progress.min(push.length());
+                best_checkpoint = checkpoint;
                 rho_prev = rho;
             }
             Ok(true)
@@ -193,7 +244,7 @@ pub fn simulate_action(
     })();
 
     match run {
-        Err(e) => fail(SimStatus::Engine(e), steps, finger_path),
+        Err(e) => fail(SimStatus::Engine(e), steps, finger_path, best_checkpoint),
         Ok((pose, settled, steps)) => {
             let status = if pose.translation.vector.z < world.table_top - 0.05 {
                 SimStatus::Fell
@@ -207,7 +258,7 @@ pub fn simulate_action(
                 SimStatus::Moved
             };
             if status != SimStatus::Moved {
-                return fail(status, steps, finger_path);
+                return fail(status, steps, finger_path, best_checkpoint);
             }
             SimOutcome {
                 status,
@@ -216,6 +267,7 @@ pub fn simulate_action(
                 state: data.save(),
                 steps,
                 finger_path,
+                checkpoints: best_checkpoint,
             }
         }
     }
