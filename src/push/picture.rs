@@ -125,6 +125,7 @@ pub fn draw_solution(
             .build_cartesian_2d((cx - span / 2.0)..(cx + span / 2.0), yr)?;
         chart
             .configure_mesh()
+            .light_line_style(WHITE)
             .x_desc("x (m)")
             .y_desc(if axis == 1 { "y (m)" } else { "z (m)" })
             .label_style(("sans-serif", 12))
