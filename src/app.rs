@@ -15,6 +15,8 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Scene(a) => scene(a),
         Command::Bench(a) => bench_cmd(a),
         Command::Push(a) => crate::push::command::run(a),
+        Command::Plot(a) => bench::replot(&a.dir),
+        Command::Merge(a) => bench::merge(&a.dirs, &a.out),
     }
 }
 

@@ -20,6 +20,26 @@ pub enum Command {
     Bench(BenchArgs),
     /// Plan and execute one push trial (thesis Ch. 5) and draw its solution.
     Push(PushArgs),
+    /// Redraw every chart in a results directory from its CSVs alone.
+    Plot(PlotArgs),
+    /// Combine the outputs of `bench --shard i/n` runs into one results set.
+    Merge(MergeArgs),
+}
+
+#[derive(Debug, clap::Args)]
+pub struct PlotArgs {
+    /// Results directory (as written by `bench`).
+    pub dir: PathBuf,
+}
+
+#[derive(Debug, clap::Args)]
+pub struct MergeArgs {
+    /// Shard output directories.
+    #[arg(required = true)]
+    pub dirs: Vec<PathBuf>,
+    /// Where the merged results go.
+    #[arg(long, default_value = "results")]
+    pub out: PathBuf,
 }
 
 /// Which robot pushes the polyflap.
@@ -130,6 +150,15 @@ pub struct BenchArgs {
     /// Push suite: relative change of the executing world's object friction and mass.
     #[arg(long, default_value_t = 0.1, allow_hyphen_values = true, value_parser = perturbation)]
     pub perturb: f64,
+    /// Continue a sweep from the CSVs already in --out (no trial is repeated or duplicated).
+    #[arg(long)]
+    pub resume: bool,
+    /// Run only the trials of shard i of n (0 <= i < n); combine shards with `spamplan merge`.
+    #[arg(long, value_parser = clap::value_parser!(crate::bench::sweep::Shard))]
+    pub shard: Option<crate::bench::sweep::Shard>,
+    /// Also write the trials as an OMPL benchmark log (ompl_benchmark_statistics.py, Planner Arena).
+    #[arg(long)]
+    pub ompl_log: Option<PathBuf>,
 }
 
 fn positive_f64(s: &str) -> Result<f64, String> {

@@ -3,9 +3,11 @@
 //! adding a suite means adding a module and a `SuiteName` variant.
 
 pub mod meta;
+pub mod ompl_log;
 pub mod physics;
 pub mod plot;
 pub mod push;
+pub mod sweep;
 
 use std::path::PathBuf;
 
@@ -59,6 +61,9 @@ impl Context {
                     }
                 },
                 perturb: a.perturb,
+                resume: a.resume,
+                shard: a.shard.unwrap_or(sweep::Shard::ALL),
+                ompl_log: a.ompl_log.clone(),
             },
         })
     }
@@ -80,5 +85,33 @@ pub fn run(ctx: &Context, suite: SuiteName) -> Result<()> {
     if matches!(suite, SuiteName::Push | SuiteName::All) {
         push::run(ctx, &ctx.push)?;
     }
+    Ok(())
+}
+
+/// `spamplan plot DIR`: every chart whose CSVs are in `dir`.
+pub fn replot(dir: &std::path::Path) -> Result<()> {
+    anyhow::ensure!(
+        dir.is_dir(),
+        "results directory {} not found",
+        dir.display()
+    );
+    let mut drawn = 0;
+    if physics::replot(dir)? {
+        drawn += 1;
+    }
+    if push::replot(dir)? {
+        drawn += 1;
+    }
+    anyhow::ensure!(drawn > 0, "no benchmark CSVs in {}", dir.display());
+    Ok(())
+}
+
+/// `spamplan merge DIR… --out OUT`.
+pub fn merge(dirs: &[PathBuf], out: &std::path::Path) -> Result<()> {
+    sweep::check_dirs(dirs)?;
+    anyhow::ensure!(
+        push::merge(dirs, out)?,
+        "no shard results (push_runs.csv) in the given directories"
+    );
     Ok(())
 }

@@ -26,7 +26,7 @@ use crate::scenes;
 pub const CTRL_NOISE: f64 = 0.01;
 
 /// One row of `physics.csv`: one scene × thread count.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, serde::Deserialize)]
 pub struct PhysicsRow {
     pub scene: String,
     pub threads: usize,
@@ -194,6 +194,17 @@ pub fn run(ctx: &Context) -> Result<()> {
     plot::physics_chart(&ctx.out.join("physics.png"), &rows)?;
     eprintln!("physics  wrote {} and physics.png", csv_path.display());
     Ok(())
+}
+
+/// Redraws `physics.png` from `physics.csv` in `dir` (false if there is none).
+pub fn replot(dir: &Path) -> Result<bool> {
+    let csv = dir.join("physics.csv");
+    if !csv.exists() {
+        return Ok(false);
+    }
+    let rows: Vec<PhysicsRow> = super::sweep::read_rows(&csv)?;
+    plot::physics_chart(&dir.join("physics.png"), &rows)?;
+    Ok(true)
 }
 
 /// Writes rows as a CSV with a header, atomically (temp file + rename), so a

@@ -10,14 +10,15 @@
 //! nodes in the solution path) and `push_fig5_2.png` (combined cost and
 //! computation time vs nodes).
 
-use std::collections::BTreeMap;
-use std::fs::File;
-use std::path::Path;
+use std::collections::{BTreeMap, BTreeSet};
+use std::path::{Path, PathBuf};
 
 use anyhow::{Context as _, Result};
 use serde::{Deserialize, Serialize};
 
+use super::ompl_log::{OmplExperiment, OmplPlanner, OmplType};
 use super::plot::{band_panels, mean_band, BandSeries, Panel};
+use super::sweep::{read_rows, Appender, Shard};
 use super::Context;
 use crate::push::execute::{ExecParams, ExecReport, Perturbation};
 use crate::push::rng::derive_seed;
@@ -178,35 +179,53 @@ pub fn rows(
     (run, nodes)
 }
 
-/// A CSV file that gets one flushed row at a time.
-struct Appender(csv::Writer<File>);
-
-impl Appender {
-    fn create(path: &Path) -> Result<Appender> {
-        Ok(Appender(csv::Writer::from_path(path).with_context(
-            || format!("cannot write {}", path.display()),
-        )?))
-    }
-    fn push<T: Serialize>(&mut self, row: &T) -> Result<()> {
-        self.0.serialize(row)?;
-        self.0.flush()?;
-        Ok(())
-    }
-}
-
 /// Options of the push suite beyond the common ones.
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone)]
 pub struct PushOptions {
     pub robot: Robot,
     pub size: SweepSize,
     pub perturb: f64,
+    /// Continue from the CSVs in the output directory.
+    pub resume: bool,
+    pub shard: Shard,
+    /// Also write the runs as an OMPL benchmark log.
+    pub ompl_log: Option<PathBuf>,
 }
+
+pub const RUNS_CSV: &str = "push_runs.csv";
+pub const NODES_CSV: &str = "push_nodes.csv";
 
 pub fn run(ctx: &Context, opts: &PushOptions) -> Result<()> {
     let setup = Setup::load(opts.robot, &ctx.mjcf)?;
     let pool = Context::pool(ctx.threads)?;
-    let mut runs = Appender::create(&ctx.out.join("push_runs.csv"))?;
-    let mut node_csv = Appender::create(&ctx.out.join("push_nodes.csv"))?;
+    let runs_path = ctx.out.join(RUNS_CSV);
+    let nodes_path = ctx.out.join(NODES_CSV);
+    // --resume: trials with a run row are done; node rows of unfinished trials
+    // (written before their run row) are dropped so nothing is duplicated.
+    let done: BTreeSet<(String, usize)> = if opts.resume {
+        let runs: Vec<PushRunRow> = read_rows(&runs_path)?;
+        let done: BTreeSet<_> = runs.iter().map(|r| (r.config.clone(), r.trial)).collect();
+        let nodes: Vec<PushNodeRow> = read_rows(&nodes_path)?;
+        let kept: Vec<_> = nodes
+            .into_iter()
+            .filter(|n| done.contains(&(n.config.clone(), n.trial)))
+            .collect();
+        super::physics::write_csv(&nodes_path, &kept)?;
+        done
+    } else {
+        BTreeSet::new()
+    };
+    let (mut runs, mut node_csv) = if opts.resume {
+        (
+            Appender::append(&runs_path)?,
+            Appender::append(&nodes_path)?,
+        )
+    } else {
+        (
+            Appender::create(&runs_path)?,
+            Appender::create(&nodes_path)?,
+        )
+    };
     let meta = serde_json::json!({
         "suite": "push",
         "meta": ctx.meta,
@@ -223,14 +242,18 @@ pub fn run(ctx: &Context, opts: &PushOptions) -> Result<()> {
         ctx.out.join("push_meta.json"),
         serde_json::to_string_pretty(&meta)?,
     )?;
-    let mut all_runs = Vec::new();
-    let mut all_nodes = Vec::new();
     // The same T tasks for every configuration.
     let tasks: Vec<Task> = (0..opts.size.trials)
         .map(|t| Task::random(&setup, derive_seed(ctx.seed, &[10, t as u64])))
         .collect::<Result<_>>()?;
+    let clock = std::time::Instant::now();
+    let mut job = 0;
     for (c, config) in Config::thesis().into_iter().enumerate() {
         for (t, task) in tasks.iter().enumerate() {
+            job += 1;
+            if !opts.shard.takes(job - 1) || done.contains(&(config.label.clone(), t)) {
+                continue;
+            }
             let spec = TrialSpec {
                 config: config.clone(),
                 trial: t,
@@ -253,17 +276,149 @@ pub fn run(ctx: &Context, opts: &PushOptions) -> Result<()> {
                 run.config, run.trial, run.status, run.nodes, run.pushes, run.replans,
                 run.final_trans_err_m, run.final_rot_err_deg, run.planning_time_s
             );
-            runs.push(&run)?;
+            // Nodes first, then the run row that marks the trial as done.
             for n in &nodes {
                 node_csv.push(n)?;
             }
-            all_runs.push(run);
-            all_nodes.extend(nodes);
+            runs.push(&run)?;
         }
     }
+    drop((runs, node_csv));
+    let all_runs: Vec<PushRunRow> = read_rows(&runs_path)?;
+    let all_nodes: Vec<PushNodeRow> = read_rows(&nodes_path)?;
     charts(&ctx.out, &all_nodes)?;
     summary_line(&all_runs);
+    if let Some(path) = &opts.ompl_log {
+        let log = ompl_experiment(&all_runs, ctx, opts, clock.elapsed().as_secs_f64());
+        std::fs::write(path, log.render())
+            .with_context(|| format!("cannot write {}", path.display()))?;
+        eprintln!("push  wrote OMPL benchmark log {}", path.display());
+    }
     Ok(())
+}
+
+/// The runs as an OMPL benchmark experiment: one planner per configuration.
+pub fn ompl_experiment(
+    runs: &[PushRunRow],
+    ctx: &Context,
+    opts: &PushOptions,
+    total: f64,
+) -> OmplExperiment {
+    use OmplType::*;
+    let props: Vec<(&str, OmplType, fn(&PushRunRow) -> f64)> = vec![
+        ("time", Real, |r| r.planning_time_s),
+        ("solved", Boolean, |r| r.success as u8 as f64),
+        ("approximate solution", Boolean, |r| {
+            (r.first_plan != "Solved") as u8 as f64
+        }),
+        ("solution difference", Real, |r| r.final_rho),
+        ("graph states", Integer, |r| r.nodes as f64),
+        ("iterations", Integer, |r| r.iterations as f64),
+        ("pushes", Integer, |r| r.pushes as f64),
+        ("replans", Integer, |r| r.replans as f64),
+        ("final translational error", Real, |r| r.final_trans_err_m),
+        ("final rotational error", Real, |r| r.final_rot_err_deg),
+        ("simulated steps", Integer, |r| r.sim_steps as f64),
+    ];
+    let planners = Config::thesis()
+        .iter()
+        .map(|c| OmplPlanner {
+            name: format!("push_{}", c.label),
+            common: vec![
+                ("N".into(), c.push.n.to_string()),
+                ("epsilon".into(), c.push.epsilon.to_string()),
+                ("zeta2".into(), c.push.zeta2.to_string()),
+                ("zeta3".into(), c.push.zeta3.to_string()),
+            ],
+            properties: props.iter().map(|(n, t, _)| (n.to_string(), *t)).collect(),
+            runs: runs
+                .iter()
+                .filter(|r| r.config == c.label)
+                .map(|r| props.iter().map(|(_, _, f)| Some(f(r))).collect())
+                .collect(),
+        })
+        .collect();
+    OmplExperiment {
+        name: "spamplan_push".into(),
+        version: env!("CARGO_PKG_VERSION").into(),
+        properties: vec![
+            ("trials_per_config".into(), Integer, opts.size.trials as f64),
+            ("perturbation".into(), Real, opts.perturb),
+        ],
+        host: std::env::var("HOSTNAME").unwrap_or_else(|_| "localhost".into()),
+        date: format!(
+            "unix {}",
+            std::time::SystemTime::now()
+                .duration_since(std::time::UNIX_EPOCH)
+                .map_or(0, |d| d.as_secs())
+        ),
+        setup: format!(
+            "robot {}\nmujoco {}\ncommit {}\nmax iterations per plan {}",
+            opts.robot.name(),
+            ctx.meta.mujoco_version,
+            ctx.meta.git_commit,
+            opts.size.max_iterations
+        ),
+        seed: ctx.seed,
+        time_limit: 0.0,
+        memory_limit: 0.0,
+        total_time: total,
+        planners,
+    }
+}
+
+/// Canonical order of result rows: configuration as in [`Config::thesis`], then trial.
+fn config_rank(label: &str) -> usize {
+    Config::thesis()
+        .iter()
+        .position(|c| c.label == label)
+        .unwrap_or(usize::MAX)
+}
+
+/// `spamplan merge` for the push suite: shard outputs → one results set in the
+/// order a single run writes (configuration, trial; nodes by plan and node).
+pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<bool> {
+    let mut runs: Vec<PushRunRow> = Vec::new();
+    let mut nodes: Vec<PushNodeRow> = Vec::new();
+    let mut found = false;
+    for d in dirs {
+        if d.join(RUNS_CSV).exists() {
+            found = true;
+            runs.extend(read_rows::<PushRunRow>(&d.join(RUNS_CSV))?);
+            nodes.extend(read_rows::<PushNodeRow>(&d.join(NODES_CSV))?);
+        }
+    }
+    if !found {
+        return Ok(false);
+    }
+    let mut seen = BTreeSet::new();
+    runs.retain(|r| seen.insert((r.config.clone(), r.trial)));
+    let mut seen_nodes = BTreeSet::new();
+    nodes.retain(|n| seen_nodes.insert((n.config.clone(), n.trial, n.plan, n.node)));
+    runs.sort_by_key(|r| (config_rank(&r.config), r.trial));
+    nodes.sort_by_key(|n| (config_rank(&n.config), n.trial, n.plan, n.node));
+    std::fs::create_dir_all(out).with_context(|| format!("cannot create {}", out.display()))?;
+    super::physics::write_csv(&out.join(RUNS_CSV), &runs)?;
+    super::physics::write_csv(&out.join(NODES_CSV), &nodes)?;
+    if let Some(meta) = dirs
+        .iter()
+        .map(|d| d.join("push_meta.json"))
+        .find(|p| p.exists())
+    {
+        std::fs::copy(meta, out.join("push_meta.json"))?;
+    }
+    charts(out, &nodes)?;
+    Ok(true)
+}
+
+/// `spamplan plot` for the push suite: redraw the charts from the CSVs alone.
+pub fn replot(dir: &Path) -> Result<bool> {
+    if !dir.join(NODES_CSV).exists() {
+        return Ok(false);
+    }
+    let nodes: Vec<PushNodeRow> = read_rows(&dir.join(NODES_CSV))?;
+    charts(dir, &nodes)?;
+    Ok(true)
 }
 
 fn error_row(spec: &TrialSpec, setup: &Setup, msg: &str) -> PushRunRow {

@@ -1,0 +1,163 @@
+//! What makes a long sweep safe to run: every finished trial is appended and
+//! flushed at once, `--resume` continues from the CSVs already on disk without
+//! repeating or duplicating a trial, `--shard i/n` runs a deterministic 1/n of
+//! the trials, and `merge` puts shards back together.
+
+use std::fs::{File, OpenOptions};
+use std::path::Path;
+use std::str::FromStr;
+
+use anyhow::{bail, Context as _, Result};
+use serde::de::DeserializeOwned;
+use serde::Serialize;
+
+/// `--shard i/n`: this process runs the jobs whose index ≡ i (mod n), 0 ≤ i < n
+/// (0-based, like a SLURM array `--array=0-(n-1)`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Shard {
+    pub index: usize,
+    pub count: usize,
+}
+
+impl Shard {
+    pub const ALL: Shard = Shard { index: 0, count: 1 };
+
+    pub fn takes(&self, job: usize) -> bool {
+        job % self.count == self.index
+    }
+}
+
+impl FromStr for Shard {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Shard, String> {
+        let (i, n) = s
+            .split_once('/')
+            .ok_or_else(|| format!("shard '{s}' must be i/n, e.g. 0/4"))?;
+        let index: usize = i
+            .trim()
+            .parse()
+            .map_err(|_| format!("shard index '{i}' is not a number"))?;
+        let count: usize = n
+            .trim()
+            .parse()
+            .map_err(|_| format!("shard count '{n}' is not a number"))?;
+        if count == 0 || index >= count {
+            return Err(format!("shard '{s}' needs 0 <= i < n"));
+        }
+        Ok(Shard { index, count })
+    }
+}
+
+/// Reads every complete row of a CSV. A last line cut short by an interrupted
+/// run is dropped, and the file is rewritten without it so appends stay valid.
+pub fn read_rows<T: DeserializeOwned + Serialize>(path: &Path) -> Result<Vec<T>> {
+    if !path.exists() {
+        return Ok(Vec::new());
+    }
+    let mut r =
+        csv::Reader::from_path(path).with_context(|| format!("cannot read {}", path.display()))?;
+    let mut rows = Vec::new();
+    let mut damaged = false;
+    for rec in r.deserialize::<T>() {
+        match rec {
+            Ok(row) => rows.push(row),
+            Err(_) => {
+                damaged = true;
+                break;
+            }
+        }
+    }
+    if damaged {
+        super::physics::write_csv(path, &rows)?;
+    }
+    Ok(rows)
+}
+
+/// A CSV that gets one flushed row at a time; opened for appending when it
+/// already has rows (no second header).
+pub struct Appender(csv::Writer<File>);
+
+impl Appender {
+    /// A fresh file (truncating any old one).
+    pub fn create(path: &Path) -> Result<Appender> {
+        Ok(Appender(csv::Writer::from_path(path).with_context(
+            || format!("cannot write {}", path.display()),
+        )?))
+    }
+
+    /// Appends to `path`, writing the header only if the file is new or empty.
+    pub fn append(path: &Path) -> Result<Appender> {
+        let has_rows = std::fs::metadata(path)
+            .map(|m| m.len() > 0)
+            .unwrap_or(false);
+        let f = OpenOptions::new()
+            .create(true)
+            .append(true)
+            .open(path)
+            .with_context(|| format!("cannot append to {}", path.display()))?;
+        Ok(Appender(
+            csv::WriterBuilder::new()
+                .has_headers(!has_rows)
+                .from_writer(f),
+        ))
+    }
+
+    pub fn push<T: Serialize>(&mut self, row: &T) -> Result<()> {
+        self.0.serialize(row)?;
+        self.0.flush()?;
+        Ok(())
+    }
+}
+
+/// Checks that merge inputs exist before anything is written.
+pub fn check_dirs(dirs: &[std::path::PathBuf]) -> Result<()> {
+    if dirs.is_empty() {
+        bail!("merge needs at least one results directory");
+    }
+    for d in dirs {
+        if !d.is_dir() {
+            bail!("results directory {} not found", d.display());
+        }
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn shards_partition_the_jobs() {
+        let shards: Vec<Shard> = (0..3).map(|i| format!("{i}/3").parse().unwrap()).collect();
+        for job in 0..20 {
+            assert_eq!(shards.iter().filter(|s| s.takes(job)).count(), 1);
+        }
+        assert!("3/3".parse::<Shard>().is_err());
+        assert!("1/0".parse::<Shard>().is_err());
+        assert!("x".parse::<Shard>().is_err());
+    }
+
+    #[derive(Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+    struct Row {
+        a: u32,
+        b: String,
+    }
+
+    #[test]
+    fn a_cut_last_line_is_dropped_and_appends_continue() {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("x.csv");
+        std::fs::write(&p, "a,b\n1,one\n2,two\n3").unwrap();
+        let rows: Vec<Row> = read_rows(&p).unwrap();
+        assert_eq!(rows.len(), 2);
+        let mut w = Appender::append(&p).unwrap();
+        w.push(&Row {
+            a: 3,
+            b: "three".into(),
+        })
+        .unwrap();
+        drop(w);
+        let rows: Vec<Row> = read_rows(&p).unwrap();
+        assert_eq!(rows.iter().map(|r| r.a).collect::<Vec<_>>(), vec![1, 2, 3]);
+    }
+}
