@@ -74,8 +74,13 @@
 
   <worldbody>
     <light pos="0 0 1.5" dir="0 0 -1" directional="true"/>
-    <!-- Table: 1.2 x 0.8 m top, its upper face at z = 0. -->
-    <geom name="table" type="box" size="0.6 0.4 0.02" pos="0 0 -0.02" material="wood"/>
+    <!-- Table: 1.2 x 0.8 m top (drawn), its upper face at z = 0. A plane, not a box:
+         MuJoCo 2.2.2's box-box collider returns phantom contacts a flange-width deep
+         for a yawed flange resting flat on a box table (e.g. yaw -0.45 rad at
+         (-0.02, -0.14)), which eject the polyflap at ~7 m/s within 0.4 s of rest
+         (the same bug as google-deepmind/mujoco#3476); box-plane is exact. The
+         plane is infinite for collisions; the workspace keeps the object on the top. -->
+    <geom name="table" type="plane" size="0.6 0.4 0.02" pos="0 0 0" material="wood"/>
 
     <!-- Polyflap: body frame on the fold line, flange_a flat along +x, flange_b up along +z. -->
     <body name="polyflap" pos="0 0 0">

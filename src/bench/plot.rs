@@ -204,17 +204,29 @@ pub fn band_panels(path: &Path, title: &str, panels: &[Panel]) -> Result<()> {
             if s.points.len() > 1 {
                 let mut band: Vec<(f64, f64)> = s.points.iter().map(|p| (p.0, p.3)).collect();
                 band.extend(s.points.iter().rev().map(|p| (p.0, p.2)));
-                chart.draw_series(std::iter::once(Polygon::new(band, color.mix(0.18).filled())))?;
+                chart.draw_series(std::iter::once(Polygon::new(
+                    band,
+                    color.mix(0.18).filled(),
+                )))?;
             } else {
                 chart.draw_series(s.points.iter().map(|p| {
                     PathElement::new(vec![(p.0, p.2), (p.0, p.3)], color.stroke_width(2))
                 }))?;
             }
             chart
-                .draw_series(LineSeries::new(s.points.iter().map(|p| (p.0, p.1)), color.stroke_width(2)))?
+                .draw_series(LineSeries::new(
+                    s.points.iter().map(|p| (p.0, p.1)),
+                    color.stroke_width(2),
+                ))?
                 .label(s.label.clone())
-                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 16, y)], color.stroke_width(2)));
-            chart.draw_series(s.points.iter().map(|p| Circle::new((p.0, p.1), 3, color.filled())))?;
+                .legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 16, y)], color.stroke_width(2))
+                });
+            chart.draw_series(
+                s.points
+                    .iter()
+                    .map(|p| Circle::new((p.0, p.1), 3, color.filled())),
+            )?;
         }
         chart
             .configure_series_labels()
@@ -224,7 +236,8 @@ pub fn band_panels(path: &Path, title: &str, panels: &[Panel]) -> Result<()> {
             .position(SeriesLabelPosition::UpperRight)
             .draw()?;
     }
-    root.present().with_context(|| format!("cannot write {}", path.display()))?;
+    root.present()
+        .with_context(|| format!("cannot write {}", path.display()))?;
     Ok(())
 }
 
@@ -236,7 +249,9 @@ pub fn mean_band(values: &[f64]) -> Option<(f64, f64, f64)> {
     let n = values.len() as f64;
     let mean = values.iter().sum::<f64>() / n;
     let var = values.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / n;
-    let (min, max) = values.iter().fold((f64::MAX, f64::MIN), |(a, b), &v| (a.min(v), b.max(v)));
+    let (min, max) = values
+        .iter()
+        .fold((f64::MAX, f64::MIN), |(a, b), &v| (a.min(v), b.max(v)));
     let sd = var.sqrt();
     Some((mean, (mean - sd).max(min), (mean + sd).min(max)))
 }

@@ -14,6 +14,7 @@
 use nalgebra::{Matrix3, SMatrix, SVector, Vector3};
 
 use crate::mujoco::{Data, MjError, MjResult, Model, ObjKind};
+use crate::push::workspace::{Sector, Workspace};
 use crate::push::Pusher;
 
 /// Number of arm joints (base yaw, shoulder, elbow, wrist pitch, wrist roll).
@@ -101,6 +102,20 @@ impl Default for Envelope {
     }
 }
 
+/// The object workspace inside the tip envelope (§5.4.1, "the object is never
+/// pushed out of the effective reach of the arm"): the object frame (fold
+/// line centre) stays `OBJECT_INSET_IN` m outside the inner radius, `OBJECT_INSET_OUT`
+/// m inside the outer radius and `OBJECT_INSET_AZ` rad inside the sector edges of
+/// the tip envelope. The polyflap reaches 0.1 m from its frame, so with the
+/// default envelope (r 0.18–0.48 m) every object face keeps some reachable
+/// push points: 0.22–0.44 m and ±0.8 rad. Heights: any resting pose (the
+/// inverted V lifts the frame ≈ 7 cm), z ∈ [−0.01, 0.15] m as for the finger.
+pub const OBJECT_INSET_IN: f64 = 0.04;
+/// See [`OBJECT_INSET_IN`] (m).
+pub const OBJECT_INSET_OUT: f64 = 0.04;
+/// See [`OBJECT_INSET_IN`] (rad).
+pub const OBJECT_INSET_AZ: f64 = 0.1;
+
 /// The Katana pusher: ids into one model, no simulation state of its own.
 #[derive(Debug, Clone)]
 pub struct Katana {
@@ -184,6 +199,20 @@ impl Katana {
     /// World position of the foot of the base (yaw) axis (m).
     pub fn base(&self) -> Vector3<f64> {
         self.base
+    }
+
+    /// The object workspace derived from [`Katana::envelope`] (see
+    /// [`OBJECT_INSET_IN`]): an annular sector about the base axis. Its `L`
+    /// (eq. 5.4) is ≈ 0.65 m with the default envelope.
+    pub fn workspace(&self) -> Workspace {
+        let e = &self.envelope;
+        let sector = Sector {
+            centre: self.base.xy(),
+            r_min: e.r_min + OBJECT_INSET_IN,
+            r_max: e.r_max - OBJECT_INSET_OUT,
+            half_angle: e.half_angle - OBJECT_INSET_AZ,
+        };
+        Workspace::sector(sector, -0.01, 0.15)
     }
 
     /// Lower and upper joint limits (rad).

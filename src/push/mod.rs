@@ -8,6 +8,8 @@
 //! * [`simulate`] — SIMULATE_ACTION (Alg. 4);
 //! * [`local`] — LOCAL_PUSH_PLANNER and SELECT_ACTION (Alg. 2–3);
 //! * [`rrt`] — BUILD_RRT (Alg. 1);
+//! * [`task`] — start/goal tasks: the Fig. 5.3 example and random ones (§5.4);
+//! * [`workspace`] — where object poses may lie, and `L` of eq. (5.4);
 //! * [`params`] — every tunable, with its default and source.
 
 pub mod actions;
@@ -18,6 +20,8 @@ pub mod pusher;
 pub mod rng;
 pub mod rrt;
 pub mod simulate;
+pub mod task;
+pub mod workspace;
 pub mod world;
 
 pub use actions::{sample_random_actions, Push};
@@ -27,4 +31,6 @@ pub use params::{PushParams, RrtParams, SettleParams};
 pub use pusher::Pusher;
 pub use rrt::{build_rrt, NodeRecord, Plan, PlanError, PlanStatus};
 pub use simulate::{simulate_action, SimOutcome, SimStatus};
-pub use world::{Aabb, Face, Finger, PushWorld, SurfacePoint, Workspace};
+pub use task::PushTask;
+pub use workspace::{Aabb, Sector, Workspace};
+pub use world::{Face, Finger, PushWorld, SurfacePoint};

@@ -15,7 +15,7 @@
 //! Choices the thesis leaves open:
 //! * RANDOM_STATE: with probability `goal_bias` the goal; otherwise a position
 //!   uniform over the workspace region's x–y (rejected until inside the
-//!   pusher's envelope) and an orientation drawn uniformly from the polyflap's
+//!   workspace, e.g. the Katana's sector) and an orientation drawn uniformly from the polyflap's
 //!   three stable resting classes — flange_a flat, flange_b flat, and the
 //!   inverted V resting on both flange edges — times a uniform yaw in [−π, π);
 //!   the height puts the lowest corner on the table.
@@ -134,8 +134,10 @@ impl Plan {
     }
 }
 
-/// Checks that a pose is finite, has a unit rotation and lies in the envelope.
-pub fn validate_pose(pusher: &dyn Pusher, x: &Isometry3<f64>) -> Result<(), String> {
+/// Checks that a pose is finite, has a unit rotation (|q| within 1e-6 of 1)
+/// and that its position lies in the world's workspace (for the finger: its
+/// envelope; for the Katana: the sector of [`Katana::workspace`](super::Katana::workspace)).
+pub fn validate_pose(world: &PushWorld, x: &Isometry3<f64>) -> Result<(), String> {
     let t = x.translation.vector;
     let q = x.rotation.quaternion();
     if !t.iter().chain(q.coords.iter()).all(|v| v.is_finite()) {
@@ -147,9 +149,9 @@ pub fn validate_pose(pusher: &dyn Pusher, x: &Isometry3<f64>) -> Result<(), Stri
             q.norm()
         ));
     }
-    if !pusher.in_envelope(&t) {
+    if !world.in_workspace(&t) {
         return Err(format!(
-            "position ({:.3}, {:.3}, {:.3}) m is outside the pusher's envelope",
+            "position ({:.3}, {:.3}, {:.3}) m is outside the workspace (the pusher's reach)",
             t.x, t.y, t.z
         ));
     }
@@ -190,7 +192,6 @@ pub fn resting_orientations() -> [UnitQuaternion<f64>; 3] {
 /// RANDOM_STATE(): a resting pose in the workspace (or `None` after `tries`).
 pub fn random_state<R: Rng>(
     world: &PushWorld,
-    pusher: &dyn Pusher,
     tries: usize,
     rng: &mut R,
 ) -> Option<Isometry3<f64>> {
@@ -204,7 +205,7 @@ pub fn random_state<R: Rng>(
             uniform(rng, r.min.y, r.max.y),
             world.rest_height(&q),
         );
-        if pusher.in_envelope(&p) {
+        if world.in_workspace(&p) {
             return Some(Isometry3::from_parts(Translation3::from(p), q));
         }
     }
@@ -222,8 +223,8 @@ pub fn build_rrt(
     params: &RrtParams,
     seed: u64,
 ) -> Result<Plan, PlanError> {
-    validate_pose(pusher, goal).map_err(PlanError::InvalidGoal)?;
-    validate_pose(pusher, start).map_err(PlanError::InvalidStart)?;
+    validate_pose(world, goal).map_err(PlanError::InvalidGoal)?;
+    validate_pose(world, start).map_err(PlanError::InvalidStart)?;
     let clock = Instant::now();
     let metric = world.metric();
     let mut rng = derive_rng(seed, &[0]);
@@ -263,7 +264,7 @@ pub fn build_rrt(
         let x_rand = if rng.gen_bool(params.goal_bias.clamp(0.0, 1.0)) {
             *goal
         } else {
-            match random_state(world, pusher, params.sample_tries, &mut rng) {
+            match random_state(world, params.sample_tries, &mut rng) {
                 Some(x) => x,
                 None => continue,
             }

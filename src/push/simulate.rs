@@ -34,8 +34,8 @@ pub enum SimStatus {
     Unsettled,
     /// The object left the table.
     Fell,
-    /// The settled pose lies outside the pusher's envelope (§5.4: never push
-    /// the object out of reach).
+    /// The settled pose lies outside the workspace (§5.4.1: never push the
+    /// object out of the arm's reach), so it cannot become a node.
     OutsideEnvelope,
     /// MuJoCo raised an error or warning during the push: the rollout is untrustworthy.
     Engine(MjError),
@@ -199,7 +199,7 @@ pub fn simulate_action(
                 SimStatus::Fell
             } else if !settled {
                 SimStatus::Unsettled
-            } else if !pusher.in_envelope(&pose.translation.vector) {
+            } else if !world.in_workspace(&pose.translation.vector) {
                 SimStatus::OutsideEnvelope
             } else if metric.rho(&x0, &pose) < params.min_effect {
                 SimStatus::NoEffect

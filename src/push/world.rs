@@ -4,7 +4,8 @@
 //! of `mjcf/push/finger_polyflap.xml` as a [`Pusher`].
 //!
 //! Scenes must name the object's free joint `polyflap_free`, its two box
-//! geoms `flange_a` and `flange_b`, and the table box `table`.
+//! geoms `flange_a` and `flange_b`, and the table `table` (a box, or a plane
+//! through the table top).
 
 use std::sync::Arc;
 
@@ -14,45 +15,10 @@ use rand::Rng;
 use crate::geometry::PoseMetric;
 use crate::mujoco::{Data, MjError, MjResult, Model, ObjKind};
 
+use super::katana::Katana;
 use super::params::SettleParams;
 use super::pusher::Pusher;
-
-/// An axis-aligned box in the world frame (m).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Aabb {
-    pub min: Vector3<f64>,
-    pub max: Vector3<f64>,
-}
-
-impl Aabb {
-    pub fn contains(&self, p: &Vector3<f64>) -> bool {
-        (0..3).all(|i| p[i] >= self.min[i] && p[i] <= self.max[i])
-    }
-
-    /// Length of the diagonal: the maximum pairwise distance of points inside (m).
-    pub fn diameter(&self) -> f64 {
-        (self.max - self.min).norm()
-    }
-}
-
-/// Where object poses may lie: the region the planner samples `x_rand` from and
-/// keeps RRT nodes in. `L` of eq. (5.4) is its diameter.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Workspace {
-    /// Allowed positions of the object frame (the polyflap's fold line centre).
-    pub region: Aabb,
-}
-
-impl Workspace {
-    /// `L` (m): maximum pairwise translational distance of the workspace.
-    pub fn l(&self) -> f64 {
-        self.region.diameter()
-    }
-
-    pub fn metric(&self) -> PoseMetric {
-        PoseMetric::new(self.l())
-    }
-}
+pub use super::workspace::{Aabb, Sector, Workspace};
 
 /// One of the 12 box faces of the polyflap (6 per flange).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -96,6 +62,8 @@ pub struct SurfacePoint {
     pub normal: Vector3<f64>,
 }
 
+/// `mjGEOM_PLANE` of MuJoCo's `mjtGeom`.
+const GEOM_PLANE: i32 = 0;
 /// Tolerance (m) for "a contact point lies on a face" and "a point is inside a box".
 const FACE_TOL: f64 = 1e-3;
 /// A contact is attributed to the face whose outward normal is within ~35° of it.
@@ -129,8 +97,13 @@ impl PushWorld {
         ];
         let table = model.id(ObjKind::Geom, "table")?;
         let data = Data::new(model.clone())?;
-        let table_top =
-            data.geom_pose(table)?.translation.vector.z + model.geom_size()[table * 3 + 2];
+        // A box table's top is half its height above its centre; a plane's is the plane.
+        let half_height = if model.geom_type()[table] == GEOM_PLANE {
+            0.0
+        } else {
+            model.geom_size()[table * 3 + 2]
+        };
+        let table_top = data.geom_pose(table)?.translation.vector.z + half_height;
         if workspace.l().is_nan() || workspace.l() <= 0.0 {
             return Err(MjError::InvalidArgument(
                 "workspace region must have a positive extent".into(),
@@ -145,6 +118,27 @@ impl PushWorld {
             table_top,
             workspace,
         })
+    }
+
+    /// The slide-finger world of `finger_polyflap.xml`: the finger and a
+    /// workspace equal to its envelope.
+    pub fn finger(model: Arc<Model>) -> MjResult<(PushWorld, Finger)> {
+        let finger = Finger::new(&model)?;
+        let world = PushWorld::new(model, finger.workspace())?;
+        Ok((world, finger))
+    }
+
+    /// The Katana world of `katana_polyflap.xml` (thesis §5.4.1): the arm and
+    /// the object workspace derived from its envelope ([`Katana::workspace`]).
+    pub fn katana(model: Arc<Model>) -> MjResult<(PushWorld, Katana)> {
+        let arm = Katana::new(&model)?;
+        let world = PushWorld::new(model, arm.workspace())?;
+        Ok((world, arm))
+    }
+
+    /// Whether an object position (object frame, m) is in the workspace.
+    pub fn in_workspace(&self, p: &Vector3<f64>) -> bool {
+        self.workspace.contains(p)
     }
 
     /// The pose metric ρ of this workspace (eq. 5.4).
@@ -398,9 +392,7 @@ impl Finger {
 
     /// The workspace matching this finger: object positions inside the envelope.
     pub fn workspace(&self) -> Workspace {
-        Workspace {
-            region: self.envelope,
-        }
+        Workspace::boxed(self.envelope)
     }
 
     fn tip_of(&self, q: &[f64]) -> Vector3<f64> {
