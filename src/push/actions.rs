@@ -18,7 +18,9 @@
 //! * the tip centre follows the line; lines that would drive the tip into the
 //!   table are not candidates;
 //! * the approach is the pusher's own collision-free check
-//!   ([`Pusher::approach_is_free`]); the joint-space push is the pusher's
+//!   ([`Pusher::approach_is_free`]) run on a scratch `Data` restored from the
+//!   node's full state, so the object (and table) are where the push will
+//!   meet them; only the pusher's joints are moved; the joint-space push is the pusher's
 //!   `line_trajectory`, so pushes that leave the reach anywhere are dropped.
 
 use nalgebra::Vector3;

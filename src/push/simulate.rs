@@ -13,6 +13,17 @@
 //! time so the tip moves at `push_speed`. After the best Δt checkpoint the
 //! state there is restored, the tip backs off `withdraw` metres along the line
 //! at push speed, the pusher is parked at home and the object settles.
+//!
+//! Withdrawal, and why it is the same for the finger and the Katana arm: the
+//! backing-off is simulated (commanded joints through IK waypoints, so an
+//! object leaning on the finger follows it as it would on the real arm), and
+//! it retraces the path the tip came along, which was free of the object.
+//! The return home is then a kinematic placement (`Pusher::place`), not a
+//! simulated motion: on the robot it is a collision-free retreat planned by
+//! the PRM of §5.3.2 from a tip already outside the contact region, and the
+//! object settles with the pusher out of the way (home is ≥ 0.25 m above the
+//! table for both pushers; nothing touches it there). The next push's
+//! approach is checked from home ([`Pusher::approach_is_free`]).
 
 use nalgebra::{Isometry3, Vector3};
 
