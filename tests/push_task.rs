@@ -79,11 +79,18 @@ fn random_tasks_are_valid_far_apart_and_reproducible() {
             let q = x.rotation.quaternion();
             assert!((q.norm() - 1.0).abs() < 1e-9);
             assert!(world.in_workspace(&x.translation.vector));
+            // A flat resting class: flange_a (object z up) or flange_b (object x up) down.
+            let up = x.rotation.inverse() * Vector3::z();
+            assert!(up.z > 0.99 || up.x > 0.99, "seed {seed}: {x:?} not flat");
         }
         assert_eq!(PushTask::random(&world, &arm, seed).unwrap(), task);
         assert!(!seen.contains(&task), "seed {seed} repeats a task");
         seen.push(task);
     }
+    // All three classes: still valid and reproducible.
+    let any = PushTask::random_any(&world, &arm, 2).unwrap();
+    any.validate(&world).unwrap();
+    assert_eq!(PushTask::random_any(&world, &arm, 2).unwrap(), any);
 }
 
 #[test]
