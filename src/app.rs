@@ -23,6 +23,7 @@ pub fn run(cli: Cli) -> Result<()> {
 /// The robot a CLI name stands for.
 pub fn robot(r: RobotName) -> Robot {
     match r {
+        RobotName::Katana => Robot::Katana,
         RobotName::Finger => Robot::Finger,
     }
 }

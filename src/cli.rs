@@ -45,6 +45,8 @@ pub struct MergeArgs {
 /// Which robot pushes the polyflap.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum RobotName {
+    /// The five-axis Katana-like arm with a single finger (mjcf/push/katana_polyflap.xml).
+    Katana,
     /// The Cartesian slide-joint fingertip (mjcf/push/finger_polyflap.xml).
     Finger,
 }
@@ -66,11 +68,14 @@ pub struct PushArgs {
     /// The naive RRT baseline (one push per extension, ζ2 = 1).
     #[arg(long)]
     pub naive: bool,
+    /// The thesis's Fig. 5.3 task: goal 28 cm and 90° from the start, a tip-over on the way.
+    #[arg(long, conflicts_with_all = ["start", "goal"])]
+    pub thesis_example: bool,
     /// Relative change of the executing world's object friction and mass (0.1 = +10 %).
     #[arg(long, default_value_t = 0.1, allow_hyphen_values = true, value_parser = perturbation)]
     pub perturb: f64,
     /// Robot.
-    #[arg(long, value_enum, default_value_t = RobotName::Finger)]
+    #[arg(long, value_enum, default_value_t = RobotName::Katana)]
     pub robot: RobotName,
     /// ζ1: node limit of the RRT (thesis: 2000).
     #[arg(long, default_value_t = 2000, value_parser = clap::value_parser!(u32).range(2..))]
@@ -145,7 +150,7 @@ pub struct BenchArgs {
     #[arg(long, value_parser = clap::value_parser!(u32).range(1..))]
     pub trials: Option<u32>,
     /// Robot for the push suite.
-    #[arg(long, value_enum, default_value_t = RobotName::Finger)]
+    #[arg(long, value_enum, default_value_t = RobotName::Katana)]
     pub robot: RobotName,
     /// Push suite: relative change of the executing world's object friction and mass.
     #[arg(long, default_value_t = 0.1, allow_hyphen_values = true, value_parser = perturbation)]

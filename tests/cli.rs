@@ -176,7 +176,7 @@ fn bench_physics_writes_csv_and_png() {
 fn push_rejects_bad_goals_before_planning() {
     let dir = tempfile::tempdir().unwrap();
     for (goal, needle) in [
-        ("5,5,0", "envelope"),
+        ("5,5,0", "outside the workspace"),
         ("nan,0,0", "finite"),
         ("0.1,0", "x,y,yaw"),
         ("0.1,0.0,0,q", "resting class"),

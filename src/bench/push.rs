@@ -244,7 +244,7 @@ pub fn run(ctx: &Context, opts: &PushOptions) -> Result<()> {
     )?;
     // The same T tasks for every configuration.
     let tasks: Vec<Task> = (0..opts.size.trials)
-        .map(|t| Task::random(&setup, derive_seed(ctx.seed, &[10, t as u64])))
+        .map(|t| setup.random_task(derive_seed(ctx.seed, &[10, t as u64])))
         .collect::<Result<_>>()?;
     let clock = std::time::Instant::now();
     let mut job = 0;

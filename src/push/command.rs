@@ -21,7 +21,11 @@ use super::RrtParams;
 pub fn run(a: PushArgs) -> Result<()> {
     let mjcf = scenes::mjcf_dir(&a.mjcf)?;
     let setup = Setup::load(crate::app::robot(a.robot), &mjcf)?;
-    let random = Task::random(&setup, a.seed)?;
+    let random = if a.thesis_example {
+        setup.thesis_task()?
+    } else {
+        setup.random_task(a.seed)?
+    };
     let start = match &a.start {
         Some(s) => parse_pose(s, &setup.world).context("--start")?,
         None => random.start,
@@ -31,8 +35,8 @@ pub fn run(a: PushArgs) -> Result<()> {
         None => random.goal,
     };
     // Bad goals are refused before any planning starts.
-    validate_pose(setup.pusher.as_ref(), &goal).map_err(|e| anyhow::anyhow!("--goal: {e}"))?;
-    validate_pose(setup.pusher.as_ref(), &start).map_err(|e| anyhow::anyhow!("--start: {e}"))?;
+    validate_pose(&setup.world, &goal).map_err(|e| anyhow::anyhow!("--goal: {e}"))?;
+    validate_pose(&setup.world, &start).map_err(|e| anyhow::anyhow!("--start: {e}"))?;
     let mut config = if a.naive {
         Config::nrrt()
     } else {

@@ -8,19 +8,20 @@ use std::sync::Arc;
 use anyhow::{bail, Context as _, Result};
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 
-use crate::geometry::{rot_angle, trans_distance};
 use crate::mujoco::Model;
 
 use super::execute::{perturbed_world, plan_and_execute, ExecParams, ExecReport, Perturbation};
 use super::params::{PushParams, RrtParams};
 use super::pusher::Pusher;
-use super::rng::derive_rng;
-use super::rrt::{random_state, resting_orientations, NodeRecord, PlanError};
-use super::world::{Finger, PushWorld};
+use super::rrt::{resting_orientations, NodeRecord, PlanError};
+use super::task::PushTask;
+use super::world::PushWorld;
 
 /// Which robot pushes.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Robot {
+    /// The five-axis Katana-like arm of `mjcf/push/katana_polyflap.xml` (the thesis's robot).
+    Katana,
     /// The Cartesian slide-joint fingertip of `mjcf/push/finger_polyflap.xml`.
     Finger,
 }
@@ -28,6 +29,7 @@ pub enum Robot {
 impl Robot {
     pub fn name(self) -> &'static str {
         match self {
+            Robot::Katana => "katana",
             Robot::Finger => "finger",
         }
     }
@@ -35,6 +37,7 @@ impl Robot {
     /// The scene file under the `mjcf/` directory.
     pub fn scene(self) -> &'static str {
         match self {
+            Robot::Katana => "push/katana_polyflap.xml",
             Robot::Finger => "push/finger_polyflap.xml",
         }
     }
@@ -51,9 +54,13 @@ impl Setup {
     pub fn load(robot: Robot, mjcf: &Path) -> Result<Setup> {
         let model = Arc::new(Model::from_file(mjcf.join(robot.scene()))?);
         let (world, pusher): (PushWorld, Box<dyn Pusher>) = match robot {
+            Robot::Katana => {
+                let (w, k) = PushWorld::katana(model)?;
+                (w, Box::new(k))
+            }
             Robot::Finger => {
-                let f = Finger::new(&model)?;
-                (PushWorld::new(model, f.workspace())?, Box::new(f))
+                let (w, f) = PushWorld::finger(model)?;
+                (w, Box::new(f))
             }
         };
         Ok(Setup {
@@ -61,6 +68,16 @@ impl Setup {
             world,
             pusher,
         })
+    }
+
+    /// A random task from `seed` ([`PushTask::random`]).
+    pub fn random_task(&self, seed: u64) -> Result<Task> {
+        Ok(PushTask::random(&self.world, self.pusher.as_ref(), seed)?)
+    }
+
+    /// The thesis's Fig. 5.3 task ([`PushTask::thesis_example`]).
+    pub fn thesis_task(&self) -> Result<Task> {
+        Ok(PushTask::thesis_example(&self.world, self.pusher.as_ref())?)
     }
 }
 
@@ -103,39 +120,8 @@ impl Config {
     }
 }
 
-/// Start and goal object poses.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Task {
-    pub start: Isometry3<f64>,
-    pub goal: Isometry3<f64>,
-}
-
-/// Minimum separation of a random task: the goal is at least this far
-/// (m) or this many degrees from the start, so no trial is trivially solved.
-pub const RANDOM_TASK_MIN_TRANS: f64 = 0.10;
-pub const RANDOM_TASK_MIN_ROT_DEG: f64 = 45.0;
-
-impl Task {
-    /// A random task from `seed`: start and goal drawn by RANDOM_STATE (a
-    /// resting class × uniform yaw, position uniform in the envelope), redrawn
-    /// until they are ≥ 10 cm or ≥ 45° apart.
-    pub fn random(setup: &Setup, seed: u64) -> Result<Task> {
-        let mut rng = derive_rng(seed, &[77]);
-        for _ in 0..1000 {
-            let s = random_state(&setup.world, setup.pusher.as_ref(), 1000, &mut rng);
-            let g = random_state(&setup.world, setup.pusher.as_ref(), 1000, &mut rng);
-            if let (Some(start), Some(goal)) = (s, g) {
-                if trans_distance(&start, &goal) >= RANDOM_TASK_MIN_TRANS
-                    || rot_angle(&start.rotation, &goal.rotation).to_degrees()
-                        >= RANDOM_TASK_MIN_ROT_DEG
-                {
-                    return Ok(Task { start, goal });
-                }
-            }
-        }
-        bail!("could not draw a random task inside the envelope")
-    }
-}
+/// Start and goal object poses (see [`PushTask`]).
+pub type Task = PushTask;
 
 /// Parses a pose "x,y,yaw_deg[,rest]" (m, m, degrees; rest ∈ a|b|v: flange_a
 /// flat, flange_b flat, inverted V) into a resting pose on the table.
