@@ -125,9 +125,8 @@ impl OmplExperiment {
             let _ = writeln!(s, "{} runs", p.runs.len());
             for run in &p.runs {
                 for (i, (_, t)) in p.properties.iter().enumerate() {
-                    match run.get(i).copied().flatten() {
-                        Some(v) => s.push_str(&num(v, *t)),
-                        None => {}
+                    if let Some(v) = run.get(i).copied().flatten() {
+                        s.push_str(&num(v, *t));
                     }
                     s.push_str("; ");
                 }

@@ -305,7 +305,8 @@ pub fn ompl_experiment(
     total: f64,
 ) -> OmplExperiment {
     use OmplType::*;
-    let props: Vec<(&str, OmplType, fn(&PushRunRow) -> f64)> = vec![
+    type Column = (&'static str, OmplType, fn(&PushRunRow) -> f64);
+    let props: Vec<Column> = vec![
         ("time", Real, |r| r.planning_time_s),
         ("solved", Boolean, |r| r.success as u8 as f64),
         ("approximate solution", Boolean, |r| {
