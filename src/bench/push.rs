@@ -88,10 +88,10 @@ pub struct SweepSize {
 }
 
 impl SweepSize {
-    /// `--quick`: one trial per configuration, 25 RRT iterations (a smoke test).
+    /// `--quick`: one trial per configuration, 6 RRT iterations per plan (a smoke test).
     pub const QUICK: SweepSize = SweepSize {
         trials: 1,
-        max_iterations: 25,
+        max_iterations: 6,
     };
     /// Default: 2 trials per configuration, ≤ 300 RRT iterations per plan (minutes).
     pub const DEFAULT: SweepSize = SweepSize {

@@ -1,0 +1,159 @@
+//! The push suite as a sweep: shards merge into the single-machine result,
+//! `--resume` completes a partial run without duplicates, and the CSVs do not
+//! depend on the thread count (issue 3 item 9, issue 7 items 6–8).
+
+use std::path::Path;
+
+use assert_cmd::Command;
+
+/// Runs `spamplan bench --suite push --quick --robot finger --trials 1` with extra args.
+fn bench(out: &Path, extra: &[&str]) {
+    let mut c = Command::cargo_bin("spamplan").unwrap();
+    let o = c
+        .args([
+            "bench", "--suite", "push", "--quick", "--robot", "finger", "--trials", "1", "--seed",
+            "3", "--out",
+        ])
+        .arg(out)
+        .args(extra)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+}
+
+/// push_runs.csv without its timing columns (planning_time_s, steps_per_s).
+fn runs_without_timing(dir: &Path) -> Vec<String> {
+    let text = std::fs::read_to_string(dir.join("push_runs.csv")).unwrap();
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let skip: Vec<usize> = ["planning_time_s", "steps_per_s"]
+        .iter()
+        .map(|c| header.iter().position(|h| h == c).unwrap())
+        .collect();
+    lines
+        .map(|l| {
+            l.split(',')
+                .enumerate()
+                .filter(|(i, _)| !skip.contains(i))
+                .map(|(_, v)| v)
+                .collect::<Vec<_>>()
+                .join(",")
+        })
+        .collect()
+}
+
+fn node_keys(dir: &Path) -> Vec<String> {
+    let text = std::fs::read_to_string(dir.join("push_nodes.csv")).unwrap();
+    // config … rho: the 11 columns before the timing column elapsed_s
+    text.lines()
+        .map(|l| l.split(',').take(11).collect::<Vec<_>>().join(","))
+        .collect()
+}
+
+#[test]
+fn shards_merge_and_resume_reproduce_the_single_run() {
+    let tmp = tempfile::tempdir().unwrap();
+    let single = tmp.path().join("single");
+    bench(
+        &single,
+        &[
+            "--threads",
+            "1",
+            "--ompl-log",
+            tmp.path().join("push.log").to_str().unwrap(),
+        ],
+    );
+    let runs = runs_without_timing(&single);
+    assert_eq!(runs.len(), 4, "4 configurations × 1 trial");
+    for png in ["push_fig5_1.png", "push_fig5_2.png"] {
+        assert!(single.join(png).exists(), "{png}");
+    }
+    let log = std::fs::read_to_string(tmp.path().join("push.log")).unwrap();
+    assert!(
+        log.contains("4 planners") && log.contains("push_N=8") && log.contains("time REAL"),
+        "{log}"
+    );
+
+    // Two threads: identical results.
+    let two = tmp.path().join("two");
+    bench(&two, &["--threads", "2"]);
+    assert_eq!(runs_without_timing(&two), runs);
+    assert_eq!(node_keys(&two), node_keys(&single));
+
+    // Shards + merge = the single run.
+    let (s0, s1, merged) = (
+        tmp.path().join("s0"),
+        tmp.path().join("s1"),
+        tmp.path().join("merged"),
+    );
+    bench(&s0, &["--shard", "0/2"]);
+    bench(&s1, &["--shard", "1/2"]);
+    assert_eq!(
+        runs_without_timing(&s0).len() + runs_without_timing(&s1).len(),
+        4
+    );
+    let o = Command::cargo_bin("spamplan")
+        .unwrap()
+        .args([
+            "merge",
+            s0.to_str().unwrap(),
+            s1.to_str().unwrap(),
+            "--out",
+            merged.to_str().unwrap(),
+        ])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert_eq!(runs_without_timing(&merged), runs);
+    assert_eq!(node_keys(&merged), node_keys(&single));
+
+    // Resume a partial run (shard 0's output, plus a cut-off last line) to completion.
+    let resumed = tmp.path().join("resumed");
+    std::fs::create_dir_all(&resumed).unwrap();
+    for f in ["push_runs.csv", "push_nodes.csv"] {
+        std::fs::copy(s0.join(f), resumed.join(f)).unwrap();
+    }
+    let mut runs_csv = std::fs::read_to_string(resumed.join("push_runs.csv")).unwrap();
+    runs_csv.push_str("N=8,0,12"); // an interrupted write
+    std::fs::write(resumed.join("push_runs.csv"), runs_csv).unwrap();
+    bench(&resumed, &["--resume"]);
+    let mut got = runs_without_timing(&resumed);
+    let mut want = runs.clone();
+    got.sort();
+    want.sort();
+    assert_eq!(
+        got, want,
+        "resume completes the sweep with no repeats or duplicates"
+    );
+
+    // `plot` redraws from the CSVs alone.
+    std::fs::remove_file(merged.join("push_fig5_1.png")).unwrap();
+    let o = Command::cargo_bin("spamplan")
+        .unwrap()
+        .args(["plot", merged.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(merged.join("push_fig5_1.png").exists());
+}
+
+#[test]
+fn bad_sweep_arguments_are_one_line_errors() {
+    let tmp = tempfile::tempdir().unwrap();
+    for args in [
+        vec!["bench", "--shard", "2/2"],
+        vec!["bench", "--shard", "x"],
+        vec!["merge", "/no/such/dir"],
+        vec!["plot", "/no/such/dir"],
+    ] {
+        let o = Command::cargo_bin("spamplan")
+            .unwrap()
+            .current_dir(tmp.path())
+            .args(&args)
+            .output()
+            .unwrap();
+        assert!(!o.status.success(), "{args:?}");
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(err.trim_end().lines().count(), 1, "{args:?}: {err}");
+    }
+}
