@@ -20,6 +20,30 @@ pub enum Command {
     Bench(BenchArgs),
     /// Plan and execute one push trial (thesis Ch. 5) and draw its solution.
     Push(PushArgs),
+    /// Perceive an object, plan one reach-to-grasp trajectory (thesis Ch. 6-7) and draw it.
+    Plan(PlanArgs),
+}
+
+#[derive(Debug, clap::Args)]
+pub struct PlanArgs {
+    /// Object name under mjcf/objects (jug, coke_bottle, stapler, spray_bottle) or a path to NAME.xml.
+    #[arg(long, default_value = "jug")]
+    pub object: String,
+    /// Random query views merged into the query cloud (thesis: 1, 3, 5 or 7).
+    #[arg(long, default_value_t = 3, value_parser = clap::value_parser!(u32).range(1..=7))]
+    pub views: u32,
+    /// Seed of the placement, perception and planner.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Use the information-gain cost (IR3ne, eq. 6.6) instead of the plain one (eq. 6.5).
+    #[arg(long)]
+    pub ig: bool,
+    /// Directory for plan_OBJECT_SEED.png.
+    #[arg(long, default_value = "results")]
+    pub out: PathBuf,
+    /// Directory holding the MJCF scenes.
+    #[arg(long, default_value = "mjcf")]
+    pub mjcf: PathBuf,
 }
 
 /// Which robot pushes the polyflap.

@@ -374,6 +374,10 @@ pub struct MujocoRobot {
     geoms: Vec<usize>,
     is_robot_geom: Vec<bool>,
     ignored: Vec<bool>,
+    /// (qpos address of a follower joint, configuration index of its leader):
+    /// joints coupled 1:1 by an equality constraint, which acts only in the
+    /// dynamics, so planning copies the leader's value (e.g. distal = middle).
+    coupled: Vec<(usize, usize)>,
 }
 
 impl MujocoRobot {
@@ -428,7 +432,28 @@ impl MujocoRobot {
             geoms,
             is_robot_geom,
             ignored,
+            coupled: Vec::new(),
         })
+    }
+
+    /// Joint `follower` (not a planning joint) takes the value of planning
+    /// coordinate `leader` whenever a configuration is written.
+    pub fn couple(&mut self, follower: usize, leader: usize) -> MjResult<()> {
+        let m = self.data.model().clone();
+        if follower >= m.njnt() || leader >= self.qpos_adr.len() {
+            return Err(crate::mujoco::MjError::InvalidArgument(format!(
+                "coupling joint {follower} to coordinate {leader}: out of range"
+            )));
+        }
+        self.coupled
+            .push((m.jnt_qposadr()[follower] as usize, leader));
+        Ok(())
+    }
+
+    /// The scratch state, e.g. to park non-planning bodies somewhere harmless
+    /// (configurations only ever overwrite the planning and coupled joints).
+    pub fn data_mut(&mut self) -> &mut Data {
+        &mut self.data
     }
 
     /// Geoms (e.g. the ground-truth object in simulation) whose contacts with
@@ -467,6 +492,9 @@ impl MujocoRobot {
         for (&a, &v) in self.qpos_adr.iter().zip(q) {
             qpos[a] = v;
         }
+        for &(a, l) in &self.coupled {
+            qpos[a] = q[l];
+        }
         Ok(())
     }
 
@@ -493,12 +521,13 @@ impl MujocoRobot {
         self.data.site_pose(site)
     }
 
-    /// MuJoCo's table and self-collision check at `q`: `mj_forward`, then any
+    /// MuJoCo's table and self-collision check at `q`: `mj_kinematics` +
+    /// `mj_collision` (no constraint solve), then any
     /// penetrating contact (dist < 0) that involves a robot geom and no
     /// ignored geom. MuJoCo itself has already dropped parent–child and
     /// `<exclude>` pairs. Errors count as collisions.
     pub fn mujoco_collides(&mut self, q: &[f64]) -> bool {
-        if self.write(q).is_err() || self.data.forward().is_err() {
+        if self.write(q).is_err() || self.data.collision().is_err() {
             let _ = self.data.reset();
             return true;
         }

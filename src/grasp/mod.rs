@@ -11,6 +11,10 @@
 //!   joint/torque/fingertip helpers).
 //! * [`ik`]: damped least-squares inverse kinematics of the arm for a wrist pose
 //!   (the thesis's `x̂_goal`, Sec. 6.4.1).
+//! * [`robot`]: [`robot::GraspRobot`], the 21 planning joints, FK, validity.
+//! * [`planner`]: [`planner::plan_reach_to_grasp`], x̂_goal by IK + the PRM.
+//! * [`plan_command`]: `spamplan plan` (belief, plan, PNG).
+//! * [`verify`]: dense check of a trajectory against the real object in MuJoCo.
 
 //!
 //! Planning: point-cloud
@@ -42,7 +46,11 @@ pub mod hypotheses;
 pub mod ik;
 pub mod object;
 pub mod observation;
+pub mod plan_command;
+pub mod planner;
 pub mod prm;
+pub mod robot;
+pub mod verify;
 pub mod shapes;
 pub mod world;
 

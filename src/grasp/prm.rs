@@ -73,6 +73,10 @@ pub struct PrmParams {
     pub path_spread: f64,
     /// Shortcut attempts of the smoother.
     pub smoothing_iterations: usize,
+    /// Fraction of level-1 samples drawn around the goal (Gaussian, σ =
+    /// `path_spread` of each range) instead of uniformly: the grasp sits in a
+    /// narrow region next to the object that uniform samples rarely reach.
+    pub goal_bias: f64,
     pub seed: u64,
 }
 
@@ -86,6 +90,7 @@ impl Default for PrmParams {
             edge_resolution: 0.0025,
             path_spread: 0.05,
             smoothing_iterations: 200,
+            goal_bias: 0.0,
             seed: 0,
         }
     }
@@ -383,6 +388,13 @@ impl<V: ValidityChecker, K: RobotFeatures> Planner<'_, V, K> {
         }
     }
 
+    /// `c` + N(0, (path_spread · range)²), clamped to the range.
+    fn sample_near(&self, rng: &mut ChaCha8Rng, j: usize, c: f64) -> f64 {
+        let (lo, hi) = self.ranges[j];
+        let z: f64 = StandardNormal.sample(rng);
+        (c + z * self.params.path_spread * (hi - lo)).clamp(lo, hi)
+    }
+
     fn solve(
         &mut self,
         start: &[f64],
@@ -409,7 +421,12 @@ impl<V: ValidityChecker, K: RobotFeatures> Planner<'_, V, K> {
         };
         for _ in 0..self.params.arm_samples {
             self.stats.samples += 1;
-            let mut q: Vec<f64> = (0..n_arm).map(|j| self.sample_uniform(rng, j)).collect();
+            let near_goal = self.params.goal_bias > 0.0 && rng.gen_bool(self.params.goal_bias.min(1.0));
+            let mut q: Vec<f64> = if near_goal {
+                (0..n_arm).map(|j| self.sample_near(rng, j, goal[j])).collect()
+            } else {
+                (0..n_arm).map(|j| self.sample_uniform(rng, j)).collect()
+            };
             let da = self.qdist(&q, start, n_arm);
             let db = self.qdist(&q, goal, n_arm);
             let t = if da + db > 0.0 { da / (da + db) } else { 0.0 };

@@ -285,6 +285,18 @@ impl Data {
         })
     }
 
+    /// `mj_kinematics` + `mj_collision`: poses and the contact list only, no
+    /// constraint solve — what a collision query needs, several times cheaper
+    /// than `forward` (which also runs the solver on the contacts).
+    pub fn collision(&mut self) -> MjResult<()> {
+        // SAFETY: m and d are valid and belong together; mj_collision reads the
+        // geom poses mj_kinematics has just written.
+        self.call("mj_collision", |m, d| unsafe {
+            ffi::mj_kinematics(m, d);
+            ffi::mj_collision(m, d);
+        })
+    }
+
     /// `mj_resetData` + `mj_forward`: back to the model's reference state; clears poisoning.
     pub fn reset(&mut self) -> MjResult<()> {
         let (m, d) = (self.model.as_ptr(), self.ptr.as_ptr());

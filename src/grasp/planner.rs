@@ -1,0 +1,321 @@
+//! [`plan_reach_to_grasp`]: one reach-to-grasp trajectory of the 21-DoF robot
+//! for the target grasp at the estimate p¹ (§6.3–6.4, §7.3.5).
+//!
+//! ```text
+//! x_root  = arm home (ARM_HOME), hand at the pre-grasp opening
+//! x̂_goal  = IK(p¹ · wrist_grasp) ⊕ grasp hand joints            (§6.4.1)
+//! x_pre   = IK(p¹ · wrist_pregrasp) ⊕ pre-grasp hand           (the approach start)
+//! x_open  = x̂_goal's arm ⊕ pre-grasp hand                     (at the grasp, open)
+//! x_touch = x̂_goal's arm, hand closed from pre-grasp towards the grasp as far
+//!           as every intermediate hand is free of the cloud (at p¹)
+//! trajectory = PRM(x_root → x_pre) → x_open → x_touch → x̂_goal
+//! ```
+//!
+//! The hierarchical PRM of [`super::prm`] plans the free-space part to the
+//! pre-grasp (the grasp file's hint: the approach goes pregrasp → grasp) with
+//! the safety radius ρ; the approach x_pre → x_open → x_touch is straight
+//! joint-space segment, a guarded move checked densely at the terminal
+//! radius ρ_term (default 0: no cloud point inside any link polyhedron),
+//! because the target grasp puts the open fingers 2–4 mm off the surface,
+//! inside ρ = 5 mm; x_touch is also chosen under ρ_term. The last segment
+//! closes the fingers onto the object. That closing segment is the
+//! only place where contact is expected: the target grasp has the fingers
+//! just past first contact, so x̂_goal itself is "in collision" with the cloud
+//! by design and cannot be a PRM node. Collision rule used everywhere (and by
+//! the acceptance checks): **no robot–object or robot–table contact anywhere
+//! before x_touch; between x_touch and x̂_goal only finger links (proximal,
+//! middle, distal) may touch the object.**
+//!
+//! Σ(1−J) is reported over the whole trajectory, densified at the PRM's edge
+//! resolution, so plain and IG plans are compared on the same measure.
+//! Nothing here panics: failures are [`PlanStatus`] values.
+
+use std::sync::Arc;
+use std::time::Instant;
+
+use nalgebra::Isometry3;
+
+use super::collision::{CloudTree, CollisionParams};
+use super::cost::{Cost, CostKind, CostParams};
+use super::hypotheses::Hypotheses;
+use super::ik::{solve_multi, IkOptions};
+use super::object::ObjectSpec;
+use super::observation::{ObservationModel, ObservationParams};
+use super::prm::{densify, plan, PlanStatus, PrmParams, RobotFeatures, ValidityChecker};
+use super::robot::{config, GraspRobot};
+use super::world::GraspWorld;
+use super::{ARM_HOME, ARM_READY, NUM_ARM, NUM_HAND};
+
+/// Every tunable of one reach-to-grasp plan.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PlannerParams {
+    /// The cost's weights; `kind` is overridden by the `kind` argument.
+    pub cost: CostParams,
+    /// PRM sizes (defaults: n_arm = 6, 600 + 400 samples, the thesis's ~1,000);
+    /// `seed` is overridden by the `seed` argument.
+    pub prm: PrmParams,
+    pub collision: CollisionParams,
+    pub observation: ObservationParams,
+    pub ik: IkOptions,
+    /// Steps of the search for x_touch along pre-grasp → grasp hand joints.
+    pub touch_steps: usize,
+    /// ρ_term (m) of the guarded approach x_pre → x_touch (see module doc).
+    /// Default −2 mm: a point may enter a link's circumscribed prism by 2 mm,
+    /// less than the prism's own overshoot of a fingertip capsule (flat caps:
+    /// up to (√2 − 1)·9 mm ≈ 3.7 mm) and about the depth noise (σ = 2 mm).
+    pub terminal_safety_radius: f64,
+}
+
+impl Default for PlannerParams {
+    fn default() -> Self {
+        PlannerParams {
+            cost: CostParams::default(),
+            prm: PrmParams {
+                n_arm: NUM_ARM,
+                goal_bias: 0.2,
+                ..PrmParams::default()
+            },
+            collision: CollisionParams::default(),
+            observation: ObservationParams::default(),
+            ik: IkOptions::default(),
+            touch_steps: 20,
+            terminal_safety_radius: -0.002,
+        }
+    }
+}
+
+/// What one plan cost and produced.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct PlanResultStats {
+    /// Configurations sampled by the PRM (both levels).
+    pub samples: usize,
+    /// Candidate roadmap edges.
+    pub edges: usize,
+    /// Validity checks (MuJoCo table + cloud), including goal preparation.
+    pub collision_checks: usize,
+    /// Wall-clock time of the whole call (s), IK included.
+    pub time: f64,
+    /// Σ‖Δq‖ over the trajectory (rad).
+    pub path_length: f64,
+    /// Σ(1 − J) over the densified trajectory (0 with one hypothesis).
+    pub information: f64,
+}
+
+/// The outcome of [`plan_reach_to_grasp`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct PlanResult {
+    /// Exact, Approximate, NoPath, InvalidGoal (IK failed or the grasp wrist
+    /// pose collides), InvalidStart.
+    pub status: PlanStatus,
+    /// Waypoints (21 values each, [`super::robot::PLANNING_JOINTS`] order);
+    /// straight joint-space segments between them. Empty unless Exact or
+    /// Approximate.
+    pub trajectory: Vec<Vec<f64>>,
+    /// Index of x_touch in `trajectory` (the closing segment follows it).
+    pub touch_index: Option<usize>,
+    /// x̂_goal (if IK succeeded).
+    pub goal: Option<Vec<f64>>,
+    pub stats: PlanResultStats,
+}
+
+/// x_root: arm at home, hand at the pre-grasp opening.
+pub fn start_config(object: &ObjectSpec) -> Vec<f64> {
+    config(&ARM_HOME, &object.grasp.pregrasp.joints.to_array())
+}
+
+/// Arm IK (rad) for a wrist pose (world); `None` if unreachable.
+pub fn arm_ik(
+    world: &GraspWorld,
+    wrist: &Isometry3<f64>,
+    seed: &[f64; NUM_ARM],
+    opt: &IkOptions,
+) -> Option<[f64; NUM_ARM]> {
+    let data = world.new_data().ok()?;
+    solve_multi(world, &data, wrist, seed, opt).ok()
+}
+
+/// x̂_goal for the grasp of `object` at pose `p` (world): IK of
+/// `p · wrist_grasp` ⊕ the grasp's hand joints. `None` if unreachable.
+pub fn goal_config(
+    world: &GraspWorld,
+    object: &ObjectSpec,
+    p: &Isometry3<f64>,
+    opt: &IkOptions,
+) -> Option<Vec<f64>> {
+    let arm = arm_ik(world, &(p * object.grasp.wrist_pose()), &ARM_READY, opt)?;
+    Some(config(&arm, &object.grasp.grasp.joints.to_array()))
+}
+
+fn failed(status: PlanStatus, goal: Option<Vec<f64>>, t0: Instant, checks: usize) -> PlanResult {
+    PlanResult {
+        status,
+        trajectory: Vec::new(),
+        touch_index: None,
+        goal,
+        stats: PlanResultStats {
+            collision_checks: checks,
+            time: t0.elapsed().as_secs_f64(),
+            ..Default::default()
+        },
+    }
+}
+
+/// Straight segment a → b free at `resolution` of every range (end points included)?
+fn segment_free<V: ValidityChecker>(
+    v: &mut V,
+    a: &[f64],
+    b: &[f64],
+    ranges: &[(f64, f64)],
+    resolution: f64,
+) -> bool {
+    densify(&[a.to_vec(), b.to_vec()], ranges, resolution)
+        .iter()
+        .all(|q| v.valid(q))
+}
+
+/// Plans a reach-to-grasp trajectory for `object` in `world` (see the module
+/// doc). `cloud`: the object model cloud in the object frame, with normals
+/// (for J); `hyps`: the planning hypotheses, `hyps.poses[0]` = p¹ (collision,
+/// goal); `kind`: plain (eq. 6.5) or information-gain (eq. 6.6) cost. `seed`
+/// drives the PRM. Never panics.
+pub fn plan_reach_to_grasp(
+    world: &GraspWorld,
+    object: &ObjectSpec,
+    cloud: &Arc<CloudTree>,
+    hyps: &Hypotheses,
+    kind: CostKind,
+    params: &PlannerParams,
+    seed: u64,
+) -> PlanResult {
+    let t0 = Instant::now();
+    let Some(p1) = hyps.poses.first().copied() else {
+        return failed(PlanStatus::InvalidGoal, None, t0, 0);
+    };
+    let Ok(robot) = GraspRobot::new(world) else {
+        return failed(PlanStatus::InvalidStart, None, t0, 0);
+    };
+    let terminal_params = CollisionParams {
+        safety_radius: params.terminal_safety_radius,
+        ..params.collision
+    };
+    let (Ok(ranges), Ok(mut validity), Ok(mut terminal), Ok(mut kin)) = (
+        robot.ranges(),
+        robot.validity(cloud.clone(), &p1, &params.collision),
+        robot.validity(cloud.clone(), &p1, &terminal_params),
+        robot.kinematics(),
+    ) else {
+        return failed(PlanStatus::InvalidStart, None, t0, 0);
+    };
+    let res = params.prm.edge_resolution;
+    let start = start_config(object);
+    let grasp = &object.grasp;
+    let hand_pre = grasp.pregrasp.joints.to_array();
+    let hand_grasp = grasp.grasp.joints.to_array();
+    // x̂_goal: IK of the grasp at p¹
+    let Some(goal) = goal_config(world, object, &p1, &params.ik) else {
+        return failed(PlanStatus::InvalidGoal, None, t0, validity.checks());
+    };
+    let arm_goal: [f64; NUM_ARM] = std::array::from_fn(|i| goal[i]);
+    // x_open: the grasp wrist with the pre-grasp hand; x_touch: the hand closed
+    // from there as far as every intermediate hand is free (scan upward)
+    let at_t = |t: f64| {
+        let hand: [f64; NUM_HAND] =
+            std::array::from_fn(|i| hand_pre[i] + t * (hand_grasp[i] - hand_pre[i]));
+        config(&arm_goal, &hand)
+    };
+    let steps = params.touch_steps.max(1);
+    let open = at_t(0.0);
+    if !terminal.valid(&open) {
+        return failed(PlanStatus::InvalidGoal, Some(goal), t0, terminal.checks());
+    }
+    let mut touch = open.clone();
+    for s in 1..=steps {
+        let q = at_t(s as f64 / steps as f64);
+        if !terminal.valid(&q) {
+            break;
+        }
+        touch = q;
+    }
+    // x_pre: the grasp file's approach start, seeded from the goal's arm
+    let pre = arm_ik(
+        world,
+        &(p1 * grasp.pregrasp_wrist_pose()),
+        &arm_goal,
+        &params.ik,
+    )
+    .map(|a| config(&a, &hand_pre))
+    .filter(|q| validity.valid(q))
+    .filter(|q| segment_free(&mut terminal, q, &open, &ranges, res));
+    let Some(pre) = pre else {
+        // no free approach line: the grasp cannot be reached without touching first
+        return failed(
+            PlanStatus::InvalidGoal,
+            Some(goal),
+            t0,
+            validity.checks() + terminal.checks(),
+        );
+    };
+
+    let info = ObservationModel::new(cloud.clone(), params.observation)
+        .ok()
+        .map(|obs| (hyps.clone(), obs));
+    let cost = Cost::new(
+        CostParams {
+            kind,
+            ..params.cost
+        },
+        ranges.clone(),
+        info,
+    );
+    let prm = PrmParams {
+        seed,
+        ..params.prm
+    };
+    let p = plan(&start, &pre, &cost, &mut validity, &mut kin, &prm);
+    let mut out = PlanResult {
+        status: p.status,
+        trajectory: Vec::new(),
+        touch_index: None,
+        goal: Some(goal.clone()),
+        stats: PlanResultStats {
+            samples: p.stats.samples,
+            edges: p.stats.edges,
+            ..Default::default()
+        },
+    };
+    match p.status {
+        PlanStatus::Exact => {
+            let mut traj = p.trajectory;
+            traj.push(open.clone());
+            if touch != open {
+                traj.push(touch);
+            }
+            out.touch_index = Some(traj.len() - 1);
+            traj.push(goal);
+            out.trajectory = traj;
+        }
+        PlanStatus::Approximate => out.trajectory = p.trajectory,
+        _ => {}
+    }
+    out.stats.path_length = out
+        .trajectory
+        .windows(2)
+        .map(|w| {
+            w[0].iter()
+                .zip(&w[1])
+                .map(|(a, b)| (a - b).powi(2))
+                .sum::<f64>()
+                .sqrt()
+        })
+        .sum();
+    if cost.has_information() && !out.trajectory.is_empty() {
+        out.stats.information = densify(&out.trajectory, &ranges, res)
+            .iter()
+            .filter_map(|q| kin.features(q))
+            .map(|f| 1.0 - cost.information(&f))
+            .sum();
+    }
+    out.stats.collision_checks = validity.checks() + terminal.checks();
+    out.stats.time = t0.elapsed().as_secs_f64();
+    out
+}

@@ -1,0 +1,143 @@
+//! The reach-to-grasp planner on the real 21-DoF robot (issue 5): IK of every
+//! grasp, a true-pose plan checked densely against the real object geoms, an
+//! unreachable goal, and the `plan` CLI.
+
+use std::path::Path;
+
+use assert_cmd::Command;
+use nalgebra::Isometry3;
+use spamplan::grasp::cost::CostKind;
+use spamplan::grasp::hypotheses::Hypotheses;
+use spamplan::grasp::plan_command::Scenario;
+use spamplan::grasp::planner::{goal_config, start_config, PlannerParams};
+use spamplan::grasp::prm::{PlanStatus, ValidityChecker};
+use spamplan::grasp::robot::{GraspRobot, NUM_PLANNING};
+use spamplan::grasp::verify::verify_trajectory;
+use spamplan::grasp::{ik::IkOptions, planner::plan_reach_to_grasp};
+
+fn mjcf() -> &'static Path {
+    Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/mjcf"))
+}
+
+#[test]
+fn grasp_ik_reachable_at_true_pose_for_every_object() {
+    for name in ["jug", "coke_bottle", "stapler", "spray_bottle"] {
+        let s = Scenario::truth_only(name, mjcf(), 3).unwrap();
+        let g = goal_config(&s.world, &s.object, &s.truth, &IkOptions::default())
+            .unwrap_or_else(|| panic!("{name}: grasp unreachable at {}", s.truth));
+        assert_eq!(g.len(), NUM_PLANNING);
+        // FK of the solution puts the wrist where the grasp file says
+        let robot = GraspRobot::new(&s.world).unwrap();
+        let mut d = s.world.new_data().unwrap();
+        robot.write_qpos(&mut d, &g).unwrap();
+        d.kinematics().unwrap();
+        let w = s.world.hand_base_pose(&d).unwrap();
+        let want = s.truth * s.object.grasp.wrist_pose();
+        assert!(
+            (w.translation.vector - want.translation.vector).norm() < 1e-3,
+            "{name}: wrist {w} vs {want}"
+        );
+        // distal joints follow the middle joints in planning states
+        let dist = s.world.distal_q(&d).unwrap();
+        for f in 0..5 {
+            assert_eq!(dist[f], g[6 + 3 * f + 2]);
+        }
+    }
+}
+
+#[test]
+fn true_pose_plan_is_exact_and_collision_free_in_mujoco() {
+    let s = Scenario::truth_only("jug", mjcf(), 1).unwrap();
+    let r = s.plan(CostKind::Plain, &PlannerParams::default(), 1);
+    println!("jug true-pose plan: {:?} {:?}", r.status, r.stats);
+    assert_eq!(r.status, PlanStatus::Exact);
+    assert_eq!(r.trajectory.first(), Some(&start_config(&s.object)));
+    let c = verify_trajectory(&s.world, &s.truth, &r, 0.001).unwrap();
+    println!("{c:?}");
+    assert!(c.ok(), "dense check against the real jug: {c:?}");
+    assert!(c.checked > 100);
+}
+
+#[test]
+fn start_is_valid_and_far_object_is_invalid_goal() {
+    let s = Scenario::truth_only("coke_bottle", mjcf(), 2).unwrap();
+    let robot = GraspRobot::new(&s.world).unwrap();
+    let mut v = robot
+        .validity(s.cloud.clone(), &s.truth, &Default::default())
+        .unwrap();
+    assert!(v.valid(&start_config(&s.object)), "home start must be free");
+    let far = Isometry3::translation(3.0, 0.0, 0.0);
+    let r = plan_reach_to_grasp(
+        &s.world,
+        &s.object,
+        &s.cloud,
+        &Hypotheses::from_poses(vec![far]),
+        CostKind::InformationGain,
+        &PlannerParams::default(),
+        1,
+    );
+    assert_eq!(r.status, PlanStatus::InvalidGoal);
+    assert!(r.trajectory.is_empty());
+    let none = Hypotheses {
+        poses: vec![],
+        variance: Default::default(),
+    };
+    let r = plan_reach_to_grasp(
+        &s.world,
+        &s.object,
+        &s.cloud,
+        &none,
+        CostKind::Plain,
+        &PlannerParams::default(),
+        1,
+    );
+    assert_eq!(r.status, PlanStatus::InvalidGoal, "no hypotheses");
+}
+
+fn spamplan(cwd: &Path) -> Command {
+    let mut c = Command::cargo_bin("spamplan").unwrap();
+    c.current_dir(cwd);
+    c
+}
+
+fn one_error_line(out: &std::process::Output) -> String {
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr).to_string();
+    assert_eq!(err.trim_end().lines().count(), 1, "expected one line:\n{err}");
+    assert!(err.starts_with("error:"), "{err}");
+    err
+}
+
+#[test]
+fn cli_plan_writes_png_and_rejects_bad_inputs() {
+    let dir = tempfile::tempdir().unwrap();
+    let m = mjcf().to_str().unwrap();
+    let out = spamplan(dir.path())
+        .args(["plan", "--object", "coke_bottle", "--views", "3", "--seed", "2", "--ig"])
+        .args(["--mjcf", m, "--out", "res"])
+        .output()
+        .unwrap();
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        out.status.success(),
+        "{}\n{text}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(text.contains("status"), "{text}");
+    assert!(text.contains("Σ(1−J)"), "{text}");
+    let png = dir.path().join("res/plan_coke_bottle_2.png");
+    assert!(png.is_file() && std::fs::metadata(&png).unwrap().len() > 10_000);
+
+    let out = spamplan(dir.path())
+        .args(["plan", "--object", "teapot", "--mjcf", m])
+        .output()
+        .unwrap();
+    let err = one_error_line(&out);
+    assert!(err.contains("teapot") && err.contains("jug"), "{err}");
+    let out = spamplan(dir.path())
+        .args(["plan", "--views", "0", "--mjcf", m])
+        .output()
+        .unwrap();
+    let err = one_error_line(&out);
+    assert!(err.contains("views") || err.contains("0"), "{err}");
+}
