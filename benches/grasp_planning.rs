@@ -1,7 +1,8 @@
 //! Criterion benchmarks of grasp planning on the test arm
 //! (tests/data/prm/arm.xml): point-cloud collision checks per second through
 //! the 2-level structure (Alg. 6–8) against brute force, and one plain PRM
-//! plan around the pillar cloud.
+//! plan around the pillar cloud; one 21-DoF reach-to-grasp plan of the jug
+//! (plain and IG).
 
 use std::sync::Arc;
 
@@ -13,7 +14,9 @@ use spamplan::grasp::collision::{
     link_shapes_from_model, CloudCollision, CloudTree, CollisionParams, MujocoKinematics,
     MujocoRobot, MujocoValidity,
 };
-use spamplan::grasp::cost::{Cost, CostParams};
+use spamplan::grasp::cost::{Cost, CostKind, CostParams};
+use spamplan::grasp::plan_command::Scenario;
+use spamplan::grasp::planner::PlannerParams;
 use spamplan::grasp::prm::{plan, PlanStatus, PrmParams};
 use spamplan::mujoco::{Model, ObjKind};
 
@@ -148,5 +151,29 @@ fn prm_plan(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, cloud_collision, prm_plan);
+/// One reach-to-grasp plan of the real 21-DoF robot for the jug seen from
+/// one view (k = 5 hypotheses from the belief), plain and IG cost: the
+/// acceptance targets are ≤ 1 s median and an IG/plain ratio ≤ 1.3.
+fn grasp21_plan(c: &mut Criterion) {
+    let mjcf = std::path::Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/mjcf"));
+    let s = Scenario::new("jug", mjcf, 1, 0).unwrap();
+    let params = PlannerParams::default();
+    let mut g = c.benchmark_group("grasp21");
+    g.sample_size(10);
+    for (name, kind) in [
+        ("jug_1view_plain", CostKind::Plain),
+        ("jug_1view_ig", CostKind::InformationGain),
+    ] {
+        g.bench_function(name, |b| {
+            b.iter(|| {
+                let r = s.plan(kind, &params, 0);
+                assert_eq!(r.status, PlanStatus::Exact);
+                r.stats.collision_checks
+            })
+        });
+    }
+    g.finish();
+}
+
+criterion_group!(benches, cloud_collision, prm_plan, grasp21_plan);
 criterion_main!(benches);

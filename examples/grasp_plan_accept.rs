@@ -74,7 +74,7 @@ fn main() -> anyhow::Result<()> {
             let goal = goal_config(&s.world, &s.object, &s.truth, &params.ik)
                 .expect("jug grasp reachable");
             let mut rb = v.robot.clone();
-            let (touch, _) = (r.touch_index.map(|i| r.trajectory[i].clone()), ());
+            let touch = (r.trajectory.len() >= 2).then(|| r.trajectory[r.trajectory.len() - 2].clone());
             let (cc, pose) = v.cloud.as_ref().expect("cloud check");
             for (label, q) in [("goal", Some(goal)), ("touch", touch)] {
                 let Some(q) = q else { continue };

@@ -18,13 +18,15 @@
 //! radius ρ_term (default 0: no cloud point inside any link polyhedron),
 //! because the target grasp puts the open fingers 2–4 mm off the surface,
 //! inside ρ = 5 mm; x_touch is also chosen under ρ_term. The last segment
-//! closes the fingers onto the object. That closing segment is the
-//! only place where contact is expected: the target grasp has the fingers
-//! just past first contact, so x̂_goal itself is "in collision" with the cloud
-//! by design and cannot be a PRM node. Collision rule used everywhere (and by
-//! the acceptance checks): **no robot–object or robot–table contact anywhere
-//! before x_touch; between x_touch and x̂_goal only finger links (proximal,
-//! middle, distal) may touch the object.**
+//! closes the fingers onto the object. Closing (x_open → x_touch → x̂_goal,
+//! arm still) is the only place where contact is expected: the target grasp
+//! has the fingers just past first contact, so x̂_goal itself is "in
+//! collision" with the cloud by design and cannot be a PRM node, and the
+//! fingertips graze the surface (≤ 0.5 mm in MuJoCo) as they close. Collision
+//! rule used by the acceptance checks ([`super::verify`]): **no robot–object
+//! or robot–table contact while the arm moves (up to x_open); while the hand
+//! closes (x_open → x̂_goal) only finger links (proximal, middle, distal) may
+//! touch the object, nothing may touch the table.**
 //!
 //! Σ(1−J) is reported over the whole trajectory, densified at the PRM's edge
 //! resolution, so plain and IG plans are compared on the same measure.
@@ -111,8 +113,9 @@ pub struct PlanResult {
     /// straight joint-space segments between them. Empty unless Exact or
     /// Approximate.
     pub trajectory: Vec<Vec<f64>>,
-    /// Index of x_touch in `trajectory` (the closing segment follows it).
-    pub touch_index: Option<usize>,
+    /// Index of x_open in `trajectory`: the hand-closing part (arm still,
+    /// finger contact allowed) follows it.
+    pub closing_index: Option<usize>,
     /// x̂_goal (if IK succeeded).
     pub goal: Option<Vec<f64>>,
     pub stats: PlanResultStats,
@@ -150,7 +153,7 @@ fn failed(status: PlanStatus, goal: Option<Vec<f64>>, t0: Instant, checks: usize
     PlanResult {
         status,
         trajectory: Vec::new(),
-        touch_index: None,
+        closing_index: None,
         goal,
         stats: PlanResultStats {
             collision_checks: checks,
@@ -275,7 +278,7 @@ pub fn plan_reach_to_grasp(
     let mut out = PlanResult {
         status: p.status,
         trajectory: Vec::new(),
-        touch_index: None,
+        closing_index: None,
         goal: Some(goal.clone()),
         stats: PlanResultStats {
             samples: p.stats.samples,
@@ -287,10 +290,10 @@ pub fn plan_reach_to_grasp(
         PlanStatus::Exact => {
             let mut traj = p.trajectory;
             traj.push(open.clone());
+            out.closing_index = Some(traj.len() - 1);
             if touch != open {
                 traj.push(touch);
             }
-            out.touch_index = Some(traj.len() - 1);
             traj.push(goal);
             out.trajectory = traj;
         }

@@ -6,9 +6,9 @@
 //! pose (distal joints = middle joints), then `mj_kinematics` +
 //! `mj_collision`, and the penetrating contacts (dist < 0) of robot geoms
 //! with the object or the table are counted. The rule (see
-//! [`super::planner`]): up to x_touch nothing may touch; on the closing
-//! segment x_touch → x̂_goal only finger links (`<finger>_prox/_mid/_dist`
-//! geoms) may touch the object, nothing may touch the table.
+//! [`super::planner`]): while the arm moves (up to x_open) nothing may touch;
+//! while the hand closes (x_open → x̂_goal) only finger links
+//! (`<finger>_prox/_mid/_dist` geoms) may touch the object, nothing the table.
 
 use anyhow::Result;
 use nalgebra::Isometry3;
@@ -25,7 +25,7 @@ use crate::mujoco::ObjKind;
 pub struct RealCheck {
     /// Configurations checked.
     pub checked: usize,
-    /// Configurations before x_touch with any robot–object/table contact.
+    /// Configurations up to x_open with any robot–object/table contact.
     pub approach_collisions: usize,
     /// Deepest such penetration (m, ≥ 0).
     pub approach_depth: f64,
@@ -74,7 +74,7 @@ pub fn verify_trajectory(
         ends_in_goal: plan.goal.is_some() && plan.trajectory.last() == plan.goal.as_ref(),
         ..RealCheck::default()
     };
-    let Some(touch) = plan.touch_index else {
+    let Some(touch) = plan.closing_index else {
         return Ok(out);
     };
     let approach = densify(&plan.trajectory[..=touch], &ranges, resolution);
