@@ -74,7 +74,8 @@ fn main() -> anyhow::Result<()> {
             let goal = goal_config(&s.world, &s.object, &s.truth, &params.ik)
                 .expect("jug grasp reachable");
             let mut rb = v.robot.clone();
-            let touch = (r.trajectory.len() >= 2).then(|| r.trajectory[r.trajectory.len() - 2].clone());
+            let touch =
+                (r.trajectory.len() >= 2).then(|| r.trajectory[r.trajectory.len() - 2].clone());
             let (cc, pose) = v.cloud.as_ref().expect("cloud check");
             for (label, q) in [("goal", Some(goal)), ("touch", touch)] {
                 let Some(q) = q else { continue };
@@ -89,7 +90,10 @@ fn main() -> anyhow::Result<()> {
                 let (lo, hi) = cc.cloud().aabb();
                 let contacts = cc.link_contacts(&poses, pose);
                 for (l, (link, p)) in cc.links().iter().zip(&poses).enumerate() {
-                    let name = s.world.model.name(spamplan::mujoco::ObjKind::Geom, link.geom);
+                    let name = s
+                        .world
+                        .model
+                        .name(spamplan::mujoco::ObjKind::Geom, link.geom);
                     let c = pose.inverse() * Point3::from(p.translation.vector);
                     let inside = (0..3).all(|k| c[k] >= lo[k] && c[k] <= hi[k]);
                     if name.as_deref().is_some_and(|n| n.starts_with("thumb")) {
@@ -117,7 +121,11 @@ fn main() -> anyhow::Result<()> {
         for (k, r) in [("plain", &a), ("ig", &b)] {
             println!(
                 "{seed},{k},{:?},{:.3},{:.3},{:.3},{}",
-                r.status, r.stats.time, r.stats.path_length, r.stats.information, r.stats.collision_checks
+                r.status,
+                r.stats.time,
+                r.stats.path_length,
+                r.stats.information,
+                r.stats.collision_checks
             );
         }
         if a.trajectory != b.trajectory {

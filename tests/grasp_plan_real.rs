@@ -103,7 +103,11 @@ fn spamplan(cwd: &Path) -> Command {
 fn one_error_line(out: &std::process::Output) -> String {
     assert!(!out.status.success());
     let err = String::from_utf8_lossy(&out.stderr).to_string();
-    assert_eq!(err.trim_end().lines().count(), 1, "expected one line:\n{err}");
+    assert_eq!(
+        err.trim_end().lines().count(),
+        1,
+        "expected one line:\n{err}"
+    );
     assert!(err.starts_with("error:"), "{err}");
     err
 }
@@ -113,7 +117,16 @@ fn cli_plan_writes_png_and_rejects_bad_inputs() {
     let dir = tempfile::tempdir().unwrap();
     let m = mjcf().to_str().unwrap();
     let out = spamplan(dir.path())
-        .args(["plan", "--object", "coke_bottle", "--views", "3", "--seed", "2", "--ig"])
+        .args([
+            "plan",
+            "--object",
+            "coke_bottle",
+            "--views",
+            "3",
+            "--seed",
+            "2",
+            "--ig",
+        ])
         .args(["--mjcf", m, "--out", "res"])
         .output()
         .unwrap();

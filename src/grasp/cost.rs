@@ -196,6 +196,17 @@ impl Cost {
         }
     }
 
+    /// Factor on the A* heuristic β·d for a roadmap whose nodes have the
+    /// given J values: 1 for the plain cost, J_min for IG (edges cost at
+    /// least α·J_min·d there, so β·J_min·d keeps the search from overrunning
+    /// the discounted, informative paths).
+    pub fn heuristic_scale(&self, js: impl Iterator<Item = f64>) -> f64 {
+        match self.params.kind {
+            CostKind::Plain => 1.0,
+            CostKind::InformationGain => js.fold(1.0, f64::min).clamp(1e-3, 1.0),
+        }
+    }
+
     /// The per-node terms for configuration `q` with features `f`.
     pub fn node(&self, q: &[f64], f: &Features, goal: &Features) -> NodeCost {
         NodeCost {
@@ -205,10 +216,26 @@ impl Cost {
         }
     }
 
-    /// The A* edge cost x → x': α·[J]·d_bound + γ·d_cfg(x'); +∞ for
+    /// The A* edge cost x → x': α·[J̄]·d_bound + γ·d_cfg(x'); +∞ for
     /// non-neighbours. `bounded = false` drops the neighbour cut-off (used by
     /// the smoother to price shortcuts with the same terms).
-    pub fn edge(&self, a: &Features, b: &Features, nb: &NodeCost, bounded: bool) -> f64 {
+    ///
+    /// J̄ = (J(x) + J(x'))/2, the trapezoid estimate of J along the edge,
+    /// where the thesis takes J(x') alone (`h_t(x,x',p) = h(x',p)`). With
+    /// J(x') alone one long edge that *ends* next to the object is discounted
+    /// over its whole length, so the cheapest IG path (and every IG shortcut
+    /// of the smoother) was the straight line into the informative region —
+    /// the same path as the plain cost (measured on the 21-DoF jug: identical
+    /// trajectories in 3/3 seeds). The trapezoid rewards length actually
+    /// travelled where J is small.
+    pub fn edge(
+        &self,
+        a: &Features,
+        b: &Features,
+        na: &NodeCost,
+        nb: &NodeCost,
+        bounded: bool,
+    ) -> f64 {
         let d = if bounded {
             self.d_bound(a, b)
         } else {
@@ -216,7 +243,7 @@ impl Cost {
         };
         let j = match self.params.kind {
             CostKind::Plain => 1.0,
-            CostKind::InformationGain => nb.information,
+            CostKind::InformationGain => 0.5 * (na.information + nb.information),
         };
         self.params.alpha * j * d + self.params.gamma * nb.limits
     }

@@ -50,8 +50,8 @@ pub mod plan_command;
 pub mod planner;
 pub mod prm;
 pub mod robot;
-pub mod verify;
 pub mod shapes;
+pub mod verify;
 pub mod world;
 
 use std::path::PathBuf;

@@ -28,8 +28,8 @@ use super::world::GraspWorld;
 use crate::bench::plot::{ensure_font, PALETTE};
 use crate::cli::PlanArgs;
 use crate::perception::{
-    estimate, model_cloud, query_cloud, subtree_geoms, Cloud, DepthCamera, Estimator,
-    ModelTable, PerceptionParams, ViewLayout,
+    estimate, model_cloud, query_cloud, subtree_geoms, Cloud, DepthCamera, Estimator, ModelTable,
+    PerceptionParams, ViewLayout,
 };
 
 /// One perceived grasping task.
@@ -88,11 +88,8 @@ impl Scenario {
             &mut rng,
         );
         // the task: robot world, object dropped at a random stable pose
-        let world = GraspWorld::compose(
-            &mjcf.join("grasp/robot.xml"),
-            &spec,
-            &Isometry3::identity(),
-        )?;
+        let world =
+            GraspWorld::compose(&mjcf.join("grasp/robot.xml"), &spec, &Isometry3::identity())?;
         let mut data = world.new_data()?;
         let truth = world.place_random(&mut data, &mut rng)?;
         let world = GraspWorld {
@@ -100,9 +97,8 @@ impl Scenario {
             ..world
         };
         data.forward()?;
-        let cloud = Arc::new(
-            CloudTree::new(&model.points, &model.normals).context("empty model cloud")?,
-        );
+        let cloud =
+            Arc::new(CloudTree::new(&model.points, &model.normals).context("empty model cloud")?);
         let Some(views) = views else {
             return Ok(Scenario {
                 world,
@@ -125,8 +121,11 @@ impl Scenario {
         let belief = table.belief(&query, seed.wrapping_add(1));
         let est = estimate(&belief, Estimator::MeanShiftClustering, &p.estimate)
             .context("the belief is empty: no pose estimate")?;
-        let particles: Vec<(Isometry3<f64>, f64)> =
-            belief.particles.iter().map(|q| (q.pose, q.weight)).collect();
+        let particles: Vec<(Isometry3<f64>, f64)> = belief
+            .particles
+            .iter()
+            .map(|q| (q.pose, q.weight))
+            .collect();
         let hypotheses = Hypotheses::sample(&particles, &est.pose, DEFAULT_K, &mut rng)?;
         Ok(Scenario {
             world,
@@ -179,8 +178,7 @@ pub fn run(a: PlanArgs) -> Result<()> {
         st.information,
         r.trajectory.len()
     );
-    std::fs::create_dir_all(&a.out)
-        .with_context(|| format!("creating {}", a.out.display()))?;
+    std::fs::create_dir_all(&a.out).with_context(|| format!("creating {}", a.out.display()))?;
     let png = a.out.join(format!("plan_{}_{}.png", s.object.name, a.seed));
     draw_plan(&png, &s, &r, kind)?;
     println!("wrote     {}", png.display());
@@ -292,7 +290,10 @@ pub fn draw_plan(path: &Path, s: &Scenario, r: &PlanResult, kind: CostKind) -> R
         }
         for line in std::iter::once(&paths.wrist).chain(paths.tips.iter()) {
             chart.draw_series(line.windows(2).zip(&paths.j).map(|(w, &j)| {
-                PathElement::new(vec![proj(&w[0]), proj(&w[1])], j_colour(j, j_lo).stroke_width(2))
+                PathElement::new(
+                    vec![proj(&w[0]), proj(&w[1])],
+                    j_colour(j, j_lo).stroke_width(2),
+                )
             }))?;
         }
         if let (Some(a), Some(b)) = (paths.wrist.first(), paths.wrist.last()) {

@@ -270,10 +270,7 @@ pub fn plan_reach_to_grasp(
         ranges.clone(),
         info,
     );
-    let prm = PrmParams {
-        seed,
-        ..params.prm
-    };
+    let prm = PrmParams { seed, ..params.prm };
     let p = plan(&start, &pre, &cost, &mut validity, &mut kin, &prm);
     let mut out = PlanResult {
         status: p.status,

@@ -330,8 +330,15 @@ impl<V: ValidityChecker, K: RobotFeatures> Planner<'_, V, K> {
         let mut parent = vec![usize::MAX; m];
         let mut closed = vec![false; m];
         let mut heap = BinaryHeap::new();
+        // IG edges are discounted by J ≥ J_min, so the heuristic is scaled by
+        // J_min to stay a lower bound of the discounted cost-to-go; with the
+        // unscaled β·d the search ran greedily down the heuristic and never
+        // reached the cheaper informative paths (see `Cost::heuristic_scale`).
+        let hs = self
+            .cost
+            .heuristic_scale(rm.nodes.iter().map(|n| n.c.information));
         g[0] = 0.0;
-        heap.push(Open(rm.nodes[0].c.to_goal, 0));
+        heap.push(Open(hs * rm.nodes[0].c.to_goal, 0));
         let mut best = 0;
         while let Some(Open(_, u)) = heap.pop() {
             if closed[u] {
@@ -352,9 +359,13 @@ impl<V: ValidityChecker, K: RobotFeatures> Planner<'_, V, K> {
                     continue;
                 }
                 // c1(x) + α·[J]·d_bound + γ·d_cfg(x')
-                let w = self
-                    .cost
-                    .edge(&rm.nodes[u].f, &rm.nodes[v].f, &rm.nodes[v].c, true);
+                let w = self.cost.edge(
+                    &rm.nodes[u].f,
+                    &rm.nodes[v].f,
+                    &rm.nodes[u].c,
+                    &rm.nodes[v].c,
+                    true,
+                );
                 let gv = g[u] + w;
                 if !gv.is_finite() || gv >= g[v] {
                     continue;
@@ -365,7 +376,7 @@ impl<V: ValidityChecker, K: RobotFeatures> Planner<'_, V, K> {
                 g[v] = gv;
                 parent[v] = u;
                 // + β·d(x', x̂_goal)
-                heap.push(Open(gv + rm.nodes[v].c.to_goal, v));
+                heap.push(Open(gv + hs * rm.nodes[v].c.to_goal, v));
             }
         }
         let mut path = vec![best];
@@ -421,9 +432,12 @@ impl<V: ValidityChecker, K: RobotFeatures> Planner<'_, V, K> {
         };
         for _ in 0..self.params.arm_samples {
             self.stats.samples += 1;
-            let near_goal = self.params.goal_bias > 0.0 && rng.gen_bool(self.params.goal_bias.min(1.0));
+            let near_goal =
+                self.params.goal_bias > 0.0 && rng.gen_bool(self.params.goal_bias.min(1.0));
             let mut q: Vec<f64> = if near_goal {
-                (0..n_arm).map(|j| self.sample_near(rng, j, goal[j])).collect()
+                (0..n_arm)
+                    .map(|j| self.sample_near(rng, j, goal[j]))
+                    .collect()
             } else {
                 (0..n_arm).map(|j| self.sample_uniform(rng, j)).collect()
             };
@@ -547,11 +561,18 @@ impl<V: ValidityChecker, K: RobotFeatures> Planner<'_, V, K> {
             let j = rng.gen_range(i + 2..path.len());
             let old: f64 = (i..j)
                 .map(|k| {
-                    self.cost
-                        .edge(&path[k].f, &path[k + 1].f, &path[k + 1].c, false)
+                    self.cost.edge(
+                        &path[k].f,
+                        &path[k + 1].f,
+                        &path[k].c,
+                        &path[k + 1].c,
+                        false,
+                    )
                 })
                 .sum();
-            let new = self.cost.edge(&path[i].f, &path[j].f, &path[j].c, false);
+            let new = self
+                .cost
+                .edge(&path[i].f, &path[j].f, &path[i].c, &path[j].c, false);
             if new > old {
                 continue;
             }

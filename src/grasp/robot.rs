@@ -150,7 +150,11 @@ impl GraspRobot {
     /// Writes configuration `q` into a world state (arm, hand and the coupled
     /// distal joints; qpos only) — for checks against the real object.
     pub fn write_qpos(&self, data: &mut Data, q: &[f64]) -> Result<()> {
-        anyhow::ensure!(q.len() == NUM_PLANNING, "configuration of length {}", q.len());
+        anyhow::ensure!(
+            q.len() == NUM_PLANNING,
+            "configuration of length {}",
+            q.len()
+        );
         let adr = self.world.model.jnt_qposadr();
         for (&j, &v) in self.joints.iter().zip(q) {
             data.qpos_mut()[adr[j] as usize] = v;
