@@ -5,7 +5,7 @@
 use std::path::Path;
 
 use assert_cmd::Command;
-use nalgebra::Isometry3;
+use nalgebra::{Isometry3, Point3};
 use spamplan::grasp::cost::CostKind;
 use spamplan::grasp::hypotheses::Hypotheses;
 use spamplan::grasp::plan_command::Scenario;
@@ -14,6 +14,7 @@ use spamplan::grasp::prm::{PlanStatus, ValidityChecker};
 use spamplan::grasp::robot::{GraspRobot, NUM_PLANNING};
 use spamplan::grasp::verify::verify_trajectory;
 use spamplan::grasp::{ik::IkOptions, planner::plan_reach_to_grasp};
+use spamplan::mujoco::ObjKind;
 
 fn mjcf() -> &'static Path {
     Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/mjcf"))
@@ -56,6 +57,38 @@ fn true_pose_plan_is_exact_and_collision_free_in_mujoco() {
     println!("{c:?}");
     assert!(c.ok(), "dense check against the real jug: {c:?}");
     assert!(c.checked > 100);
+
+    // rim grasp: at x_touch the thumb tip is inside the cloud's bounding box
+    // (level 1 overlaps) yet the configuration is valid — level 2 decides
+    let touch = &r.trajectory[r.trajectory.len() - 2];
+    let robot = GraspRobot::new(&s.world).unwrap();
+    let p = PlannerParams::default();
+    let terminal = spamplan::grasp::collision::CollisionParams {
+        safety_radius: p.terminal_safety_radius,
+        ..p.collision
+    };
+    let mut v = robot
+        .validity(s.cloud.clone(), &s.truth, &terminal)
+        .unwrap();
+    assert!(v.valid(touch));
+    v.robot.set_config(touch).unwrap();
+    let all = v.robot.geom_poses();
+    let (cc, pose) = v.cloud.as_ref().unwrap();
+    let thumb = s.world.model.id(ObjKind::Geom, "thumb_dist_geom").unwrap();
+    let slot = v.robot.geoms().iter().position(|&g| g == thumb).unwrap();
+    let link = cc.links().iter().position(|l| l.geom == thumb).unwrap();
+    let at = pose.inverse() * Point3::from(all[slot].translation.vector);
+    let (lo, hi) = cc.cloud().aabb();
+    assert!(
+        (0..3).all(|k| at[k] > lo[k] && at[k] < hi[k]),
+        "thumb tip {at} should be inside the jug cloud's box {lo} .. {hi}"
+    );
+    let poses: Vec<_> = cc
+        .links()
+        .iter()
+        .map(|l| all[v.robot.geoms().iter().position(|&g| g == l.geom).unwrap()])
+        .collect();
+    assert_eq!(cc.link_contacts(&poses, pose)[link].points, 0);
 }
 
 #[test]
