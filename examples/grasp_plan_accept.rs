@@ -14,6 +14,7 @@ use spamplan::grasp::cost::CostKind;
 use spamplan::grasp::hypotheses::Hypotheses;
 use spamplan::grasp::plan_command::Scenario;
 use spamplan::grasp::planner::{goal_config, plan_reach_to_grasp, PlannerParams};
+use spamplan::grasp::prm::PlanStatus;
 use spamplan::grasp::robot::GraspRobot;
 use spamplan::grasp::verify::verify_trajectory;
 
@@ -114,8 +115,18 @@ fn main() -> anyhow::Result<()> {
     let (mut ip, mut ii, mut lp, mut li, mut tp, mut ti) =
         (vec![], vec![], vec![], vec![], vec![], vec![]);
     let mut differ = 0;
-    for seed in 0..seeds {
-        let s = Scenario::new("jug", mjcf, 1, seed)?;
+    let (mut used, mut seed, mut exact_both) = (0u64, 0u64, 0usize);
+    while used < seeds && seed < 4 * seeds {
+        seed += 1;
+        let s = match Scenario::new("jug", mjcf, 1, seed - 1) {
+            Ok(s) => s,
+            Err(e) => {
+                println!("{},skipped,{e}", seed - 1);
+                continue;
+            }
+        };
+        used += 1;
+        let seed = seed - 1;
         let a = s.plan(CostKind::Plain, &params, seed);
         let b = s.plan(CostKind::InformationGain, &params, seed);
         for (k, r) in [("plain", &a), ("ig", &b)] {
@@ -131,6 +142,10 @@ fn main() -> anyhow::Result<()> {
         if a.trajectory != b.trajectory {
             differ += 1;
         }
+        if a.status != PlanStatus::Exact || b.status != PlanStatus::Exact {
+            continue;
+        }
+        exact_both += 1;
         ip.push(a.stats.information);
         ii.push(b.stats.information);
         lp.push(a.stats.path_length);
@@ -139,8 +154,9 @@ fn main() -> anyhow::Result<()> {
         ti.push(b.stats.time);
     }
     let better = ip.iter().zip(&ii).filter(|(p, i)| i > p).count();
+    let seeds = exact_both;
     println!(
-        "summary: trajectories differ {differ}/{seeds}; Σ(1−J) plain mean {:.3} IG mean {:.3} (IG higher in {better}/{seeds}); path plain mean {:.3} IG mean {:.3} rad (ratio {:.2}); time plain median {:.3} s IG median {:.3} s (ratio {:.2})",
+        "summary over the {exact_both} of {used} scenarios where both plans are exact: trajectories differ {differ}/{used}; Σ(1−J) plain mean {:.3} IG mean {:.3} (IG higher in {better}/{seeds}); path plain mean {:.3} IG mean {:.3} rad (ratio {:.2}); time plain median {:.3} s IG median {:.3} s (ratio {:.2})",
         mean(&ip),
         mean(&ii),
         mean(&lp),
