@@ -28,6 +28,12 @@
 //! closes (x_open → x̂_goal) only finger links (proximal, middle, distal) may
 //! touch the object, nothing may touch the table.**
 //!
+//! Measured (examples/grasp_plan_accept.rs, jug, 1 view, 20 seeds): the IG
+//! and plain trajectories coincide in 19/20 scenarios. J < 1 only within
+//! d_max = 10 cm of the cloud, i.e. near x_pre, and the fixed approach and
+//! closing segments dominate Σ(1−J); the free-space PRM part rarely has
+//! informative alternatives to choose from.
+//!
 //! Σ(1−J) is reported over the whole trajectory, densified at the PRM's edge
 //! resolution, so plain and IG plans are compared on the same measure.
 //! Nothing here panics: failures are [`PlanStatus`] values.
