@@ -17,6 +17,7 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Push(a) => crate::push::command::run(a),
         Command::Plot(a) => bench::replot(&a.dir),
         Command::Merge(a) => bench::merge(&a.dirs, &a.out),
+        Command::Plan(a) => crate::grasp::plan_command::run(a),
     }
 }
 

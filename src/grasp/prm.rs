@@ -73,6 +73,10 @@ pub struct PrmParams {
     pub path_spread: f64,
     /// Shortcut attempts of the smoother.
     pub smoothing_iterations: usize,
+    /// Fraction of level-1 samples drawn around the goal (Gaussian, σ =
+    /// `path_spread` of each range) instead of uniformly: the grasp sits in a
+    /// narrow region next to the object that uniform samples rarely reach.
+    pub goal_bias: f64,
     pub seed: u64,
 }
 
@@ -86,6 +90,7 @@ impl Default for PrmParams {
             edge_resolution: 0.0025,
             path_spread: 0.05,
             smoothing_iterations: 200,
+            goal_bias: 0.0,
             seed: 0,
         }
     }
@@ -325,8 +330,15 @@ impl<V: ValidityChecker, K: RobotFeatures> Planner<'_, V, K> {
         let mut parent = vec![usize::MAX; m];
         let mut closed = vec![false; m];
         let mut heap = BinaryHeap::new();
+        // IG edges are discounted by J ≥ J_min, so the heuristic is scaled by
+        // J_min to stay a lower bound of the discounted cost-to-go; with the
+        // unscaled β·d the search ran greedily down the heuristic and never
+        // reached the cheaper informative paths (see `Cost::heuristic_scale`).
+        let hs = self
+            .cost
+            .heuristic_scale(rm.nodes.iter().map(|n| n.c.information));
         g[0] = 0.0;
-        heap.push(Open(rm.nodes[0].c.to_goal, 0));
+        heap.push(Open(hs * rm.nodes[0].c.to_goal, 0));
         let mut best = 0;
         while let Some(Open(_, u)) = heap.pop() {
             if closed[u] {
@@ -347,9 +359,13 @@ impl<V: ValidityChecker, K: RobotFeatures> Planner<'_, V, K> {
                     continue;
                 }
                 // c1(x) + α·[J]·d_bound + γ·d_cfg(x')
-                let w = self
-                    .cost
-                    .edge(&rm.nodes[u].f, &rm.nodes[v].f, &rm.nodes[v].c, true);
+                let w = self.cost.edge(
+                    &rm.nodes[u].f,
+                    &rm.nodes[v].f,
+                    &rm.nodes[u].c,
+                    &rm.nodes[v].c,
+                    true,
+                );
                 let gv = g[u] + w;
                 if !gv.is_finite() || gv >= g[v] {
                     continue;
@@ -360,7 +376,7 @@ impl<V: ValidityChecker, K: RobotFeatures> Planner<'_, V, K> {
                 g[v] = gv;
                 parent[v] = u;
                 // + β·d(x', x̂_goal)
-                heap.push(Open(gv + rm.nodes[v].c.to_goal, v));
+                heap.push(Open(gv + hs * rm.nodes[v].c.to_goal, v));
             }
         }
         let mut path = vec![best];
@@ -381,6 +397,13 @@ impl<V: ValidityChecker, K: RobotFeatures> Planner<'_, V, K> {
         } else {
             lo
         }
+    }
+
+    /// `c` + N(0, (path_spread · range)²), clamped to the range.
+    fn sample_near(&self, rng: &mut ChaCha8Rng, j: usize, c: f64) -> f64 {
+        let (lo, hi) = self.ranges[j];
+        let z: f64 = StandardNormal.sample(rng);
+        (c + z * self.params.path_spread * (hi - lo)).clamp(lo, hi)
     }
 
     fn solve(
@@ -409,7 +432,15 @@ impl<V: ValidityChecker, K: RobotFeatures> Planner<'_, V, K> {
         };
         for _ in 0..self.params.arm_samples {
             self.stats.samples += 1;
-            let mut q: Vec<f64> = (0..n_arm).map(|j| self.sample_uniform(rng, j)).collect();
+            let near_goal =
+                self.params.goal_bias > 0.0 && rng.gen_bool(self.params.goal_bias.min(1.0));
+            let mut q: Vec<f64> = if near_goal {
+                (0..n_arm)
+                    .map(|j| self.sample_near(rng, j, goal[j]))
+                    .collect()
+            } else {
+                (0..n_arm).map(|j| self.sample_uniform(rng, j)).collect()
+            };
             let da = self.qdist(&q, start, n_arm);
             let db = self.qdist(&q, goal, n_arm);
             let t = if da + db > 0.0 { da / (da + db) } else { 0.0 };
@@ -530,11 +561,18 @@ impl<V: ValidityChecker, K: RobotFeatures> Planner<'_, V, K> {
             let j = rng.gen_range(i + 2..path.len());
             let old: f64 = (i..j)
                 .map(|k| {
-                    self.cost
-                        .edge(&path[k].f, &path[k + 1].f, &path[k + 1].c, false)
+                    self.cost.edge(
+                        &path[k].f,
+                        &path[k + 1].f,
+                        &path[k].c,
+                        &path[k + 1].c,
+                        false,
+                    )
                 })
                 .sum();
-            let new = self.cost.edge(&path[i].f, &path[j].f, &path[j].c, false);
+            let new = self
+                .cost
+                .edge(&path[i].f, &path[j].f, &path[i].c, &path[j].c, false);
             if new > old {
                 continue;
             }
