@@ -2,9 +2,11 @@
 
 use std::path::Path;
 
-use spamplan::push::execute::{perturbed_world, plan_and_execute, ExecParams, Perturbation};
+use spamplan::push::execute::{
+    perturbed_world, plan_and_execute, ExecParams, ExecReport, Perturbation,
+};
 use spamplan::push::trial::{parse_pose, Robot, Setup};
-use spamplan::push::{PushParams, RrtParams};
+use spamplan::push::{PushParams, PushWorld, RrtParams};
 
 fn setup() -> Setup {
     Setup::load(
@@ -14,23 +16,29 @@ fn setup() -> Setup {
     .unwrap()
 }
 
-#[test]
-fn without_perturbation_execution_reproduces_the_plan() {
-    let s = setup();
-    let start = parse_pose("0.0,0.0,0", &s.world).unwrap();
-    let goal = parse_pose("0.12,0.0,30", &s.world).unwrap();
-    let real = perturbed_world(&s.world, &Perturbation::NONE).unwrap();
+/// Plans from `start` to `goal` (x,y,yaw) with `iterations` per plan and
+/// executes in `real`, allowing `replans`.
+fn trial(
+    s: &Setup,
+    real: &PushWorld,
+    start: &str,
+    goal: &str,
+    iterations: usize,
+    replans: usize,
+) -> ExecReport {
+    let start = parse_pose(start, &s.world).unwrap();
+    let goal = parse_pose(goal, &s.world).unwrap();
     let rrt = RrtParams {
-        max_iterations: Some(6),
+        max_iterations: Some(iterations),
         ..RrtParams::default()
     };
     let exec = ExecParams {
-        max_replans: 0,
+        max_replans: replans,
         ..ExecParams::default()
     };
-    let r = plan_and_execute(
+    plan_and_execute(
         &s.world,
-        &real,
+        real,
         s.pusher.as_ref(),
         &start,
         &goal,
@@ -40,7 +48,14 @@ fn without_perturbation_execution_reproduces_the_plan() {
         5,
         &mut |_, _| {},
     )
-    .unwrap();
+    .unwrap()
+}
+
+#[test]
+fn without_perturbation_execution_reproduces_the_plan() {
+    let s = setup();
+    let real = perturbed_world(&s.world, &Perturbation::NONE).unwrap();
+    let r = trial(&s, &real, "0.0,0.0,0", "0.12,0.0,30", 6, 0);
     assert!(!r.executed.is_empty(), "the plan has pushes to execute");
     for (i, e) in r.executed.iter().enumerate() {
         let d = (e.observed.translation.vector - e.planned.translation.vector).norm();
@@ -56,8 +71,6 @@ fn without_perturbation_execution_reproduces_the_plan() {
 #[test]
 fn a_perturbed_world_disagrees_and_triggers_replanning() {
     let s = setup();
-    let start = parse_pose("0.0,0.0,0", &s.world).unwrap();
-    let goal = parse_pose("0.12,0.05,60", &s.world).unwrap();
     // Much more friction and mass: pushes carry the object less far.
     let p = Perturbation {
         friction: 1.5,
@@ -67,27 +80,7 @@ fn a_perturbed_world_disagrees_and_triggers_replanning() {
     let m = &real.model;
     let g = s.world.flanges[0];
     assert!((m.geom_friction()[g * 3] - 2.5 * s.world.model.geom_friction()[g * 3]).abs() < 1e-12);
-    let rrt = RrtParams {
-        max_iterations: Some(8),
-        ..RrtParams::default()
-    };
-    let exec = ExecParams {
-        max_replans: 2,
-        ..ExecParams::default()
-    };
-    let r = plan_and_execute(
-        &s.world,
-        &real,
-        s.pusher.as_ref(),
-        &start,
-        &goal,
-        &PushParams::default(),
-        &rrt,
-        &exec,
-        5,
-        &mut |_, _| {},
-    )
-    .unwrap();
+    let r = trial(&s, &real, "0.0,0.0,0", "0.12,0.05,60", 8, 2);
     let worst = r
         .executed
         .iter()
