@@ -37,6 +37,8 @@
 //! then [`prm::plan`].
 
 pub mod collision;
+pub mod contact;
+pub mod contact_record;
 pub mod cost;
 pub mod hypotheses;
 pub mod ik;
