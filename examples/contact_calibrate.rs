@@ -74,50 +74,46 @@ fn main() -> Result<()> {
     println!("per-joint max: {:?}", per_joint.map(|v| (v * 1e5).round() / 1e5));
     println!("threshold {threshold:.4}");
     let p = DetectorParams { threshold, ..params };
-    // contact-response distribution at the reading of detection
     let mut s_all = Score::default();
     for name in OBJECTS {
         let mut s = Score::default();
         for (_, r) in with.iter().filter(|(n, _)| n == name) {
             s.add(r, &p, LATENCY_WINDOW);
-        }
-        println!(
-            "{name:>12}: TP {} FP {} missed {} TN {} precision {:.3} recall {:.3} latency mean {:.1} ms max {:.1} ms",
-            s.tp, s.fp, s.missed, s.tn, s.precision(), s.recall(), s.mean_latency() * 1e3, s.max_latency() * 1e3
-        );
-        for (_, r) in with.iter().filter(|(n, _)| n == name) {
             s_all.add(r, &p, LATENCY_WINDOW);
         }
+        println!("{name:>12}: {}", s.summary());
     }
+    println!("with object:  {}", s_all.summary());
     let mut s_free = Score::default();
     for r in &free {
         s_free.add(r, &p, LATENCY_WINDOW);
     }
-    let approach_onsets = with
+    println!("free motion:  {}", s_free.summary());
+    let mut both = s_all.clone();
+    for r in &free {
+        both.add(r, &p, LATENCY_WINDOW);
+    }
+    println!("all:          {}", both.summary());
+    let approach = with
         .iter()
         .filter(|(_, r)| r.onsets().first().is_some_and(|&o| o < r.close_start))
         .count();
-    println!(
-        "with object: TP {} FP {} missed {} TN {} precision {:.3} recall {:.3} latency mean {:.1} ms max {:.1} ms; first contact on the approach in {approach_onsets}",
-        s_all.tp, s_all.fp, s_all.missed, s_all.tn, s_all.precision(), s_all.recall(), s_all.mean_latency() * 1e3, s_all.max_latency() * 1e3
-    );
-    println!(
-        "free motion: false positives {} of {} (table contacts in {})",
-        s_free.fp,
-        free.len(),
-        free.iter().filter(|r| !r.onsets().is_empty()).count()
-    );
+    let palm_first = with
+        .iter()
+        .filter(|(_, r)| r.onsets().first().is_some_and(|&o| !r.truth[o].fingers.iter().any(|&f| f)))
+        .count();
+    println!("first contact on the approach in {approach}/{}, palm-only first contact in {palm_first}", with.len());
     if std::env::var("CONTACT_VERBOSE").is_ok() {
         for (n, r) in &with {
+            let t = spamplan::grasp::contact_record::score_trial(r, &p, LATENCY_WINDOW);
             let d = r.detect(&p);
-            let on = r.onsets();
-            let first = on.first().map(|&o| r.truth[o]);
             println!(
-                "{n}: onsets {:?} detection {:?} first {:?} close_start {}",
-                on,
+                "{n}: first onset {:?} {:?} detection {:?} timely {} true {}",
+                t.first_onset,
+                t.first_onset.map(|o| r.truth[o]),
                 d.map(|d| (d.step, d.joint_names())),
-                first,
-                r.close_start
+                t.timely,
+                t.true_detection
             );
         }
     }

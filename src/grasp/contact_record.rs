@@ -340,87 +340,102 @@ pub fn record_trial(
     Ok((with, without))
 }
 
-/// Outcome of one trial for the detector (the motion stops at the first detection).
+/// How the first detection of one recording compares with the ground truth.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub enum Outcome {
-    /// Detection within the latency window after a ground-truth onset; latency (s).
-    TruePositive(f64),
-    /// Detection with no onset in the window before it.
-    FalsePositive,
-    /// A contact happened but nothing was detected in time (includes a late or early detection).
-    Missed,
-    TrueNegative,
+pub struct TrialScore {
+    /// Reading of the first detection (the motion would stop there).
+    pub detection: Option<usize>,
+    /// First reading with a ground-truth hand contact.
+    pub first_onset: Option<usize>,
+    /// The detection is real: some ground-truth contact began at most `window` before it.
+    pub true_detection: bool,
+    /// The first contact was caught: detection within `window` after the first onset.
+    pub timely: bool,
+    /// The detected fingers include one that touched between the first onset and the detection.
+    pub finger_match: bool,
+    /// `detection − first_onset` (s) when timely.
+    pub latency: Option<f64>,
 }
 
-/// Scores the first detection of `rec` (see [`Score`]).
-pub fn outcome(rec: &Recording, params: &DetectorParams, window: f64) -> (Outcome, bool) {
+/// Scores the first detection of `rec` with latency window `window` (s).
+pub fn score_trial(rec: &Recording, params: &DetectorParams, window: f64) -> TrialScore {
     let det = rec.detect(params);
     let onsets = rec.onsets();
     let w = (window / rec.dt).round() as usize;
-    match det {
-        None if onsets.is_empty() => (Outcome::TrueNegative, false),
-        None => (Outcome::Missed, false),
-        Some(d) => {
-            let hit = onsets
+    let first_onset = onsets.first().copied();
+    let mut s = TrialScore {
+        detection: det.as_ref().map(|d| d.step),
+        first_onset,
+        true_detection: false,
+        timely: false,
+        finger_match: false,
+        latency: None,
+    };
+    let Some(d) = det else { return s };
+    s.true_detection = onsets.iter().any(|&o| o <= d.step && d.step - o <= w);
+    if let Some(o) = first_onset {
+        if o <= d.step && d.step - o <= w {
+            s.timely = true;
+            s.latency = Some((d.step - o) as f64 * rec.dt);
+            s.finger_match = rec.truth[o..=d.step]
                 .iter()
-                .filter(|&&o| o <= d.step && d.step - o <= w)
-                .next_back();
-            match hit {
-                Some(&o) => (Outcome::TruePositive((d.step - o) as f64 * rec.dt), false),
-                // a false alarm on a trial that also had a contact is a miss too
-                None => (Outcome::FalsePositive, !onsets.is_empty()),
-            }
+                .any(|t| (0..5).any(|f| t.fingers[f] && d.fingers[f]));
         }
     }
+    s
 }
 
-/// Detection events over many trials. Precision = TP / detections; recall =
-/// TP / trials with a ground-truth contact.
+/// Detection events over many recordings, the motion stopping at the first
+/// detection. Precision = real detections / detections (a detection is real
+/// if a ground-truth hand contact began at most the window before it);
+/// recall = recordings whose *first* contact was detected within the window /
+/// recordings with a contact (a contact caught only later counts as missed).
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Score {
-    pub tp: usize,
-    pub fp: usize,
-    pub missed: usize,
-    pub tn: usize,
+    pub recordings: usize,
+    pub detections: usize,
+    pub true_detections: usize,
+    pub contacts: usize,
+    pub timely: usize,
+    pub finger_matches: usize,
     pub latencies: Vec<f64>,
 }
 
 impl Score {
-    pub fn add(&mut self, rec: &Recording, params: &DetectorParams, window: f64) {
-        let (o, also_missed) = outcome(rec, params, window);
-        match o {
-            Outcome::TruePositive(l) => {
-                self.tp += 1;
-                self.latencies.push(l);
-            }
-            Outcome::FalsePositive => self.fp += 1,
-            Outcome::Missed => self.missed += 1,
-            Outcome::TrueNegative => self.tn += 1,
-        }
-        if also_missed {
-            self.missed += 1;
-        }
+    pub fn add(&mut self, rec: &Recording, params: &DetectorParams, window: f64) -> TrialScore {
+        let t = score_trial(rec, params, window);
+        self.recordings += 1;
+        self.detections += t.detection.is_some() as usize;
+        self.true_detections += t.true_detection as usize;
+        self.contacts += t.first_onset.is_some() as usize;
+        self.timely += t.timely as usize;
+        self.finger_matches += t.finger_match as usize;
+        self.latencies.extend(t.latency);
+        t
+    }
+
+    /// False alarms: detections with no contact onset in the window before them.
+    pub fn false_positives(&self) -> usize {
+        self.detections - self.true_detections
     }
 
     pub fn precision(&self) -> f64 {
-        let d = self.tp + self.fp;
-        if d == 0 {
+        if self.detections == 0 {
             1.0
         } else {
-            self.tp as f64 / d as f64
+            self.true_detections as f64 / self.detections as f64
         }
     }
 
     pub fn recall(&self) -> f64 {
-        let c = self.tp + self.missed;
-        if c == 0 {
+        if self.contacts == 0 {
             1.0
         } else {
-            self.tp as f64 / c as f64
+            self.timely as f64 / self.contacts as f64
         }
     }
 
-    /// Largest latency (s), 0 without true positives.
+    /// Largest latency of a timely detection (s), 0 without any.
     pub fn max_latency(&self) -> f64 {
         self.latencies.iter().copied().fold(0.0, f64::max)
     }
@@ -431,5 +446,21 @@ impl Score {
         } else {
             self.latencies.iter().sum::<f64>() / self.latencies.len() as f64
         }
+    }
+
+    pub fn summary(&self) -> String {
+        format!(
+            "{} recordings, {} with contact, {} detections ({} false), precision {:.3}, recall {:.3}, latency mean {:.1} ms max {:.1} ms, finger right {}/{}",
+            self.recordings,
+            self.contacts,
+            self.detections,
+            self.false_positives(),
+            self.precision(),
+            self.recall(),
+            self.mean_latency() * 1e3,
+            self.max_latency() * 1e3,
+            self.finger_matches,
+            self.timely
+        )
     }
 }
