@@ -39,7 +39,11 @@ fn main() -> Result<()> {
     let mut skipped = 0;
     for name in OBJECTS {
         let obj = ObjectSpec::resolve(name, &root.join("mjcf/objects"))?;
-        let w = GraspWorld::compose(&root.join("mjcf/grasp/robot.xml"), &obj, &Isometry3::identity())?;
+        let w = GraspWorld::compose(
+            &root.join("mjcf/grasp/robot.xml"),
+            &obj,
+            &Isometry3::identity(),
+        )?;
         for t in random_trials(&[name], per, seed) {
             match record_trial(&w, &t, &tp) {
                 Ok((a, b)) if !a.contact_at_start && !b.contact_at_start => {
@@ -71,9 +75,15 @@ fn main() -> Result<()> {
         with.len()
     );
     println!("free-motion |response| (N m): p99 {p99:.2e}, p99.9 {p999:.2e}, max {max:.2e}");
-    println!("per-joint max: {:?}", per_joint.map(|v| (v * 1e5).round() / 1e5));
+    println!(
+        "per-joint max: {:?}",
+        per_joint.map(|v| (v * 1e5).round() / 1e5)
+    );
     println!("threshold {threshold:.4}");
-    let p = DetectorParams { threshold, ..params };
+    let p = DetectorParams {
+        threshold,
+        ..params
+    };
     let mut s_all = Score::default();
     for name in OBJECTS {
         let mut s = Score::default();
@@ -100,9 +110,16 @@ fn main() -> Result<()> {
         .count();
     let palm_first = with
         .iter()
-        .filter(|(_, r)| r.onsets().first().is_some_and(|&o| !r.truth[o].fingers.iter().any(|&f| f)))
+        .filter(|(_, r)| {
+            r.onsets()
+                .first()
+                .is_some_and(|&o| !r.truth[o].fingers.iter().any(|&f| f))
+        })
         .count();
-    println!("first contact on the approach in {approach}/{}, palm-only first contact in {palm_first}", with.len());
+    println!(
+        "first contact on the approach in {approach}/{}, palm-only first contact in {palm_first}",
+        with.len()
+    );
     if std::env::var("CONTACT_VERBOSE").is_ok() {
         for (n, r) in &with {
             let t = spamplan::grasp::contact_record::score_trial(r, &p, LATENCY_WINDOW);

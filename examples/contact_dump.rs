@@ -16,7 +16,11 @@ fn main() -> Result<()> {
     let seed: u64 = a.get(4).map_or(Ok(1), |s| s.parse())?;
     let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
     let obj = ObjectSpec::resolve(name, &root.join("mjcf/objects"))?;
-    let w = GraspWorld::compose(&root.join("mjcf/grasp/robot.xml"), &obj, &Isometry3::identity())?;
+    let w = GraspWorld::compose(
+        &root.join("mjcf/grasp/robot.xml"),
+        &obj,
+        &Isometry3::identity(),
+    )?;
     let t = &random_trials(&[name], per, seed)[idx];
     let (with, free) = record_trial(&w, t, &TrajParams::default())?;
     let p = DetectorParams::default();
@@ -28,7 +32,11 @@ fn main() -> Result<()> {
         let g = with.truth[k];
         println!(
             "{k},{},{},f{},{},{:.1},{:.4},{i},{:.4},{j},{:.3},{:.3}",
-            if k < with.close_start { "approach" } else { "close" },
+            if k < with.close_start {
+                "approach"
+            } else {
+                "close"
+            },
             g.any() as u8,
             g.fingers.map(|f| (f as u8).to_string()).concat(),
             g.palm as u8,

@@ -61,10 +61,15 @@ pub struct DetectorParams {
 }
 
 impl Default for DetectorParams {
-    /// Threshold calibrated on 160 free-motion trajectories (4 objects × 40
-    /// seeds, `examples/contact_calibrate.rs`): max |response| over every joint
-    /// and reading = FREE_MAX, 99.9th percentile = FREE_P999; threshold =
-    /// 1.5 × FREE_MAX, rounded.
+    /// Threshold calibrated with `examples/contact_calibrate.rs 40 1`: 152
+    /// contact-free free-motion recordings (4 objects × 40 seeded trials, 8
+    /// skipped, 700 readings × 15 joints each): |response| 99th percentile
+    /// 1.49e-3, 99.9th 1.83e-3, maximum 1.98e-3 N·m (the thumb's flexion
+    /// joints while closing: servo lag = damping × speed changes with the
+    /// smoothstep's acceleration; on the approach the maximum is ~1e-4).
+    /// Threshold = 1.5 × the maximum ≈ 0.003 (a 50 % margin over anything the
+    /// robot's own motion produced; the thesis's 0.05 on Boris is in that
+    /// hand's current-based units). Contacts give 0.005–0.05.
     fn default() -> Self {
         DetectorParams {
             mask_size: 2,
@@ -77,7 +82,7 @@ impl Default for DetectorParams {
 }
 
 /// Calibrated threshold (N·m, filter-response units), see [`DetectorParams::default`].
-pub const DEFAULT_THRESHOLD: f64 = 0.01;
+pub const DEFAULT_THRESHOLD: f64 = 0.003;
 
 /// `diff(normpdf(−m:1:m, 0, σ))`: 2m taps.
 pub fn gaussian_derivative_mask(mask_size: usize, sigma: f64) -> Vec<f64> {
@@ -270,20 +275,21 @@ pub enum Touched {
 
 /// Real-loop classification of a detection (no ground truth): the only
 /// environment in the grasp world is the table plane z = `table_z`, so a
-/// detected finger whose tip (or lowest link point, `finger_lowest_z`, m) is
-/// within `margin` (m) of the table touched the table; every other detected
-/// finger touched the object. The detection is [`Touched::Object`] if at least
+/// detected finger whose fingertip site height `tip_z` (m, world; from
+/// `GraspWorld::fingertip_poses`) is within `margin` (m; e.g. 15 mm = the
+/// 9 mm link radius + slack) of the table touched the table; every other
+/// detected finger touched the object. The detection is [`Touched::Object`] if at least
 /// one detected finger is classified as touching the object — those fingers
 /// are the y_j = 1 readings of the update.
 pub fn classify_detection(
     detection: &Detection,
-    finger_lowest_z: &[f64; 5],
+    tip_z: &[f64; 5],
     table_z: f64,
     margin: f64,
 ) -> ([bool; 5], Touched) {
     let mut object = [false; 5];
     for f in 0..5 {
-        object[f] = detection.fingers[f] && finger_lowest_z[f] > table_z + margin;
+        object[f] = detection.fingers[f] && tip_z[f] > table_z + margin;
     }
     let touched = if object.iter().any(|&o| o) {
         Touched::Object

@@ -23,7 +23,7 @@ use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
-use super::contact::{ContactDetector, Detection, DetectorParams};
+use super::contact::{ContactDetector, Detection, DetectorParams, Touched};
 use super::world::GraspWorld;
 use super::{ik, FINGERS, NUM_ARM, NUM_HAND};
 use crate::mujoco::{Data, ObjKind};
@@ -110,7 +110,8 @@ pub fn plan(
         settle_steps: steps(p.settle),
     };
     for k in 1..=na {
-        tr.arm.push(lerp(&pre, &at, smoothstep(k as f64 / na as f64)));
+        tr.arm
+            .push(lerp(&pre, &at, smoothstep(k as f64 / na as f64)));
         tr.hand.push(open);
     }
     for k in 1..=nc + nh {
@@ -137,6 +138,18 @@ pub struct StepTruth {
 impl StepTruth {
     pub fn any(&self) -> bool {
         self.palm || self.fingers.iter().any(|&f| f)
+    }
+
+    /// Ground-truth classification for the belief update (tests): the object if
+    /// the hand touches it, else the environment if it touches the table, None without contact.
+    pub fn touched(&self) -> Option<Touched> {
+        if self.object {
+            Some(Touched::Object)
+        } else if self.table {
+            Some(Touched::Environment)
+        } else {
+            None
+        }
     }
 }
 
@@ -322,7 +335,11 @@ pub fn record_trial(
     p: &TrajParams,
 ) -> Result<(Recording, Recording)> {
     if world.object.name != spec.object {
-        bail!("trial for {} in a world of {}", spec.object, world.object.name);
+        bail!(
+            "trial for {} in a world of {}",
+            spec.object,
+            world.object.name
+        );
     }
     let mut data = world.new_data()?;
     let truth = world.place_at(&mut data, spec.x, spec.y, spec.yaw)?;

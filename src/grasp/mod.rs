@@ -46,6 +46,7 @@ pub mod object;
 pub mod observation;
 pub mod prm;
 pub mod shapes;
+pub mod update;
 pub mod world;
 
 use std::path::PathBuf;

@@ -1,0 +1,395 @@
+//! Issue 6 items 2–3: torque contact detection (thesis §7.3.4, Alg. 5) against
+//! MuJoCo ground truth, and the contact belief update (§6.3.3, §6.4.4).
+
+use std::path::PathBuf;
+use std::sync::Arc;
+
+use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use spamplan::grasp::collision::CloudTree;
+use spamplan::grasp::contact::{classify_detection, DetectorParams, Touched};
+use spamplan::grasp::contact_record::{
+    random_trials, record_trial, score_trial, Recording, Score, TrajParams, TrialSpec,
+};
+use spamplan::grasp::observation::{ObservationModel, ObservationParams};
+use spamplan::grasp::update::{
+    effective_sample_size, explains_contact, resample, update, weigh, ContactObservation,
+    UpdateParams,
+};
+use spamplan::grasp::{GraspWorld, ObjectSpec};
+use spamplan::perception::{estimate, pose_error, Belief, EstimateParams, Estimator, Particle};
+
+const OBJECTS: [&str; 4] = ["jug", "coke_bottle", "stapler", "spray_bottle"];
+/// A detection is real / timely if a ground-truth contact began at most this long before it (s).
+const LATENCY_WINDOW: f64 = 0.05;
+
+fn world(name: &str) -> GraspWorld {
+    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+    let obj = ObjectSpec::resolve(name, &root.join("mjcf/objects")).unwrap();
+    GraspWorld::compose(
+        &root.join("mjcf/grasp/robot.xml"),
+        &obj,
+        &Isometry3::identity(),
+    )
+    .unwrap()
+}
+
+fn record(w: &GraspWorld, t: &TrialSpec) -> (Recording, Recording) {
+    let (a, b) = record_trial(w, t, &TrajParams::default()).unwrap();
+    assert!(!a.contact_at_start && !b.contact_at_start, "{t:?}");
+    (a, b)
+}
+
+#[test]
+fn detector_fires_on_finger_contact_and_not_on_the_same_free_motion() {
+    // Believed pose 3 cm too low and 2 cm off: the fingers hit the bottle on the approach.
+    let w = world("coke_bottle");
+    let spec = TrialSpec {
+        object: "coke_bottle".into(),
+        x: 0.0,
+        y: 0.0,
+        yaw: 0.0,
+        error: [0.02, 0.0, -0.03, 0.0],
+    };
+    let (with, free) = record(&w, &spec);
+    let p = DetectorParams::default();
+    let s = score_trial(&with, &p, LATENCY_WINDOW);
+    let onset = s.first_onset.expect("the fingers touch the bottle");
+    let first = with.truth[onset];
+    eprintln!(
+        "first contact at reading {onset} ({:?}), detection {:?}, latency {:?}",
+        first, s.detection, s.latency
+    );
+    assert!(
+        first.object && first.fingers.iter().any(|&f| f),
+        "{first:?}"
+    );
+    assert!(s.timely && s.latency.unwrap() <= LATENCY_WINDOW, "{s:?}");
+    assert!(s.finger_match, "{s:?}");
+    // Same trajectory, object 3 m away: no contact, no detection.
+    assert!(free.onsets().is_empty());
+    assert!(free.detect(&p).is_none());
+}
+
+#[test]
+fn detector_catches_the_guarded_close_on_the_true_pose() {
+    let w = world("stapler");
+    let spec = TrialSpec {
+        object: "stapler".into(),
+        x: 0.02,
+        y: -0.03,
+        yaw: 0.2,
+        error: [0.0; 4],
+    };
+    let (with, free) = record(&w, &spec);
+    let p = DetectorParams::default();
+    let s = score_trial(&with, &p, LATENCY_WINDOW);
+    eprintln!("exact belief: {s:?} (close starts at {})", with.close_start);
+    assert!(
+        s.first_onset.unwrap() >= with.close_start,
+        "approach must be contact-free"
+    );
+    assert!(s.timely && s.true_detection, "{s:?}");
+    assert!(free.detect(&p).is_none());
+}
+
+#[test]
+fn precision_and_recall_on_a_held_out_seeded_set() {
+    // Seed 7 (the threshold was calibrated on seed 1); 3 trials per object.
+    let p = DetectorParams::default();
+    let (mut with, mut free, mut quiet_free) = (Score::default(), Score::default(), 0);
+    for name in OBJECTS {
+        let w = world(name);
+        for t in random_trials(&[name], 3, 7) {
+            let Ok((a, b)) = record_trial(&w, &t, &TrajParams::default()) else {
+                continue; // IK failure for this believed pose
+            };
+            if a.contact_at_start || b.contact_at_start {
+                continue;
+            }
+            with.add(&a, &p, LATENCY_WINDOW);
+            free.add(&b, &p, LATENCY_WINDOW);
+            if b.onsets().is_empty() {
+                quiet_free += 1;
+                assert!(b.detect(&p).is_none(), "false alarm in free motion {t:?}");
+            }
+        }
+    }
+    eprintln!("with object: {}", with.summary());
+    eprintln!(
+        "free motion: {} ({quiet_free} contact-free)",
+        free.summary()
+    );
+    assert!(with.recordings >= 8 && quiet_free >= 8);
+    let mut all = with.clone();
+    all.detections += free.detections;
+    all.true_detections += free.true_detections;
+    all.contacts += free.contacts;
+    all.timely += free.timely;
+    // Floors (documented in the report): measured 0.97 / 0.93 over 304 recordings.
+    assert!(all.precision() >= 0.9, "{}", all.summary());
+    assert!(all.recall() >= 0.85, "{}", all.summary());
+    assert!(with.max_latency() <= LATENCY_WINDOW);
+}
+
+#[test]
+fn table_contact_is_classified_as_environment() {
+    use spamplan::grasp::contact::Detection;
+    let det = Detection {
+        step: 10,
+        time: 0.02,
+        joints: vec![4, 7],
+        fingers: [false, true, true, false, false],
+        response: [0.0; 15],
+    };
+    // index tip 5 mm above the table, middle tip 8 cm up (on the object).
+    let (obj, t) = classify_detection(&det, &[0.2, 0.005, 0.08, 0.2, 0.2], 0.0, 0.015);
+    assert_eq!(t, Touched::Object);
+    assert_eq!(obj, [false, false, true, false, false]);
+    let (_, t) = classify_detection(&det, &[0.2, 0.005, 0.01, 0.2, 0.2], 0.0, 0.015);
+    assert_eq!(t, Touched::Environment);
+}
+
+// ---- belief update on a synthetic box cloud (object frame: base at z = 0) ----
+
+/// 10 cm cube centred at (0, 0, 0.05), 5 mm grid on the faces, outward normals.
+fn cube_model() -> ObservationModel {
+    let (h, n) = (0.05, 20);
+    let (mut pts, mut nrm) = (Vec::new(), Vec::new());
+    for axis in 0..3 {
+        for sign in [-1.0, 1.0] {
+            for i in 0..=n {
+                for j in 0..=n {
+                    let a = -h + 2.0 * h * i as f64 / n as f64;
+                    let b = -h + 2.0 * h * j as f64 / n as f64;
+                    let mut p = Vector3::new(a, b, 0.0);
+                    p = match axis {
+                        0 => Vector3::new(sign * h, p.x, p.y),
+                        1 => Vector3::new(p.x, sign * h, p.y),
+                        _ => Vector3::new(p.x, p.y, sign * h),
+                    };
+                    let mut nn = Vector3::zeros();
+                    nn[axis] = sign;
+                    pts.push(Point3::from(p + Vector3::new(0.0, 0.0, h)));
+                    nrm.push(nn);
+                }
+            }
+        }
+    }
+    let tree = Arc::new(CloudTree::new(&pts, &nrm).unwrap());
+    ObservationModel::new(tree, ObservationParams::default()).unwrap()
+}
+
+fn at(x: f64, y: f64, z: f64) -> Isometry3<f64> {
+    Isometry3::translation(x, y, z)
+}
+
+/// A fingertip at `p` with pad normal `n` (world).
+fn tip(p: Vector3<f64>, n: Vector3<f64>) -> Isometry3<f64> {
+    let r = UnitQuaternion::rotation_between(&Vector3::z(), &n).unwrap_or_else(|| {
+        UnitQuaternion::from_axis_angle(&Vector3::x_axis(), std::f64::consts::PI)
+    });
+    Isometry3::from_parts(Translation3::from(p), r)
+}
+
+fn two(a: Isometry3<f64>, b: Isometry3<f64>) -> Belief {
+    Belief::new(vec![
+        Particle {
+            pose: a,
+            weight: 0.5,
+        },
+        Particle {
+            pose: b,
+            weight: 0.5,
+        },
+    ])
+}
+
+/// One tip touching the cube-at-origin's −x face from outside (pad normal +x).
+fn side_touch() -> ContactObservation {
+    ContactObservation {
+        tips: vec![tip(Vector3::new(-0.05, 0.0, 0.05), Vector3::x())],
+        contact: vec![true],
+        touched: Touched::Object,
+        path: Vec::new(),
+    }
+}
+
+#[test]
+fn contact_consistent_with_a_raises_a_over_b() {
+    let m = cube_model();
+    // B 8 cm to −x: the tip is inside B, nearest face (+x) faces away from the pad.
+    let mut b = two(at(0.0, 0.0, 0.0), at(-0.08, 0.0, 0.0));
+    weigh(&mut b, &m, &side_touch(), &UpdateParams::default());
+    let w = b.weights();
+    eprintln!("weights after contact: {w:?}");
+    assert!(w[0] > 100.0 * w[1], "{w:?}");
+    assert!((w.iter().sum::<f64>() - 1.0).abs() < 1e-12);
+}
+
+#[test]
+fn no_contact_along_a_path_through_b_lowers_b() {
+    let m = cube_model();
+    let mut b = two(at(0.0, 0.0, 0.0), at(0.3, 0.0, 0.0));
+    // A fingertip (pad down) descending through B's top face (z = 0.1) without contact.
+    let path: Vec<Vec<Isometry3<f64>>> = (0..=60)
+        .map(|k| {
+            vec![tip(
+                Vector3::new(0.3, 0.0, 0.16 - 0.001 * k as f64),
+                -Vector3::z(),
+            )]
+        })
+        .collect();
+    let obs = ContactObservation {
+        tips: path.last().unwrap().clone(),
+        contact: vec![false],
+        touched: Touched::Object,
+        path,
+    };
+    let n = weigh(&mut b, &m, &obs, &UpdateParams::default());
+    let w = b.weights();
+    eprintln!("path readings {n}, weights {w:?}");
+    assert!((6..=8).contains(&n), "1 cm subsampling of 6 cm: {n}");
+    assert!(w[1] < 0.01 * w[0], "{w:?}");
+}
+
+#[test]
+fn environment_contact_skips_the_update() {
+    let m = cube_model();
+    let mut b = two(at(0.0, 0.0, 0.0), at(-0.08, 0.0, 0.0));
+    let before = b.clone();
+    let mut obs = side_touch();
+    obs.touched = Touched::Environment;
+    let r = update(
+        &mut b,
+        &m,
+        &obs,
+        &UpdateParams::default(),
+        &mut ChaCha8Rng::seed_from_u64(1),
+    );
+    assert!(r.skipped && !r.recovered);
+    assert_eq!(b, before);
+}
+
+fn cloud_of(
+    n: usize,
+    centre: Isometry3<f64>,
+    sigma: f64,
+    w: f64,
+    rng: &mut ChaCha8Rng,
+) -> Vec<Particle> {
+    let p = UpdateParams {
+        jitter_pos: sigma,
+        jitter_rot: 0.02,
+        ..Default::default()
+    };
+    (0..n)
+        .map(|_| Particle {
+            pose: spamplan::grasp::update::jitter(&centre, &p, rng),
+            weight: w,
+        })
+        .collect()
+}
+
+#[test]
+fn resampling_keeps_count_favours_heavy_and_jitter_keeps_particles_distinct() {
+    let mut rng = ChaCha8Rng::seed_from_u64(3);
+    let mut ps = cloud_of(99, at(0.5, 0.0, 0.0), 0.05, 0.5 / 99.0, &mut rng);
+    ps.push(Particle {
+        pose: at(0.0, 0.0, 0.0),
+        weight: 0.5,
+    });
+    let mut b = Belief::new(ps);
+    assert!((effective_sample_size(&b) - 3.96).abs() < 0.05);
+    resample(&mut b, &UpdateParams::default(), &mut rng);
+    assert_eq!(b.len(), 100);
+    assert!((effective_sample_size(&b) - 100.0).abs() < 1e-9);
+    let near = b
+        .particles
+        .iter()
+        .filter(|p| p.pose.translation.vector.norm() < 0.01)
+        .count();
+    assert!(
+        (49..=51).contains(&near),
+        "copies of the heavy particle: {near}"
+    );
+    let min_gap = (0..100)
+        .flat_map(|i| (i + 1..100).map(move |j| (i, j)))
+        .map(|(i, j)| {
+            let (a, c) = (b.particles[i].pose, b.particles[j].pose);
+            (a.translation.vector - c.translation.vector).norm() + a.rotation.angle_to(&c.rotation)
+        })
+        .fold(f64::INFINITY, f64::min);
+    assert!(
+        min_gap > 1e-5,
+        "identical particles after resampling ({min_gap})"
+    );
+}
+
+#[test]
+fn degenerate_belief_recovers_around_the_contact() {
+    let m = cube_model();
+    let mut rng = ChaCha8Rng::seed_from_u64(5);
+    // Truth at the origin; every particle 25 cm away (Fig. 7.14).
+    let mut b = Belief::new(cloud_of(100, at(0.0, 0.25, 0.0), 0.01, 1.0, &mut rng));
+    let obs = side_touch();
+    let p = UpdateParams::default();
+    assert!(!explains_contact(&b, &m, &obs, &p));
+    let r = update(&mut b, &m, &obs, &p, &mut rng);
+    eprintln!("recovery: {r:?}");
+    assert!(r.recovered && !r.skipped && b.len() == 100);
+    // Most particles now have their surface at the fingertip.
+    let t = obs.tips[0].translation.vector;
+    let touching = b
+        .particles
+        .iter()
+        .filter(|q| {
+            let local = q.pose.inverse_transform_point(&t.into());
+            m.cloud().nearest(&local).1 < 0.01
+        })
+        .count();
+    assert!(touching >= 80, "{touching} of 100 within 1 cm");
+    assert!(explains_contact(&b, &m, &obs, &p));
+}
+
+#[test]
+fn contact_predicted_only_by_the_truth_fixes_a_two_mode_estimate() {
+    let m = cube_model();
+    let mut rng = ChaCha8Rng::seed_from_u64(11);
+    let truth = at(0.0, 0.0, 0.0);
+    // Mode B (wrong, 8 cm to −x) is heavier: the estimate starts there.
+    let mut ps = cloud_of(60, at(-0.08, 0.0, 0.0), 0.004, 1.0, &mut rng);
+    ps.extend(cloud_of(40, truth, 0.004, 1.0, &mut rng));
+    let mut b = Belief::new(ps);
+    let ep = EstimateParams::default();
+    let e0 = pose_error(
+        &estimate(&b, Estimator::MeanShiftClustering, &ep)
+            .unwrap()
+            .pose,
+        &truth,
+    );
+    let r = update(
+        &mut b,
+        &m,
+        &side_touch(),
+        &UpdateParams::default(),
+        &mut rng,
+    );
+    let e1 = pose_error(
+        &estimate(&b, Estimator::MeanShiftClustering, &ep)
+            .unwrap()
+            .pose,
+        &truth,
+    );
+    eprintln!(
+        "two modes: error {:.1} mm → {:.1} mm, ESS {:.1}, {r:?}",
+        e0.linear * 1e3,
+        e1.linear * 1e3,
+        r.ess
+    );
+    assert!(!r.recovered);
+    assert!(e0.linear > 0.06, "estimate must start on the wrong mode");
+    assert!(e1.linear < 0.01 && e1.linear < e0.linear / 5.0);
+    assert!(r.ess < 60.0);
+}
