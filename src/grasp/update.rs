@@ -25,6 +25,19 @@
 //! ([`super::contact_record::HandGeoms::truth`]), from the detected finger's
 //! height over the table in the real loop ([`super::contact::classify_detection`]).
 //!
+//! **Which observation parameters.** The planning model's defaults (λ = 10 /m,
+//! d_max = 0.10 m) are a smooth *sensing* model for the information gain: they
+//! say a fingertip 2 cm from the surface reads contact with probability 0.82,
+//! so a no-contact reading there costs the true pose a factor 0.18 and the
+//! contact barely separates hypotheses 3 cm apart. For the update build the
+//! [`ObservationModel`] over the same cloud with [`EXECUTION_OBSERVATION`]
+//! (λ = 200 /m, d_max = 3 cm: a 5 mm decay, about the fingertip's radius).
+//! Measured with `examples/contact_update.rs` (20 seeded trials per object,
+//! belief σ 2 cm / 0.15 rad around a pose 3 cm off, stop on the first
+//! detection, one update): mean linear error 30 → 11–20 mm with it
+//! (coke bottle 12, jug 18, spray bottle 19, stapler 20 mm), but 30 → 54 mm
+//! with the planning defaults.
+//!
 //! **Resampling.** Systematic resampling (one uniform offset, N evenly spaced
 //! pointers) after every update, then a jitter so the copies of one particle
 //! stay distinct: position + N(0, σ_p² I) (σ_p = 2 mm, world frame), rotation
@@ -45,8 +58,15 @@ use rand::Rng;
 use rand_distr::{Distribution, Normal};
 
 use super::contact::Touched;
-use super::observation::ObservationModel;
+use super::observation::{ObservationModel, ObservationParams};
 use crate::perception::{Belief, Particle};
+
+/// Observation parameters for the execution-time update (module docs).
+pub const EXECUTION_OBSERVATION: ObservationParams = ObservationParams {
+    eta: 1.0,
+    lambda: 200.0,
+    d_max: 0.03,
+};
 
 /// Tunables of the update (units in the field docs).
 #[derive(Debug, Clone, Copy, PartialEq)]
