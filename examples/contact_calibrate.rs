@@ -9,6 +9,8 @@
 //! and reading: 1.5 × its maximum (reported with its 99.9th percentile), unless
 //! THRESHOLD is given. Then it scores detection events on both sets against
 //! MuJoCo's contact list: precision, recall and latency (window 0.05 s).
+//! Env NOISE=σ (N·m) adds seeded Gaussian noise to every torque reading first
+//! (MuJoCo's sensors are noise-free), to see how the threshold must grow.
 
 use std::path::PathBuf;
 
@@ -53,6 +55,18 @@ fn main() -> Result<()> {
                 _ => skipped += 1,
             }
         }
+    }
+    if let Some(sigma) = std::env::var("NOISE")
+        .ok()
+        .and_then(|v| v.parse::<f64>().ok())
+    {
+        for (i, (_, r)) in with.iter_mut().enumerate() {
+            *r = r.with_noise(sigma, 2 * i as u64);
+        }
+        for (i, r) in free.iter_mut().enumerate() {
+            *r = r.with_noise(sigma, 2 * i as u64 + 1);
+        }
+        println!("torque noise σ {sigma} N m");
     }
     let params = DetectorParams::default();
     let mut all: Vec<f64> = Vec::new();

@@ -22,6 +22,7 @@ use anyhow::{bail, Result};
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
+use rand_distr::{Distribution, Normal};
 
 use super::contact::{ContactDetector, Detection, DetectorParams, Touched};
 use super::world::GraspWorld;
@@ -236,6 +237,20 @@ impl Recording {
         (0..self.truth.len())
             .filter(|&k| self.truth[k].any() && (k == 0 || !self.truth[k - 1].any()))
             .collect()
+    }
+
+    /// A copy with i.i.d. Gaussian noise of σ `sigma` (N·m) on every torque
+    /// reading (seeded): MuJoCo's sensors are noise-free, the real hand's are not.
+    pub fn with_noise(&self, sigma: f64, seed: u64) -> Recording {
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        let n = Normal::new(0.0, sigma.max(0.0)).expect("σ ≥ 0");
+        let mut r = self.clone();
+        for t in &mut r.torques {
+            for x in t.iter_mut() {
+                *x += n.sample(&mut rng);
+            }
+        }
+        r
     }
 
     /// Runs a fresh detector over the readings: its first detection.
