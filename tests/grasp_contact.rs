@@ -393,3 +393,31 @@ fn contact_predicted_only_by_the_truth_fixes_a_two_mode_estimate() {
     assert!(e1.linear < 0.01 && e1.linear < e0.linear / 5.0);
     assert!(r.ess < 60.0);
 }
+
+#[test]
+fn table_contact_is_ground_truth_environment_and_classified_so_from_tip_heights() {
+    // Stapler grasp (fingertips ~3 cm above the table) believed 6 cm too low,
+    // object removed: the fingers hit the table on the approach.
+    let w = world("stapler");
+    let spec = TrialSpec {
+        object: "stapler".into(),
+        x: 0.0,
+        y: 0.0,
+        yaw: 0.0,
+        error: [0.0, 0.0, -0.06, 0.0],
+    };
+    // (with the object the pre-grasp would already be inside it: use the free run only)
+    let (_, free) = record_trial(&w, &spec, &TrajParams::default()).unwrap();
+    assert!(!free.contact_at_start);
+    let p = DetectorParams::default();
+    let s = score_trial(&free, &p, LATENCY_WINDOW);
+    let onset = s.first_onset.expect("the hand reaches the table");
+    eprintln!("table: {:?} {s:?}", free.truth[onset]);
+    assert_eq!(free.truth[onset].touched(), Some(Touched::Environment));
+    assert!(s.timely, "{s:?}");
+    // Real-loop classification: replay to the detection and read the tip heights.
+    let det = free.detect(&p).unwrap();
+    let tip_z = free.tip_z[det.step];
+    let (_, t) = classify_detection(&det, &tip_z, 0.0, 0.015);
+    assert_eq!(t, Touched::Environment, "tips {tip_z:?}");
+}

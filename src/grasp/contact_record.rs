@@ -225,6 +225,8 @@ impl HandGeoms {
 pub struct Recording {
     pub torques: Vec<[f64; NUM_HAND]>,
     pub truth: Vec<StepTruth>,
+    /// Fingertip site heights (m, world) per reading, for [`super::contact::classify_detection`].
+    pub tip_z: Vec<[f64; 5]>,
     pub close_start: usize,
     pub dt: f64,
     /// The hand touched something already during the settle phase (trial unusable).
@@ -290,6 +292,7 @@ pub fn run(world: &GraspWorld, data: &mut Data, traj: &Trajectory) -> Result<Rec
     let mut rec = Recording {
         torques: Vec::with_capacity(traj.arm.len()),
         truth: Vec::with_capacity(traj.arm.len()),
+        tip_z: Vec::with_capacity(traj.arm.len()),
         close_start: traj.close_start,
         dt: world.model.timestep(),
         contact_at_start,
@@ -300,6 +303,9 @@ pub fn run(world: &GraspWorld, data: &mut Data, traj: &Trajectory) -> Result<Rec
         data.step()?;
         rec.torques.push(world.hand_torques(data)?);
         rec.truth.push(hg.truth(world, data));
+        let tips = world.fingertip_poses(data)?;
+        rec.tip_z
+            .push(std::array::from_fn(|f| tips[f].translation.z));
     }
     Ok(rec)
 }
