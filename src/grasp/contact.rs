@@ -70,6 +70,16 @@ impl Default for DetectorParams {
     /// Threshold = 1.5 × the maximum ≈ 0.003 (a 50 % margin over anything the
     /// robot's own motion produced; the thesis's 0.05 on Boris is in that
     /// hand's current-based units). Contacts give 0.005–0.05.
+    ///
+    /// Scored against MuJoCo contacts (latency window 50 ms, the motion
+    /// stopping at the first detection): calibration set (seed 1, 304
+    /// recordings) precision 0.975, recall 0.937; held-out set
+    /// (`contact_calibrate 40 7 0.003`, 312 recordings) precision 0.987,
+    /// recall 0.962, latency mean 4.5 ms, max 42 ms; no detection in any
+    /// contact-free free-motion run. Misses: palm-first contacts (no finger
+    /// joint sees them) and slow thumb contacts inside the jug at the end of
+    /// the approach. With torque noise the threshold must grow: σ = 2 mN·m
+    /// ⇒ threshold 0.0063, recall 0.66 (`NOISE=0.002`).
     fn default() -> Self {
         DetectorParams {
             mask_size: 2,
