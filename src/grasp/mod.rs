@@ -41,6 +41,8 @@
 //! then [`prm::plan`].
 
 pub mod collision;
+pub mod contact;
+pub mod contact_record;
 pub mod cost;
 pub mod hypotheses;
 pub mod ik;
@@ -51,6 +53,7 @@ pub mod planner;
 pub mod prm;
 pub mod robot;
 pub mod shapes;
+pub mod update;
 pub mod verify;
 pub mod world;
 
