@@ -15,6 +15,7 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Scene(a) => scene(a),
         Command::Bench(a) => bench_cmd(a),
         Command::Push(a) => crate::push::command::run(a),
+        Command::Perceive(a) => crate::perception::command::run(a),
     }
 }
 

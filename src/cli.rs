@@ -20,6 +20,42 @@ pub enum Command {
     Bench(BenchArgs),
     /// Plan and execute one push trial (thesis Ch. 5) and draw its solution.
     Push(PushArgs),
+    /// Perceive one object in the grasp world (thesis §6.3.2, §7.3.1, §7.4.2): random views → belief → estimate.
+    Perceive(PerceiveArgs),
+}
+
+/// Pose estimator of `spamplan perceive`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum EstimatorName {
+    /// Mean-shift on the particles (§6.3.2).
+    Meanshift,
+    /// Mean-shift + hierarchical clustering (§7.3.1).
+    Cluster,
+}
+
+#[derive(Debug, clap::Args)]
+pub struct PerceiveArgs {
+    /// Object: a name in mjcf/objects (jug, coke_bottle, stapler, spray_bottle) or a path to NAME.xml with NAME.grasp.toml beside it.
+    #[arg(long)]
+    pub object: String,
+    /// Random views merged into the query (of the 7-view layout).
+    #[arg(long, default_value_t = 3, value_parser = clap::value_parser!(u32).range(1..=7))]
+    pub views: u32,
+    /// Seed of the trial (placement, views, depth noise, belief).
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Pose estimator.
+    #[arg(long, value_enum, default_value_t = EstimatorName::Cluster)]
+    pub estimator: EstimatorName,
+    /// Particles in the belief.
+    #[arg(long, default_value_t = 500, value_parser = clap::value_parser!(u32).range(1..=1_000_000))]
+    pub particles: u32,
+    /// Also write model/query/aligned/top-particle PLY files into this directory.
+    #[arg(long)]
+    pub ply: Option<PathBuf>,
+    /// Directory for perceive.png.
+    #[arg(long, default_value = "results")]
+    pub out: PathBuf,
 }
 
 /// Which robot pushes the polyflap.

@@ -126,7 +126,8 @@ impl DepthCamera {
                 } else {
                     0.0
                 };
-                let Some((dist, geom)) = data.ray(&origin, &dw, None, true, None) else {
+                let Some((dist, geom)) = data.ray(&origin, &dw, p.geom_groups.as_ref(), true, None)
+                else {
                     continue;
                 };
                 if !object_geoms.contains(&geom) {

@@ -122,10 +122,14 @@ impl ModelTable {
     /// model → query) because the query is partial: every query point should be
     /// explained, while unseen model points say nothing.
     pub fn weight(&self, pose: &Isometry3<f64>, points: &[Point3<f64>]) -> f64 {
+        self.weight_with(pose, points, &self.params)
+    }
+
+    /// [`ModelTable::weight`] with σ and τ from `p`.
+    fn weight_with(&self, pose: &Isometry3<f64>, points: &[Point3<f64>], p: &FittingParams) -> f64 {
         if points.is_empty() || self.index.is_empty() {
             return 0.0;
         }
-        let p = &self.params;
         let inv = pose.inverse();
         let tau2 = p.weight_trunc * p.weight_trunc;
         let e: f64 = points
@@ -144,7 +148,27 @@ impl ModelTable {
         score_points: &[Point3<f64>],
         rng: &mut impl Rng,
     ) -> Option<Particle> {
-        let p = &self.params;
+        self.fit_particle_with(query, score_points, &self.params, rng)
+    }
+
+    /// [`ModelTable::fit_particle`] with the per-particle fields of `p`
+    /// (`query_pairs` … `particles`); its pair and bin fields are ignored
+    /// (the table's own were baked in at build time).
+    pub fn fit_particle_with(
+        &self,
+        query: &Cloud,
+        score_points: &[Point3<f64>],
+        p: &FittingParams,
+        rng: &mut impl Rng,
+    ) -> Option<Particle> {
+        let p = &FittingParams {
+            model_pairs: self.params.model_pairs,
+            min_pair_dist: self.params.min_pair_dist,
+            max_pair_dist: self.params.max_pair_dist,
+            dist_bin: self.params.dist_bin,
+            angle_bin_deg: self.params.angle_bin_deg,
+            ..p.clone()
+        };
         let n = query.len();
         if n < 2 || query.normals.len() != n {
             return None;
@@ -197,7 +221,7 @@ impl ModelTable {
         let (pose, _) = best?;
         Some(Particle {
             pose,
-            weight: self.weight(&pose, score_points),
+            weight: self.weight_with(&pose, score_points, p),
         })
     }
 
@@ -206,14 +230,20 @@ impl ModelTable {
     /// `seed` on stream k + 1 (stream 0 draws the scoring subset), so the belief
     /// does not depend on the thread count.
     pub fn belief(&self, query: &Cloud, seed: u64) -> Belief {
+        self.belief_with(query, seed, &self.params)
+    }
+
+    /// [`ModelTable::belief`] with the per-particle fields of `params` (e.g. a
+    /// different particle count on a shared, cached table).
+    pub fn belief_with(&self, query: &Cloud, seed: u64, params: &FittingParams) -> Belief {
         let mut rng0 = ChaCha8Rng::seed_from_u64(seed);
-        let score = query.subsample(self.params.weight_points, &mut rng0).points;
-        let particles: Vec<Particle> = (0..self.params.particles)
+        let score = query.subsample(params.weight_points, &mut rng0).points;
+        let particles: Vec<Particle> = (0..params.particles)
             .into_par_iter()
             .filter_map(|k| {
                 let mut rng = ChaCha8Rng::seed_from_u64(seed);
                 rng.set_stream(k as u64 + 1);
-                self.fit_particle(query, &score, &mut rng)
+                self.fit_particle_with(query, &score, params, &mut rng)
             })
             .collect();
         Belief::new(particles)

@@ -8,6 +8,8 @@
 //! * [`estimate`] — mean-shift (§6.3.2) and mean-shift + clustering (§7.3.1).
 //! * [`ply`] — ASCII PLY export.
 //! * [`params`] — every tunable with its default.
+//! * [`pipeline`] — one grasp-world trial end to end: [`perceive`].
+//! * [`truth`] — ground-truth analyses (symmetry, part visibility, yaw modes).
 //!
 //! ```no_run
 //! use std::sync::Arc;
@@ -43,11 +45,15 @@
 pub mod belief;
 pub mod camera;
 pub mod cloud;
+pub mod command;
 pub mod estimate;
 pub mod fitting;
 pub mod params;
+pub mod picture;
+pub mod pipeline;
 pub mod ply;
 pub mod se3;
+pub mod truth;
 
 pub use belief::{Belief, Particle, Spread};
 pub use camera::{body_geoms, look_at, subtree_geoms, DepthCamera, View};
@@ -56,5 +62,8 @@ pub use estimate::{estimate, pose_error, Cluster, Estimate, Estimator, PoseError
 pub use fitting::{pair_feature, pair_frame, ModelTable};
 pub use params::{
     CameraParams, CloudParams, EstimateParams, FittingParams, PerceptionParams, ViewLayout,
+};
+pub use pipeline::{
+    object_model, observe, perceive, place, ObjectModel, Perception, Placed, Timings,
 };
 pub use ply::{ply_string, posed_top_particles, write_fit, write_ply};

@@ -18,6 +18,11 @@ pub struct CameraParams {
     pub noise_sigma: f64,
     /// Depth beyond which a return is dropped (m). Default 1.5 m.
     pub max_range: f64,
+    /// MuJoCo geom groups the rays can hit (`mj_ray`'s `geomgroup`: 1 = seen).
+    /// Default None = every group. The grasp pipeline sets it so the robot's
+    /// group is transparent: a robot in its home pose is stretched over the
+    /// table and would otherwise occlude the object from the top views.
+    pub geom_groups: Option<[u8; 6]>,
 }
 
 impl Default for CameraParams {
@@ -28,6 +33,7 @@ impl Default for CameraParams {
             fovy_deg: 45.0,
             noise_sigma: 0.002,
             max_range: 1.5,
+            geom_groups: None,
         }
     }
 }
@@ -86,8 +92,11 @@ pub struct CloudParams {
     /// not straddle depth discontinuities. Default 2.5 cm.
     pub normal_radius: f64,
     /// A model point is "covered" if a query point lies within this radius (m).
-    /// Default 1 cm = 2 voxels: tolerant of noise and voxel phase, far smaller
-    /// than the object.
+    /// Default 5 mm = one voxel. At 1 cm (2 voxels) coverage saturated: in the
+    /// grasp world 3 random views of the jug already covered 96 % of its model
+    /// and 5 views 97 %, because a point on the outside of a 3 mm wall also
+    /// "covers" the unseen inside. One voxel spreads the thesis's coverage axis
+    /// (jug: ~41 / 82 / 92 / 99 % for 1 / 3 / 5 / 7 views, examples/perception_accept.rs).
     pub coverage_radius: f64,
 }
 
@@ -97,7 +106,7 @@ impl Default for CloudParams {
             voxel: 0.005,
             normal_k: 20,
             normal_radius: 0.025,
-            coverage_radius: 0.01,
+            coverage_radius: 0.005,
         }
     }
 }

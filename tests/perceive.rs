@@ -1,0 +1,236 @@
+//! The grasp-world perception pipeline (issue 4, items 8–11): the four
+//! objects in the robot world, `perceive`, and the `spamplan perceive` CLI.
+//! Particle counts are cut where the claim does not need 500, to keep the
+//! file well under 90 s on 2 cores.
+
+use std::path::Path;
+
+use assert_cmd::Command;
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use spamplan::grasp::{default_objects_dir, ObjectSpec};
+use spamplan::perception::*;
+
+fn spec(name: &str) -> ObjectSpec {
+    ObjectSpec::resolve(name, &default_objects_dir().unwrap()).unwrap()
+}
+
+fn params(particles: usize) -> PerceptionParams {
+    let mut p = PerceptionParams::default();
+    p.fitting.particles = particles;
+    p
+}
+
+#[test]
+fn each_object_settles_and_every_one_of_the_7_views_sees_it() {
+    let p = PerceptionParams::default();
+    for name in ["jug", "coke_bottle", "stapler", "spray_bottle"] {
+        let s = spec(name);
+        let (model, _) = object_model(&s, &p).unwrap();
+        assert_eq!(model.views, s.grasp.model_views as usize, "{name}");
+        assert!(
+            model.cloud().len() > 300,
+            "{name}: model {}",
+            model.cloud().len()
+        );
+        let placed = place(&s, 3).unwrap();
+        let (h, tilt) = placed.world.object_height_tilt(&placed.data).unwrap();
+        assert!(
+            h.abs() < 0.005 && tilt < 0.05,
+            "{name} rests upright: z {h}, tilt {tilt}"
+        );
+        let all: Vec<usize> = (0..7).collect();
+        let (views, _) = placed
+            .capture(&model, &p, &all, &mut ChaCha8Rng::seed_from_u64(1))
+            .unwrap();
+        for (i, v) in views.iter().enumerate() {
+            assert!(
+                v.points.len() > 50,
+                "{name}: view {i} has {} points",
+                v.points.len()
+            );
+        }
+    }
+}
+
+#[test]
+fn seven_views_recover_the_pose_within_1_cm_and_5_degrees() {
+    let p = perceive(
+        &spec("stapler"),
+        7,
+        4,
+        &params(200),
+        Estimator::MeanShiftClustering,
+    )
+    .unwrap();
+    assert!(p.error.linear < 0.01, "linear {} m", p.error.linear);
+    assert!(p.error.angle_deg < 5.0, "rotation {}°", p.error.angle_deg);
+    assert!(p.coverage > 0.5, "coverage {}", p.coverage);
+    // The settled state restores to the same object pose.
+    let d = p.new_data().unwrap();
+    let back = p.world.object_pose(&d).unwrap();
+    assert!((back.translation.vector - p.truth.translation.vector).norm() < 1e-9);
+}
+
+#[test]
+fn one_view_of_the_jug_spreads_the_belief_more_than_seven() {
+    let s = spec("jug");
+    let p = params(200);
+    for seed in [1, 2] {
+        let placed = place(&s, seed).unwrap();
+        let (model, _) = object_model(&s, &p).unwrap();
+        let one = observe(&placed, &model, 1, &p, Estimator::MeanShiftClustering).unwrap();
+        let seven = observe(&placed, &model, 7, &p, Estimator::MeanShiftClustering).unwrap();
+        assert!(seven.coverage > one.coverage);
+        assert!(
+            one.spread.mean_angle_deg > seven.spread.mean_angle_deg,
+            "seed {seed}: 1 view {:?}, 7 views {:?}",
+            one.spread,
+            seven.spread
+        );
+    }
+}
+
+#[test]
+fn results_depend_on_the_seed_not_on_the_thread_count() {
+    let s = spec("spray_bottle");
+    let p = params(60);
+    let run = |threads| {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap()
+            .install(|| perceive(&s, 3, 9, &p, Estimator::MeanShift).unwrap())
+    };
+    let (a, b) = (run(1), run(2));
+    assert_eq!(a.truth, b.truth);
+    assert_eq!(a.query, b.query);
+    assert_eq!(a.belief, b.belief);
+    assert_eq!(a.estimate, b.estimate);
+}
+
+#[test]
+fn the_coke_bottle_is_symmetric_and_the_jug_is_not() {
+    let p = params(30);
+    let coke = perceive(&spec("coke_bottle"), 1, 5, &p, Estimator::MeanShift).unwrap();
+    assert!(coke.symmetry.is_some());
+    assert!(coke.error_sym.angle_deg <= coke.error.angle_deg + 1e-9);
+    assert!(coke.handle_hidden().is_none());
+    let jug = perceive(&spec("jug"), 1, 5, &p, Estimator::MeanShift).unwrap();
+    assert!(jug.symmetry.is_none());
+    assert_eq!(jug.error_sym, jug.error);
+    assert!(jug.handle_hidden().is_some());
+}
+
+fn spamplan(cwd: &Path) -> Command {
+    let mut c = Command::cargo_bin("spamplan").unwrap();
+    c.current_dir(cwd);
+    c
+}
+
+/// A copy of the stapler (xml + grasp file) in `dir`, grasp text edited by `edit`.
+fn copy_stapler(dir: &Path, edit: impl Fn(String) -> String) -> std::path::PathBuf {
+    let src = default_objects_dir().unwrap();
+    let xml = dir.join("my_stapler.xml");
+    std::fs::copy(src.join("stapler.xml"), &xml).unwrap();
+    let toml = std::fs::read_to_string(src.join("stapler.grasp.toml")).unwrap();
+    std::fs::write(dir.join("my_stapler.grasp.toml"), edit(toml)).unwrap();
+    xml
+}
+
+#[test]
+fn cli_perceives_an_object_copied_outside_mjcf_by_its_path() {
+    let dir = tempfile::tempdir().unwrap();
+    let xml = copy_stapler(dir.path(), |t| t);
+    let out = spamplan(dir.path())
+        .args(["perceive", "--object", xml.to_str().unwrap()])
+        .args([
+            "--views",
+            "2",
+            "--seed",
+            "3",
+            "--particles",
+            "40",
+            "--estimator",
+            "meanshift",
+        ])
+        .args(["--out", "res", "--ply", "ply"])
+        .output()
+        .unwrap();
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        out.status.success(),
+        "{}\n{text}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    for key in [
+        "object       my_stapler",
+        "coverage",
+        "estimate",
+        "belief       ",
+        "ray casting",
+        "wrote",
+    ] {
+        assert!(text.contains(key), "missing '{key}' in:\n{text}");
+    }
+    assert!(dir.path().join("res/perceive.png").is_file());
+    for f in [
+        "model",
+        "query",
+        "model_at_truth",
+        "model_at_estimate",
+        "top_particles",
+    ] {
+        assert!(dir.path().join(format!("ply/{f}.ply")).is_file(), "{f}.ply");
+    }
+}
+
+/// Runs `spamplan perceive ARGS` and returns its single stderr line.
+fn one_error_line(cwd: &Path, args: &[&str]) -> String {
+    let out = spamplan(cwd).arg("perceive").args(args).output().unwrap();
+    assert!(!out.status.success(), "{args:?} succeeded");
+    let err = String::from_utf8_lossy(&out.stderr).to_string();
+    assert_eq!(
+        err.trim_end().lines().count(),
+        1,
+        "{args:?}: expected one line, got:\n{err}"
+    );
+    assert!(err.starts_with("error:"), "{err}");
+    err
+}
+
+#[test]
+fn cli_bad_inputs_give_one_line() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let e = one_error_line(d, &["--object", "teapot"]);
+    assert!(
+        e.contains("teapot") && e.contains("jug") && e.contains("coke_bottle"),
+        "{e}"
+    );
+    for (flag, v) in [
+        ("--views", "0"),
+        ("--views", "8"),
+        ("--particles", "0"),
+        ("--particles", "-5"),
+    ] {
+        let e = one_error_line(d, &["--object", "jug", flag, v]);
+        assert!(e.contains(v) || e.contains(flag), "{e}");
+    }
+    let e = one_error_line(d, &["--object", "jug", "--estimator", "median"]);
+    assert!(e.contains("median"), "{e}");
+    // A grasp file without model_views names the file and the field.
+    let xml = copy_stapler(d, |t| t.replace("model_views = 7", ""));
+    let e = one_error_line(d, &["--object", xml.to_str().unwrap()]);
+    assert!(
+        e.contains("my_stapler.grasp.toml") && e.contains("model_views"),
+        "{e}"
+    );
+    // A missing grasp file is named.
+    std::fs::remove_file(d.join("my_stapler.grasp.toml")).unwrap();
+    let e = one_error_line(d, &["--object", xml.to_str().unwrap()]);
+    assert!(e.contains("my_stapler.grasp.toml"), "{e}");
+    // A missing object file is named.
+    let e = one_error_line(d, &["--object", "nowhere/ghost.xml"]);
+    assert!(e.contains("ghost.xml"), "{e}");
+}
