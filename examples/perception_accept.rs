@@ -27,8 +27,9 @@ const YAW_TOL: f64 = 30.0;
 #[derive(Clone)]
 struct Row {
     coverage: f64,
-    /// Coverage at one voxel radius (the alternative of item 10).
-    coverage_voxel: f64,
+    /// Coverage at 2 voxels = 1 cm, the radius before it was cut to one voxel
+    /// (it saturated from 3 views).
+    coverage_2vox: f64,
     lin_mm: f64,
     rot_deg: f64,
     rot_sym_deg: f64,
@@ -83,7 +84,7 @@ fn trial(
     let ems = symmetric_pose_error(&ms.pose, &p.truth, p.symmetry.as_ref());
     Ok(Row {
         coverage: p.coverage,
-        coverage_voxel: coverage(model.cloud(), &p.query, &p.truth, params.cloud.voxel),
+        coverage_2vox: coverage(model.cloud(), &p.query, &p.truth, 2.0 * params.cloud.voxel),
         lin_mm: p.error.linear * 1e3,
         rot_deg: p.error.angle_deg,
         rot_sym_deg: p.error_sym.angle_deg,
@@ -196,14 +197,14 @@ fn main() -> anyhow::Result<()> {
         );
     }
     println!("\n## Per object and k ({trials} seeds; clustering estimator unless noted; rot. error modulo yaw for symmetric objects in 'sym')\n");
-    println!("| object | k | mean coverage % | mean coverage % at 1 voxel | median lin mm | median rot ° | median rot sym ° | mean-shift median rot ° | mean spread mm | mean spread ° | mean spread sym ° | belief ms | ray ms/view |");
+    println!("| object | k | mean coverage % (5 mm) | mean coverage % at 1 cm | median lin mm | median rot ° | median rot sym ° | mean-shift median rot ° | mean spread mm | mean spread ° | mean spread sym ° | belief ms | ray ms/view |");
     println!("|---|---|---|---|---|---|---|---|---|---|---|---|---|");
     for ((n, k), v) in &rows {
         let col = |f: fn(&Row) -> f64| v.iter().map(f).collect::<Vec<_>>();
         println!(
             "| {n} | {k} | {:.1} | {:.1} | {:.1} | {:.2} | {:.2} | {:.2} | {:.1} | {:.1} | {:.1} | {:.0} | {:.1} |",
             mean(col(|r| r.coverage)) * 100.0,
-            mean(col(|r| r.coverage_voxel)) * 100.0,
+            mean(col(|r| r.coverage_2vox)) * 100.0,
             median(&mut col(|r| r.lin_mm)),
             median(&mut col(|r| r.rot_deg)),
             median(&mut col(|r| r.rot_sym_deg)),

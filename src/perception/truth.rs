@@ -189,7 +189,8 @@ pub fn relative_yaw_deg(pose: &UnitQuaternion<f64>, truth: &UnitQuaternion<f64>)
 pub const YAW_BIN_DEG: f64 = 10.0;
 
 /// Modes of the belief in yaw relative to `truth`, as (yaw degrees, share of
-/// the total weight within ±1 bin), heaviest first. Histogram of 10° bins,
+/// the total weight within ±1 bin), heaviest first; a mode's yaw is the
+/// weighted mean of its window's bin centres (±5°). Histogram of 10° bins,
 /// circular; a mode is a bin that is a local maximum of the 3-bin window sums
 /// and whose window holds at least `min_share` of the weight; of modes closer
 /// than 4 bins (40°) only the heavier is kept. `weighted` = use the importance
@@ -232,7 +233,20 @@ pub fn yaw_modes(
             kept.push((i, w));
         }
     }
+    // Locate each mode at the weight-averaged centre of its 3-bin window, so a
+    // plateau's tie-break (its last bin) does not shift the reported yaw.
+    let centre = |b: usize| (b as f64 + 0.5) * YAW_BIN_DEG - 180.0;
     kept.into_iter()
-        .map(|(i, w)| ((i as f64 + 0.5) * YAW_BIN_DEG - 180.0, w))
+        .map(|(i, w)| {
+            let (mut s, mut sw) = (0.0, 0.0);
+            for off in [-1.0, 0.0, 1.0] {
+                let b = (i as i64 + off as i64).rem_euclid(n as i64) as usize;
+                s += h[b] * (centre(i) + off * YAW_BIN_DEG);
+                sw += h[b];
+            }
+            let y = s / sw.max(f64::MIN_POSITIVE);
+            // Back into (−180, 180].
+            (y - 360.0 * ((y + 180.0) / 360.0).ceil() + 360.0, w)
+        })
         .collect()
 }
