@@ -13,8 +13,9 @@ use crate::grasp::{default_objects_dir, ObjectSpec};
 
 /// Top particles exported to PLY.
 const PLY_TOP: usize = 10;
-/// Yaw modes holding less than this share of the particles are not listed.
-const MODE_SHARE: f64 = 0.05;
+/// Yaw modes holding less than this share of the belief's weight are not
+/// listed (a uniform spread puts ~8 % in each 30° window).
+const MODE_SHARE: f64 = 0.10;
 
 pub fn estimator(e: EstimatorName) -> Estimator {
     match e {
@@ -120,11 +121,14 @@ fn report(p: &Perception, params: &PerceptionParams) {
             p.error_sym.angle_deg, p.error_sym.quaternion
         );
     }
-    let modes: Vec<String> = p
-        .yaw_modes(false, MODE_SHARE)
-        .iter()
-        .map(|(y, s)| format!("{y:+.0}° ({:.0} %)", s * 100.0))
-        .collect();
+    let modes: Vec<String> = if p.symmetry.is_some() {
+        vec!["n/a (yaw unobservable)".into()]
+    } else {
+        p.yaw_modes(true, MODE_SHARE)
+            .iter()
+            .map(|(y, s)| format!("{y:+.0}° ({:.0} % of the weight)", s * 100.0))
+            .collect()
+    };
     println!(
         "belief       {} particles; spread {:.1} mm, {:.1}° about the estimate; yaw modes vs truth: {}",
         p.belief.len(),

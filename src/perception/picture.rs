@@ -85,6 +85,7 @@ pub fn draw_perception(path: &Path, title: &str, p: &Perception) -> Result<()> {
         }
         chart
             .configure_series_labels()
+            .position(SeriesLabelPosition::UpperRight)
             .background_style(WHITE.mix(0.85))
             .border_style(BLACK)
             .label_font(("sans-serif", 13))
