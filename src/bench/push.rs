@@ -33,8 +33,11 @@ pub struct PushRunRow {
     pub trial: usize,
     pub seed: u64,
     pub robot: String,
-    /// The executed object pose satisfies the goal (6 cm, 9°).
+    /// The executed object pose satisfies the goal (6 cm, 9°) in the perturbed world.
     pub success: bool,
+    /// The first plan reached the goal in the planner's own model (the thesis's
+    /// §5.4.3 success: planning in simulation, no execution error).
+    pub planned_success: bool,
     /// reached | replan_limit | lost_object | engine_error | plan_error: …
     pub status: String,
     /// Status of the first plan: Solved, NodeLimit, IterationLimit, TimeLimit.
@@ -159,6 +162,7 @@ pub fn rows(
         seed: spec.seed,
         robot: setup.robot.name().into(),
         success: report.reached(),
+        planned_success: first.is_some_and(|p| p.is_solved()),
         status: report.status.name().into(),
         first_plan: first.map_or("none".into(), |p| format!("{:?}", p.status)),
         nodes: report.plans.iter().map(|p| p.nodes.len()).sum(),
@@ -433,6 +437,7 @@ fn error_row(spec: &TrialSpec, setup: &Setup, msg: &str) -> PushRunRow {
         seed: spec.seed,
         robot: setup.robot.name().into(),
         success: false,
+        planned_success: false,
         status: format!("plan_error: {}", msg.replace(['\n', ','], " ")),
         first_plan: "none".into(),
         nodes: 0,
@@ -453,16 +458,17 @@ fn error_row(spec: &TrialSpec, setup: &Setup, msg: &str) -> PushRunRow {
 }
 
 fn summary_line(runs: &[PushRunRow]) {
-    let mut by: BTreeMap<&str, (usize, usize, usize)> = BTreeMap::new();
+    let mut by: BTreeMap<&str, (usize, usize, usize, usize)> = BTreeMap::new();
     for r in runs {
         let e = by.entry(r.config.as_str()).or_default();
         e.0 += r.success as usize;
-        e.1 += 1;
-        e.2 += r.nodes;
+        e.1 += r.planned_success as usize;
+        e.2 += 1;
+        e.3 += r.nodes;
     }
-    for (c, (ok, n, nodes)) in by {
+    for (c, (ok, planned, n, nodes)) in by {
         eprintln!(
-            "push  {c:<5} success {ok}/{n}, mean nodes {:.1}",
+            "push  {c:<5} executed success {ok}/{n}, first plan solved {planned}/{n}, mean nodes {:.1}",
             nodes as f64 / n.max(1) as f64
         );
     }
