@@ -290,10 +290,17 @@ impl Data {
     /// than `forward` (which also runs the solver on the contacts).
     pub fn collision(&mut self) -> MjResult<()> {
         // SAFETY: m and d are valid and belong together; mj_collision reads the
-        // geom poses mj_kinematics has just written.
+        // geom poses mj_kinematics has just written; the loop stays below ncon,
+        // which MuJoCo keeps ≤ nconmax, the length of d->contact.
         self.call("mj_collision", |m, d| unsafe {
             ffi::mj_kinematics(m, d);
             ffi::mj_collision(m, d);
+            // No constraints were made for these contacts: mark them so, so that
+            // mj_contactForce (in `contacts`) reports zero instead of indexing
+            // efc arrays with whatever address the contact struct held.
+            for i in 0..(*d).ncon.max(0) as usize {
+                (*(*d).contact.add(i)).efc_address = -1;
+            }
         })
     }
 

@@ -87,7 +87,8 @@ pub fn free_faces(
 ) -> MjResult<Vec<Face>> {
     scratch.restore(state)?;
     pusher.place(scratch, &pusher.home());
-    scratch.forward()?;
+    // Contacts only (no constraint solve): all that touching_faces reads.
+    scratch.collision()?;
     let touching = world.touching_faces(scratch)?;
     Ok(Face::all()
         .into_iter()

@@ -370,7 +370,8 @@ impl Katana {
         for i in 0..=n {
             let q = a + (b - a) * (i as f64 / n as f64);
             self.set_arm(scratch, &q);
-            match scratch.forward() {
+            // Kinematics + contact list only: the solver's forces are not needed here.
+            match scratch.collision() {
                 Ok(()) => {}
                 // A full contact buffer means the arm is deep in something.
                 Err(MjError::Warning { .. }) => return Ok(false),

@@ -478,7 +478,7 @@ impl Pusher for Finger {
                 let p = a + (b - a) * (i as f64 / n as f64);
                 let qi = p - self.origin;
                 self.set_qpos(scratch, qi.as_slice());
-                scratch.forward()?;
+                scratch.collision()?;
                 if self.touches_anything(scratch) {
                     return Ok(false);
                 }
