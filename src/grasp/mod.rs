@@ -15,6 +15,10 @@
 //! * [`planner`]: [`planner::plan_reach_to_grasp`], x̂_goal by IK + the PRM.
 //! * [`plan_command`]: `spamplan plan` (belief, plan, PNG).
 //! * [`verify`]: dense check of a trajectory against the real object in MuJoCo.
+//! * [`execute`]: tracking a trajectory with the position servos (speed
+//!   limits, [`execute::Monitor`] per control step, glued or free object).
+//! * [`lift`]: squeeze, lift 10 cm, hold 2 s — the success test (§7.3.6).
+//! * [`quality`]: Ferrari–Canny ε of the hand–object contacts (§6.3.5).
 
 //!
 //! Planning: point-cloud
@@ -42,13 +46,16 @@
 
 pub mod collision;
 pub mod cost;
+pub mod execute;
 pub mod hypotheses;
 pub mod ik;
+pub mod lift;
 pub mod object;
 pub mod observation;
 pub mod plan_command;
 pub mod planner;
 pub mod prm;
+pub mod quality;
 pub mod robot;
 pub mod shapes;
 pub mod verify;

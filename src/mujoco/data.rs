@@ -137,6 +137,8 @@ data_slices! {
     site_xmat, site_xmat_mut: site_xmat[nsite * 9];
     /// Body velocities in com-based coordinates (nbody × 6: rot, lin).
     cvel, cvel_mut: cvel[nbody * 6];
+    /// Body centres of mass, world frame (nbody × 3), valid after `forward`/`kinematics`.
+    xipos, xipos_mut: xipos[nbody * 3];
 }
 
 fn iso_from_mat(p: &[f64], m: &[f64]) -> Isometry3<f64> {
