@@ -4,12 +4,16 @@
 //! From the state an [`super::execute::execute`] left (target grasp reached,
 //! object free):
 //!
-//! 1. **Squeeze**: every finger's flexion targets (`prox`, `mid`) are raised
-//!    by [`LiftParams::squeeze`] (clamped to the joint range) over
+//! 1. **Squeeze** (balanced): the flexion targets (`prox`, `mid`) of the
+//!    fingers touching the object are raised — the thumb's by
+//!    [`LiftParams::squeeze`] Δ, each of the n other touching fingers' by
+//!    Δ/n — clamped to the joint range, ramped over
 //!    [`LiftParams::squeeze_time`], then held as long again. The fingers are
 //!    already blocked by the object, so this only raises the servo torques
 //!    (kp 5 N m/rad × overshoot, capped at the 1.5 N m force range): a firmer
-//!    grip, not a different grasp.
+//!    grip, not a different grasp. Balanced because the thumb alone opposes
+//!    the fingers: raising every finger by Δ pushed tall free objects (the
+//!    coke bottle) over before the lift.
 //! 2. **Lift**: the wrist (hand_base) pose the arm is *commanded* to is moved
 //!    straight up by [`LiftParams::height`]: arm IK at 1 cm steps (each
 //!    seeded with the previous solution), targets interpolated per control
@@ -191,11 +195,19 @@ fn run(world: &GraspWorld, data: &mut Data, p: &LiftParams, out: &mut LiftResult
     // 1. squeeze: flexion targets + Δ, ramped
     let start = targets(world, data)?;
     let mut squeezed = start.clone();
-    for f in 0..5 {
+    let touching = fingers_touching(world, data, &fingers);
+    let others = touching[1..].iter().filter(|&&t| t).count().max(1) as f64;
+    for f in (0..5).filter(|&f| touching[f]) {
+        // balanced pinch: the thumb gets Δ, the opposing fingers share it
+        let delta = if f == 0 {
+            p.squeeze
+        } else {
+            p.squeeze / others
+        };
         for j in [1, 2] {
             let i = NUM_ARM + 3 * f + j;
             let a = rb.hand_actuators[3 * f + j];
-            squeezed[i] = (start[i] + p.squeeze).clamp(range[2 * a], range[2 * a + 1]);
+            squeezed[i] = (start[i] + delta).clamp(range[2 * a], range[2 * a + 1]);
         }
     }
     let n_sq = ((p.squeeze_time / dt).round() as usize).max(1);
@@ -230,11 +242,12 @@ fn run(world: &GraspWorld, data: &mut Data, p: &LiftParams, out: &mut LiftResult
     }
     // 3. hold: object–wrist distance and grip every step
     data.forward()?;
-    let dist = |d: &Data| -> Result<f64> {
-        Ok((world.object_pose(d)?.translation.vector
-            - world.hand_base_pose(d)?.translation.vector)
-            .norm())
-    };
+    let dist =
+        |d: &Data| -> Result<f64> {
+            Ok((world.object_pose(d)?.translation.vector
+                - world.hand_base_pose(d)?.translation.vector)
+                .norm())
+        };
     let d0 = dist(data)?;
     let n_hold = ((p.hold_time / dt).round() as usize).max(1);
     let mut gripped = 0usize;
@@ -257,7 +270,10 @@ fn run(world: &GraspWorld, data: &mut Data, p: &LiftParams, out: &mut LiftResult
     });
     let mut why = Vec::new();
     if out.object_rise < p.min_rise {
-        why.push(format!("object rose {:.3} m < {:.3}", out.object_rise, p.min_rise));
+        why.push(format!(
+            "object rose {:.3} m < {:.3}",
+            out.object_rise, p.min_rise
+        ));
     }
     if out.slip > p.max_slip {
         why.push(format!("slipped {:.4} m > {:.4}", out.slip, p.max_slip));
