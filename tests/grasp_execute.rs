@@ -12,7 +12,7 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use spamplan::grasp::cost::CostKind;
 use spamplan::grasp::execute::{
-    execute, start_data, ExecParams, ExecStatus, NoMonitor, StepInfo, Verdict,
+    execute, segment_steps, start_data, ExecParams, ExecStatus, NoMonitor, StepInfo, Verdict,
 };
 use spamplan::grasp::ik::{solve, IkOptions};
 use spamplan::grasp::lift::{finger_of_geom, fingers_touching, lift, LiftParams};
@@ -203,6 +203,52 @@ fn contact_monitor_stops_the_arm_within_a_few_steps() {
         arm_speed < 0.05,
         "the arm is still moving at {arm_speed} rad/s"
     );
+}
+
+#[test]
+fn timing_follows_the_speed_limits_and_bad_targets_are_a_status() {
+    let (s, traj) = scenario("stapler");
+    let w = &s.world;
+    let p = ExecParams {
+        glued: true,
+        ..ExecParams::default()
+    };
+    let dt = w.model.timestep();
+    let want: usize = traj
+        .windows(2)
+        .map(|q| segment_steps(&q[0], &q[1], &p, dt))
+        .sum::<usize>()
+        + (p.settle_time / dt).round() as usize;
+    let mut d = start_data(w, &traj[0]).unwrap();
+    let e = execute(w, &mut d, &traj, &p, &mut NoMonitor);
+    assert_eq!(e.status, ExecStatus::Completed);
+    assert_eq!(e.steps, want);
+    assert!((e.time - want as f64 * dt).abs() < 1e-9);
+    // the fastest joint of the longest segment runs at (not above) its limit
+    let v = traj
+        .windows(2)
+        .map(|q| {
+            let t = segment_steps(&q[0], &q[1], &p, dt) as f64 * dt;
+            (0..NUM_ARM)
+                .map(|j| (q[1][j] - q[0][j]).abs() / t)
+                .fold(0.0, f64::max)
+        })
+        .fold(0.0, f64::max);
+    assert!(v <= p.arm_speed + 1e-9 && v > 0.9 * p.arm_speed, "{v}");
+    // a NaN target: MuJoCo's warning becomes a status, not a panic
+    let mut bad = traj.clone();
+    let k = bad.len() - 1;
+    bad[k][0] = f64::NAN;
+    let mut d = start_data(w, &bad[0]).unwrap();
+    let e = execute(w, &mut d, &bad, &p, &mut NoMonitor);
+    println!("NaN target: {:?} after {} steps", e.status, e.steps);
+    assert!(
+        matches!(e.status, ExecStatus::SimulationError(_)),
+        "{:?}",
+        e.status
+    );
+    let e = execute(w, &mut d, &[], &p, &mut NoMonitor);
+    assert!(matches!(e.status, ExecStatus::InvalidTrajectory(_)));
 }
 
 fn contact(pos: [f64; 3], normal: [f64; 3], mu: f64, torsion: f64) -> GraspContact {

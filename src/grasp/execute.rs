@@ -400,41 +400,49 @@ fn run(
         };
         Ok(monitor.observe(&info))
     };
-    let last = (traj.len() - 1) as f64;
-    let mut verdict = Verdict::Continue;
-    'segments: for (i, w) in traj.windows(2).enumerate() {
-        let n = segment_steps(&w[0], &w[1], params, dt);
-        for k in 1..=n {
-            let s = k as f64 / n as f64;
-            let q: Vec<f64> = w[0].iter().zip(&w[1]).map(|(a, b)| a + s * (b - a)).collect();
-            out.progress = i as f64 + s;
-            verdict = tick(data, &q, out.progress, true)?;
-            if verdict == Verdict::Stop {
-                break 'segments;
+    // the motion; whatever ends it (a MuJoCo error too), the counts below are kept
+    let motion = (|| -> Result<()> {
+        let last = (traj.len() - 1) as f64;
+        let mut verdict = Verdict::Continue;
+        'segments: for (i, w) in traj.windows(2).enumerate() {
+            let n = segment_steps(&w[0], &w[1], params, dt);
+            for k in 1..=n {
+                let s = k as f64 / n as f64;
+                let q: Vec<f64> = w[0]
+                    .iter()
+                    .zip(&w[1])
+                    .map(|(a, b)| a + s * (b - a))
+                    .collect();
+                out.progress = i as f64 + s;
+                verdict = tick(data, &q, out.progress, true)?;
+                if verdict == Verdict::Stop {
+                    break 'segments;
+                }
             }
         }
-    }
-    if verdict == Verdict::Continue {
-        out.progress = last;
-        let goal = traj[traj.len() - 1].clone();
-        for _ in 0..(params.settle_time / dt).round() as usize {
-            if tick(data, &goal, last, true)? == Verdict::Stop {
-                verdict = Verdict::Stop;
-                break;
+        if verdict == Verdict::Continue {
+            out.progress = last;
+            let goal = traj[traj.len() - 1].clone();
+            for _ in 0..(params.settle_time / dt).round() as usize {
+                if tick(data, &goal, last, true)? == Verdict::Stop {
+                    verdict = Verdict::Stop;
+                    break;
+                }
             }
         }
-    }
-    if verdict == Verdict::Stop {
-        out.status = ExecStatus::Stopped;
-        out.stop_step = Some(step.get());
-        // brake: hold the measured angles (servos stop the arm where it is)
-        let hold = measured_q(world, data)?;
-        for _ in 0..(params.stop_time / dt).round() as usize {
-            tick(data, &hold, out.progress, false)?;
+        if verdict == Verdict::Stop {
+            out.status = ExecStatus::Stopped;
+            out.stop_step = Some(step.get());
+            // brake: hold the measured angles (servos stop the arm where it is)
+            let hold = measured_q(world, data)?;
+            for _ in 0..(params.stop_time / dt).round() as usize {
+                tick(data, &hold, out.progress, false)?;
+            }
         }
-    }
+        Ok(())
+    })();
     out.steps = step.get();
     out.time = data.time() - t0;
     out.contacts = log.seen;
-    Ok(())
+    motion
 }

@@ -98,7 +98,11 @@ pub fn contact_wrenches(
         if c.mu > 0.0 {
             for k in 0..m {
                 let th = 2.0 * std::f64::consts::PI * k as f64 / m as f64;
-                push(n + c.mu * (th.cos() * t1 + th.sin() * t2), Vector3::zeros(), &mut out);
+                push(
+                    n + c.mu * (th.cos() * t1 + th.sin() * t2),
+                    Vector3::zeros(),
+                    &mut out,
+                );
             }
         } else {
             push(n, Vector3::zeros(), &mut out);
