@@ -111,9 +111,10 @@ fn main() -> anyhow::Result<()> {
     }
 
     println!("## 3. jug, 1 view: plain vs IG over {seeds} seeds");
-    println!("seed,kind,status,time_s,path_rad,information,checks");
+    println!("seed,kind,status,time_s,path_rad,information,information_planned,approach,approaches,checks");
     let (mut ip, mut ii, mut lp, mut li, mut tp, mut ti) =
         (vec![], vec![], vec![], vec![], vec![], vec![]);
+    let (mut pp, mut pi) = (vec![], vec![]);
     let mut differ = 0;
     let (mut used, mut seed, mut exact_both) = (0u64, 0u64, 0usize);
     while used < seeds && seed < 4 * seeds {
@@ -131,11 +132,14 @@ fn main() -> anyhow::Result<()> {
         let b = s.plan(CostKind::InformationGain, &params, seed);
         for (k, r) in [("plain", &a), ("ig", &b)] {
             println!(
-                "{seed},{k},{:?},{:.3},{:.3},{:.3},{}",
+                "{seed},{k},{:?},{:.3},{:.3},{:.3},{:.3},{},{},{}",
                 r.status,
                 r.stats.time,
                 r.stats.path_length,
                 r.stats.information,
+                r.stats.information_planned,
+                r.stats.approach.map_or("-".to_string(), |a| a.to_string()),
+                r.stats.approaches,
                 r.stats.collision_checks
             );
         }
@@ -148,20 +152,30 @@ fn main() -> anyhow::Result<()> {
         exact_both += 1;
         ip.push(a.stats.information);
         ii.push(b.stats.information);
+        pp.push(a.stats.information_planned);
+        pi.push(b.stats.information_planned);
         lp.push(a.stats.path_length);
         li.push(b.stats.path_length);
         tp.push(a.stats.time);
         ti.push(b.stats.time);
     }
     let better = ip.iter().zip(&ii).filter(|(p, i)| i > p).count();
+    let lower = ip.iter().zip(&ii).filter(|(p, i)| i < p).count();
+    let better_planned = pp.iter().zip(&pi).filter(|(p, i)| i > p).count();
+    let ratios: Vec<f64> = lp.iter().zip(&li).map(|(p, i)| i / p.max(1e-12)).collect();
+    let max_ratio = ratios.iter().copied().fold(0.0, f64::max);
     let seeds = exact_both;
     println!(
-        "summary over the {exact_both} of {used} scenarios where both plans are exact: trajectories differ {differ}/{used}; Σ(1−J) plain mean {:.3} IG mean {:.3} (IG higher in {better}/{seeds}); path plain mean {:.3} IG mean {:.3} rad (ratio {:.2}); time plain median {:.3} s IG median {:.3} s (ratio {:.2})",
+        "summary over the {exact_both} of {used} scenarios where both plans are exact: trajectories differ {differ}/{used}; Σ(1−J) whole path plain mean {:.3} IG mean {:.3} (IG higher in {better}/{seeds}, lower in {lower}/{seeds}); Σ(1−J) planned part (x_root → x_open) plain mean {:.3} IG mean {:.3} (IG higher in {better_planned}/{seeds}); path plain mean {:.3} IG mean {:.3} rad (ratio of means {:.2}, per-seed IG/plain median {:.2} max {:.2}); time plain median {:.3} s IG median {:.3} s (ratio {:.2})",
         mean(&ip),
         mean(&ii),
+        mean(&pp),
+        mean(&pi),
         mean(&lp),
         mean(&li),
         mean(&li) / mean(&lp).max(1e-12),
+        median(&ratios),
+        max_ratio,
         median(&tp),
         median(&ti),
         median(&ti) / median(&tp).max(1e-12)

@@ -41,7 +41,7 @@
 use std::sync::Arc;
 use std::time::Instant;
 
-use nalgebra::Isometry3;
+use nalgebra::{Isometry3, Unit, UnitQuaternion, Vector3};
 
 use super::collision::{CloudTree, CollisionParams};
 use super::cost::{Cost, CostKind, CostParams};
@@ -49,7 +49,9 @@ use super::hypotheses::Hypotheses;
 use super::ik::{solve_multi, IkOptions};
 use super::object::ObjectSpec;
 use super::observation::{ObservationModel, ObservationParams};
-use super::prm::{densify, plan, PlanStatus, PrmParams, RobotFeatures, ValidityChecker};
+use super::prm::{
+    densify, plan_with_approaches, PlanStatus, PrmParams, RobotFeatures, ValidityChecker,
+};
 use super::robot::{config, GraspRobot};
 use super::world::GraspWorld;
 use super::{ARM_HOME, ARM_READY, NUM_ARM, NUM_HAND};
@@ -72,6 +74,14 @@ pub struct PlannerParams {
     /// less than the prism's own overshoot of a fingertip capsule (flat caps:
     /// up to (√2 − 1)·9 mm ≈ 3.7 mm) and about the depth noise (σ = 2 mm).
     pub terminal_safety_radius: f64,
+    /// Alternative approaches offered to the PRM besides the grasp file's:
+    /// the pre-grasp offset (object frame) tilted by `approach_tilt` about
+    /// `approach_azimuths` axes evenly spread around it, wrist orientation
+    /// kept. 0 = the grasp file's approach only (the planner before issue 5's
+    /// IG fix). See the module doc.
+    pub approach_azimuths: usize,
+    /// Tilt (rad) of the alternative pre-grasp offsets.
+    pub approach_tilt: f64,
 }
 
 impl Default for PlannerParams {
@@ -88,6 +98,8 @@ impl Default for PlannerParams {
             ik: IkOptions::default(),
             touch_steps: 20,
             terminal_safety_radius: -0.002,
+            approach_azimuths: 6,
+            approach_tilt: 30f64.to_radians(),
         }
     }
 }
@@ -107,6 +119,15 @@ pub struct PlanResultStats {
     pub path_length: f64,
     /// Σ(1 − J) over the densified trajectory (0 with one hypothesis).
     pub information: f64,
+    /// Σ(1 − J) over the part the planner chooses, x_root → x_open (the PRM
+    /// path and the chosen approach); the rest (closing the hand at the goal)
+    /// is the same for every plan of the query.
+    pub information_planned: f64,
+    /// Which approach the plan uses: 0 = the grasp file's, 1.. = the tilted
+    /// alternatives (see [`PlannerParams::approach_azimuths`]).
+    pub approach: Option<usize>,
+    /// Approaches offered to the PRM (IK found, valid, free approach line).
+    pub approaches: usize,
 }
 
 /// The outcome of [`plan_reach_to_grasp`].
@@ -245,17 +266,25 @@ pub fn plan_reach_to_grasp(
         }
         touch = q;
     }
-    // x_pre: the grasp file's approach start, seeded from the goal's arm
-    let pre = arm_ik(
-        world,
-        &(p1 * grasp.pregrasp_wrist_pose()),
-        &arm_goal,
-        &params.ik,
-    )
-    .map(|a| config(&a, &hand_pre))
-    .filter(|q| validity.valid(q))
-    .filter(|q| segment_free(&mut terminal, q, &open, &ranges, res));
-    let Some(pre) = pre else {
+    // x_pre candidates: the grasp file's approach start and its tilted
+    // alternatives, each IK seeded from the goal's arm, valid at ρ, with a
+    // free approach line at ρ_term
+    let mut pres: Vec<(usize, Vec<f64>)> = Vec::new();
+    for (i, off) in approach_offsets(grasp.pregrasp.wrist_offset, params)
+        .into_iter()
+        .enumerate()
+    {
+        let mut w = grasp.wrist_pose();
+        w.translation.vector += off;
+        let q = arm_ik(world, &(p1 * w), &arm_goal, &params.ik)
+            .map(|a| config(&a, &hand_pre))
+            .filter(|q| validity.valid(q))
+            .filter(|q| segment_free(&mut terminal, q, &open, &ranges, res));
+        if let Some(q) = q {
+            pres.push((i, q));
+        }
+    }
+    if pres.is_empty() {
         // no free approach line: the grasp cannot be reached without touching first
         return failed(
             PlanStatus::InvalidGoal,
@@ -263,7 +292,7 @@ pub fn plan_reach_to_grasp(
             t0,
             validity.checks() + terminal.checks(),
         );
-    };
+    }
 
     let info = ObservationModel::new(cloud.clone(), params.observation)
         .ok()
@@ -277,7 +306,16 @@ pub fn plan_reach_to_grasp(
         info,
     );
     let prm = PrmParams { seed, ..params.prm };
-    let p = plan(&start, &pre, &cost, &mut validity, &mut kin, &prm);
+    let approaches: Vec<Vec<f64>> = pres.iter().map(|(_, q)| q.clone()).collect();
+    let p = plan_with_approaches(
+        &start,
+        &open,
+        &approaches,
+        &cost,
+        &mut validity,
+        &mut kin,
+        &prm,
+    );
     let mut out = PlanResult {
         status: p.status,
         trajectory: Vec::new(),
@@ -286,13 +324,20 @@ pub fn plan_reach_to_grasp(
         stats: PlanResultStats {
             samples: p.stats.samples,
             edges: p.stats.edges,
+            approaches: pres.len(),
             ..Default::default()
         },
     };
     match p.status {
         PlanStatus::Exact => {
-            let mut traj = p.trajectory;
-            traj.push(open.clone());
+            // the PRM path ends ... → x_pre(chosen) → x_open
+            let traj = p.trajectory;
+            let n = traj.len();
+            out.stats.approach = (n >= 2)
+                .then(|| pres.iter().find(|(_, q)| *q == traj[n - 2]))
+                .flatten()
+                .map(|(i, _)| *i);
+            let mut traj = traj;
             out.closing_index = Some(traj.len() - 1);
             if touch != open {
                 traj.push(touch);
@@ -315,13 +360,47 @@ pub fn plan_reach_to_grasp(
         })
         .sum();
     if cost.has_information() && !out.trajectory.is_empty() {
-        out.stats.information = densify(&out.trajectory, &ranges, res)
-            .iter()
-            .filter_map(|q| kin.features(q))
-            .map(|f| 1.0 - cost.information(&f))
-            .sum();
+        let mut info = |t: &[Vec<f64>]| -> f64 {
+            densify(t, &ranges, res)
+                .iter()
+                .filter_map(|q| kin.features(q))
+                .map(|f| 1.0 - cost.information(&f))
+                .sum()
+        };
+        out.stats.information = info(&out.trajectory);
+        let planned = out.closing_index.map_or(out.trajectory.len(), |c| c + 1);
+        out.stats.information_planned = info(&out.trajectory[..planned]);
     }
     out.stats.collision_checks = validity.checks() + terminal.checks();
     out.stats.time = t0.elapsed().as_secs_f64();
+    out
+}
+
+/// The pre-grasp wrist offsets (object frame) offered as approaches: the
+/// grasp file's `offset` first, then `offset` tilted by
+/// [`PlannerParams::approach_tilt`] about `approach_azimuths` unit axes
+/// perpendicular to it, evenly spread in azimuth (same length, so every
+/// approach is as long in the workspace).
+pub fn approach_offsets(offset: [f64; 3], params: &PlannerParams) -> Vec<Vector3<f64>> {
+    let o = Vector3::from(offset);
+    let mut out = vec![o];
+    if o.norm() < 1e-9 || params.approach_azimuths == 0 || params.approach_tilt == 0.0 {
+        return out;
+    }
+    let d = o.normalize();
+    // e1, e2: an orthonormal basis of the plane perpendicular to o
+    let helper = if d.x.abs() < 0.9 {
+        Vector3::x()
+    } else {
+        Vector3::y()
+    };
+    let e1 = d.cross(&helper).normalize();
+    let e2 = d.cross(&e1);
+    let n = params.approach_azimuths;
+    for k in 0..n {
+        let phi = std::f64::consts::TAU * k as f64 / n as f64;
+        let axis = Unit::new_normalize(e1 * phi.cos() + e2 * phi.sin());
+        out.push(UnitQuaternion::from_axis_angle(&axis, params.approach_tilt) * o);
+    }
     out
 }

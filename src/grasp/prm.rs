@@ -128,6 +128,7 @@ pub struct Plan {
     pub stats: PlanStats,
 }
 
+#[derive(Clone)]
 struct Node {
     q: Vec<f64>,
     f: Features,
@@ -139,6 +140,9 @@ struct Roadmap {
     nodes: Vec<Node>,
     adj: Vec<Vec<usize>>,
     edge_ok: HashMap<(usize, usize), bool>,
+    /// Edges priced by the caller's dense integral instead of [`Cost::edge`]
+    /// (the approach segments into the goal), keyed (min, max).
+    fixed_cost: HashMap<(usize, usize), f64>,
 }
 
 #[derive(PartialEq)]
@@ -183,6 +187,28 @@ pub fn plan<V: ValidityChecker, K: RobotFeatures>(
     kin: &mut K,
     params: &PrmParams,
 ) -> Plan {
+    plan_with_approaches(start, goal, &[], cost, validity, kin, params)
+}
+
+/// Like [`plan`], but the goal is reached only through one of the given
+/// `approaches`: configurations from which the caller has already checked
+/// the straight segment into `goal` (e.g. with a smaller, terminal safety
+/// radius, so `goal` itself need not pass `validity`). Each approach is an
+/// ordinary roadmap node; its segment into the goal is a fixed edge priced by
+/// the same cost integrated densely along it (at `edge_resolution`), so the
+/// A* chooses the approach with the rest of the path and the IG cost can
+/// prefer an informative one. The smoother never shortcuts that last edge.
+/// Invalid approaches (out of range, in collision) are dropped; with none
+/// left the status is `InvalidGoal`. An empty slice is [`plan`].
+pub fn plan_with_approaches<V: ValidityChecker, K: RobotFeatures>(
+    start: &[f64],
+    goal: &[f64],
+    approaches: &[Vec<f64>],
+    cost: &Cost,
+    validity: &mut V,
+    kin: &mut K,
+    params: &PrmParams,
+) -> Plan {
     let t0 = Instant::now();
     let checks0 = validity.checks();
     let ranges = cost.ranges().to_vec();
@@ -199,7 +225,16 @@ pub fn plan<V: ValidityChecker, K: RobotFeatures>(
     if ranges.is_empty() || !in_ranges(start, &ranges) || !validity.valid(start) {
         return fail(PlanStatus::InvalidStart, validity);
     }
-    if !in_ranges(goal, &ranges) || !validity.valid(goal) {
+    let approach_mode = !approaches.is_empty();
+    if !in_ranges(goal, &ranges) || (!approach_mode && !validity.valid(goal)) {
+        return fail(PlanStatus::InvalidGoal, validity);
+    }
+    let approaches: Vec<Vec<f64>> = approaches
+        .iter()
+        .filter(|a| in_ranges(a, &ranges) && validity.valid(a))
+        .cloned()
+        .collect();
+    if approach_mode && approaches.is_empty() {
         return fail(PlanStatus::InvalidGoal, validity);
     }
     let Some(goal_f) = kin.features(goal) else {
@@ -218,7 +253,7 @@ pub fn plan<V: ValidityChecker, K: RobotFeatures>(
         stats: PlanStats::default(),
     };
     let mut rng = ChaCha8Rng::seed_from_u64(params.seed);
-    let (status, traj) = p.solve(start, goal, &mut rng);
+    let (status, traj) = p.solve(start, goal, &approaches, &mut rng);
     let mut stats = p.finish_stats(&traj);
     stats.collision_checks = p.validity.checks() - checks0;
     stats.time = t0.elapsed().as_secs_f64();
@@ -277,13 +312,19 @@ impl<V: ValidityChecker, K: RobotFeatures> Planner<'_, V, K> {
 
     /// Candidate edges: each node's k nearest (over coordinates `0..n`), made
     /// symmetric, kept if d_bound is finite.
-    fn connect(&mut self, rm: &mut Roadmap, n: usize) {
+    /// With `goal_closed` node 1 (the goal) gets no candidate edges: it is
+    /// reached only through its fixed approach edges.
+    fn connect(&mut self, rm: &mut Roadmap, n: usize, goal_closed: bool) {
         let m = rm.nodes.len();
         let k = self.params.k_neighbours.max(1);
         let mut adj = vec![Vec::new(); m];
+        let skip = |j: usize| goal_closed && j == 1;
         for i in 0..m {
+            if skip(i) {
+                continue;
+            }
             let mut d: Vec<(f64, usize)> = (0..m)
-                .filter(|&j| j != i)
+                .filter(|&j| j != i && !skip(j))
                 .map(|j| (self.qdist(&rm.nodes[i].q, &rm.nodes[j].q, n), j))
                 .collect();
             d.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
@@ -359,13 +400,16 @@ impl<V: ValidityChecker, K: RobotFeatures> Planner<'_, V, K> {
                     continue;
                 }
                 // c1(x) + α·[J]·d_bound + γ·d_cfg(x')
-                let w = self.cost.edge(
-                    &rm.nodes[u].f,
-                    &rm.nodes[v].f,
-                    &rm.nodes[u].c,
-                    &rm.nodes[v].c,
-                    true,
-                );
+                let w = match rm.fixed_cost.get(&(u.min(v), u.max(v))) {
+                    Some(&w) => w,
+                    None => self.cost.edge(
+                        &rm.nodes[u].f,
+                        &rm.nodes[v].f,
+                        &rm.nodes[u].c,
+                        &rm.nodes[v].c,
+                        true,
+                    ),
+                };
                 let gv = g[u] + w;
                 if !gv.is_finite() || gv >= g[v] {
                     continue;
@@ -406,10 +450,35 @@ impl<V: ValidityChecker, K: RobotFeatures> Planner<'_, V, K> {
         (c + z * self.params.path_spread * (hi - lo)).clamp(lo, hi)
     }
 
+    /// The approach edge a → goal priced by the cost integrated along the
+    /// segment sampled at `edge_resolution` (Σ of [`Cost::edge`] over the
+    /// dense steps): a long edge through the region where J varies is priced
+    /// by where it actually goes, not by its end points.
+    fn dense_edge_cost(&mut self, a: &[f64], b: &[f64]) -> f64 {
+        let qs = densify(
+            &[a.to_vec(), b.to_vec()],
+            &self.ranges,
+            self.params.edge_resolution,
+        );
+        let mut prev: Option<Node> = None;
+        let mut sum = 0.0;
+        for q in qs {
+            let Some(n) = self.make_node(q) else {
+                return f64::INFINITY;
+            };
+            if let Some(p) = &prev {
+                sum += self.cost.edge(&p.f, &n.f, &p.c, &n.c, false);
+            }
+            prev = Some(n);
+        }
+        sum
+    }
+
     fn solve(
         &mut self,
         start: &[f64],
         goal: &[f64],
+        approaches: &[Vec<f64>],
         rng: &mut ChaCha8Rng,
     ) -> (PlanStatus, Vec<Vec<f64>>) {
         let dim = self.dim();
@@ -418,26 +487,47 @@ impl<V: ValidityChecker, K: RobotFeatures> Planner<'_, V, K> {
         } else {
             self.params.n_arm
         };
+        let closed = !approaches.is_empty();
         let (Some(s), Some(g)) = (
             self.make_node(start.to_vec()),
             self.make_node(goal.to_vec()),
         ) else {
             return (PlanStatus::InvalidStart, Vec::new());
         };
-        // 1. arm roadmap, hand joints interpolated start → goal
+        // 1. arm roadmap, hand joints interpolated start → goal; nodes 0 =
+        // start, 1 = goal, 2.. = approaches (fixed, densely priced edges to 1)
         let mut rm = Roadmap {
             nodes: vec![s, g],
             adj: vec![Vec::new(); 2],
             edge_ok: HashMap::new(),
+            fixed_cost: HashMap::new(),
         };
+        let mut approach_edges: Vec<(Vec<f64>, f64)> = Vec::new();
+        for a in approaches {
+            let w = self.dense_edge_cost(a, goal);
+            if let (true, Some(n)) = (w.is_finite(), self.make_node(a.clone())) {
+                rm.nodes.push(n);
+                approach_edges.push((a.clone(), w));
+            }
+        }
+        if closed && approach_edges.is_empty() {
+            return (PlanStatus::InvalidGoal, Vec::new());
+        }
+        let n_fixed = rm.nodes.len();
         for _ in 0..self.params.arm_samples {
             self.stats.samples += 1;
             let near_goal =
                 self.params.goal_bias > 0.0 && rng.gen_bool(self.params.goal_bias.min(1.0));
             let mut q: Vec<f64> = if near_goal {
-                (0..n_arm)
-                    .map(|j| self.sample_near(rng, j, goal[j]))
-                    .collect()
+                // around the goal, or around one of its approaches
+                let c = if closed {
+                    approach_edges[rng.gen_range(0..approach_edges.len())]
+                        .0
+                        .clone()
+                } else {
+                    goal.to_vec()
+                };
+                (0..n_arm).map(|j| self.sample_near(rng, j, c[j])).collect()
             } else {
                 (0..n_arm).map(|j| self.sample_uniform(rng, j)).collect()
             };
@@ -454,40 +544,54 @@ impl<V: ValidityChecker, K: RobotFeatures> Planner<'_, V, K> {
         }
         self.stats.nodes += rm.nodes.len() - 2;
         rm.adj = vec![Vec::new(); rm.nodes.len()];
-        self.connect(&mut rm, n_arm);
+        for (i, (_, w)) in approach_edges.iter().enumerate() {
+            let a = 2 + i;
+            rm.edge_ok.insert((1, a), true);
+            rm.fixed_cost.insert((1, a), *w);
+            rm.adj[1].push(a);
+            rm.adj[a].push(1);
+        }
+        self.connect(&mut rm, n_arm, closed);
         let (path, exact) = self.astar(&mut rm);
         self.stats.arm_path_nodes = path.len();
         if path.len() < 2 {
             return (PlanStatus::NoPath, Vec::new());
         }
-        let mut waypoints: Vec<Node> = Vec::new();
         let mut chosen = path;
         if exact && n_arm < dim {
-            // 2. full roadmap around the arm path: path nodes + Gaussian samples
-            let arm_path: Vec<Vec<f64>> = chosen.iter().map(|&i| rm.nodes[i].q.clone()).collect();
-            let mut full = Roadmap {
-                nodes: Vec::new(),
-                adj: Vec::new(),
-                edge_ok: HashMap::new(),
-            };
-            // start = 0, goal = 1, then the interior of the arm path
-            let order: Vec<usize> = std::iter::once(0)
-                .chain(std::iter::once(arm_path.len() - 1))
-                .chain(1..arm_path.len() - 1)
-                .collect();
-            for &i in &order {
-                if let Some(n) = self.make_node(arm_path[i].clone()) {
-                    full.nodes.push(n);
+            // 2. full roadmap around the arm path: start = 0, goal = 1, every
+            // approach (so level 2 may still switch approach), the interior of
+            // the arm path, then Gaussian samples along it
+            let mut keep: Vec<usize> = vec![0, 1];
+            keep.extend(2..n_fixed);
+            for &i in &chosen {
+                if !keep.contains(&i) {
+                    keep.push(i);
                 }
             }
-            // arm path edges are already validated
-            let idx = |i: usize| order.iter().position(|&o| o == i).unwrap_or(0);
+            let idx = |i: usize| keep.iter().position(|&o| o == i).unwrap_or(0);
+            let mut full = Roadmap {
+                nodes: keep.iter().map(|&i| rm.nodes[i].clone()).collect(),
+                adj: Vec::new(),
+                edge_ok: HashMap::new(),
+                fixed_cost: HashMap::new(),
+            };
+            // arm path edges are already validated; approach edges are fixed
             let mut forced = Vec::new();
-            for w in 0..arm_path.len() - 1 {
-                let (a, b) = (idx(w), idx(w + 1));
+            for w in chosen.windows(2) {
+                let (a, b) = (idx(w[0]), idx(w[1]));
                 full.edge_ok.insert((a.min(b), a.max(b)), true);
                 forced.push((a, b));
             }
+            for (i, (_, w)) in approach_edges.iter().enumerate() {
+                let a = idx(2 + i);
+                full.edge_ok.insert((1, a), true);
+                full.fixed_cost.insert((1, a), *w);
+                if !forced.contains(&(a, 1)) {
+                    forced.push((a, 1));
+                }
+            }
+            let arm_path: Vec<Vec<f64>> = chosen.iter().map(|&i| rm.nodes[i].q.clone()).collect();
             let lens: Vec<f64> = arm_path
                 .windows(2)
                 .map(|w| self.qdist(&w[0], &w[1], dim).max(1e-9))
@@ -524,23 +628,23 @@ impl<V: ValidityChecker, K: RobotFeatures> Planner<'_, V, K> {
                 full.adj[a].push(b);
                 full.adj[b].push(a);
             }
-            self.connect(&mut full, dim);
+            self.connect(&mut full, dim, closed);
             let (p2, exact2) = self.astar(&mut full);
             if exact2 {
                 chosen = p2;
                 rm = full;
             }
         }
-        for &i in &chosen {
-            let n = &rm.nodes[i];
-            waypoints.push(Node {
-                q: n.q.clone(),
-                f: n.f.clone(),
-                c: n.c,
-            });
-        }
-        // 3. cost-aware shortcut smoothing, checked densely
+        let mut waypoints: Vec<Node> = chosen.iter().map(|&i| rm.nodes[i].clone()).collect();
+        // 3. cost-aware shortcut smoothing, checked densely; the approach edge
+        // into the goal is kept as it is
+        let last = if closed && exact {
+            waypoints.pop()
+        } else {
+            None
+        };
         self.smooth(&mut waypoints, rng);
+        waypoints.extend(last);
         let status = if exact {
             PlanStatus::Exact
         } else {
