@@ -91,6 +91,7 @@ impl Default for PlannerParams {
             prm: PrmParams {
                 n_arm: NUM_ARM,
                 goal_bias: 0.2,
+                start_bias: 0.05,
                 ..PrmParams::default()
             },
             collision: CollisionParams::default(),

@@ -77,6 +77,10 @@ pub struct PrmParams {
     /// `path_spread` of each range) instead of uniformly: the grasp sits in a
     /// narrow region next to the object that uniform samples rarely reach.
     pub goal_bias: f64,
+    /// Fraction of level-1 samples drawn around the start (same Gaussian):
+    /// the start's lazy edges are otherwise its k nearest uniform samples,
+    /// and when all of them cross an obstacle the query is `NoPath`.
+    pub start_bias: f64,
     pub seed: u64,
 }
 
@@ -91,6 +95,7 @@ impl Default for PrmParams {
             path_spread: 0.05,
             smoothing_iterations: 200,
             goal_bias: 0.0,
+            start_bias: 0.0,
             seed: 0,
         }
     }
@@ -518,7 +523,14 @@ impl<V: ValidityChecker, K: RobotFeatures> Planner<'_, V, K> {
             self.stats.samples += 1;
             let near_goal =
                 self.params.goal_bias > 0.0 && rng.gen_bool(self.params.goal_bias.min(1.0));
-            let mut q: Vec<f64> = if near_goal {
+            let near_start = !near_goal
+                && self.params.start_bias > 0.0
+                && rng.gen_bool(self.params.start_bias.min(1.0));
+            let mut q: Vec<f64> = if near_start {
+                (0..n_arm)
+                    .map(|j| self.sample_near(rng, j, start[j]))
+                    .collect()
+            } else if near_goal {
                 // around the goal, or around one of its approaches
                 let c = if closed {
                     approach_edges[rng.gen_range(0..approach_edges.len())]
