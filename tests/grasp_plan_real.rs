@@ -187,3 +187,46 @@ fn cli_plan_writes_png_and_rejects_bad_inputs() {
     let err = one_error_line(&out);
     assert!(err.contains("views") || err.contains("0"), "{err}");
 }
+
+/// Issue 5: where the hypotheses disagree (the jug seen from 1 view, seed 14:
+/// the estimate and the 4 sampled hypotheses differ), the IG cost (eq. 6.6)
+/// picks a trajectory that gathers more expected information Σ(1−J) than the
+/// plain one (eq. 6.5), over the whole path and over the part the planner
+/// chooses (x_root → x_open), at a path length within 1.5× the plain one
+/// (measured: plain 3.18 rad, IG 3.20 rad; Σ(1−J) 51.1 → 59.3, planned part
+/// 7.9 → 16.1 — results/grasp_plan_accept.txt).
+#[test]
+fn ig_gathers_more_information_than_plain_where_hypotheses_disagree() {
+    const SEED: u64 = 14;
+    const MAX_LENGTH_RATIO: f64 = 1.5;
+    let s = Scenario::new("jug", mjcf(), 1, SEED).unwrap();
+    assert!(s.hypotheses.k() >= 2);
+    let params = PlannerParams::default();
+    let plain = s.plan(CostKind::Plain, &params, SEED);
+    let ig = s.plan(CostKind::InformationGain, &params, SEED);
+    println!("plain {:?}\nig    {:?}", plain.stats, ig.stats);
+    assert_eq!(plain.status, PlanStatus::Exact);
+    assert_eq!(ig.status, PlanStatus::Exact);
+    assert_ne!(plain.trajectory, ig.trajectory);
+    // the same query: same goal, same start
+    assert_eq!(plain.goal, ig.goal);
+    assert_eq!(plain.trajectory.first(), ig.trajectory.first());
+    assert!(
+        ig.stats.information > plain.stats.information,
+        "whole path: IG {} vs plain {}",
+        ig.stats.information,
+        plain.stats.information
+    );
+    assert!(
+        ig.stats.information_planned > plain.stats.information_planned,
+        "planned part: IG {} vs plain {}",
+        ig.stats.information_planned,
+        plain.stats.information_planned
+    );
+    assert!(
+        ig.stats.path_length <= MAX_LENGTH_RATIO * plain.stats.path_length,
+        "IG path {} rad vs plain {} rad",
+        ig.stats.path_length,
+        plain.stats.path_length
+    );
+}
