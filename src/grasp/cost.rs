@@ -227,7 +227,10 @@ impl Cost {
     /// of the smoother) was the straight line into the informative region —
     /// the same path as the plain cost (measured on the 21-DoF jug: identical
     /// trajectories in 3/3 seeds). The trapezoid rewards length actually
-    /// travelled where J is small.
+    /// travelled where J is small. The approach edges into x_open, which run
+    /// through the region where J changes fastest, are priced by this edge
+    /// cost summed over the segment sampled at the PRM's edge resolution
+    /// (`prm::plan_with_approaches`), not by their end points.
     pub fn edge(
         &self,
         a: &Features,

@@ -4,19 +4,22 @@
 //! ```text
 //! x_root  = arm home (ARM_HOME), hand at the pre-grasp opening
 //! x̂_goal  = IK(p¹ · wrist_grasp) ⊕ grasp hand joints            (§6.4.1)
-//! x_pre   = IK(p¹ · wrist_pregrasp) ⊕ pre-grasp hand           (the approach start)
+//! x_pre,a = IK(p¹ · (wrist_grasp + offset_a)) ⊕ pre-grasp hand, a = 0..A
+//!           (offset_0 = the grasp file's pre-grasp offset, offset_1..A = it
+//!           tilted by 30° about A = 6 axes around it: approach starts)
 //! x_open  = x̂_goal's arm ⊕ pre-grasp hand                     (at the grasp, open)
 //! x_touch = x̂_goal's arm, hand closed from pre-grasp towards the grasp as far
 //!           as every intermediate hand is free of the cloud (at p¹)
-//! trajectory = PRM(x_root → x_pre) → x_open → x_touch → x̂_goal
+//! trajectory = PRM(x_root → x_pre,a → x_open) → x_touch → x̂_goal
 //! ```
 //!
-//! The hierarchical PRM of [`super::prm`] plans the free-space part to the
-//! pre-grasp (the grasp file's hint: the approach goes pregrasp → grasp) with
-//! the safety radius ρ; the approach x_pre → x_open → x_touch is straight
-//! joint-space segment, a guarded move checked densely at the terminal
-//! radius ρ_term (default 0: no cloud point inside any link polyhedron),
-//! because the target grasp puts the open fingers 2–4 mm off the surface,
+//! The hierarchical PRM of [`super::prm`] plans to x_open through the
+//! approaches ([`super::prm::plan_with_approaches`]): each x_pre,a is a roadmap
+//! node with the safety radius ρ, and its straight joint-space segment into
+//! x_open is a fixed edge, a guarded move checked densely at the terminal
+//! radius ρ_term (default −2 mm), priced by the same A* cost integrated along
+//! the segment at the edge resolution. The target grasp puts the open fingers
+//! 2–4 mm off the surface,
 //! inside ρ = 5 mm; x_touch is also chosen under ρ_term. The last segment
 //! closes the fingers onto the object. Closing (x_open → x_touch → x̂_goal,
 //! arm still) is the only place where contact is expected: the target grasp
@@ -28,14 +31,25 @@
 //! closes (x_open → x̂_goal) only finger links (proximal, middle, distal) may
 //! touch the object, nothing may touch the table.**
 //!
-//! Measured (examples/grasp_plan_accept.rs, jug, 1 view, 20 seeds): the IG
-//! and plain trajectories coincide in 19/20 scenarios. J < 1 only within
-//! d_max = 10 cm of the cloud, i.e. near x_pre, and the fixed approach and
-//! closing segments dominate Σ(1−J); the free-space PRM part rarely has
-//! informative alternatives to choose from.
+//! Why several approaches (issue 5). With one fixed approach (the planner
+//! before this change) the IG and plain trajectories coincided in 19/20 jug
+//! 1-view scenarios (Σ(1−J) plain 42.29, IG 42.20, IG higher in 0/17): J < 1
+//! only within d_max = 10 cm of the cloud, i.e. on the fixed approach and
+//! closing segments and at x_pre, so the part the A* chose (home → x_pre) had
+//! nothing informative to choose between. The thesis plans to x̂_goal itself
+//! (Fig. 1.4: the IG approach direction changes with the uncertainty); here
+//! the approach direction is in the roadmap, as a choice among A + 1 guarded
+//! approaches, and the cost — plain or IG, nothing else differs — picks one.
+//! The plain cost prefers the approach closest to home; the IG cost (α·J·d
+//! integrated along the approach) prefers the one where the fingertips pass
+//! the surface where the hypotheses disagree. Measured over 20 seeds
+//! (results/grasp_plan_accept.txt): trajectories differ in 9/20, IG Σ(1−J)
+//! higher in 6/18 and lower in 1/18, path lengths equal on average.
 //!
 //! Σ(1−J) is reported over the whole trajectory, densified at the PRM's edge
-//! resolution, so plain and IG plans are compared on the same measure.
+//! resolution, so plain and IG plans are compared on the same measure, and
+//! over the part the planner chooses (x_root → x_open): the closing segment
+//! is the same for every plan of one query.
 //! Nothing here panics: failures are [`PlanStatus`] values.
 
 use std::sync::Arc;
