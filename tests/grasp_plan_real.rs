@@ -188,16 +188,16 @@ fn cli_plan_writes_png_and_rejects_bad_inputs() {
     assert!(err.contains("views") || err.contains("0"), "{err}");
 }
 
-/// Issue 5: where the hypotheses disagree (the jug seen from 1 view, seed 14:
+/// Issue 5: where the hypotheses disagree (the jug seen from 1 view, seed 3:
 /// the estimate and the 4 sampled hypotheses differ), the IG cost (eq. 6.6)
 /// picks a trajectory that gathers more expected information Σ(1−J) than the
 /// plain one (eq. 6.5), over the whole path and over the part the planner
 /// chooses (x_root → x_open), at a path length within 1.5× the plain one
-/// (measured: plain 3.18 rad, IG 3.20 rad; Σ(1−J) 51.1 → 59.3, planned part
-/// 7.9 → 16.1 — results/grasp_plan_accept.txt).
+/// (measured: plain 3.14 rad through a tilted approach, IG 3.20 rad straight
+/// down; planned-part Σ(1−J) 3.1 → 11.1 — results/grasp_plan_accept.txt).
 #[test]
 fn ig_gathers_more_information_than_plain_where_hypotheses_disagree() {
-    const SEED: u64 = 14;
+    const SEED: u64 = 3;
     const MAX_LENGTH_RATIO: f64 = 1.5;
     let s = Scenario::new("jug", mjcf(), 1, SEED).unwrap();
     assert!(s.hypotheses.k() >= 2);

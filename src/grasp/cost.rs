@@ -229,7 +229,8 @@ impl Cost {
     /// trajectories in 3/3 seeds). The trapezoid rewards length actually
     /// travelled where J is small. The approach edges into x_open, which run
     /// through the region where J changes fastest, are priced by this edge
-    /// cost summed over the segment sampled at the PRM's edge resolution
+    /// travel α·J̄·d summed over the segment sampled at the PRM's edge
+    /// resolution, plus γ·d_cfg of the end once, as for any edge
     /// (`prm::plan_with_approaches`), not by their end points.
     pub fn edge(
         &self,
@@ -244,10 +245,16 @@ impl Cost {
         } else {
             self.workspace_distance(&a.wrist, &b.wrist)
         };
+        self.travel(d, na, nb) + self.params.gamma * nb.limits
+    }
+
+    /// α·[J̄]·d: the travel part of [`Self::edge`] for a step of workspace
+    /// length `d` between nodes with terms `na`, `nb`.
+    pub fn travel(&self, d: f64, na: &NodeCost, nb: &NodeCost) -> f64 {
         let j = match self.params.kind {
             CostKind::Plain => 1.0,
             CostKind::InformationGain => 0.5 * (na.information + nb.information),
         };
-        self.params.alpha * j * d + self.params.gamma * nb.limits
+        self.params.alpha * j * d
     }
 }

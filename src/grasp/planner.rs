@@ -94,8 +94,11 @@ pub struct PlannerParams {
     /// kept. 0 = the grasp file's approach only (the planner before issue 5's
     /// IG fix). See the module doc.
     pub approach_azimuths: usize,
-    /// Tilt (rad) of the alternative pre-grasp offsets.
+    /// Tilt (rad) of the alternative pre-grasp offsets: ring r = 1..=R of
+    /// `approach_rings` is tilted by r·`approach_tilt`.
     pub approach_tilt: f64,
+    /// Rings of tilted approaches (R above); 0 = the grasp file's only.
+    pub approach_rings: usize,
 }
 
 impl Default for PlannerParams {
@@ -115,6 +118,7 @@ impl Default for PlannerParams {
             terminal_safety_radius: -0.002,
             approach_azimuths: 6,
             approach_tilt: 30f64.to_radians(),
+            approach_rings: 1,
         }
     }
 }
@@ -412,10 +416,14 @@ pub fn approach_offsets(offset: [f64; 3], params: &PlannerParams) -> Vec<Vector3
     let e1 = d.cross(&helper).normalize();
     let e2 = d.cross(&e1);
     let n = params.approach_azimuths;
-    for k in 0..n {
-        let phi = std::f64::consts::TAU * k as f64 / n as f64;
-        let axis = Unit::new_normalize(e1 * phi.cos() + e2 * phi.sin());
-        out.push(UnitQuaternion::from_axis_angle(&axis, params.approach_tilt) * o);
+    for r in 1..=params.approach_rings {
+        // successive rings are offset by half an azimuth step
+        let shift = if r % 2 == 0 { 0.5 } else { 0.0 };
+        for k in 0..n {
+            let phi = std::f64::consts::TAU * (k as f64 + shift) / n as f64;
+            let axis = Unit::new_normalize(e1 * phi.cos() + e2 * phi.sin());
+            out.push(UnitQuaternion::from_axis_angle(&axis, r as f64 * params.approach_tilt) * o);
+        }
     }
     out
 }

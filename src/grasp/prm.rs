@@ -456,9 +456,12 @@ impl<V: ValidityChecker, K: RobotFeatures> Planner<'_, V, K> {
     }
 
     /// The approach edge a → goal priced by the cost integrated along the
-    /// segment sampled at `edge_resolution` (Σ of [`Cost::edge`] over the
-    /// dense steps): a long edge through the region where J varies is priced
-    /// by where it actually goes, not by its end points.
+    /// segment sampled at `edge_resolution`: Σ of the travel α·J̄·d over the
+    /// dense steps, plus γ·d_cfg(goal) once as for every edge (charging it
+    /// per dense step made the approach's joint-limit penalty 5–10× its
+    /// travel: 0.48–0.65 for a 10 cm approach, measured on the jug). A long
+    /// edge through the region where J varies is priced by where it actually
+    /// goes, not by its end points.
     fn dense_edge_cost(&mut self, a: &[f64], b: &[f64]) -> f64 {
         let qs = densify(
             &[a.to_vec(), b.to_vec()],
@@ -472,11 +475,15 @@ impl<V: ValidityChecker, K: RobotFeatures> Planner<'_, V, K> {
                 return f64::INFINITY;
             };
             if let Some(p) = &prev {
-                sum += self.cost.edge(&p.f, &n.f, &p.c, &n.c, false);
+                let d = self.cost.workspace_distance(&p.f.wrist, &n.f.wrist);
+                sum += self.cost.travel(d, &p.c, &n.c);
             }
             prev = Some(n);
         }
-        sum
+        match prev {
+            Some(n) => sum + self.cost.params.gamma * n.c.limits,
+            None => f64::INFINITY,
+        }
     }
 
     fn solve(
