@@ -42,9 +42,17 @@
 //! approaches, and the cost — plain or IG, nothing else differs — picks one.
 //! The plain cost prefers the approach closest to home; the IG cost (α·J·d
 //! integrated along the approach) prefers the one where the fingertips pass
-//! the surface where the hypotheses disagree. Measured over 20 seeds
-//! (results/grasp_plan_accept.txt): trajectories differ in 9/20, IG Σ(1−J)
-//! higher in 6/18 and lower in 1/18, path lengths equal on average.
+//! the surface where the hypotheses disagree (on the jug: mostly the grasp
+//! file's straight-down approach, where the fingers sweep the rim). Measured
+//! over 20 seeds (results/grasp_plan_accept.txt): trajectories differ in
+//! 11/20; over the 18 exact pairs Σ(1−J) of the planned part plain 9.70, IG
+//! 11.32 (whole path 37.50 vs 39.12), IG higher in 8/18, lower in 1/18; path
+//! length per seed IG/plain median 1.00, max 1.03. Where they coincide the
+//! cheapest approach of the plain cost is also the most informative one, or
+//! the IG discount α·(1−J)·d (≤ ~3 cm on a 10 cm approach) does not pay for
+//! the detour to another approach. The one seed where IG gathers less is the
+//! randomised level-2 roadmap (both use the same approach; IG's path is
+//! shorter).
 //!
 //! Σ(1−J) is reported over the whole trajectory, densified at the PRM's edge
 //! resolution, so plain and IG plans are compared on the same measure, and
@@ -426,4 +434,27 @@ pub fn approach_offsets(offset: [f64; 3], params: &PlannerParams) -> Vec<Vector3
         }
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn approach_offsets_keep_length_and_tilt() {
+        let p = PlannerParams::default();
+        let o = [0.0, 0.0, 0.1];
+        let offs = approach_offsets(o, &p);
+        assert_eq!(offs.len(), 1 + p.approach_azimuths * p.approach_rings);
+        assert_eq!(offs[0], Vector3::from(o));
+        for v in &offs[1..] {
+            assert!((v.norm() - 0.1).abs() < 1e-12);
+            assert!((v.angle(&offs[0]) - p.approach_tilt).abs() < 1e-9);
+        }
+        let none = PlannerParams {
+            approach_azimuths: 0,
+            ..p
+        };
+        assert_eq!(approach_offsets(o, &none).len(), 1);
+    }
 }
