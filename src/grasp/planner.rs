@@ -4,19 +4,22 @@
 //! ```text
 //! x_root  = arm home (ARM_HOME), hand at the pre-grasp opening
 //! x̂_goal  = IK(p¹ · wrist_grasp) ⊕ grasp hand joints            (§6.4.1)
-//! x_pre   = IK(p¹ · wrist_pregrasp) ⊕ pre-grasp hand           (the approach start)
+//! x_pre,a = IK(p¹ · (wrist_grasp + offset_a)) ⊕ pre-grasp hand, a = 0..A
+//!           (offset_0 = the grasp file's pre-grasp offset, offset_1..A = it
+//!           tilted by 30° about A = 6 axes around it: approach starts)
 //! x_open  = x̂_goal's arm ⊕ pre-grasp hand                     (at the grasp, open)
 //! x_touch = x̂_goal's arm, hand closed from pre-grasp towards the grasp as far
 //!           as every intermediate hand is free of the cloud (at p¹)
-//! trajectory = PRM(x_root → x_pre) → x_open → x_touch → x̂_goal
+//! trajectory = PRM(x_root → x_pre,a → x_open) → x_touch → x̂_goal
 //! ```
 //!
-//! The hierarchical PRM of [`super::prm`] plans the free-space part to the
-//! pre-grasp (the grasp file's hint: the approach goes pregrasp → grasp) with
-//! the safety radius ρ; the approach x_pre → x_open → x_touch is straight
-//! joint-space segment, a guarded move checked densely at the terminal
-//! radius ρ_term (default 0: no cloud point inside any link polyhedron),
-//! because the target grasp puts the open fingers 2–4 mm off the surface,
+//! The hierarchical PRM of [`super::prm`] plans to x_open through the
+//! approaches ([`super::prm::plan_with_approaches`]): each x_pre,a is a roadmap
+//! node with the safety radius ρ, and its straight joint-space segment into
+//! x_open is a fixed edge, a guarded move checked densely at the terminal
+//! radius ρ_term (default −2 mm), priced by the same A* cost integrated along
+//! the segment at the edge resolution. The target grasp puts the open fingers
+//! 2–4 mm off the surface,
 //! inside ρ = 5 mm; x_touch is also chosen under ρ_term. The last segment
 //! closes the fingers onto the object. Closing (x_open → x_touch → x̂_goal,
 //! arm still) is the only place where contact is expected: the target grasp
@@ -28,20 +31,39 @@
 //! closes (x_open → x̂_goal) only finger links (proximal, middle, distal) may
 //! touch the object, nothing may touch the table.**
 //!
-//! Measured (examples/grasp_plan_accept.rs, jug, 1 view, 20 seeds): the IG
-//! and plain trajectories coincide in 19/20 scenarios. J < 1 only within
-//! d_max = 10 cm of the cloud, i.e. near x_pre, and the fixed approach and
-//! closing segments dominate Σ(1−J); the free-space PRM part rarely has
-//! informative alternatives to choose from.
+//! Why several approaches (issue 5). With one fixed approach (the planner
+//! before this change) the IG and plain trajectories coincided in 19/20 jug
+//! 1-view scenarios (Σ(1−J) plain 42.29, IG 42.20, IG higher in 0/17): J < 1
+//! only within d_max = 10 cm of the cloud, i.e. on the fixed approach and
+//! closing segments and at x_pre, so the part the A* chose (home → x_pre) had
+//! nothing informative to choose between. The thesis plans to x̂_goal itself
+//! (Fig. 1.4: the IG approach direction changes with the uncertainty); here
+//! the approach direction is in the roadmap, as a choice among A + 1 guarded
+//! approaches, and the cost — plain or IG, nothing else differs — picks one.
+//! The plain cost prefers the approach closest to home; the IG cost (α·J·d
+//! integrated along the approach) prefers the one where the fingertips pass
+//! the surface where the hypotheses disagree (on the jug: mostly the grasp
+//! file's straight-down approach, where the fingers sweep the rim). Measured
+//! over 20 seeds (results/grasp_plan_accept.txt): trajectories differ in
+//! 11/20; over the 18 exact pairs Σ(1−J) of the planned part plain 9.70, IG
+//! 11.32 (whole path 37.50 vs 39.12), IG higher in 8/18, lower in 1/18; path
+//! length per seed IG/plain median 1.00, max 1.03. Where they coincide the
+//! cheapest approach of the plain cost is also the most informative one, or
+//! the IG discount α·(1−J)·d (≤ ~3 cm on a 10 cm approach) does not pay for
+//! the detour to another approach. The one seed where IG gathers less is the
+//! randomised level-2 roadmap (both use the same approach; IG's path is
+//! shorter).
 //!
 //! Σ(1−J) is reported over the whole trajectory, densified at the PRM's edge
-//! resolution, so plain and IG plans are compared on the same measure.
+//! resolution, so plain and IG plans are compared on the same measure, and
+//! over the part the planner chooses (x_root → x_open): the closing segment
+//! is the same for every plan of one query.
 //! Nothing here panics: failures are [`PlanStatus`] values.
 
 use std::sync::Arc;
 use std::time::Instant;
 
-use nalgebra::Isometry3;
+use nalgebra::{Isometry3, Unit, UnitQuaternion, Vector3};
 
 use super::collision::{CloudTree, CollisionParams};
 use super::cost::{Cost, CostKind, CostParams};
@@ -49,7 +71,9 @@ use super::hypotheses::Hypotheses;
 use super::ik::{solve_multi, IkOptions};
 use super::object::ObjectSpec;
 use super::observation::{ObservationModel, ObservationParams};
-use super::prm::{densify, plan, PlanStatus, PrmParams, RobotFeatures, ValidityChecker};
+use super::prm::{
+    densify, plan_with_approaches, PlanStatus, PrmParams, RobotFeatures, ValidityChecker,
+};
 use super::robot::{config, GraspRobot};
 use super::world::GraspWorld;
 use super::{ARM_HOME, ARM_READY, NUM_ARM, NUM_HAND};
@@ -72,6 +96,17 @@ pub struct PlannerParams {
     /// less than the prism's own overshoot of a fingertip capsule (flat caps:
     /// up to (√2 − 1)·9 mm ≈ 3.7 mm) and about the depth noise (σ = 2 mm).
     pub terminal_safety_radius: f64,
+    /// Alternative approaches offered to the PRM besides the grasp file's:
+    /// the pre-grasp offset (object frame) tilted by `approach_tilt` about
+    /// `approach_azimuths` axes evenly spread around it, wrist orientation
+    /// kept. 0 = the grasp file's approach only (the planner before issue 5's
+    /// IG fix). See the module doc.
+    pub approach_azimuths: usize,
+    /// Tilt (rad) of the alternative pre-grasp offsets: ring r = 1..=R of
+    /// `approach_rings` is tilted by r·`approach_tilt`.
+    pub approach_tilt: f64,
+    /// Rings of tilted approaches (R above); 0 = the grasp file's only.
+    pub approach_rings: usize,
 }
 
 impl Default for PlannerParams {
@@ -81,6 +116,7 @@ impl Default for PlannerParams {
             prm: PrmParams {
                 n_arm: NUM_ARM,
                 goal_bias: 0.2,
+                start_bias: 0.05,
                 ..PrmParams::default()
             },
             collision: CollisionParams::default(),
@@ -88,6 +124,9 @@ impl Default for PlannerParams {
             ik: IkOptions::default(),
             touch_steps: 20,
             terminal_safety_radius: -0.002,
+            approach_azimuths: 6,
+            approach_tilt: 30f64.to_radians(),
+            approach_rings: 1,
         }
     }
 }
@@ -107,6 +146,15 @@ pub struct PlanResultStats {
     pub path_length: f64,
     /// Σ(1 − J) over the densified trajectory (0 with one hypothesis).
     pub information: f64,
+    /// Σ(1 − J) over the part the planner chooses, x_root → x_open (the PRM
+    /// path and the chosen approach); the rest (closing the hand at the goal)
+    /// is the same for every plan of the query.
+    pub information_planned: f64,
+    /// Which approach the plan uses: 0 = the grasp file's, 1.. = the tilted
+    /// alternatives (see [`PlannerParams::approach_azimuths`]).
+    pub approach: Option<usize>,
+    /// Approaches offered to the PRM (IK found, valid, free approach line).
+    pub approaches: usize,
 }
 
 /// The outcome of [`plan_reach_to_grasp`].
@@ -245,17 +293,25 @@ pub fn plan_reach_to_grasp(
         }
         touch = q;
     }
-    // x_pre: the grasp file's approach start, seeded from the goal's arm
-    let pre = arm_ik(
-        world,
-        &(p1 * grasp.pregrasp_wrist_pose()),
-        &arm_goal,
-        &params.ik,
-    )
-    .map(|a| config(&a, &hand_pre))
-    .filter(|q| validity.valid(q))
-    .filter(|q| segment_free(&mut terminal, q, &open, &ranges, res));
-    let Some(pre) = pre else {
+    // x_pre candidates: the grasp file's approach start and its tilted
+    // alternatives, each IK seeded from the goal's arm, valid at ρ, with a
+    // free approach line at ρ_term
+    let mut pres: Vec<(usize, Vec<f64>)> = Vec::new();
+    for (i, off) in approach_offsets(grasp.pregrasp.wrist_offset, params)
+        .into_iter()
+        .enumerate()
+    {
+        let mut w = grasp.wrist_pose();
+        w.translation.vector += off;
+        let q = arm_ik(world, &(p1 * w), &arm_goal, &params.ik)
+            .map(|a| config(&a, &hand_pre))
+            .filter(|q| validity.valid(q))
+            .filter(|q| segment_free(&mut terminal, q, &open, &ranges, res));
+        if let Some(q) = q {
+            pres.push((i, q));
+        }
+    }
+    if pres.is_empty() {
         // no free approach line: the grasp cannot be reached without touching first
         return failed(
             PlanStatus::InvalidGoal,
@@ -263,7 +319,7 @@ pub fn plan_reach_to_grasp(
             t0,
             validity.checks() + terminal.checks(),
         );
-    };
+    }
 
     let info = ObservationModel::new(cloud.clone(), params.observation)
         .ok()
@@ -277,7 +333,16 @@ pub fn plan_reach_to_grasp(
         info,
     );
     let prm = PrmParams { seed, ..params.prm };
-    let p = plan(&start, &pre, &cost, &mut validity, &mut kin, &prm);
+    let approaches: Vec<Vec<f64>> = pres.iter().map(|(_, q)| q.clone()).collect();
+    let p = plan_with_approaches(
+        &start,
+        &open,
+        &approaches,
+        &cost,
+        &mut validity,
+        &mut kin,
+        &prm,
+    );
     let mut out = PlanResult {
         status: p.status,
         trajectory: Vec::new(),
@@ -286,13 +351,20 @@ pub fn plan_reach_to_grasp(
         stats: PlanResultStats {
             samples: p.stats.samples,
             edges: p.stats.edges,
+            approaches: pres.len(),
             ..Default::default()
         },
     };
     match p.status {
         PlanStatus::Exact => {
-            let mut traj = p.trajectory;
-            traj.push(open.clone());
+            // the PRM path ends ... → x_pre(chosen) → x_open
+            let traj = p.trajectory;
+            let n = traj.len();
+            out.stats.approach = (n >= 2)
+                .then(|| pres.iter().find(|(_, q)| *q == traj[n - 2]))
+                .flatten()
+                .map(|(i, _)| *i);
+            let mut traj = traj;
             out.closing_index = Some(traj.len() - 1);
             if touch != open {
                 traj.push(touch);
@@ -315,13 +387,74 @@ pub fn plan_reach_to_grasp(
         })
         .sum();
     if cost.has_information() && !out.trajectory.is_empty() {
-        out.stats.information = densify(&out.trajectory, &ranges, res)
-            .iter()
-            .filter_map(|q| kin.features(q))
-            .map(|f| 1.0 - cost.information(&f))
-            .sum();
+        let mut info = |t: &[Vec<f64>]| -> f64 {
+            densify(t, &ranges, res)
+                .iter()
+                .filter_map(|q| kin.features(q))
+                .map(|f| 1.0 - cost.information(&f))
+                .sum()
+        };
+        out.stats.information = info(&out.trajectory);
+        let planned = out.closing_index.map_or(out.trajectory.len(), |c| c + 1);
+        out.stats.information_planned = info(&out.trajectory[..planned]);
     }
     out.stats.collision_checks = validity.checks() + terminal.checks();
     out.stats.time = t0.elapsed().as_secs_f64();
     out
+}
+
+/// The pre-grasp wrist offsets (object frame) offered as approaches: the
+/// grasp file's `offset` first, then `offset` tilted by
+/// [`PlannerParams::approach_tilt`] about `approach_azimuths` unit axes
+/// perpendicular to it, evenly spread in azimuth (same length, so every
+/// approach is as long in the workspace).
+pub fn approach_offsets(offset: [f64; 3], params: &PlannerParams) -> Vec<Vector3<f64>> {
+    let o = Vector3::from(offset);
+    let mut out = vec![o];
+    if o.norm() < 1e-9 || params.approach_azimuths == 0 || params.approach_tilt == 0.0 {
+        return out;
+    }
+    let d = o.normalize();
+    // e1, e2: an orthonormal basis of the plane perpendicular to o
+    let helper = if d.x.abs() < 0.9 {
+        Vector3::x()
+    } else {
+        Vector3::y()
+    };
+    let e1 = d.cross(&helper).normalize();
+    let e2 = d.cross(&e1);
+    let n = params.approach_azimuths;
+    for r in 1..=params.approach_rings {
+        // successive rings are offset by half an azimuth step
+        let shift = if r % 2 == 0 { 0.5 } else { 0.0 };
+        for k in 0..n {
+            let phi = std::f64::consts::TAU * (k as f64 + shift) / n as f64;
+            let axis = Unit::new_normalize(e1 * phi.cos() + e2 * phi.sin());
+            out.push(UnitQuaternion::from_axis_angle(&axis, r as f64 * params.approach_tilt) * o);
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn approach_offsets_keep_length_and_tilt() {
+        let p = PlannerParams::default();
+        let o = [0.0, 0.0, 0.1];
+        let offs = approach_offsets(o, &p);
+        assert_eq!(offs.len(), 1 + p.approach_azimuths * p.approach_rings);
+        assert_eq!(offs[0], Vector3::from(o));
+        for v in &offs[1..] {
+            assert!((v.norm() - 0.1).abs() < 1e-12);
+            assert!((v.angle(&offs[0]) - p.approach_tilt).abs() < 1e-9);
+        }
+        let none = PlannerParams {
+            approach_azimuths: 0,
+            ..p
+        };
+        assert_eq!(approach_offsets(o, &none).len(), 1);
+    }
 }
