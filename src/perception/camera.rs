@@ -8,7 +8,7 @@
 //! none, so occlusion is respected.
 //!
 //! Rays are cast serially: [`Data`] is `Send` but not `Sync`, so `&Data` cannot
-//! be shared across rayon threads without an unsafe claim about MuJoCo's
+//! be shared across rayon threads without a thread-safety claim about MuJoCo's
 //! internals. A 120×90 view costs ~1–3 ms here, small next to model fitting; run
 //! views on separate `Data` clones if parallelism is ever needed. Noise comes
 //! from the caller's seeded RNG in pixel order, so a view is reproducible.
