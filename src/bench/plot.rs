@@ -76,13 +76,15 @@ pub fn physics_chart(path: &Path, rows: &[PhysicsRow]) -> Result<()> {
             r.testspeed_steps_per_s
         }
     };
-    let ymax = rows
-        .iter()
-        .flat_map(|r| [Some(r.steps_per_s), r.testspeed_steps_per_s])
-        .flatten()
-        .fold(1.0f64, f64::max)
-        * 1.2
-        / 1000.0;
+    // Log scale: the scenes' speeds differ by orders of magnitude.
+    let vals = || {
+        rows.iter()
+            .flat_map(|r| [Some(r.steps_per_s), r.testspeed_steps_per_s])
+            .flatten()
+            .filter(|v| *v > 0.0)
+    };
+    let ymax = vals().fold(1.0f64, f64::max) * 2.0;
+    let ymin = (vals().fold(f64::INFINITY, f64::min) / 2.0).clamp(1.0, ymax / 10.0);
 
     let root = BitMapBackend::new(path, (1000, 560)).into_drawing_area();
     root.fill(&WHITE)?;
@@ -94,8 +96,8 @@ pub fn physics_chart(path: &Path, rows: &[PhysicsRow]) -> Result<()> {
         )
         .margin(16)
         .x_label_area_size(50)
-        .y_label_area_size(70)
-        .build_cartesian_2d(0.0..n as f64, 0.0..ymax)?;
+        .y_label_area_size(80)
+        .build_cartesian_2d(0.0..n as f64, (ymin..ymax).log_scale())?;
     let labels = scenes.clone();
     chart
         .configure_mesh()
@@ -109,7 +111,8 @@ pub fn physics_chart(path: &Path, rows: &[PhysicsRow]) -> Result<()> {
                 String::new()
             }
         })
-        .y_desc("thousand steps / s")
+        .y_label_formatter(&|y| format!("{y:.0}"))
+        .y_desc("steps / s (log scale)")
         .label_style(("sans-serif", 15))
         .draw()?;
     let k = series.len().max(1) as f64;
@@ -120,10 +123,10 @@ pub fn physics_chart(path: &Path, rows: &[PhysicsRow]) -> Result<()> {
             .iter()
             .enumerate()
             .filter_map(|(i, s)| {
-                let v = value(s, *t, *ours)? / 1000.0;
+                let v = value(s, *t, *ours)?;
                 let x0 = i as f64 + 0.1 + si as f64 * width;
                 Some(Rectangle::new(
-                    [(x0, 0.0), (x0 + width * 0.92, v)],
+                    [(x0, ymin), (x0 + width * 0.92, v)],
                     color.filled(),
                 ))
             })
