@@ -1,14 +1,7 @@
 //! The `spamplan` binary as a user runs it (issue 2).
 
-use std::path::Path;
-
-use assert_cmd::Command;
-
-fn spamplan(cwd: &Path) -> Command {
-    let mut c = Command::cargo_bin("spamplan").unwrap();
-    c.current_dir(cwd);
-    c
-}
+mod common;
+use common::{one_error_line, spamplan};
 
 fn scene() -> String {
     format!(
@@ -46,22 +39,6 @@ fn scene_prints_counts_and_speed() {
         text.contains("500 steps"),
         "one simulated second is 500 steps:\n{text}"
     );
-}
-
-fn one_error_line(out: &std::process::Output) -> String {
-    assert!(!out.status.success());
-    let err = String::from_utf8_lossy(&out.stderr).to_string();
-    assert_eq!(
-        err.trim_end().lines().count(),
-        1,
-        "expected one line, got:\n{err}"
-    );
-    assert!(err.starts_with("error:"), "{err}");
-    assert!(
-        !err.contains("panicked") && !err.contains("backtrace"),
-        "{err}"
-    );
-    err
 }
 
 #[test]

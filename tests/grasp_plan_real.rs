@@ -2,9 +2,11 @@
 //! grasp, a true-pose plan checked densely against the real object geoms, an
 //! unreachable goal, and the `plan` CLI.
 
+mod common;
+use common::{one_error_line, spamplan};
+
 use std::path::Path;
 
-use assert_cmd::Command;
 use nalgebra::{Isometry3, Point3};
 use spamplan::grasp::cost::CostKind;
 use spamplan::grasp::hypotheses::Hypotheses;
@@ -125,24 +127,6 @@ fn start_is_valid_and_far_object_is_invalid_goal() {
         1,
     );
     assert_eq!(r.status, PlanStatus::InvalidGoal, "no hypotheses");
-}
-
-fn spamplan(cwd: &Path) -> Command {
-    let mut c = Command::cargo_bin("spamplan").unwrap();
-    c.current_dir(cwd);
-    c
-}
-
-fn one_error_line(out: &std::process::Output) -> String {
-    assert!(!out.status.success());
-    let err = String::from_utf8_lossy(&out.stderr).to_string();
-    assert_eq!(
-        err.trim_end().lines().count(),
-        1,
-        "expected one line:\n{err}"
-    );
-    assert!(err.starts_with("error:"), "{err}");
-    err
 }
 
 #[test]

@@ -3,9 +3,11 @@
 //! Particle counts are cut where the claim does not need 500, to keep the
 //! file well under 90 s on 2 cores.
 
+mod common;
+use common::spamplan;
+
 use std::path::Path;
 
-use assert_cmd::Command;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use spamplan::grasp::{default_objects_dir, ObjectSpec};
@@ -125,12 +127,6 @@ fn the_coke_bottle_is_symmetric_and_the_jug_is_not() {
     assert!(jug.symmetry.is_none());
     assert_eq!(jug.error_sym, jug.error);
     assert!(jug.handle_hidden().is_some());
-}
-
-fn spamplan(cwd: &Path) -> Command {
-    let mut c = Command::cargo_bin("spamplan").unwrap();
-    c.current_dir(cwd);
-    c
 }
 
 /// A copy of the stapler (xml + grasp file) in `dir`, grasp text edited by `edit`.
