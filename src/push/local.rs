@@ -136,11 +136,7 @@ pub fn local_push_planner(
     let mut plan = LocalPlan::default();
     // x ← x_near
     let mut state = near.clone();
-    let mut rho = {
-        let mut d = Data::new(world.model.clone())?;
-        d.restore(&state)?;
-        metric.rho(x_rand, &world.object_pose(&d)?)
-    };
+    let mut rho = metric.rho(x_rand, &world.object_pose_in(&state));
     loop {
         if rho < params.epsilon || plan.steps.len() >= params.zeta2 || plan.failures >= params.zeta3
         {

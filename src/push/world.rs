@@ -151,6 +151,17 @@ impl PushWorld {
         data.free_joint_pose(self.object_joint)
     }
 
+    /// The object pose held in a saved state (its free joint's qpos), without
+    /// restoring the state into a `Data`.
+    pub fn object_pose_in(&self, state: &crate::mujoco::State) -> Isometry3<f64> {
+        let a = self.model.jnt_qposadr()[self.object_joint] as usize;
+        let q = &state.qpos[a..a + 7];
+        Isometry3::from_parts(
+            nalgebra::Translation3::new(q[0], q[1], q[2]),
+            crate::mujoco::quat_from_mj(&q[3..7]),
+        )
+    }
+
     /// Linear (m/s) and angular (rad/s) speed of the object.
     pub fn object_speed(&self, data: &Data) -> MjResult<(f64, f64)> {
         data.free_joint_speed(self.object_joint)
