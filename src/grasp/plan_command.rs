@@ -1,155 +1,22 @@
 //! `spamplan plan`: perceive the object (belief, estimate, k hypotheses), plan
 //! one reach-to-grasp trajectory, print status and statistics, draw it.
 //!
-//! [`Scenario`] is the reusable part (also used by the acceptance example and
-//! the bench): the world with the object dropped at a random stable pose from
-//! the seed, the model cloud (object frame, `model_views` views of the object
-//! alone, §7.4.2), a query cloud of `views` random views, the surflet-pair
-//! belief with default particles, its clustering estimate and k = 5 planning
-//! hypotheses. Every random draw comes from the seed.
+//! [`Scenario`] (in [`super::scenario`]) is the reusable part.
 
 use std::path::Path;
-use std::sync::Arc;
 
-use anyhow::{bail, Context as _, Result};
-use nalgebra::{Isometry3, Point3};
+use anyhow::{Context as _, Result};
+use nalgebra::Point3;
 use plotters::prelude::*;
-use rand::SeedableRng;
-use rand_chacha::ChaCha8Rng;
 
-use super::collision::CloudTree;
 use super::cost::CostKind;
-use super::hypotheses::{Hypotheses, DEFAULT_K};
-use super::object::ObjectSpec;
-use super::planner::{plan_reach_to_grasp, PlanResult, PlannerParams};
+use super::planner::{PlanResult, PlannerParams};
 use super::prm::densify;
 use super::robot::GraspRobot;
-use super::world::GraspWorld;
 use crate::bench::plot::{ensure_font, PALETTE};
 use crate::cli::PlanArgs;
-use crate::perception::{
-    estimate, model_cloud, query_cloud, subtree_geoms, Cloud, DepthCamera, Estimator, ModelTable,
-    PerceptionParams, ViewLayout,
-};
 
-/// One perceived grasping task.
-pub struct Scenario {
-    pub world: GraspWorld,
-    pub object: ObjectSpec,
-    /// Ground-truth object pose (world).
-    pub truth: Isometry3<f64>,
-    /// Model cloud, object frame, with normals.
-    pub model: Cloud,
-    pub cloud: Arc<CloudTree>,
-    /// The k = 5 planning hypotheses (p¹ = estimate).
-    pub hypotheses: Hypotheses,
-}
-
-/// The model-cloud layout for `n` views: n − 1 around + 1 from above.
-fn model_layout(n: u32) -> ViewLayout {
-    ViewLayout {
-        n_around: (n.max(2) - 1) as usize,
-        ..ViewLayout::default()
-    }
-}
-
-impl Scenario {
-    /// Perceives `object` (name or path) in a fresh world; `views` ≥ 1 query views.
-    pub fn new(object: &str, mjcf: &Path, views: usize, seed: u64) -> Result<Scenario> {
-        Scenario::build(object, mjcf, Some(views), seed)
-    }
-
-    /// The same task with perfect perception: the model cloud and the true
-    /// pose as the only hypothesis (no query, no belief; fast, for tests).
-    pub fn truth_only(object: &str, mjcf: &Path, seed: u64) -> Result<Scenario> {
-        Scenario::build(object, mjcf, None, seed)
-    }
-
-    fn build(object: &str, mjcf: &Path, views: Option<usize>, seed: u64) -> Result<Scenario> {
-        if views == Some(0) {
-            bail!("--views must be at least 1");
-        }
-        let mjcf = crate::scenes::mjcf_dir(mjcf)?;
-        let spec = ObjectSpec::resolve(object, &mjcf.join("objects"))?;
-        let mut rng = ChaCha8Rng::seed_from_u64(seed);
-        let p = PerceptionParams::default();
-        let cam = DepthCamera::new(p.camera.clone());
-        // model: the object alone at the origin (object frame = world frame)
-        let alone = GraspWorld::object_only(&spec)?;
-        let d0 = alone.new_data()?;
-        let geoms0 = subtree_geoms(&d0, alone.object_body);
-        let model = model_cloud(
-            &d0,
-            &cam,
-            &model_layout(spec.grasp.model_views),
-            &geoms0,
-            &alone.initial_pose,
-            &p.cloud,
-            &mut rng,
-        );
-        // the task: robot world, object dropped at a random stable pose
-        let world =
-            GraspWorld::compose(&mjcf.join("grasp/robot.xml"), &spec, &Isometry3::identity())?;
-        let mut data = world.new_data()?;
-        let truth = world.place_random(&mut data, &mut rng)?;
-        let world = GraspWorld {
-            initial_pose: truth,
-            ..world
-        };
-        data.forward()?;
-        let cloud =
-            Arc::new(CloudTree::new(&model.points, &model.normals).context("empty model cloud")?);
-        let Some(views) = views else {
-            return Ok(Scenario {
-                world,
-                object: spec,
-                truth,
-                model,
-                cloud,
-                hypotheses: Hypotheses::from_poses(vec![truth]),
-            });
-        };
-        let geoms = subtree_geoms(&data, world.object_body);
-        let at = Point3::from(truth.translation.vector);
-        let (query, _) = query_cloud(
-            &data, &cam, &p.layout, &geoms, &at, views, &p.cloud, &mut rng,
-        );
-        if query.is_empty() {
-            bail!("the query views saw no point of the object");
-        }
-        let table = ModelTable::build(model.clone(), &p.fitting, seed);
-        let belief = table.belief(&query, seed.wrapping_add(1));
-        let est = estimate(&belief, Estimator::MeanShiftClustering, &p.estimate)
-            .context("the belief is empty: no pose estimate")?;
-        let particles: Vec<(Isometry3<f64>, f64)> = belief
-            .particles
-            .iter()
-            .map(|q| (q.pose, q.weight))
-            .collect();
-        let hypotheses = Hypotheses::sample(&particles, &est.pose, DEFAULT_K, &mut rng)?;
-        Ok(Scenario {
-            world,
-            object: spec,
-            truth,
-            model,
-            cloud,
-            hypotheses,
-        })
-    }
-
-    /// Plans with this scenario's hypotheses.
-    pub fn plan(&self, kind: CostKind, params: &PlannerParams, seed: u64) -> PlanResult {
-        plan_reach_to_grasp(
-            &self.world,
-            &self.object,
-            &self.cloud,
-            &self.hypotheses,
-            kind,
-            params,
-            seed,
-        )
-    }
-}
+pub use super::scenario::Scenario;
 
 pub fn run(a: PlanArgs) -> Result<()> {
     let s = Scenario::new(&a.object, &a.mjcf, a.views as usize, a.seed)?;

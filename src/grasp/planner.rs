@@ -244,6 +244,25 @@ pub fn plan_reach_to_grasp(
     params: &PlannerParams,
     seed: u64,
 ) -> PlanResult {
+    let start = start_config(object);
+    plan_reach_to_grasp_from(world, object, cloud, hyps, kind, params, seed, &start)
+}
+
+/// [`plan_reach_to_grasp`] from the configuration `start` (21 planning
+/// joints) instead of x_root: the re-planning of §7.3.3, which continues from
+/// where the robot stopped (or from where it withdrew to). `start` must be
+/// valid for the hypotheses' p¹, else the status is `InvalidStart`.
+#[allow(clippy::too_many_arguments)]
+pub fn plan_reach_to_grasp_from(
+    world: &GraspWorld,
+    object: &ObjectSpec,
+    cloud: &Arc<CloudTree>,
+    hyps: &Hypotheses,
+    kind: CostKind,
+    params: &PlannerParams,
+    seed: u64,
+    start: &[f64],
+) -> PlanResult {
     let t0 = Instant::now();
     let Some(p1) = hyps.poses.first().copied() else {
         return failed(PlanStatus::InvalidGoal, None, t0, 0);
@@ -264,7 +283,7 @@ pub fn plan_reach_to_grasp(
         return failed(PlanStatus::InvalidStart, None, t0, 0);
     };
     let res = params.prm.edge_resolution;
-    let start = start_config(object);
+    let start = start.to_vec();
     let grasp = &object.grasp;
     let hand_pre = grasp.pregrasp.joints.to_array();
     let hand_grasp = grasp.grasp.joints.to_array();

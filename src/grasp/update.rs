@@ -51,7 +51,11 @@
 //! only) by the mean, over contacting fingertips, of `tip − nearest cloud
 //! point`, so its surface passes through the fingertips, jittered, and then
 //! weighted by the same observation (the facing condition and the path still
-//! discriminate between the shifted hypotheses) and resampled.
+//! discriminate between the shifted hypotheses) and resampled. A contact
+//! that would shift the best particle by more than
+//! [`UpdateParams::max_recovery_shift`] (10 cm, about the objects' size) is
+//! not this object (a false detection, or something else in the way) and is
+//! skipped, as environment contacts are.
 
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 use rand::Rng;
@@ -82,6 +86,11 @@ pub struct UpdateParams {
     /// A particle explains a contacting fingertip if its `Pr(y=1)` is at least
     /// the likelihood at this distance (m); none for some tip ⇒ recovery.
     pub consistent_distance: f64,
+    /// A contact the belief cannot explain is re-seeded around (recovery)
+    /// only if that moves the best particle by at most this much (m); a
+    /// contact farther from every hypothesis is implausible for this object
+    /// (a detector false positive, or another object) and skips the update.
+    pub max_recovery_shift: f64,
 }
 
 impl Default for UpdateParams {
@@ -92,6 +101,7 @@ impl Default for UpdateParams {
             jitter_pos: 0.002,
             jitter_rot: 0.01,
             consistent_distance: 0.02,
+            max_recovery_shift: 0.10,
         }
     }
 }
@@ -118,6 +128,9 @@ pub struct UpdateReport {
     pub skipped: bool,
     /// No particle explained the contact: the belief was re-seeded (see module docs).
     pub recovered: bool,
+    /// The contact was too far from every hypothesis to be this object
+    /// ([`UpdateParams::max_recovery_shift`]); skipped.
+    pub implausible: bool,
     /// Effective sample size 1/Σw² after weighting, before resampling.
     pub ess: f64,
     /// Path readings used per particle (after subsampling).
@@ -306,6 +319,7 @@ pub fn update(
     let mut report = UpdateReport {
         skipped: false,
         recovered: false,
+        implausible: false,
         ess: effective_sample_size(belief),
         path_readings: 0,
     };
@@ -314,6 +328,15 @@ pub fn update(
         return report;
     }
     if obs.contact.iter().any(|&y| y) && !explains_contact(belief, model, obs, params) {
+        if let Some(best) = belief.best() {
+            let shifted = shift_to_contact(model, obs, &best.pose);
+            let shift = (shifted.translation.vector - best.pose.translation.vector).norm();
+            if shift > params.max_recovery_shift {
+                report.skipped = true;
+                report.implausible = true;
+                return report;
+            }
+        }
         recover(belief, model, obs, params, rng);
         report.recovered = true;
     }

@@ -1,0 +1,74 @@
+//! Runs every strategy on seeded scenarios and prints one line per run.
+//!
+//! `cargo run --release --example grasp_strategies -- [OBJECT] [VIEWS|truth] [SEEDS] [FIRST_SEED]`
+
+use std::path::Path;
+
+use anyhow::Result;
+use spamplan::grasp::episode::{fmt_error, run_strategy};
+use spamplan::grasp::scenario::{ObjectModel, Scenario};
+use spamplan::grasp::strategy::{Strategy, StrategyParams};
+
+fn main() -> Result<()> {
+    let a: Vec<String> = std::env::args().collect();
+    let name = a.get(1).map_or("jug", |s| s.as_str());
+    let views = a.get(2).map_or("1", |s| s.as_str());
+    let n: u64 = a.get(3).map_or(Ok(4), |s| s.parse())?;
+    let first: u64 = a.get(4).map_or(Ok(0), |s| s.parse())?;
+    let mjcf = Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/mjcf"));
+    let m = ObjectModel::new(name, mjcf, 7)?;
+    let params = StrategyParams::default();
+    for seed in first..first + n {
+        let v = if views == "truth" {
+            None
+        } else {
+            Some(views.parse()?)
+        };
+        let s = match Scenario::perceive(&m, v, seed) {
+            Ok(s) => s,
+            Err(e) => {
+                println!("seed {seed}: {e:#}");
+                continue;
+            }
+        };
+        for st in Strategy::ALL {
+            let o = run_strategy(&s, st, &params, seed);
+            let its: Vec<String> = o
+                .iterations
+                .iter()
+                .map(|i| {
+                    format!(
+                        "{}{:?}{}",
+                        i.end.name(),
+                        i.fingers.map(u8::from),
+                        if i.updated {
+                            format!(
+                                " {}→{}",
+                                fmt_error(&i.error_before),
+                                fmt_error(&i.error_after)
+                            )
+                        } else {
+                            String::new()
+                        }
+                    )
+                })
+                .collect();
+            println!(
+                "seed {seed} cov {:.0}% {:<10} {:<15} it {} init {} final {} grasp {:.1} mm q {:?} plan {:.1}s total {:.1}s | {} | {}",
+                s.coverage * 100.0,
+                st.name(),
+                o.status.name(),
+                o.iterations.len(),
+                fmt_error(&o.initial_error),
+                fmt_error(&o.final_error),
+                o.grasp_error_linear * 1e3,
+                o.quality.map(|q| format!("{q:.2e}")),
+                o.plan_time,
+                o.total_time,
+                its.join(", "),
+                o.lift.as_ref().map_or(String::new(), |l| l.note.clone())
+            );
+        }
+    }
+    Ok(())
+}

@@ -1,0 +1,460 @@
+//! [`run_strategy`]: the sequential re-planning loop of §6.3 / §7.3 in the
+//! MuJoCo world, for one [`Strategy`] from one perceived [`Scenario`].
+//!
+//! ```text
+//! belief ← the scenario's particles;  x ← x_root;  object at the ground truth
+//! for i = 1 ..= max_iterations:
+//!     p¹, p²..pᵏ ← estimate + hypotheses of the belief          (§6.3.1, §7.3.1)
+//!     τ ← PRM from x to the target grasp at p¹ (plain or IG cost)  (§6.4.3)
+//!     execute τ; the torque detector (Alg. 5) watches the approach
+//!     ELEMENTARY: never stops → close, lift, done
+//!     contact on the approach (x before x_open):
+//!         stop; classify table / object by the finger's height;
+//!         update the belief with the contact and the quiet path (§6.4.4);
+//!         back off along the executed path (until clear of the new p¹, or
+//!         to x_root with --replan-from safe); x ← there; next iteration
+//!     trajectory completed: fingers whose servos hold torque sense the object
+//!         thumb + another finger → target grasp reached (§7.3.6): lift → done
+//!         else an unexpected *absence* of contact: update, back off, next
+//! ```
+//!
+//! The ground truth is only used to score (errors, lift), never to decide:
+//! the detector reads the hand's torque sensors and the end-of-grasp check
+//! reads the servo torques. Random draws (hypotheses, resampling) come from
+//! the run's seed; the PRM seed of iteration i is the same for every
+//! strategy, so ELEMENTARY and MYCROFT make the same first plan (the thesis
+//! extrapolates ELEMENTARY from MYCROFT's first attempt, §7.4.1; here it is
+//! run).
+
+use std::time::Instant;
+
+use nalgebra::{Isometry3, UnitQuaternion};
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+
+use super::contact::{classify_detection, ContactDetector, Detection, Touched};
+use super::execute::{execute, start_data, ExecStatus, NoMonitor, StepInfo, Verdict};
+use super::lift::lift;
+use super::observation::ObservationModel;
+use super::planner::{plan_reach_to_grasp_from, start_config, PlanResult};
+use super::prm::{densify, PlanStatus, ValidityChecker};
+use super::quality::grasp_quality;
+use super::robot::GraspRobot;
+use super::scenario::{hypotheses_of, Scenario};
+use super::strategy::{
+    BeliefSnapshot, Iteration, IterationEnd, ReplanFrom, RunStatus, Strategy, StrategyOutcome,
+    StrategyParams,
+};
+use super::update::{update, ContactObservation};
+use crate::mujoco::Data;
+use crate::perception::{Belief, PoseError};
+use crate::push::rng::derive_seed;
+
+/// Joint-space resolution (fraction of each range) of the back-off search.
+const BACKOFF_RESOLUTION: f64 = 0.005;
+
+/// Runs `strategy` on `s` (see the module doc). Never panics: MuJoCo and
+/// planning failures end the run with a status.
+pub fn run_strategy(
+    s: &Scenario,
+    strategy: Strategy,
+    params: &StrategyParams,
+    seed: u64,
+) -> StrategyOutcome {
+    run_strategy_observed(s, strategy, params, seed, &mut |_| {})
+}
+
+/// [`run_strategy`], calling `observer` after every iteration (progress).
+pub fn run_strategy_observed(
+    s: &Scenario,
+    strategy: Strategy,
+    params: &StrategyParams,
+    seed: u64,
+    observer: &mut dyn FnMut(&Iteration),
+) -> StrategyOutcome {
+    let t0 = Instant::now();
+    let mut rng = ChaCha8Rng::seed_from_u64(derive_seed(seed, &[0x6e_7261_7370]));
+    let mut belief = s.belief.clone();
+    let initial_estimate = estimate_of(&belief, &mut rng.clone());
+    let mut out = StrategyOutcome {
+        strategy,
+        replan_from: params.replan_from,
+        status: RunStatus::IterationLimit,
+        success: false,
+        first_attempt: false,
+        iterations: Vec::new(),
+        initial_error: s.error(&initial_estimate, &s.truth),
+        final_error: s.error(&initial_estimate, &s.truth),
+        grasp_error_linear: f64::NAN,
+        grasp_error_deg: f64::NAN,
+        quality: None,
+        lift: None,
+        plan_time: 0.0,
+        total_time: 0.0,
+    };
+    let x_root = start_config(&s.object);
+    let (Ok(robot), Ok(mut data), Ok(om)) = (
+        GraspRobot::new(&s.world),
+        start_data(&s.world, &x_root),
+        ObservationModel::new(s.cloud.clone(), params.observation),
+    ) else {
+        out.status = RunStatus::Unstable;
+        return out;
+    };
+    let Ok(ranges) = robot.ranges() else {
+        out.status = RunStatus::Unstable;
+        return out;
+    };
+    // the servos settle at x_root before anything moves (a fresh state sags
+    // under gravity for ~0.1 s: a torque transient the detector would report)
+    let settle = (params.exec.settle_time / s.world.model.timestep()).round() as usize;
+    if data.step_n(settle).is_err() {
+        out.status = RunStatus::Unstable;
+        return out;
+    }
+    let mut x = x_root.clone();
+    // what the final error is scored on: the last estimate and the object's
+    // pose when it was made (contacts and the closing hand move it later)
+    let mut score = (initial_estimate, s.truth);
+    let limit = if strategy.replans() {
+        params.max_iterations.max(1)
+    } else {
+        1
+    };
+    for index in 1..=limit {
+        let ti = Instant::now();
+        let hyps = match hypotheses_of(&belief, &mut rng) {
+            Ok(h) => h,
+            Err(_) => {
+                out.status = RunStatus::NoPlan;
+                break;
+            }
+        };
+        let est = hyps.poses[0];
+        let truth_now = s.world.object_pose(&data).unwrap_or(s.truth);
+        let error_before = s.error(&est, &truth_now);
+        score = (est, truth_now);
+        // plan (a fresh PRM seed per attempt; the same seeds for every strategy)
+        let mut plan: Option<PlanResult> = None;
+        let mut plan_time = 0.0;
+        let mut samples = 0;
+        let mut last_status = PlanStatus::NoPath;
+        for attempt in 0..params.plan_attempts.max(1) {
+            let r = plan_reach_to_grasp_from(
+                &s.world,
+                &s.object,
+                &s.cloud,
+                &hyps,
+                strategy.cost(),
+                &params.planner,
+                derive_seed(seed, &[index as u64, attempt as u64]),
+                &x,
+            );
+            plan_time += r.stats.time;
+            samples += r.stats.samples;
+            last_status = r.status;
+            if r.status == PlanStatus::Exact {
+                plan = Some(r);
+                break;
+            }
+        }
+        out.plan_time += plan_time;
+        let mut it = Iteration {
+            index,
+            end: IterationEnd::NoPlan,
+            plan_status: last_status,
+            plan_time,
+            plan_samples: samples,
+            path_length: 0.0,
+            information: 0.0,
+            fingers: [false; 5],
+            touched: None,
+            truth_contact: false,
+            error_before,
+            error_after: error_before,
+            updated: false,
+            recovered: false,
+            ess: 0.0,
+            exec_steps: 0,
+            time: 0.0,
+            snapshot: None,
+        };
+        let Some(plan) = plan else {
+            it.time = ti.elapsed().as_secs_f64();
+            observer(&it);
+            out.iterations.push(it);
+            out.status = RunStatus::NoPlan;
+            break;
+        };
+        it.path_length = plan.stats.path_length;
+        it.information = plan.stats.information_planned;
+        let closing = plan.closing_index.unwrap_or(plan.trajectory.len() - 1) as f64;
+
+        // execute, the detector watching the approach
+        let mut detector = ContactDetector::new(params.detector);
+        let mut path: Vec<Vec<Isometry3<f64>>> = Vec::new();
+        let mut detection: Option<Detection> = None;
+        let exec = if strategy.replans() {
+            let world = &s.world;
+            let mut monitor = |st: &StepInfo| -> Verdict {
+                let d = detector.push(&st.torques);
+                if st.progress > closing {
+                    return Verdict::Continue; // closing: contact is expected
+                }
+                if let Some(d) = d {
+                    detection = Some(d);
+                    return Verdict::Stop;
+                }
+                if let Ok(tips) = world.fingertip_poses(st.data) {
+                    path.push(tips.to_vec());
+                }
+                Verdict::Continue
+            };
+            execute(
+                &s.world,
+                &mut data,
+                &plan.trajectory,
+                &params.exec,
+                &mut monitor,
+            )
+        } else {
+            execute(
+                &s.world,
+                &mut data,
+                &plan.trajectory,
+                &params.exec,
+                &mut NoMonitor,
+            )
+        };
+        it.exec_steps = exec.steps;
+        it.truth_contact = exec
+            .first_object_contact()
+            .is_some_and(|c| c.first_progress <= closing);
+        if let ExecStatus::SimulationError(_) | ExecStatus::InvalidTrajectory(_) = exec.status {
+            it.end = IterationEnd::Unstable;
+            it.time = ti.elapsed().as_secs_f64();
+            observer(&it);
+            out.iterations.push(it);
+            out.status = RunStatus::Unstable;
+            break;
+        }
+        let _ = data.forward();
+
+        // what the robot senses
+        let observation = match (&exec.status, detection) {
+            (ExecStatus::Stopped, Some(det)) => {
+                it.end = IterationEnd::Contact;
+                let tips = s.world.fingertip_poses(&data).map(|t| t.to_vec());
+                let tips = tips.unwrap_or_default();
+                let tip_z: [f64; 5] =
+                    std::array::from_fn(|f| tips.get(f).map_or(f64::INFINITY, |t| t.translation.z));
+                let (on_object, touched) =
+                    classify_detection(&det, &tip_z, 0.0, params.table_margin);
+                it.fingers = det.fingers;
+                it.touched = Some(touched);
+                Some(ContactObservation {
+                    tips,
+                    contact: on_object.to_vec(),
+                    touched,
+                    path: std::mem::take(&mut path),
+                })
+            }
+            _ if !strategy.replans() => {
+                it.end = IterationEnd::OpenLoop;
+                None
+            }
+            _ => {
+                let sensed = sensed_fingers(s, &data, params.grasp_contact_torque);
+                it.fingers = sensed;
+                if sensed[0] && sensed[1..].iter().any(|&f| f) {
+                    it.end = IterationEnd::GraspReached;
+                    it.touched = Some(Touched::Object);
+                    None
+                } else {
+                    it.end = IterationEnd::TooFewContacts;
+                    it.touched = sensed.iter().any(|&f| f).then_some(Touched::Object);
+                    let tips = s.world.fingertip_poses(&data).map(|t| t.to_vec());
+                    Some(ContactObservation {
+                        tips: tips.unwrap_or_default(),
+                        contact: sensed.to_vec(),
+                        touched: Touched::Object,
+                        path: std::mem::take(&mut path),
+                    })
+                }
+            }
+        };
+
+        let Some(obs) = observation else {
+            // the target grasp (or the open-loop end): score it and lift
+            it.time = ti.elapsed().as_secs_f64();
+            observer(&it);
+            out.iterations.push(it);
+            out.quality = grasp_quality(&s.world, &data, &params.quality).ok();
+            let l = lift(&s.world, &mut data, &params.lift);
+            out.success = l.success;
+            out.status = if l.success {
+                RunStatus::Success
+            } else {
+                RunStatus::LiftFailed
+            };
+            out.lift = Some(l);
+            break;
+        };
+
+        // belief update (§6.4.4)
+        let before = params.keep_beliefs.then(|| belief.poses());
+        let report = update(&mut belief, &om, &obs, &params.update, &mut rng);
+        it.updated = !report.skipped;
+        it.recovered = report.recovered;
+        it.ess = report.ess;
+        let est_after = estimate_of(&belief, &mut rng.clone());
+        let truth_now = s.world.object_pose(&data).unwrap_or(s.truth);
+        it.error_after = s.error(&est_after, &truth_now);
+        score = (est_after, truth_now);
+        if let Some(before) = before {
+            it.snapshot = Some(BeliefSnapshot {
+                before,
+                after: belief.poses(),
+                estimate_before: est,
+                estimate_after: est_after,
+                truth: truth_now,
+                tips: obs.tips.clone(),
+                contact: obs.contact.clone(),
+            });
+        }
+
+        // back off along the executed path, then re-plan from there
+        let executed = executed_prefix(&plan.trajectory, exec.progress, &exec.final_q);
+        let back = backoff_path(
+            s,
+            &robot,
+            &executed,
+            &ranges,
+            &est_after,
+            params.replan_from,
+        );
+        if back.len() >= 2 {
+            let e = execute(&s.world, &mut data, &back, &params.exec, &mut NoMonitor);
+            it.exec_steps += e.steps;
+            if let ExecStatus::SimulationError(_) = e.status {
+                it.end = IterationEnd::Unstable;
+                it.time = ti.elapsed().as_secs_f64();
+                observer(&it);
+                out.iterations.push(it);
+                out.status = RunStatus::Unstable;
+                break;
+            }
+        }
+        x = back.last().cloned().unwrap_or_else(|| x_root.clone());
+        it.time = ti.elapsed().as_secs_f64();
+        observer(&it);
+        out.iterations.push(it);
+    }
+    out.first_attempt = out.success && out.iterations.len() == 1;
+    out.final_error = s.error(&score.0, &score.1);
+    let (gl, ga) = grasp_error(s, &score.0, &score.1);
+    out.grasp_error_linear = gl;
+    out.grasp_error_deg = ga;
+    out.total_time = t0.elapsed().as_secs_f64();
+    out
+}
+
+/// The weighted estimate of a belief (mean-shift + clustering, §7.3.1).
+fn estimate_of(belief: &Belief, rng: &mut ChaCha8Rng) -> Isometry3<f64> {
+    hypotheses_of(belief, rng)
+        .map(|h| h.poses[0])
+        .unwrap_or_else(|_| Isometry3::identity())
+}
+
+/// Fingers whose flexion servos hold at least `threshold` N m.
+fn sensed_fingers(s: &Scenario, data: &Data, threshold: f64) -> [bool; 5] {
+    let Ok(tau) = s.world.hand_torques(data) else {
+        return [false; 5];
+    };
+    std::array::from_fn(|f| tau[3 * f + 1].abs() >= threshold || tau[3 * f + 2].abs() >= threshold)
+}
+
+/// The executed part of `traj` up to `progress` (waypoint index + fraction),
+/// ending at the measured configuration `q_end`.
+fn executed_prefix(traj: &[Vec<f64>], progress: f64, q_end: &[f64]) -> Vec<Vec<f64>> {
+    let i = (progress.floor() as usize).min(traj.len() - 1);
+    let mut out: Vec<Vec<f64>> = traj[..=i].to_vec();
+    let f = progress - i as f64;
+    if f > 0.0 && i + 1 < traj.len() {
+        out.push(
+            traj[i]
+                .iter()
+                .zip(&traj[i + 1])
+                .map(|(a, b)| a + f * (b - a))
+                .collect(),
+        );
+    }
+    if q_end.len() == traj[0].len() {
+        out.push(q_end.to_vec());
+    }
+    out
+}
+
+/// The withdrawal after an unexpected observation: the executed path in
+/// reverse, cut at the first configuration that is free of the cloud at the
+/// updated estimate `est` ([`ReplanFrom::Current`]), or all the way back to
+/// its start ([`ReplanFrom::Safe`], and when nothing on the way is free).
+fn backoff_path(
+    s: &Scenario,
+    robot: &GraspRobot,
+    executed: &[Vec<f64>],
+    ranges: &[(f64, f64)],
+    est: &Isometry3<f64>,
+    from: ReplanFrom,
+) -> Vec<Vec<f64>> {
+    let mut rev: Vec<Vec<f64>> = executed.iter().rev().cloned().collect();
+    rev.dedup();
+    if rev.len() < 2 || from == ReplanFrom::Safe {
+        return rev;
+    }
+    let params = super::collision::CollisionParams::default();
+    let Ok(mut valid) = robot.validity(s.cloud.clone(), est, &params) else {
+        return rev;
+    };
+    let dense = densify(&rev, ranges, BACKOFF_RESOLUTION);
+    // the first free configuration after leaving the contact (skip the stop itself)
+    for (k, q) in dense.iter().enumerate().skip(1) {
+        if valid.valid(q) {
+            // go a little further (two more resolution steps) for clearance
+            let end = (k + 2).min(dense.len() - 1);
+            return vec![dense[0].clone(), dense[end].clone()];
+        }
+    }
+    rev
+}
+
+/// The grasp-configuration error (§7.3.6): wrist of the target grasp at
+/// `est` vs at `truth`, translation (m) and rotation (degrees), taking the
+/// best spin about the symmetry axis of a solid of revolution.
+fn grasp_error(s: &Scenario, est: &Isometry3<f64>, truth: &Isometry3<f64>) -> (f64, f64) {
+    let w = s.object.grasp.wrist_pose();
+    let at_truth = truth * w;
+    let spins: Vec<f64> = match s.symmetry {
+        Some(_) => (0..72).map(|k| k as f64 * 5f64.to_radians()).collect(),
+        None => vec![0.0],
+    };
+    let mut best = (f64::INFINITY, f64::INFINITY);
+    for phi in spins {
+        let spin = match &s.symmetry {
+            Some(a) => UnitQuaternion::from_axis_angle(a, phi),
+            None => UnitQuaternion::identity(),
+        };
+        let e = est * Isometry3::from_parts(Default::default(), spin) * w;
+        let lin = (e.translation.vector - at_truth.translation.vector).norm();
+        let ang = e.rotation.angle_to(&at_truth.rotation).to_degrees();
+        if lin + 0.001 * ang < best.0 + 0.001 * best.1 {
+            best = (lin, ang);
+        }
+    }
+    best
+}
+
+/// Pose error helper for reports: "12.3 mm / 4.5°".
+pub fn fmt_error(e: &PoseError) -> String {
+    format!("{:.1} mm / {:.1}°", e.linear * 1e3, e.angle_deg)
+}

@@ -1,0 +1,326 @@
+//! The grasping strategies of §7.4 (and their Chapter 6 variants), their
+//! tunables and what one run of a strategy records.
+//!
+//! | strategy       | cost (§6.4.2)            | on an unexpected contact          |
+//! |----------------|--------------------------|-----------------------------------|
+//! | ELEMENTARY     | plain c₂ (eq. 6.5)       | none: one open-loop attempt       |
+//! | MYCROFT        | plain c₂                 | stop, update the belief, re-plan  |
+//! | IR3ne          | information gain c̄₂ (6.6) | stop, update the belief, re-plan  |
+//!
+//! Re-planning starts from where the robot stopped, staying close to the
+//! contact (Chapter 7, [`ReplanFrom::Current`]) or after withdrawing to the
+//! start configuration (Chapter 6's ReGrasp / ReGrasp+IG,
+//! [`ReplanFrom::Safe`]). The loop itself is [`super::episode::run_strategy`].
+
+use std::fmt;
+use std::str::FromStr;
+
+use nalgebra::Isometry3;
+
+use super::contact::{DetectorParams, Touched};
+use super::cost::CostKind;
+use super::execute::ExecParams;
+use super::lift::{LiftParams, LiftResult};
+use super::observation::ObservationParams;
+use super::planner::PlannerParams;
+use super::prm::PlanStatus;
+use super::quality::QualityParams;
+use super::update::{UpdateParams, EXECUTION_OBSERVATION};
+use crate::perception::PoseError;
+
+/// A grasping strategy of §7.4.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum Strategy {
+    Elementary,
+    Mycroft,
+    Ir3ne,
+}
+
+impl Strategy {
+    pub const ALL: [Strategy; 3] = [Strategy::Elementary, Strategy::Mycroft, Strategy::Ir3ne];
+
+    /// The name used on the command line and in the CSVs.
+    pub fn name(self) -> &'static str {
+        match self {
+            Strategy::Elementary => "elementary",
+            Strategy::Mycroft => "mycroft",
+            Strategy::Ir3ne => "ir3ne",
+        }
+    }
+
+    /// The thesis's spelling (charts, reports).
+    pub fn label(self) -> &'static str {
+        match self {
+            Strategy::Elementary => "ELEMENTARY",
+            Strategy::Mycroft => "MYCROFT",
+            Strategy::Ir3ne => "IR3ne",
+        }
+    }
+
+    /// The A* cost it plans with.
+    pub fn cost(self) -> CostKind {
+        match self {
+            Strategy::Ir3ne => CostKind::InformationGain,
+            _ => CostKind::Plain,
+        }
+    }
+
+    /// Does it stop and re-plan on unexpected contacts?
+    pub fn replans(self) -> bool {
+        self != Strategy::Elementary
+    }
+
+    /// Parses a comma-separated list or `all`.
+    pub fn parse_list(s: &str) -> Result<Vec<Strategy>, String> {
+        if s.trim() == "all" {
+            return Ok(Strategy::ALL.to_vec());
+        }
+        let mut out: Vec<Strategy> = Vec::new();
+        for part in s.split(',') {
+            let st: Strategy = part.parse()?;
+            if !out.contains(&st) {
+                out.push(st);
+            }
+        }
+        Ok(out)
+    }
+}
+
+impl fmt::Display for Strategy {
+    fn fmt(&self, f: &mut fmt::Formatter) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl FromStr for Strategy {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Strategy, String> {
+        match s.trim().to_ascii_lowercase().as_str() {
+            "elementary" => Ok(Strategy::Elementary),
+            "mycroft" => Ok(Strategy::Mycroft),
+            "ir3ne" => Ok(Strategy::Ir3ne),
+            other => Err(format!(
+                "unknown strategy '{other}' (expected elementary, mycroft, ir3ne or all)"
+            )),
+        }
+    }
+}
+
+/// Where re-planning starts after an unexpected contact (§6.3.3 vs §7.3.3).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ReplanFrom {
+    /// Chapter 7: back off along the executed path only until the hand is
+    /// clear of the updated estimate, and plan from there.
+    Current,
+    /// Chapter 6: withdraw along the executed path to the start configuration.
+    Safe,
+}
+
+impl ReplanFrom {
+    pub fn name(self) -> &'static str {
+        match self {
+            ReplanFrom::Current => "current",
+            ReplanFrom::Safe => "safe",
+        }
+    }
+}
+
+impl FromStr for ReplanFrom {
+    type Err = String;
+    fn from_str(s: &str) -> Result<ReplanFrom, String> {
+        match s {
+            "current" => Ok(ReplanFrom::Current),
+            "safe" => Ok(ReplanFrom::Safe),
+            o => Err(format!(
+                "unknown re-plan start '{o}' (expected current or safe)"
+            )),
+        }
+    }
+}
+
+/// Every tunable of one strategy run.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StrategyParams {
+    /// Iterations (plan + execution) before the trial ends as a failure.
+    pub max_iterations: usize,
+    pub replan_from: ReplanFrom,
+    pub planner: PlannerParams,
+    pub exec: ExecParams,
+    pub detector: DetectorParams,
+    pub update: UpdateParams,
+    /// The observation model of the belief update ([`EXECUTION_OBSERVATION`]).
+    pub observation: ObservationParams,
+    pub lift: LiftParams,
+    pub quality: QualityParams,
+    /// A finger senses contact at the end of the closing when one of its
+    /// flexion servos holds at least this torque (N m): the target grasp sets
+    /// the fingers just past first contact, so a blocked finger holds
+    /// kp × overshoot while a free one holds only its own weight (< 0.01 N m).
+    pub grasp_contact_torque: f64,
+    /// A detected finger this close to the table top (m) touched the table.
+    pub table_margin: f64,
+    /// PRM seeds tried per iteration before it counts as a planning failure.
+    pub plan_attempts: usize,
+    /// Keep the belief before/after each update (for pictures).
+    pub keep_beliefs: bool,
+}
+
+impl Default for StrategyParams {
+    fn default() -> Self {
+        StrategyParams {
+            max_iterations: 10,
+            replan_from: ReplanFrom::Current,
+            planner: PlannerParams::default(),
+            exec: ExecParams::default(),
+            detector: DetectorParams::default(),
+            update: UpdateParams::default(),
+            observation: EXECUTION_OBSERVATION,
+            lift: LiftParams::default(),
+            quality: QualityParams::default(),
+            grasp_contact_torque: 0.02,
+            table_margin: 0.015,
+            plan_attempts: 2,
+            keep_beliefs: false,
+        }
+    }
+}
+
+/// How one iteration's execution ended.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum IterationEnd {
+    /// The detector stopped the approach: an unexpected contact.
+    Contact,
+    /// The trajectory completed and thumb + another finger sense the object.
+    GraspReached,
+    /// The trajectory completed but too few fingers sense the object: an
+    /// unexpected (absent) observation.
+    TooFewContacts,
+    /// Open loop (ELEMENTARY): executed to the end whatever happened.
+    OpenLoop,
+    /// No plan in `plan_attempts` PRM seeds.
+    NoPlan,
+    /// MuJoCo error or warning during the execution.
+    Unstable,
+}
+
+impl IterationEnd {
+    pub fn name(self) -> &'static str {
+        match self {
+            IterationEnd::Contact => "contact",
+            IterationEnd::GraspReached => "grasp_reached",
+            IterationEnd::TooFewContacts => "too_few_contacts",
+            IterationEnd::OpenLoop => "open_loop",
+            IterationEnd::NoPlan => "no_plan",
+            IterationEnd::Unstable => "unstable",
+        }
+    }
+}
+
+/// Particle poses and the fingertips around one belief update (pictures).
+#[derive(Debug, Clone, PartialEq)]
+pub struct BeliefSnapshot {
+    pub before: Vec<Isometry3<f64>>,
+    pub after: Vec<Isometry3<f64>>,
+    pub estimate_before: Isometry3<f64>,
+    pub estimate_after: Isometry3<f64>,
+    pub truth: Isometry3<f64>,
+    /// Fingertip pads at the observation and which ones read contact.
+    pub tips: Vec<Isometry3<f64>>,
+    pub contact: Vec<bool>,
+}
+
+/// One plan + execution (+ belief update) of a strategy.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Iteration {
+    /// 1-based.
+    pub index: usize,
+    pub end: IterationEnd,
+    pub plan_status: PlanStatus,
+    pub plan_time: f64,
+    pub plan_samples: usize,
+    pub path_length: f64,
+    /// Σ(1 − J) of the planned part (0 for the plain cost's bookkeeping).
+    pub information: f64,
+    /// Fingers the detector (or the end-of-grasp torques) reported.
+    pub fingers: [bool; 5],
+    /// What the contact touched (None: no contact sensed).
+    pub touched: Option<Touched>,
+    /// MuJoCo's ground truth: a robot–object contact before the hand closed.
+    pub truth_contact: bool,
+    /// Estimate error against the (current) ground truth before and after
+    /// the update (equal when nothing was updated).
+    pub error_before: PoseError,
+    pub error_after: PoseError,
+    pub updated: bool,
+    pub recovered: bool,
+    /// Effective sample size before resampling.
+    pub ess: f64,
+    pub exec_steps: usize,
+    /// Wall time of the iteration (plan + execution + update, s).
+    pub time: f64,
+    pub snapshot: Option<BeliefSnapshot>,
+}
+
+/// How a strategy run ended.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum RunStatus {
+    /// Lifted and held.
+    Success,
+    /// The grasp was reached (or executed open loop) but the lift failed.
+    LiftFailed,
+    /// `max_iterations` used up without reaching the grasp.
+    IterationLimit,
+    /// No plan found.
+    NoPlan,
+    /// MuJoCo became unstable.
+    Unstable,
+}
+
+impl RunStatus {
+    pub fn name(self) -> &'static str {
+        match self {
+            RunStatus::Success => "success",
+            RunStatus::LiftFailed => "lift_failed",
+            RunStatus::IterationLimit => "iteration_limit",
+            RunStatus::NoPlan => "no_plan",
+            RunStatus::Unstable => "unstable",
+        }
+    }
+}
+
+/// Everything one strategy run measured.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StrategyOutcome {
+    pub strategy: Strategy,
+    pub replan_from: ReplanFrom,
+    pub status: RunStatus,
+    pub success: bool,
+    /// Success with a single iteration.
+    pub first_attempt: bool,
+    pub iterations: Vec<Iteration>,
+    /// Estimate error against the ground truth at the start and at the end
+    /// (the end's truth is where the object is then: contacts may push it).
+    pub initial_error: PoseError,
+    pub final_error: PoseError,
+    /// Grasp-configuration error (§7.3.6): the wrist of the target grasp at
+    /// the final estimate vs at the ground truth (m, degrees), modulo the
+    /// symmetry of a solid of revolution.
+    pub grasp_error_linear: f64,
+    pub grasp_error_deg: f64,
+    /// Ferrari–Canny ε of the reached grasp before the lift (None: not reached).
+    pub quality: Option<f64>,
+    pub lift: Option<LiftResult>,
+    pub plan_time: f64,
+    pub total_time: f64,
+}
+
+impl StrategyOutcome {
+    pub fn n_iterations(&self) -> usize {
+        self.iterations.len()
+    }
+
+    /// Mean planning time per iteration (s).
+    pub fn plan_time_per_iteration(&self) -> f64 {
+        self.plan_time / self.iterations.len().max(1) as f64
+    }
+}
