@@ -18,6 +18,7 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Plot(a) => bench::replot(&a.dir),
         Command::Merge(a) => bench::merge(&a.dirs, &a.out),
         Command::Plan(a) => crate::grasp::plan_command::run(a),
+        Command::Grasp(a) => crate::grasp::grasp_command::run(a),
         Command::Perceive(a) => crate::perception::command::run(a),
     }
 }

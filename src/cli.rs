@@ -26,6 +26,8 @@ pub enum Command {
     Merge(MergeArgs),
     /// Perceive an object, plan one reach-to-grasp trajectory (thesis Ch. 6-7) and draw it.
     Plan(PlanArgs),
+    /// Run one grasp trial (thesis Ch. 6-7): perceive, then each strategy plans, executes, updates the belief on contact, re-plans and lifts.
+    Grasp(GraspArgs),
     /// Perceive one object in the grasp world (thesis §6.3.2, §7.3.1, §7.4.2): random views → belief → estimate.
     Perceive(PerceiveArgs),
 }
@@ -62,6 +64,37 @@ pub struct PlanArgs {
     pub ig: bool,
     /// Directory for plan_OBJECT_SEED.png.
     #[arg(long, default_value = "results")]
+    pub out: PathBuf,
+    /// Directory holding the MJCF scenes.
+    #[arg(long, default_value = "mjcf")]
+    pub mjcf: PathBuf,
+}
+
+#[derive(Debug, clap::Args)]
+pub struct GraspArgs {
+    /// Object name under mjcf/objects (jug, coke_bottle, stapler, spray_bottle) or a path to NAME.xml.
+    #[arg(long, default_value = "jug")]
+    pub object: String,
+    /// Random query views merged into the query cloud (1-7); 0 = the true pose is known (one correct particle).
+    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(0..=7))]
+    pub views: u32,
+    /// elementary, mycroft, ir3ne, a comma-separated list, or all.
+    #[arg(long, default_value = "all")]
+    pub strategy: String,
+    /// Seed of the placement, perception, belief updates and planner.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Iterations (plan + execution) before a trial counts as a failure.
+    #[arg(long, default_value_t = 10, value_parser = clap::value_parser!(u32).range(1..))]
+    pub max_iterations: u32,
+    /// Where re-planning starts after a contact: current (Ch. 7, MYCROFT/IR3ne) or safe (Ch. 6, ReGrasp: withdraw to the start first).
+    #[arg(long, default_value = "current")]
+    pub replan_from: String,
+    /// Glue the object to the table (the Chapter 6 assumption that touching does not move it).
+    #[arg(long)]
+    pub glued: bool,
+    /// Directory for the per-iteration pictures grasp_OBJECT_SEED_STRATEGY_itN.png.
+    #[arg(long, default_value = "results/grasp_trial")]
     pub out: PathBuf,
     /// Directory holding the MJCF scenes.
     #[arg(long, default_value = "mjcf")]

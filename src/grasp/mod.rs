@@ -45,12 +45,14 @@
 //! [`observation::ObservationModel`] sharing the same [`collision::CloudTree`];
 //! then [`prm::plan`].
 
+pub mod belief_picture;
 pub mod collision;
 pub mod contact;
 pub mod contact_record;
 pub mod cost;
 pub mod episode;
 pub mod execute;
+pub mod grasp_command;
 pub mod hypotheses;
 pub mod ik;
 pub mod lift;
@@ -64,6 +66,7 @@ pub mod robot;
 pub mod scenario;
 pub mod shapes;
 pub mod strategy;
+pub mod trial;
 pub mod update;
 pub mod verify;
 pub mod world;
