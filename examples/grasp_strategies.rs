@@ -38,8 +38,9 @@ fn main() -> Result<()> {
                 .iter()
                 .map(|i| {
                     format!(
-                        "{}{:?}{}",
+                        "{}{}{:?}{}",
                         i.end.name(),
+                        if i.truth_contact { "(T)" } else { "" },
                         i.fingers.map(u8::from),
                         if i.updated {
                             format!(

@@ -10,6 +10,7 @@
 //!     ELEMENTARY: never stops → close, lift, done
 //!     contact on the approach (x before x_open):
 //!         stop; classify table / object by the finger's height;
+//!         gate the belief to 10 cm around p¹ (see update::gate);
 //!         update the belief with the contact and the quiet path (§6.4.4);
 //!         back off along the executed path (until clear of the new p¹, or
 //!         to x_root with --replan-from safe); x ← there; next iteration
@@ -36,7 +37,7 @@ use super::contact::{classify_detection, ContactDetector, Detection, Touched};
 use super::execute::{execute, start_data, ExecStatus, NoMonitor, StepInfo, Verdict};
 use super::lift::lift;
 use super::observation::ObservationModel;
-use super::planner::{plan_reach_to_grasp_from, start_config, PlanResult};
+use super::planner::{plan_reach_to_grasp_from, start_config, PlanResult, PlannerParams};
 use super::prm::{densify, PlanStatus, ValidityChecker};
 use super::quality::grasp_quality;
 use super::robot::GraspRobot;
@@ -45,7 +46,7 @@ use super::strategy::{
     BeliefSnapshot, Iteration, IterationEnd, ReplanFrom, RunStatus, Strategy, StrategyOutcome,
     StrategyParams,
 };
-use super::update::{update, ContactObservation};
+use super::update::{gate, update, ContactObservation};
 use crate::mujoco::Data;
 use crate::perception::{Belief, PoseError};
 use crate::push::rng::derive_seed;
@@ -139,6 +140,11 @@ pub fn run_strategy_observed(
         let mut plan_time = 0.0;
         let mut samples = 0;
         let mut last_status = PlanStatus::NoPath;
+        // after a contact, first try to go on from where the robot is (§7.3.3)
+        let planner = PlannerParams {
+            direct_from_start: index > 1 && params.replan_from == ReplanFrom::Current,
+            ..params.planner
+        };
         for attempt in 0..params.plan_attempts.max(1) {
             let r = plan_reach_to_grasp_from(
                 &s.world,
@@ -146,7 +152,7 @@ pub fn run_strategy_observed(
                 &s.cloud,
                 &hyps,
                 strategy.cost(),
-                &params.planner,
+                &planner,
                 derive_seed(seed, &[index as u64, attempt as u64]),
                 &x,
             );
@@ -265,6 +271,19 @@ pub fn run_strategy_observed(
             }
             _ => {
                 let sensed = sensed_fingers(s, &data, params.grasp_contact_torque);
+                if std::env::var("SPAMPLAN_DEBUG").is_ok() {
+                    let tau = s.world.hand_torques(&data).unwrap_or([0.0; 15]);
+                    let touch = super::lift::fingers_touching(
+                        &s.world,
+                        &data,
+                        &super::lift::finger_of_geom(&s.world),
+                    );
+                    eprintln!(
+                        "end torques {:?} truth touching {:?}",
+                        tau.map(|t| (t * 1000.0).round() / 1000.0),
+                        touch
+                    );
+                }
                 it.fingers = sensed;
                 if sensed[0] && sensed[1..].iter().any(|&f| f) {
                     it.end = IterationEnd::GraspReached;
@@ -303,6 +322,7 @@ pub fn run_strategy_observed(
 
         // belief update (§6.4.4)
         let before = params.keep_beliefs.then(|| belief.poses());
+        gate(&mut belief, &est, params.update.max_recovery_shift);
         let report = update(&mut belief, &om, &obs, &params.update, &mut rng);
         it.updated = !report.skipped;
         it.recovered = report.recovered;

@@ -107,6 +107,11 @@ pub struct PlannerParams {
     pub approach_tilt: f64,
     /// Rings of tilted approaches (R above); 0 = the grasp file's only.
     pub approach_rings: usize,
+    /// Re-planning after a contact (§7.3.3: "re-plan from the same
+    /// configuration, while maintaining contact"): if the straight guarded
+    /// move start → x_open is free at ρ_term, the plan is that move (then the
+    /// closing) instead of a new approach through the roadmap.
+    pub direct_from_start: bool,
 }
 
 impl Default for PlannerParams {
@@ -127,6 +132,7 @@ impl Default for PlannerParams {
             approach_azimuths: 6,
             approach_tilt: 30f64.to_radians(),
             approach_rings: 1,
+            direct_from_start: false,
         }
     }
 }
@@ -311,6 +317,35 @@ pub fn plan_reach_to_grasp_from(
             break;
         }
         touch = q;
+    }
+    if params.direct_from_start && segment_free(&mut terminal, &start, &open, &ranges, res) {
+        let mut traj = vec![start.clone(), open.clone()];
+        if touch != open {
+            traj.push(touch);
+        }
+        traj.push(goal.clone());
+        let path_length = traj
+            .windows(2)
+            .map(|w| {
+                w[0].iter()
+                    .zip(&w[1])
+                    .map(|(a, b)| (a - b).powi(2))
+                    .sum::<f64>()
+                    .sqrt()
+            })
+            .sum();
+        return PlanResult {
+            status: PlanStatus::Exact,
+            trajectory: traj,
+            closing_index: Some(1),
+            goal: Some(goal),
+            stats: PlanResultStats {
+                collision_checks: validity.checks() + terminal.checks(),
+                time: t0.elapsed().as_secs_f64(),
+                path_length,
+                ..Default::default()
+            },
+        };
     }
     // x_pre candidates: the grasp file's approach start and its tilted
     // alternatives, each IK seeded from the goal's arm, valid at ρ, with a

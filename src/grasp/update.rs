@@ -286,6 +286,35 @@ pub fn shift_to_contact(
     Translation3::from(sum / n as f64) * pose
 }
 
+/// Gating before an update: particles whose position is more than `radius`
+/// from `center` (the current estimate) get weight 0, and the rest are
+/// renormalised; returns how many were dropped. The surflet-pair belief
+/// keeps a tail of poor fits tens of centimetres away; negative evidence
+/// ("the closed hand felt nothing") can only lower the particles near the
+/// hand, so without the gate that tail would win a no-contact update
+/// (measured: a coke bottle estimate 0.7 mm off jumped 49 cm). `radius` =
+/// [`UpdateParams::max_recovery_shift`]: the same bound as for a contact.
+/// If no particle is inside, the belief is left unchanged.
+pub fn gate(belief: &mut Belief, center: &Isometry3<f64>, radius: f64) -> usize {
+    let inside =
+        |p: &Particle| (p.pose.translation.vector - center.translation.vector).norm() <= radius;
+    let n_in = belief.particles.iter().filter(|p| inside(p)).count();
+    if n_in == 0 || n_in == belief.len() {
+        return 0;
+    }
+    let kept: Vec<Particle> = belief
+        .particles
+        .iter()
+        .map(|p| Particle {
+            weight: if inside(p) { p.weight } else { 0.0 },
+            ..*p
+        })
+        .collect();
+    let dropped = belief.len() - n_in;
+    *belief = Belief::new(kept);
+    dropped
+}
+
 /// Re-seeds the belief around poses consistent with the contact (module docs).
 pub fn recover(
     belief: &mut Belief,
