@@ -16,7 +16,11 @@ fn main() -> Result<()> {
     let n: u64 = a.get(3).map_or(Ok(4), |s| s.parse())?;
     let first: u64 = a.get(4).map_or(Ok(0), |s| s.parse())?;
     let mjcf = Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/mjcf"));
-    let m = ObjectModel::new(name, mjcf, 7)?;
+    let model_seed: u64 = std::env::var("MODEL_SEED")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(7);
+    let m = ObjectModel::new(name, mjcf, model_seed)?;
     let params = StrategyParams::default();
     for seed in first..first + n {
         let v = if views == "truth" {
@@ -38,8 +42,10 @@ fn main() -> Result<()> {
                 .iter()
                 .map(|i| {
                     format!(
-                        "{}{}{:?}{}",
+                        "{}@{:.2}/{:.0}{}{:?}{}",
                         i.end.name(),
+                        i.progress,
+                        i.closing_at,
                         if i.truth_contact { "(T)" } else { "" },
                         i.fingers.map(u8::from),
                         if i.updated {

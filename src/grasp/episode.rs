@@ -182,6 +182,8 @@ pub fn run_strategy_observed(
             recovered: false,
             ess: 0.0,
             exec_steps: 0,
+            progress: 0.0,
+            closing_at: 0.0,
             time: 0.0,
             snapshot: None,
         };
@@ -233,6 +235,8 @@ pub fn run_strategy_observed(
             )
         };
         it.exec_steps = exec.steps;
+        it.progress = exec.progress;
+        it.closing_at = closing;
         it.truth_contact = exec
             .first_object_contact()
             .is_some_and(|c| c.first_progress <= closing);
@@ -271,19 +275,6 @@ pub fn run_strategy_observed(
             }
             _ => {
                 let sensed = sensed_fingers(s, &data, params.grasp_contact_torque);
-                if std::env::var("SPAMPLAN_DEBUG").is_ok() {
-                    let tau = s.world.hand_torques(&data).unwrap_or([0.0; 15]);
-                    let touch = super::lift::fingers_touching(
-                        &s.world,
-                        &data,
-                        &super::lift::finger_of_geom(&s.world),
-                    );
-                    eprintln!(
-                        "end torques {:?} truth touching {:?}",
-                        tau.map(|t| (t * 1000.0).round() / 1000.0),
-                        touch
-                    );
-                }
                 it.fingers = sensed;
                 if sensed[0] && sensed[1..].iter().any(|&f| f) {
                     it.end = IterationEnd::GraspReached;

@@ -256,6 +256,10 @@ pub struct Iteration {
     /// Effective sample size before resampling.
     pub ess: f64,
     pub exec_steps: usize,
+    /// Where the execution ended along the trajectory (waypoint index +
+    /// fraction) and where the hand starts closing (x_open's index).
+    pub progress: f64,
+    pub closing_at: f64,
     /// Wall time of the iteration (plan + execution + update, s).
     pub time: f64,
     pub snapshot: Option<BeliefSnapshot>,

@@ -40,8 +40,10 @@
 //!
 //! **Resampling.** Systematic resampling (one uniform offset, N evenly spaced
 //! pointers) after every update, then a jitter so the copies of one particle
-//! stay distinct: position + N(0, σ_p² I) (σ_p = 2 mm, world frame), rotation
-//! ∘ exp(N(0, σ_r² I)) (σ_r = 0.01 rad ≈ 0.6°, object frame). Seeded RNG.
+//! stay distinct: position + N(0, σ_p² I) (world frame), rotation
+//! ∘ exp(N(0, σ_r² I)) (object frame), with σ the regularised-filter kernel
+//! of [`regularised_jitter`] (half the prior's spread for 300–500
+//! particles), at least σ_p = 2 mm and σ_r = 0.01 rad ≈ 0.6°. Seeded RNG.
 //!
 //! **Recovery (thesis Fig. 7.14: the truth outside the belief).** If no
 //! particle explains every contacting fingertip — each `Pr(y=1)` below the
@@ -315,6 +317,36 @@ pub fn gate(belief: &mut Belief, center: &Isometry3<f64>, radius: f64) -> usize 
     dropped
 }
 
+/// The jitter of a regularised particle filter (Musso, Oudjane & Le Gland
+/// 2001): after resampling each copy is moved by a kernel of bandwidth
+/// h·σ, σ = the *prior's* per-axis spread (before this update's weights),
+/// h = (4 / (N (d + 2)))^(1/(d+4)) with d = 6, never below the fixed
+/// [`UpdateParams::jitter_pos`] / [`UpdateParams::jitter_rot`]. Why: one
+/// decisive contact leaves a handful of survivors (ESS 2–7 of 300
+/// measured), and with a 2 mm jitter the belief can then move only ~2 mm per
+/// update; a finger that keeps touching the same flat face (which says
+/// nothing about the directions along it) then meets the same face on every
+/// re-plan. With the kernel the survivors spread by about half the prior's
+/// spread and the next contacts can pull the belief the rest of the way
+/// (`examples/grasp_strategies.rs`, tests/grasp_strategies.rs).
+pub fn regularised_jitter(belief: &Belief, params: &UpdateParams) -> UpdateParams {
+    let n = belief.len().max(1) as f64;
+    let d = 6.0;
+    let h = (4.0 / (n * (d + 2.0))).powf(1.0 / (d + 4.0));
+    let Some(best) = belief.best() else {
+        return *params;
+    };
+    let spread = belief.spread(&best.pose);
+    let per_axis = 1.0 / 3f64.sqrt();
+    UpdateParams {
+        jitter_pos: params.jitter_pos.max(h * spread.position_std * per_axis),
+        jitter_rot: params
+            .jitter_rot
+            .max(h * spread.mean_angle_deg.to_radians() * per_axis),
+        ..*params
+    }
+}
+
 /// Re-seeds the belief around poses consistent with the contact (module docs).
 pub fn recover(
     belief: &mut Belief,
@@ -369,8 +401,9 @@ pub fn update(
         recover(belief, model, obs, params, rng);
         report.recovered = true;
     }
+    let regularised = regularised_jitter(belief, params);
     report.path_readings = weigh(belief, model, obs, params);
     report.ess = effective_sample_size(belief);
-    resample(belief, params, rng);
+    resample(belief, &regularised, rng);
     report
 }

@@ -1,0 +1,200 @@
+//! The strategy loop of §6.3 / §7.3 in real MuJoCo (issue 6 items 4, 6, 7):
+//! with the true pose known every strategy grasps and lifts; with
+//! a belief that is off, the re-planning strategies stop on the detected
+//! contact, update the belief towards the truth and re-plan, while
+//! ELEMENTARY makes one open-loop attempt; runs are deterministic; the CLI
+//! rejects bad input with one line before anything runs.
+
+mod common;
+
+use std::path::Path;
+
+use nalgebra::{Translation3, UnitQuaternion, Vector3};
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use rand_distr::{Distribution, Normal};
+use spamplan::grasp::episode::run_strategy;
+use spamplan::grasp::hypotheses::Hypotheses;
+use spamplan::grasp::scenario::{ObjectModel, Scenario};
+use spamplan::grasp::strategy::{IterationEnd, RunStatus, Strategy, StrategyParams};
+use spamplan::perception::{Belief, Particle};
+
+fn mjcf() -> &'static Path {
+    Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/mjcf"))
+}
+
+/// Objects whose true-pose lift is sound today (see tests/grasp_execute.rs).
+const SOUND: [&str; 3] = ["jug", "stapler", "spray_bottle"];
+
+#[test]
+fn with_the_true_pose_every_strategy_grasps_and_lifts() {
+    for name in SOUND {
+        let m = ObjectModel::new(name, mjcf(), 1).unwrap();
+        let s = Scenario::perceive(&m, None, 3).unwrap();
+        for st in Strategy::ALL {
+            let o = run_strategy(&s, st, &StrategyParams::default(), 3);
+            println!(
+                "{name} {st}: {:?} in {} iteration(s), quality {:?}, lift {:?}",
+                o.status,
+                o.iterations.len(),
+                o.quality,
+                o.lift.as_ref().map(|l| &l.note)
+            );
+            assert_eq!(o.status, RunStatus::Success, "{name} {st}");
+            assert!(o.initial_error.linear < 1e-9);
+            // the guarded approach may graze the true object (the planner's
+            // cloud model allows 2 mm, ρ_term); a re-planning strategy then
+            // stops, updates and goes on from there
+            let end = o.iterations.last().unwrap().end;
+            if st == Strategy::Elementary {
+                assert_eq!(end, IterationEnd::OpenLoop);
+            } else {
+                assert_eq!(end, IterationEnd::GraspReached, "{name} {st}");
+                assert!(o.iterations.len() <= 3, "{name} {st}");
+            }
+        }
+    }
+}
+
+/// The scenario of `seed` with its belief replaced by 300 particles around
+/// a pose 3 cm (and 0.1 rad) off the truth, σ 1 cm / 0.05 rad: the truth is
+/// near the belief but not at its estimate.
+fn offset_scenario(m: &ObjectModel, seed: u64, dir: f64) -> Scenario {
+    let s = Scenario::perceive(m, None, seed).unwrap();
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let (np, ny) = (
+        Normal::new(0.0, 0.01).unwrap(),
+        Normal::new(0.0, 0.05).unwrap(),
+    );
+    let believed = Translation3::new(0.03 * dir.cos(), 0.03 * dir.sin(), 0.0)
+        * s.truth
+        * UnitQuaternion::from_axis_angle(&Vector3::z_axis(), 0.1);
+    let particles: Vec<Particle> = (0..300)
+        .map(|_| Particle {
+            pose: Translation3::new(np.sample(&mut rng), np.sample(&mut rng), 0.0)
+                * believed
+                * UnitQuaternion::from_axis_angle(&Vector3::z_axis(), ny.sample(&mut rng)),
+            weight: 1.0,
+        })
+        .collect();
+    Scenario {
+        belief: Belief::new(particles),
+        hypotheses: Hypotheses::from_poses(vec![believed]),
+        views: 1,
+        ..s
+    }
+}
+
+#[test]
+fn replanning_strategies_update_on_contact_and_elementary_does_not() {
+    let m = ObjectModel::new("stapler", mjcf(), 1).unwrap();
+    let mut contacts = 0;
+    let mut improved = 0;
+    let mut replanned = 0;
+    for (k, seed) in [11u64, 12, 13].into_iter().enumerate() {
+        let s = offset_scenario(&m, seed, 1.0 + 2.0 * k as f64);
+        let e = run_strategy(&s, Strategy::Elementary, &StrategyParams::default(), seed);
+        assert_eq!(e.iterations.len(), 1, "ELEMENTARY never re-plans");
+        assert!(e.iterations.iter().all(|i| !i.updated));
+        for st in [Strategy::Mycroft, Strategy::Ir3ne] {
+            let o = run_strategy(&s, st, &StrategyParams::default(), seed);
+            let ends: Vec<&str> = o.iterations.iter().map(|i| i.end.name()).collect();
+            println!(
+                "seed {seed} {st}: {:?}, {ends:?}, error {:.1} → {:.1} mm",
+                o.status,
+                o.initial_error.linear * 1e3,
+                o.final_error.linear * 1e3
+            );
+            assert!(o.initial_error.linear > 0.015);
+            for it in o.iterations.iter().filter(|i| i.updated) {
+                contacts += 1;
+                if it.error_after.linear < it.error_before.linear {
+                    improved += 1;
+                }
+            }
+            if o.iterations.len() > 1 {
+                replanned += 1;
+                // every iteration but the last ended in an unexpected observation
+                let n = o.iterations.len();
+                assert!(o.iterations[..n - 1].iter().all(|i| matches!(
+                    i.end,
+                    IterationEnd::Contact | IterationEnd::TooFewContacts
+                )));
+            }
+        }
+    }
+    println!("{contacts} updates, {improved} lowered the error, {replanned} runs re-planned");
+    assert!(replanned >= 3, "a 3 cm offset must cause re-planning");
+    assert!(
+        2 * improved > contacts,
+        "most updates must move the estimate towards the truth ({improved}/{contacts})"
+    );
+}
+
+#[test]
+fn a_run_depends_only_on_its_seed() {
+    let m = ObjectModel::new("stapler", mjcf(), 1).unwrap();
+    let s = offset_scenario(&m, 11, 1.0);
+    let p = StrategyParams::default();
+    let a = run_strategy(&s, Strategy::Mycroft, &p, 5);
+    let b = run_strategy(&s, Strategy::Mycroft, &p, 5);
+    let key = |o: &spamplan::grasp::strategy::StrategyOutcome| {
+        (
+            o.status,
+            o.iterations
+                .iter()
+                .map(|i| (i.end, i.exec_steps, i.error_after.linear.to_bits()))
+                .collect::<Vec<_>>(),
+        )
+    };
+    assert_eq!(key(&a), key(&b));
+}
+
+#[test]
+fn bad_grasp_input_is_one_line_before_anything_runs() {
+    let dir = tempfile::tempdir().unwrap();
+    for (args, needle) in [
+        (vec!["grasp", "--strategy", "greedy"], "unknown strategy"),
+        (vec!["grasp", "--object", "teapot"], "unknown object"),
+        (vec!["grasp", "--max-iterations", "0"], "max-iterations"),
+        (vec!["grasp", "--replan-from", "home"], "re-plan start"),
+    ] {
+        let out = common::spamplan(dir.path()).args(&args).output().unwrap();
+        let err = common::one_error_line(&out);
+        assert!(err.contains(needle), "{args:?}: {err}");
+    }
+}
+
+#[test]
+fn grasp_command_runs_a_trial_and_draws_each_update() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = common::spamplan(dir.path())
+        .args([
+            "grasp",
+            "--object",
+            "stapler",
+            "--views",
+            "0",
+            "--strategy",
+            "mycroft,elementary",
+            "--seed",
+            "3",
+            "--out",
+            "pics",
+        ])
+        .output()
+        .unwrap();
+    let text = String::from_utf8_lossy(&out.stdout);
+    println!("{text}");
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(text.contains("MYCROFT    SUCCESS"), "{text}");
+    assert!(text.contains("ELEMENTARY SUCCESS"), "{text}");
+    assert!(
+        text.contains("mycroft    iteration  1: plan Exact"),
+        "{text}"
+    );
+}
