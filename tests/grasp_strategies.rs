@@ -198,3 +198,36 @@ fn grasp_command_runs_a_trial_and_draws_each_update() {
         "{text}"
     );
 }
+
+#[test]
+fn replan_from_safe_withdraws_to_the_start_and_current_goes_on_from_the_contact() {
+    use spamplan::grasp::strategy::ReplanFrom;
+    let m = ObjectModel::new("stapler", mjcf(), 1).unwrap();
+    let s = offset_scenario(&m, 11, 1.0);
+    let run = |from: ReplanFrom| {
+        let p = StrategyParams {
+            replan_from: from,
+            max_iterations: 2,
+            ..StrategyParams::default()
+        };
+        run_strategy(&s, Strategy::Mycroft, &p, 11)
+    };
+    let (safe, current) = (run(ReplanFrom::Safe), run(ReplanFrom::Current));
+    for o in [&safe, &current] {
+        assert_eq!(o.iterations.len(), 2, "{:?}", o.status);
+        assert_eq!(o.iterations[0].end, IterationEnd::Contact);
+    }
+    let len =
+        |o: &spamplan::grasp::strategy::StrategyOutcome, i: usize| o.iterations[i].path_length;
+    println!(
+        "path length (rad): safe {:.2} then {:.2}; current {:.2} then {:.2}",
+        len(&safe, 0),
+        len(&safe, 1),
+        len(&current, 0),
+        len(&current, 1)
+    );
+    // the first plans are the same; safe's second reaches again from x_root
+    assert_eq!(len(&safe, 0), len(&current, 0));
+    assert!(len(&safe, 1) > 0.6 * len(&safe, 0));
+    assert!(len(&current, 1) < 0.5 * len(&current, 0));
+}
