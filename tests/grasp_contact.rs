@@ -331,10 +331,16 @@ fn resampling_keeps_count_favours_heavy_and_jitter_keeps_particles_distinct() {
 fn degenerate_belief_recovers_around_the_contact() {
     let m = cube_model();
     let mut rng = ChaCha8Rng::seed_from_u64(5);
-    // Truth at the origin; every particle 25 cm away (Fig. 7.14).
-    let mut b = Belief::new(cloud_of(100, at(0.0, 0.25, 0.0), 0.01, 1.0, &mut rng));
     let obs = side_touch();
     let p = UpdateParams::default();
+    // A contact 25 cm from every particle is not this object: skipped.
+    let mut far = Belief::new(cloud_of(100, at(0.0, 0.25, 0.0), 0.01, 1.0, &mut rng));
+    let before = far.clone();
+    let r = update(&mut far, &m, &obs, &p, &mut rng);
+    assert!(r.skipped && r.implausible && !r.recovered, "{r:?}");
+    assert_eq!(far, before);
+    // Truth at the origin; every particle 9.5 cm away (Fig. 7.14).
+    let mut b = Belief::new(cloud_of(100, at(0.0, 0.095, 0.0), 0.01, 1.0, &mut rng));
     assert!(!explains_contact(&b, &m, &obs, &p));
     let r = update(&mut b, &m, &obs, &p, &mut rng);
     eprintln!("recovery: {r:?}");
