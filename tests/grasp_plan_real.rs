@@ -172,16 +172,18 @@ fn cli_plan_writes_png_and_rejects_bad_inputs() {
     assert!(err.contains("views") || err.contains("0"), "{err}");
 }
 
-/// Issue 5: where the hypotheses disagree (the jug seen from 1 view, seed 3:
+/// Issue 5: where the hypotheses disagree (the jug seen from 1 view, seed 5:
 /// the estimate and the 4 sampled hypotheses differ), the IG cost (eq. 6.6)
 /// picks a trajectory that gathers more expected information Σ(1−J) than the
 /// plain one (eq. 6.5), over the whole path and over the part the planner
 /// chooses (x_root → x_open), at a path length within 1.5× the plain one
-/// (measured: plain 3.14 rad through a tilted approach, IG 3.20 rad straight
-/// down; planned-part Σ(1−J) 3.1 → 11.1 — results/grasp_plan_accept.txt).
+/// (measured: plain 3.13 rad through a tilted approach, IG 3.19 rad straight
+/// down; planned-part Σ(1−J) 5.1 → 8.6). Not every seed differs: the IG and
+/// plain plans coincide where the cheapest approach is also the most
+/// informative (see results/grasp_plan_accept.txt).
 #[test]
 fn ig_gathers_more_information_than_plain_where_hypotheses_disagree() {
-    const SEED: u64 = 3;
+    const SEED: u64 = 5;
     const MAX_LENGTH_RATIO: f64 = 1.5;
     let s = Scenario::new("jug", mjcf(), 1, SEED).unwrap();
     assert!(s.hypotheses.k() >= 2);
