@@ -48,27 +48,37 @@ impl FromStr for Shard {
     }
 }
 
-/// Reads every complete row of a CSV. A last line cut short by an interrupted
-/// run is dropped, and the file is rewritten without it so appends stay valid.
+/// Reads every complete row of a CSV. The writers end every row with a
+/// newline, so a last line without one was cut short by an interrupted run:
+/// it is dropped, and the file truncated after the last complete row so
+/// appends stay valid. Any other row that does not parse is an error (a file
+/// from another version must not be silently emptied by `--resume`).
 pub fn read_rows<T: DeserializeOwned + Serialize>(path: &Path) -> Result<Vec<T>> {
     if !path.exists() {
         return Ok(Vec::new());
     }
-    let mut r =
-        csv::Reader::from_path(path).with_context(|| format!("cannot read {}", path.display()))?;
+    let text = std::fs::read(path).with_context(|| format!("cannot read {}", path.display()))?;
+    let complete = match text.iter().rposition(|&b| b == b'\n') {
+        Some(i) => i + 1,
+        None => 0,
+    };
+    let mut r = csv::Reader::from_reader(&text[..complete]);
     let mut rows = Vec::new();
-    let mut damaged = false;
-    for rec in r.deserialize::<T>() {
-        match rec {
-            Ok(row) => rows.push(row),
-            Err(_) => {
-                damaged = true;
-                break;
-            }
-        }
+    for (i, rec) in r.deserialize::<T>().enumerate() {
+        rows.push(rec.with_context(|| {
+            format!(
+                "row {} of {} does not parse (written by another version? move the file away)",
+                i + 1,
+                path.display()
+            )
+        })?);
     }
-    if damaged {
-        super::physics::write_csv(path, &rows)?;
+    if complete < text.len() {
+        OpenOptions::new()
+            .write(true)
+            .open(path)
+            .and_then(|f| f.set_len(complete as u64))
+            .with_context(|| format!("cannot repair {}", path.display()))?;
     }
     Ok(rows)
 }
@@ -147,7 +157,7 @@ mod tests {
     fn a_cut_last_line_is_dropped_and_appends_continue() {
         let dir = tempfile::tempdir().unwrap();
         let p = dir.path().join("x.csv");
-        std::fs::write(&p, "a,b\n1,one\n2,two\n3").unwrap();
+        std::fs::write(&p, "a,b\n1,one\n2,two\n3,thr").unwrap();
         let rows: Vec<Row> = read_rows(&p).unwrap();
         assert_eq!(rows.len(), 2);
         let mut w = Appender::append(&p).unwrap();
@@ -159,5 +169,15 @@ mod tests {
         drop(w);
         let rows: Vec<Row> = read_rows(&p).unwrap();
         assert_eq!(rows.iter().map(|r| r.a).collect::<Vec<_>>(), vec![1, 2, 3]);
+        assert_eq!(rows[2].b, "three", "the cut 'thr' row is gone");
+    }
+
+    #[test]
+    fn a_foreign_file_is_an_error_not_emptied() {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("x.csv");
+        std::fs::write(&p, "a,c\n1,one\n").unwrap();
+        assert!(read_rows::<Row>(&p).is_err());
+        assert_eq!(std::fs::read_to_string(&p).unwrap(), "a,c\n1,one\n");
     }
 }
