@@ -138,71 +138,182 @@ impl OmplExperiment {
     }
 }
 
+/// One planner section as `ompl_benchmark_statistics.py` reads it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ParsedPlanner {
+    pub name: String,
+    pub common: Vec<(String, String)>,
+    pub properties: Vec<(String, OmplType)>,
+    /// One row per run; `None` = an empty field (SQL NULL).
+    pub runs: Vec<Vec<Option<f64>>>,
+}
+
+impl ParsedPlanner {
+    /// The values of property `name` over the runs.
+    pub fn column(&self, name: &str) -> Option<Vec<Option<f64>>> {
+        let i = self.properties.iter().position(|(n, _)| n == name)?;
+        Some(self.runs.iter().map(|r| r[i]).collect())
+    }
+}
+
+/// A log read back by the grammar of OMPL's `doc/markdown/benchmark.md`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ParsedLog {
+    pub experiment: String,
+    pub seed: u64,
+    pub runs_per_planner: usize,
+    pub planners: Vec<ParsedPlanner>,
+}
+
+/// Reads a log the way `ompl_benchmark_statistics.py` does (line by line,
+/// counts first, run values split on "; "), checking what the script takes
+/// for granted: every count matches, every type is BOOLEAN, INTEGER or REAL,
+/// booleans are 0/1 and integers integral. For tests and for checking logs.
+pub fn parse(log: &str) -> Result<ParsedLog, String> {
+    let mut lines = log.lines();
+    let mut next = |what: &str| lines.next().ok_or(format!("log ends before {what}"));
+    let count = |line: &str, suffix: &str| -> Result<usize, String> {
+        line.strip_suffix(suffix)
+            .and_then(|n| n.trim().parse().ok())
+            .ok_or(format!("expected '<n>{suffix}', got {line:?}"))
+    };
+    let ty = |t: &str| match t {
+        "BOOLEAN" => Ok(OmplType::Boolean),
+        "INTEGER" => Ok(OmplType::Integer),
+        "REAL" => Ok(OmplType::Real),
+        o => Err(format!("unknown property type {o:?}")),
+    };
+    let mut line = next("the version")?;
+    if line.contains(" version ") {
+        line = next("the experiment")?;
+    }
+    let experiment = line
+        .strip_prefix("Experiment ")
+        .ok_or(format!("expected 'Experiment <name>', got {line:?}"))?
+        .to_string();
+    let mut line = next("the host")?;
+    if line.ends_with(" experiment properties") {
+        for _ in 0..count(line, " experiment properties")? {
+            let p = next("an experiment property")?;
+            let (lhs, _) = p
+                .split_once(" = ")
+                .ok_or(format!("bad experiment property {p:?}"))?;
+            ty(lhs.rsplit(' ').next().unwrap_or(""))?;
+        }
+        line = next("the host")?;
+    }
+    if !line.starts_with("Running on ") {
+        return Err(format!("expected 'Running on <host>', got {line:?}"));
+    }
+    let line = next("the date")?;
+    if !line.starts_with("Starting at ") {
+        return Err(format!("expected 'Starting at <date>', got {line:?}"));
+    }
+    // setup, then the optional cpu info
+    let mut line = next("the setup")?;
+    while line == "<<<|" {
+        while next("the end of a multi-line string")? != "|>>>" {}
+        line = next("the seed")?;
+    }
+    let seed = line
+        .strip_suffix(" is the random seed")
+        .and_then(|n| n.parse().ok())
+        .ok_or(format!(
+            "expected '<seed> is the random seed', got {line:?}"
+        ))?;
+    for suffix in [" seconds per run", " MB per run"] {
+        let l = next(suffix)?;
+        l.strip_suffix(suffix)
+            .and_then(|v| v.parse::<f64>().ok())
+            .ok_or(format!("expected '<x>{suffix}', got {l:?}"))?;
+    }
+    let runs_per_planner = count(next("the run count")?, " runs per planner")?;
+    let l = next("the total time")?;
+    l.strip_suffix(" seconds spent to collect the data")
+        .and_then(|v| v.parse::<f64>().ok())
+        .ok_or(format!("bad total time line {l:?}"))?;
+    let l = next("the enum count")?;
+    let enums = count(l, " enum types").or_else(|_| count(l, " enum type"))?;
+    for _ in 0..enums {
+        next("an enum")?;
+    }
+    let mut planners = Vec::new();
+    for _ in 0..count(next("the planner count")?, " planners")? {
+        let name = next("a planner name")?.to_string();
+        if name.contains(char::is_whitespace) || name.is_empty() {
+            return Err(format!("planner name {name:?} must be one word"));
+        }
+        let mut common = Vec::new();
+        for _ in 0..count(next("the common property count")?, " common properties")? {
+            let p = next("a common property")?;
+            let (k, v) = p
+                .split_once(" = ")
+                .ok_or(format!("bad common property {p:?}"))?;
+            common.push((k.to_string(), v.to_string()));
+        }
+        let mut properties = Vec::new();
+        for _ in 0..count(next("the property count")?, " properties for each run")? {
+            let p = next("a property")?;
+            let (n, t) = p.rsplit_once(' ').ok_or(format!("bad property {p:?}"))?;
+            properties.push((n.to_string(), ty(t)?));
+        }
+        let mut runs = Vec::new();
+        for _ in 0..count(next("the run count")?, " runs")? {
+            let l = next("a run")?;
+            let body = l
+                .strip_suffix("; ")
+                .ok_or(format!("run line {l:?} must end with '; '"))?;
+            let values: Vec<&str> = body.split("; ").collect();
+            if values.len() != properties.len() {
+                return Err(format!(
+                    "run line {l:?} has {} values for {} properties",
+                    values.len(),
+                    properties.len()
+                ));
+            }
+            let mut row = Vec::new();
+            for (v, (n, t)) in values.iter().zip(&properties) {
+                if v.is_empty() {
+                    row.push(None);
+                    continue;
+                }
+                let x: f64 = v
+                    .parse()
+                    .map_err(|_| format!("{n}: {v:?} is not a number"))?;
+                let ok = match t {
+                    OmplType::Boolean => x == 0.0 || x == 1.0,
+                    OmplType::Integer => !x.is_finite() || x.fract() == 0.0,
+                    OmplType::Real => true,
+                };
+                if !ok {
+                    return Err(format!("{n}: {v:?} is not a valid {t:?}"));
+                }
+                row.push(Some(x));
+            }
+            runs.push(row);
+        }
+        let end = next("the end of a planner")?;
+        if end != "." {
+            return Err(format!("planner {name} must end with '.', got {end:?}"));
+        }
+        planners.push(ParsedPlanner {
+            name,
+            common,
+            properties,
+            runs,
+        });
+    }
+    Ok(ParsedLog {
+        experiment,
+        seed,
+        runs_per_planner,
+        planners,
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    /// Parses a log by OMPL's grammar, returning (planner, run count, property count).
-    fn parse(log: &str) -> Vec<(String, usize, usize)> {
-        let mut l = log.lines();
-        let mut next = || l.next().expect("log ends early");
-        assert!(next().contains(" version "));
-        assert!(next().starts_with("Experiment "));
-        let n: usize = next()
-            .strip_suffix(" experiment properties")
-            .unwrap()
-            .parse()
-            .unwrap();
-        for _ in 0..n {
-            let p = next();
-            assert!(p.contains('='), "{p}");
-        }
-        assert!(next().starts_with("Running on "));
-        assert!(next().starts_with("Starting at "));
-        for _ in 0..2 {
-            assert_eq!(next(), "<<<|");
-            while next() != "|>>>" {}
-        }
-        assert!(next().ends_with(" is the random seed"));
-        assert!(next().ends_with(" seconds per run"));
-        assert!(next().ends_with(" MB per run"));
-        assert!(next().ends_with(" runs per planner"));
-        assert!(next().ends_with(" seconds spent to collect the data"));
-        assert_eq!(next(), "0 enum types");
-        let planners: usize = next().strip_suffix(" planners").unwrap().parse().unwrap();
-        let mut out = Vec::new();
-        for _ in 0..planners {
-            let name = next().to_string();
-            assert!(!name.contains(char::is_whitespace));
-            let c: usize = next()
-                .strip_suffix(" common properties")
-                .unwrap()
-                .parse()
-                .unwrap();
-            for _ in 0..c {
-                assert!(next().contains(" = "));
-            }
-            let k: usize = next()
-                .strip_suffix(" properties for each run")
-                .unwrap()
-                .parse()
-                .unwrap();
-            for _ in 0..k {
-                let p = next();
-                let t = p.rsplit(' ').next().unwrap();
-                assert!(["BOOLEAN", "INTEGER", "REAL"].contains(&t), "{p}");
-            }
-            let r: usize = next().strip_suffix(" runs").unwrap().parse().unwrap();
-            for _ in 0..r {
-                let line = next();
-                assert!(line.ends_with("; "), "{line:?}");
-                assert_eq!(line.matches("; ").count(), k, "{line:?}");
-            }
-            assert_eq!(next(), ".");
-            out.push((name, r, k));
-        }
-        out
-    }
 
     #[test]
     fn rendered_log_follows_the_grammar() {
@@ -232,7 +343,52 @@ mod tests {
             }],
         };
         let log = e.render();
-        assert_eq!(parse(&log), vec![("push_N=8".to_string(), 2, 3)]);
+        let p = parse(&log).unwrap();
+        assert_eq!(p.experiment, "push_sweep");
+        assert_eq!((p.seed, p.runs_per_planner), (7, 2));
+        assert_eq!(p.planners.len(), 1);
+        let pl = &p.planners[0];
+        assert_eq!(pl.name, "push_N=8");
+        assert_eq!(
+            pl.properties[2],
+            ("graph states".to_string(), OmplType::Integer)
+        );
+        assert_eq!(pl.column("solved").unwrap(), vec![Some(1.0), Some(0.0)]);
+        assert_eq!(pl.column("graph states").unwrap(), vec![Some(40.0), None]);
         assert!(log.contains("1.5; 1; 40; \ninf; 0; ; \n"), "{log}");
+    }
+
+    #[test]
+    fn malformed_logs_are_rejected() {
+        let good = OmplExperiment {
+            name: "x".into(),
+            version: "1".into(),
+            properties: vec![],
+            host: "h".into(),
+            date: "d".into(),
+            setup: "s".into(),
+            seed: 1,
+            time_limit: 0.0,
+            memory_limit: 0.0,
+            total_time: 1.0,
+            planners: vec![OmplPlanner {
+                name: "p".into(),
+                common: vec![],
+                properties: vec![("solved".into(), OmplType::Boolean)],
+                runs: vec![vec![Some(1.0)]],
+            }],
+        }
+        .render();
+        assert!(parse(&good).is_ok());
+        for (from, to) in [
+            ("1; \n", "2; \n"),    // a boolean that is not 0/1
+            ("1; \n", "1;\n"),     // no "; " terminator
+            ("1; \n", "1; 2; \n"), // too many values
+            ("solved BOOLEAN", "solved STRING"),
+            ("1 planners", "2 planners"),
+        ] {
+            let bad = good.replacen(from, to, 1);
+            assert!(parse(&bad).is_err(), "accepted {from:?} → {to:?}:\n{bad}");
+        }
     }
 }
