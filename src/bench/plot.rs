@@ -153,6 +153,9 @@ pub fn physics_chart(path: &Path, rows: &[PhysicsRow]) -> Result<()> {
 pub struct BandSeries {
     pub label: String,
     pub points: Vec<(f64, f64, f64, f64)>,
+    /// Index into [`PALETTE`] (None: the series' position in its panel), so
+    /// one strategy keeps its colour across panels that show different subsets.
+    pub color: Option<usize>,
 }
 
 /// One panel of a multi-panel figure.
@@ -162,17 +165,26 @@ pub struct Panel {
     pub x_label: String,
     pub y_label: String,
     pub series: Vec<BandSeries>,
+    /// Fixed y range (e.g. 0..1 for rates); None: fitted to the data.
+    pub y_range: Option<(f64, f64)>,
 }
 
 /// Side-by-side panels, each with one mean line per series and a shaded
 /// spread band (low..high) — the shape of the thesis's Figs. 5.1, 5.2, 7.9–7.12.
 pub fn band_panels(path: &Path, title: &str, panels: &[Panel]) -> Result<()> {
+    band_grid(path, title, panels, panels.len().max(1))
+}
+
+/// [`band_panels`] laid out on a grid of `cols` columns.
+pub fn band_grid(path: &Path, title: &str, panels: &[Panel], cols: usize) -> Result<()> {
     ensure_font()?;
-    let width = 560 * panels.len().max(1) as u32;
-    let root = BitMapBackend::new(path, (width, 480)).into_drawing_area();
+    let cols = cols.clamp(1, panels.len().max(1));
+    let rows = panels.len().max(1).div_ceil(cols);
+    let root =
+        BitMapBackend::new(path, (560 * cols as u32, 30 + 450 * rows as u32)).into_drawing_area();
     root.fill(&WHITE)?;
     let root = root.titled(title, ("sans-serif", 22))?;
-    let areas = root.split_evenly((1, panels.len().max(1)));
+    let areas = root.split_evenly((rows, cols));
     for (area, panel) in areas.iter().zip(panels) {
         let pts = panel.series.iter().flat_map(|s| s.points.iter());
         let (mut x0, mut x1, mut y0, mut y1) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
@@ -188,8 +200,13 @@ pub fn band_panels(path: &Path, title: &str, panels: &[Panel]) -> Result<()> {
         if (x1 - x0).abs() < 1e-12 {
             x1 = x0 + 1.0;
         }
-        let pad = ((y1 - y0) * 0.08).max(1e-9);
-        let (y0, y1) = ((y0 - pad).min(0.0f64.max(y0 - pad)), y1 + pad);
+        // A flat panel (every value equal) gets a range around its value.
+        let pad = if y1 - y0 > 1e-12 * y1.abs().max(1e-300) {
+            (y1 - y0) * 0.08
+        } else {
+            (y1.abs() * 0.5).max(1e-6)
+        };
+        let (y0, y1) = panel.y_range.unwrap_or((y0 - pad, y1 + pad));
         let mut chart = ChartBuilder::on(area)
             .caption(&panel.title, ("sans-serif", 17))
             .margin(12)
@@ -202,8 +219,12 @@ pub fn band_panels(path: &Path, title: &str, panels: &[Panel]) -> Result<()> {
             .y_desc(&panel.y_label)
             .label_style(("sans-serif", 13))
             .draw()?;
+        let n = panel.series.len();
         for (i, s) in panel.series.iter().enumerate() {
-            let color = PALETTE[i % PALETTE.len()];
+            let color = PALETTE[s.color.unwrap_or(i) % PALETTE.len()];
+            // Earlier series are drawn wider, so a later one lying on top of
+            // them (equal values) leaves them visible as an outline.
+            let width = 2 + (n - 1 - i).min(3) as u32;
             if s.points.len() > 1 {
                 let mut band: Vec<(f64, f64)> = s.points.iter().map(|p| (p.0, p.3)).collect();
                 band.extend(s.points.iter().rev().map(|p| (p.0, p.2)));
@@ -219,7 +240,7 @@ pub fn band_panels(path: &Path, title: &str, panels: &[Panel]) -> Result<()> {
             chart
                 .draw_series(LineSeries::new(
                     s.points.iter().map(|p| (p.0, p.1)),
-                    color.stroke_width(2),
+                    color.stroke_width(width),
                 ))?
                 .label(s.label.clone())
                 .legend(move |(x, y)| {
@@ -228,7 +249,7 @@ pub fn band_panels(path: &Path, title: &str, panels: &[Panel]) -> Result<()> {
             chart.draw_series(
                 s.points
                     .iter()
-                    .map(|p| Circle::new((p.0, p.1), 3, color.filled())),
+                    .map(|p| Circle::new((p.0, p.1), width + 1, color.filled())),
             )?;
         }
         chart

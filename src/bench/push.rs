@@ -501,6 +501,7 @@ pub fn charts(out: &Path, nodes: &[PushNodeRow]) -> Result<()> {
                         .into_iter()
                         .filter_map(|(d, v)| mean_band(&v).map(|(m, lo, hi)| (d as f64, m, lo, hi)))
                         .collect(),
+                    color: None,
                 }
             })
             .collect()
@@ -515,12 +516,14 @@ pub fn charts(out: &Path, nodes: &[PushNodeRow]) -> Result<()> {
                 x_label: x.into(),
                 y_label: "m".into(),
                 series: series(&|n| n.trans_err_m),
+                y_range: None,
             },
             Panel {
                 title: "(b) rotational error".into(),
                 x_label: x.into(),
                 y_label: "degrees".into(),
                 series: series(&|n| n.rot_err_deg),
+                y_range: None,
             },
         ],
     )?;
@@ -533,12 +536,14 @@ pub fn charts(out: &Path, nodes: &[PushNodeRow]) -> Result<()> {
                 x_label: x.into(),
                 y_label: "ρ".into(),
                 series: series(&|n| n.rho),
+                y_range: None,
             },
             Panel {
                 title: "(b) computation time".into(),
                 x_label: x.into(),
                 y_label: "s".into(),
                 series: series(&|n| n.elapsed_s),
+                y_range: None,
             },
         ],
     )?;
