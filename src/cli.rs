@@ -212,7 +212,9 @@ pub enum SuiteName {
     Physics,
     /// The push planner sweep over N ∈ {4, 8, 12} and the naive RRT (thesis §5.4.3, Figs. 5.1–5.2).
     Push,
-    /// Every suite.
+    /// The grasp sweep: objects × {1, 3, 5, 7} views × trials × ELEMENTARY, MYCROFT, IR3ne (thesis §7.4.2, Figs. 7.9–7.12).
+    Grasp,
+    /// Every suite (physics, push, grasp).
     All,
 }
 
@@ -236,12 +238,18 @@ pub struct BenchArgs {
     /// A short run (fewer steps/trials) for CI and smoke tests.
     #[arg(long, conflicts_with = "full")]
     pub quick: bool,
-    /// The thesis-sized run: 10 push trials per configuration.
+    /// The thesis-sized run: 10 push trials per configuration; 30 grasp trials per object and view condition (120 per object).
     #[arg(long)]
     pub full: bool,
-    /// Push trials per configuration (overrides the default of 2 and --full's 10).
+    /// Trials per push configuration and per grasp object × view condition (defaults: push 2, grasp 2; --quick 1, 1; --full 10, 30).
     #[arg(long, value_parser = clap::value_parser!(u32).range(1..))]
     pub trials: Option<u32>,
+    /// Grasp suite: comma-separated objects, names under mjcf/objects or paths to NAME.xml (default jug,coke_bottle,stapler,spray_bottle).
+    #[arg(long, value_parser = object_list)]
+    pub objects: Option<ObjectList>,
+    /// Grasp suite: comma-separated view conditions, random query views per trial, each 1-7 (default 1,3,5,7).
+    #[arg(long, value_parser = view_list)]
+    pub views: Option<ViewList>,
     /// Robot for the push suite.
     #[arg(long, value_enum, default_value_t = RobotName::Katana)]
     pub robot: RobotName,
@@ -257,6 +265,43 @@ pub struct BenchArgs {
     /// Also write the trials as an OMPL benchmark log (ompl_benchmark_statistics.py, Planner Arena).
     #[arg(long)]
     pub ompl_log: Option<PathBuf>,
+}
+
+/// `--objects a,b,…`.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct ObjectList(pub Vec<String>);
+
+/// `--views 1,3,…`.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct ViewList(pub Vec<usize>);
+
+fn object_list(s: &str) -> Result<ObjectList, String> {
+    let mut v: Vec<String> = Vec::new();
+    for part in s.split(',').map(str::trim) {
+        if part.is_empty() {
+            return Err(format!("'{s}' has an empty object name"));
+        }
+        if !v.iter().any(|o| o == part) {
+            v.push(part.to_string());
+        }
+    }
+    Ok(ObjectList(v))
+}
+
+fn view_list(s: &str) -> Result<ViewList, String> {
+    let mut v: Vec<usize> = Vec::new();
+    for part in s.split(',').map(str::trim) {
+        let n: usize = part
+            .parse()
+            .map_err(|_| format!("view count '{part}' is not a number"))?;
+        if !(1..=7).contains(&n) {
+            return Err(format!("view count {n} must lie in 1-7"));
+        }
+        if !v.contains(&n) {
+            v.push(n);
+        }
+    }
+    Ok(ViewList(v))
 }
 
 fn positive_f64(s: &str) -> Result<f64, String> {

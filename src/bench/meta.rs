@@ -60,3 +60,45 @@ pub fn git_commit() -> String {
         _ => "unknown".into(),
     }
 }
+
+/// Each suite's own record of its last run in a results directory.
+pub const SUITE_META: [(&str, &str); 2] =
+    [("push", "push_meta.json"), ("grasp", "grasp_meta.json")];
+
+/// Writes `dir/meta.json`: what wrote it (`command`, and the run's meta for
+/// `bench`), the commit, MuJoCo version and host, and every suite's
+/// `*_meta.json` found in `dir` (seed, parameters, its own run meta).
+pub fn write_combined(
+    dir: &std::path::Path,
+    command: &str,
+    run: Option<&RunMeta>,
+) -> anyhow::Result<()> {
+    use anyhow::Context as _;
+    let mut suites = serde_json::Map::new();
+    for (name, file) in SUITE_META {
+        let p = dir.join(file);
+        if let Ok(text) = std::fs::read_to_string(&p) {
+            let v: serde_json::Value = serde_json::from_str(&text)
+                .with_context(|| format!("{} is not JSON", p.display()))?;
+            suites.insert(name.into(), v);
+        }
+    }
+    if dir.join("physics.csv").exists() {
+        suites.insert(
+            "physics".into(),
+            serde_json::json!({ "csv": "physics.csv", "note": "seed, MuJoCo version, host cores and commit are columns of every row" }),
+        );
+    }
+    let v = serde_json::json!({
+        "written_by": command,
+        "run": run,
+        "git_commit": run.map_or_else(git_commit, |r| r.git_commit.clone()),
+        "mujoco_version": mujoco::version::string(),
+        "host_cores": std::thread::available_parallelism().map_or(1, |n| n.get()),
+        "suites": suites,
+    });
+    let p = dir.join("meta.json");
+    std::fs::write(&p, serde_json::to_string_pretty(&v)?)
+        .with_context(|| format!("cannot write {}", p.display()))?;
+    Ok(())
+}

@@ -2,11 +2,14 @@
 //! `run(&Context) -> Result<()>` that writes its CSV and charts into `ctx.out`;
 //! adding a suite means adding a module and a `SuiteName` variant.
 
+pub mod grasp;
 pub mod meta;
 pub mod ompl_log;
 pub mod physics;
 pub mod plot;
 pub mod push;
+pub mod stats;
+pub mod summary;
 pub mod sweep;
 
 use std::path::PathBuf;
@@ -27,6 +30,7 @@ pub struct Context {
     pub quick: bool,
     pub meta: RunMeta,
     pub push: push::PushOptions,
+    pub grasp: grasp::GraspOptions,
 }
 
 impl Context {
@@ -38,6 +42,39 @@ impl Context {
         let mjcf = scenes::mjcf_dir(&a.mjcf)?;
         std::fs::create_dir_all(&a.out)
             .with_context(|| format!("cannot create output directory {}", a.out.display()))?;
+        let shard = a.shard.unwrap_or(sweep::Shard::ALL);
+        // One OMPL log per suite: FILE for a single suite; FILE_push.EXT and
+        // FILE_grasp.EXT when `all` runs both (ompl_benchmark_statistics.py
+        // reads one experiment per file).
+        let ompl_log = |suite: &str| {
+            a.ompl_log.as_ref().map(|p| {
+                if a.suite == SuiteName::All {
+                    suffixed(p, suite)
+                } else {
+                    p.clone()
+                }
+            })
+        };
+        let grasp_trials = a.trials.map_or(
+            if a.quick {
+                grasp::GraspSize::QUICK
+            } else if a.full {
+                grasp::GraspSize::FULL
+            } else {
+                grasp::GraspSize::DEFAULT
+            },
+            |t| t as usize,
+        );
+        let grasp = grasp::GraspOptions {
+            resume: a.resume,
+            shard,
+            ompl_log: ompl_log("grasp"),
+            ..grasp::GraspOptions::new(
+                a.objects.clone().map(|o| o.0),
+                a.views.clone().map(|v| v.0),
+                grasp_trials,
+            )
+        };
         Ok(Context {
             out: a.out.clone(),
             mjcf,
@@ -62,9 +99,10 @@ impl Context {
                 },
                 perturb: a.perturb,
                 resume: a.resume,
-                shard: a.shard.unwrap_or(sweep::Shard::ALL),
-                ompl_log: a.ompl_log.clone(),
+                shard,
+                ompl_log: ompl_log("push"),
             },
+            grasp,
         })
     }
 
@@ -77,7 +115,18 @@ impl Context {
     }
 }
 
-/// Runs the chosen suite(s).
+/// `dir/stem_suffix.ext` for `dir/stem.ext`.
+fn suffixed(p: &std::path::Path, suffix: &str) -> PathBuf {
+    let stem = p.file_stem().map_or("ompl".into(), |s| s.to_string_lossy());
+    let name = match p.extension() {
+        Some(e) => format!("{stem}_{suffix}.{}", e.to_string_lossy()),
+        None => format!("{stem}_{suffix}"),
+    };
+    p.with_file_name(name)
+}
+
+/// Runs the chosen suite(s), then rewrites `meta.json` and `summary.md`
+/// from what the output directory now holds.
 pub fn run(ctx: &Context, suite: SuiteName) -> Result<()> {
     if matches!(suite, SuiteName::Physics | SuiteName::All) {
         physics::run(ctx)?;
@@ -85,6 +134,11 @@ pub fn run(ctx: &Context, suite: SuiteName) -> Result<()> {
     if matches!(suite, SuiteName::Push | SuiteName::All) {
         push::run(ctx, &ctx.push)?;
     }
+    if matches!(suite, SuiteName::Grasp | SuiteName::All) {
+        grasp::run(ctx, &ctx.grasp)?;
+    }
+    meta::write_combined(&ctx.out, "bench", Some(&ctx.meta))?;
+    summary::write(&ctx.out)?;
     Ok(())
 }
 
@@ -102,16 +156,24 @@ pub fn replot(dir: &std::path::Path) -> Result<()> {
     if push::replot(dir)? {
         drawn += 1;
     }
+    if grasp::replot(dir)? {
+        drawn += 1;
+    }
     anyhow::ensure!(drawn > 0, "no benchmark CSVs in {}", dir.display());
+    summary::write(dir)?;
     Ok(())
 }
 
 /// `spamplan merge DIR… --out OUT`.
 pub fn merge(dirs: &[PathBuf], out: &std::path::Path) -> Result<()> {
     sweep::check_dirs(dirs)?;
+    let pushed = push::merge(dirs, out)?;
+    let grasped = grasp::merge(dirs, out)?;
     anyhow::ensure!(
-        push::merge(dirs, out)?,
-        "no shard results (push_runs.csv) in the given directories"
+        pushed || grasped,
+        "no shard results (push_runs.csv, grasp_runs.csv) in the given directories"
     );
+    meta::write_combined(out, "merge", None)?;
+    summary::write(out)?;
     Ok(())
 }
