@@ -73,6 +73,17 @@ fn shards_merge_and_resume_reproduce_the_single_run() {
         log.contains("4 planners") && log.contains("push_N=8") && log.contains("time REAL"),
         "{log}"
     );
+    // read back by the grammar ompl_benchmark_statistics.py follows
+    let parsed = spamplan::bench::ompl_log::parse(&log).unwrap_or_else(|e| panic!("{e}\n{log}"));
+    assert_eq!(parsed.seed, 3);
+    assert_eq!(parsed.planners.len(), 4);
+    for p in &parsed.planners {
+        assert_eq!(p.runs.len(), 1, "{}", p.name);
+        assert!(p.properties.contains(&(
+            "solved".into(),
+            spamplan::bench::ompl_log::OmplType::Boolean
+        )));
+    }
 
     // Two threads: identical results.
     let two = tmp.path().join("two");
