@@ -4,12 +4,17 @@
 # shards into one results set identical (timing columns aside) to a
 # single-machine run with the same seed.
 #
-#   sbatch --array=0-9 scripts/slurm_bench.sh            # 10 shards
+#   sbatch --array=0-9 scripts/slurm_bench.sh            # 10 shards of the push suite
+#   SUITE=grasp EXTRA=--full sbatch --array=0-29 scripts/slurm_bench.sh
+#                                                         # the thesis's 480 grasp trials, 16 per task
 #   # when all tasks are done:
 #   spamplan merge shards/shard_* --out results
 #
-# Environment: SUITE (default push), SEED (default 1), EXTRA (more bench flags,
-# e.g. "--full"), OUT (default shards). The array size is taken from SLURM.
+# Environment: SUITE (push, grasp, physics or all; default push), SEED
+# (default 1), EXTRA (more bench flags, e.g. "--full", "--objects jug,stapler",
+# "--views 1,7"), OUT (default shards). The array size is taken from SLURM.
+# Every task must get the same SEED and EXTRA: the shards split one sweep.
+# merge also rewrites summary.md and meta.json in the merged directory.
 #SBATCH --job-name=spamplan
 #SBATCH --cpus-per-task=2
 #SBATCH --time=12:00:00

@@ -1,6 +1,8 @@
 //! The benchmark suites behind `spamplan bench`. Each suite is a module with a
 //! `run(&Context) -> Result<()>` that writes its CSV and charts into `ctx.out`;
-//! adding a suite means adding a module and a `SuiteName` variant.
+//! adding a suite means adding a module and a `SuiteName` variant. After the
+//! suites, `summary.md` ([`summary`]) and `meta.json` ([`meta`]) are rewritten
+//! from what the directory holds.
 
 pub mod grasp;
 pub mod meta;
@@ -142,7 +144,8 @@ pub fn run(ctx: &Context, suite: SuiteName) -> Result<()> {
     Ok(())
 }
 
-/// `spamplan plot DIR`: every chart whose CSVs are in `dir`.
+/// `spamplan plot DIR`: every chart whose CSVs are in `dir`, `summary.md`,
+/// and `meta.json` when the suites' meta files are there.
 pub fn replot(dir: &std::path::Path) -> Result<()> {
     anyhow::ensure!(
         dir.is_dir(),
@@ -161,6 +164,12 @@ pub fn replot(dir: &std::path::Path) -> Result<()> {
     }
     anyhow::ensure!(drawn > 0, "no benchmark CSVs in {}", dir.display());
     summary::write(dir)?;
+    if std::fs::read_dir(dir)?
+        .filter_map(|e| e.ok())
+        .any(|e| e.file_name().to_string_lossy().ends_with("_meta.json"))
+    {
+        meta::write_combined(dir, "plot", None)?;
+    }
     Ok(())
 }
 
