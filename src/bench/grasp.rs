@@ -760,11 +760,16 @@ pub fn run(ctx: &Context, opts: &GraspOptions) -> Result<()> {
                     }
                     s.finished += 1;
                     let n = s.finished;
-                    let eta = clock.elapsed().as_secs_f64() / n as f64 * (pending.len() - n) as f64;
+                    // Throughput so far; meaningless until every worker finished one.
+                    let eta = if n < workers {
+                        "–".to_string()
+                    } else {
+                        let per = clock.elapsed().as_secs_f64() / n as f64;
+                        fmt_duration(per * (pending.len() - n) as f64)
+                    };
                     eprintln!(
-                        "grasp {n}/{} trials, ETA {}  {}; {:.1} s",
+                        "grasp {n}/{} trials, ETA {eta}  {}; {:.1} s",
                         pending.len(),
-                        fmt_duration(eta),
                         progress_line(&runs),
                         t0.elapsed().as_secs_f64()
                     );

@@ -77,11 +77,13 @@ fn wilson_text(k: usize, n: usize) -> String {
     })
 }
 
+/// Mean [95 % t interval] of a non-negative quantity (the interval's lower
+/// end clipped at 0: with two trials t = 12.7 reaches far below it).
 fn mean_text(v: &[f64], digits: usize) -> String {
     match mean_ci95(v) {
         None => "–".into(),
         Some((m, _, _)) if v.len() == 1 => format!("{m:.digits$}"),
-        Some((m, lo, hi)) => format!("{m:.digits$} [{lo:.digits$}, {hi:.digits$}]"),
+        Some((m, lo, hi)) => format!("{m:.digits$} [{:.digits$}, {hi:.digits$}]", lo.max(0.0)),
     }
 }
 
