@@ -222,9 +222,26 @@ pub fn band_grid(path: &Path, title: &str, panels: &[Panel], cols: usize) -> Res
         let n = panel.series.len();
         for (i, s) in panel.series.iter().enumerate() {
             let color = PALETTE[s.color.unwrap_or(i) % PALETTE.len()];
-            // Earlier series are drawn wider, so a later one lying on top of
-            // them (equal values) leaves them visible as an outline.
-            let width = 2 + (n - 1 - i).min(3) as u32;
+            // A series that a later one lies on (equal values at half its
+            // points or more) is drawn wider, so it stays visible as an
+            // outline around it.
+            let covered = panel.series[i + 1..n]
+                .iter()
+                .filter(|t| {
+                    let shared = s
+                        .points
+                        .iter()
+                        .filter(|p| {
+                            t.points.iter().any(|q| {
+                                (p.0 - q.0).abs() <= 1e-9 * p.0.abs().max(1.0)
+                                    && (p.1 - q.1).abs() <= 1e-9 * p.1.abs().max(1e-12)
+                            })
+                        })
+                        .count();
+                    2 * shared >= s.points.len() && shared > 0
+                })
+                .count();
+            let width = 2 + covered.min(3) as u32;
             if s.points.len() > 1 {
                 let mut band: Vec<(f64, f64)> = s.points.iter().map(|p| (p.0, p.3)).collect();
                 band.extend(s.points.iter().rev().map(|p| (p.0, p.2)));
