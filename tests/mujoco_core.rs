@@ -329,3 +329,48 @@ fn contacts_sensors_rays_and_jacobians() {
     assert_eq!(jp.ncols(), m.nv());
     assert!((jp[(0, 6)] - 1.0).abs() < 1e-12 && jp[(1, 6)].abs() < 1e-12);
 }
+
+/// MuJoCo 2.2.2's plane–cylinder collider loses a cylinder standing flat on
+/// a plane once its orientation noise passes ~1e-15 (see
+/// `src/mujoco/collision.rs`); with the fix every tilt from exactly 0 to
+/// 1e-8 gives the three rim contacts, and a real tilt still rocks the
+/// cylinder onto its lower rim point.
+#[test]
+fn a_cylinder_standing_flat_keeps_its_three_table_contacts() {
+    let xml = r#"<mujoco><worldbody><geom type="plane" size="1 1 .1"/>
+      <body name="can" pos="0 0 0.0699"><freejoint/>
+        <geom type="cylinder" size="0.033 0.07" mass="0.5"/></body>
+    </worldbody></mujoco>"#;
+    let model = Arc::new(Model::from_xml_str(xml, "can.xml").unwrap());
+    let mut d = Data::new(model).unwrap();
+    // a yaw whose rotation matrix rounds to z·z > 1 (the coke bottle's at
+    // rest, examples/grasp_truth_lift seed 8): without the fix the tilts
+    // 1e-15 … 1e-12 below give no contact at all
+    let (cy, sy) = (0.6294959682649601, -0.777003748985911);
+    for qx in [0.0, 1e-16, 1e-15, 3e-15, 1e-14, 1e-13, 1e-12, 1e-10, 1e-8] {
+        d.qpos_mut()[3..7].copy_from_slice(&[cy, qx, 0.0, sy]);
+        d.forward().unwrap();
+        let c = d.contacts();
+        assert_eq!(c.len(), 3, "quaternion x {qx:e}: {c:?}");
+        for k in &c {
+            assert!((k.dist + 1e-4).abs() < 1e-6, "quaternion x {qx:e}: {k:?}");
+        }
+    }
+    // tilted 0.1 rad: MuJoCo's own branch, the deepest point on the low side
+    let (s, c) = 0.05f64.sin_cos();
+    d.qpos_mut()[3..7].copy_from_slice(&[c, s, 0.0, 0.0]);
+    d.forward().unwrap();
+    let c = d.contacts();
+    assert!(!c.is_empty());
+    assert!(c[0].dist < -0.003, "{:?}", c[0]);
+    // and it stays standing for a second of simulated rest
+    d.qpos_mut()[3..7].copy_from_slice(&[cy, 0.0, 0.0, sy]);
+    d.qpos_mut()[2] = 0.0699;
+    d.qvel_mut().fill(0.0);
+    for _ in 0..500 {
+        d.step().unwrap();
+        d.forward().unwrap();
+        assert_eq!(d.ncon(), 3, "at t = {}", d.time());
+    }
+    assert!((d.qpos()[2] - 0.07).abs() < 1e-3, "z {}", d.qpos()[2]);
+}

@@ -45,7 +45,8 @@ unsafe extern "C-unwind" fn warning_hook(msg: *const c_char) {
     LAST_WARNING.with(|w| *w.borrow_mut() = Some(text));
 }
 
-/// Installs the hooks once per process, before any thread calls MuJoCo.
+/// Installs the hooks once per process, before any thread calls MuJoCo, and
+/// the plane–cylinder collider fix (`super::collision`).
 pub fn install() {
     INSTALL.call_once(|| {
         // SAFETY: the hooks are plain global function pointers; they are written
@@ -54,6 +55,7 @@ pub fn install() {
             ffi::mju_user_error = Some(error_hook);
             ffi::mju_user_warning = Some(warning_hook);
         }
+        super::collision::install();
     });
 }
 

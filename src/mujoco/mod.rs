@@ -23,6 +23,7 @@
 //! # Ok::<(), spamplan::mujoco::MjError>(())
 //! ```
 
+mod collision;
 mod data;
 mod error;
 pub mod ffi;
