@@ -35,7 +35,7 @@
 //! | [`hypotheses`] constants                 | k = 5, variance floors (1 mm)², (0.01 rad)²                    |
 //! | [`cost::CostParams`]                     | α = 1, β = 1, γ = 0.05, w_r = 0.1 m/rad, margin 10 %, neighbour d ≤ 0.5 |
 //! | [`prm::PrmParams`]                       | 600 arm + 400 full samples, k = 15, edge step 0.25 % of range, σ 5 %, 200 shortcuts |
-//! | [`planner::PlannerParams`]               | ρ_term = −2 mm; goal/start bias 20 %/5 %; 7 approaches (grasp file's + 6 tilted 30°) |
+//! | [`planner::PlannerParams`]               | ρ_term = −2 mm; goal/start bias 20 %/5 %; arm roadmap grown ≤ 3× while unsolved; 7 approaches (grasp file's + 6 tilted 30°) |
 //!
 //! Wiring in the real system: a [`collision::MujocoRobot`] over the grasp
 //! world's arm+hand joints; [`collision::MujocoValidity`] = MuJoCo

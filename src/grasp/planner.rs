@@ -83,8 +83,9 @@ use super::{ARM_HOME, ARM_READY, NUM_ARM, NUM_HAND};
 pub struct PlannerParams {
     /// The cost's weights; `kind` is overridden by the `kind` argument.
     pub cost: CostParams,
-    /// PRM sizes (defaults: n_arm = 6, 600 + 400 samples, the thesis's ~1,000);
-    /// `seed` is overridden by the `seed` argument.
+    /// PRM sizes (defaults: n_arm = 6, 600 + 400 samples, the thesis's ~1,000,
+    /// the 600 grown by up to 3 more batches while unsolved); `seed` is
+    /// overridden by the `seed` argument.
     pub prm: PrmParams,
     pub collision: CollisionParams,
     pub observation: ObservationParams,
@@ -117,6 +118,11 @@ impl Default for PlannerParams {
                 n_arm: NUM_ARM,
                 goal_bias: 0.2,
                 start_bias: 0.05,
+                // with a fixed 600 arm samples ~1 in 10 true-pose queries
+                // was left disconnected (4 of 40: 4 objects × seeds 0..10,
+                // planner seed = seed, examples/grasp_truth_lift); growing
+                // the roadmap by one more batch solved each of them
+                expansions: 3,
                 ..PrmParams::default()
             },
             collision: CollisionParams::default(),

@@ -81,6 +81,13 @@ pub struct PrmParams {
     /// the start's lazy edges are otherwise its k nearest uniform samples,
     /// and when all of them cross an obstacle the query is `NoPath`.
     pub start_bias: f64,
+    /// Times the level-1 roadmap is grown by another `arm_samples` (same
+    /// distribution, new nodes connected to their k nearest) when its A*
+    /// does not reach the goal, before the answer is `Approximate`. A
+    /// solved query never grows (its plan is the same as without growth).
+    /// 0 by default (a fixed budget); the reach-to-grasp planner uses 3
+    /// ([`super::planner::PlannerParams`]).
+    pub expansions: usize,
     pub seed: u64,
 }
 
@@ -96,6 +103,7 @@ impl Default for PrmParams {
             smoothing_iterations: 200,
             goal_bias: 0.0,
             start_bias: 0.0,
+            expansions: 0,
             seed: 0,
         }
     }
@@ -316,15 +324,16 @@ impl<V: ValidityChecker, K: RobotFeatures> Planner<'_, V, K> {
     }
 
     /// Candidate edges: each node's k nearest (over coordinates `0..n`), made
-    /// symmetric, kept if d_bound is finite.
+    /// symmetric, kept if d_bound is finite. Only nodes `from..` look for
+    /// neighbours (0 = all; a grown roadmap connects its new nodes).
     /// With `goal_closed` node 1 (the goal) gets no candidate edges: it is
     /// reached only through its fixed approach edges.
-    fn connect(&mut self, rm: &mut Roadmap, n: usize, goal_closed: bool) {
+    fn connect(&mut self, rm: &mut Roadmap, n: usize, goal_closed: bool, from: usize) {
         let m = rm.nodes.len();
         let k = self.params.k_neighbours.max(1);
         let mut adj = vec![Vec::new(); m];
         let skip = |j: usize| goal_closed && j == 1;
-        for i in 0..m {
+        for i in from..m {
             if skip(i) {
                 continue;
             }
@@ -486,6 +495,57 @@ impl<V: ValidityChecker, K: RobotFeatures> Planner<'_, V, K> {
         }
     }
 
+    /// Level-1 samples (see [`PrmParams::goal_bias`] and
+    /// [`PrmParams::start_bias`]): `arm_samples` draws of the first `n_arm`
+    /// joints, the hand joints interpolated start → goal by progress; the
+    /// valid ones are appended to `rm.nodes`.
+    #[allow(clippy::too_many_arguments)]
+    fn sample_arm_nodes(
+        &mut self,
+        rm: &mut Roadmap,
+        start: &[f64],
+        goal: &[f64],
+        approaches: &[Vec<f64>],
+        n_arm: usize,
+        rng: &mut ChaCha8Rng,
+    ) {
+        let dim = self.dim();
+        let closed = !approaches.is_empty();
+        for _ in 0..self.params.arm_samples {
+            self.stats.samples += 1;
+            let near_goal =
+                self.params.goal_bias > 0.0 && rng.gen_bool(self.params.goal_bias.min(1.0));
+            let near_start = !near_goal
+                && self.params.start_bias > 0.0
+                && rng.gen_bool(self.params.start_bias.min(1.0));
+            let mut q: Vec<f64> = if near_start {
+                (0..n_arm)
+                    .map(|j| self.sample_near(rng, j, start[j]))
+                    .collect()
+            } else if near_goal {
+                // around the goal, or around one of its approaches
+                let c = if closed {
+                    approaches[rng.gen_range(0..approaches.len())].clone()
+                } else {
+                    goal.to_vec()
+                };
+                (0..n_arm).map(|j| self.sample_near(rng, j, c[j])).collect()
+            } else {
+                (0..n_arm).map(|j| self.sample_uniform(rng, j)).collect()
+            };
+            let da = self.qdist(&q, start, n_arm);
+            let db = self.qdist(&q, goal, n_arm);
+            let t = if da + db > 0.0 { da / (da + db) } else { 0.0 };
+            q.extend((n_arm..dim).map(|j| start[j] + t * (goal[j] - start[j])));
+            if !self.validity.valid(&q) {
+                continue;
+            }
+            if let Some(n) = self.make_node(q) {
+                rm.nodes.push(n);
+            }
+        }
+    }
+
     fn solve(
         &mut self,
         start: &[f64],
@@ -526,41 +586,8 @@ impl<V: ValidityChecker, K: RobotFeatures> Planner<'_, V, K> {
             return (PlanStatus::InvalidGoal, Vec::new());
         }
         let n_fixed = rm.nodes.len();
-        for _ in 0..self.params.arm_samples {
-            self.stats.samples += 1;
-            let near_goal =
-                self.params.goal_bias > 0.0 && rng.gen_bool(self.params.goal_bias.min(1.0));
-            let near_start = !near_goal
-                && self.params.start_bias > 0.0
-                && rng.gen_bool(self.params.start_bias.min(1.0));
-            let mut q: Vec<f64> = if near_start {
-                (0..n_arm)
-                    .map(|j| self.sample_near(rng, j, start[j]))
-                    .collect()
-            } else if near_goal {
-                // around the goal, or around one of its approaches
-                let c = if closed {
-                    approach_edges[rng.gen_range(0..approach_edges.len())]
-                        .0
-                        .clone()
-                } else {
-                    goal.to_vec()
-                };
-                (0..n_arm).map(|j| self.sample_near(rng, j, c[j])).collect()
-            } else {
-                (0..n_arm).map(|j| self.sample_uniform(rng, j)).collect()
-            };
-            let da = self.qdist(&q, start, n_arm);
-            let db = self.qdist(&q, goal, n_arm);
-            let t = if da + db > 0.0 { da / (da + db) } else { 0.0 };
-            q.extend((n_arm..dim).map(|j| start[j] + t * (goal[j] - start[j])));
-            if !self.validity.valid(&q) {
-                continue;
-            }
-            if let Some(n) = self.make_node(q) {
-                rm.nodes.push(n);
-            }
-        }
+        let approach_qs: Vec<Vec<f64>> = approach_edges.iter().map(|(q, _)| q.clone()).collect();
+        self.sample_arm_nodes(&mut rm, start, goal, &approach_qs, n_arm, rng);
         self.stats.nodes += rm.nodes.len() - 2;
         rm.adj = vec![Vec::new(); rm.nodes.len()];
         for (i, (_, w)) in approach_edges.iter().enumerate() {
@@ -570,8 +597,20 @@ impl<V: ValidityChecker, K: RobotFeatures> Planner<'_, V, K> {
             rm.adj[1].push(a);
             rm.adj[a].push(1);
         }
-        self.connect(&mut rm, n_arm, closed);
-        let (path, exact) = self.astar(&mut rm);
+        self.connect(&mut rm, n_arm, closed, 0);
+        let (mut path, mut exact) = self.astar(&mut rm);
+        // unsolved: grow the roadmap by another batch and search again
+        for _ in 0..self.params.expansions {
+            if exact {
+                break;
+            }
+            let from = rm.nodes.len();
+            self.sample_arm_nodes(&mut rm, start, goal, &approach_qs, n_arm, rng);
+            self.stats.nodes += rm.nodes.len() - from;
+            rm.adj.resize(rm.nodes.len(), Vec::new());
+            self.connect(&mut rm, n_arm, closed, from);
+            (path, exact) = self.astar(&mut rm);
+        }
         self.stats.arm_path_nodes = path.len();
         if path.len() < 2 {
             return (PlanStatus::NoPath, Vec::new());
@@ -647,7 +686,7 @@ impl<V: ValidityChecker, K: RobotFeatures> Planner<'_, V, K> {
                 full.adj[a].push(b);
                 full.adj[b].push(a);
             }
-            self.connect(&mut full, dim, closed);
+            self.connect(&mut full, dim, closed, 0);
             let (p2, exact2) = self.astar(&mut full);
             if exact2 {
                 chosen = p2;
