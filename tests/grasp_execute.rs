@@ -25,13 +25,6 @@ use spamplan::grasp::NUM_ARM;
 
 const OBJECTS: [&str; 4] = ["jug", "coke_bottle", "stapler", "spray_bottle"];
 
-/// Objects whose lift fails in simulation today, with the measured reason
-/// (checked, printed, not asserted — an open item of issue 6, see the report):
-/// the full 0.54 kg coke bottle is lifted 10 cm but slips out of the
-/// thumb–middle–ring pinch during the 2 s hold (its body is 66 mm wide, so
-/// index and little miss it; the thumb lands on the body's top edge).
-const KNOWN_LIFT_FAILURES: [&str; 1] = ["coke_bottle"];
-
 fn mjcf() -> &'static Path {
     Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/mjcf"))
 }
@@ -94,11 +87,7 @@ fn true_pose_plan_reaches_the_grasp_and_lifts_every_object() {
             touching[0] && touching[1..].iter().any(|&t| t),
             "{name}: {touching:?}"
         );
-        if KNOWN_LIFT_FAILURES.contains(&name) {
-            println!("{name}: known lift failure, lift success = {}", l.success);
-        } else {
-            assert!(l.success, "{name}: lift failed: {l:?}");
-        }
+        assert!(l.success, "{name}: lift failed: {l:?}");
     }
 }
 
