@@ -23,12 +23,11 @@ fn mjcf() -> &'static Path {
     Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/mjcf"))
 }
 
-/// Objects whose true-pose lift is sound today (see tests/grasp_execute.rs).
-const SOUND: [&str; 3] = ["jug", "stapler", "spray_bottle"];
+const OBJECTS: [&str; 4] = ["jug", "coke_bottle", "stapler", "spray_bottle"];
 
 #[test]
 fn with_the_true_pose_every_strategy_grasps_and_lifts() {
-    for name in SOUND {
+    for name in OBJECTS {
         let m = ObjectModel::new(name, mjcf(), 1).unwrap();
         let s = Scenario::perceive(&m, None, 3).unwrap();
         for st in Strategy::ALL {
