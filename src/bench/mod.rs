@@ -91,6 +91,8 @@ impl Context {
                         push::SweepSize::QUICK
                     } else if a.full {
                         push::SweepSize::FULL
+                    } else if a.suite == SuiteName::All {
+                        push::SweepSize::ALL_SUITES
                     } else {
                         push::SweepSize::DEFAULT
                     };

@@ -101,6 +101,13 @@ impl SweepSize {
         trials: 2,
         max_iterations: 300,
     };
+    /// `bench` with no suite (physics + push + grasp, the README's main job):
+    /// one trial per configuration, ≤ 150 RRT iterations per plan, so the
+    /// whole run takes minutes; `--suite push` alone uses [`Self::DEFAULT`].
+    pub const ALL_SUITES: SweepSize = SweepSize {
+        trials: 1,
+        max_iterations: 150,
+    };
     /// `--full`: the thesis's 10 trials per configuration; ≤ 1000 iterations per
     /// plan so a hopeless trial ends (ζ1 = 2000 nodes stays the node limit).
     pub const FULL: SweepSize = SweepSize {
