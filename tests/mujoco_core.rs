@@ -192,6 +192,27 @@ fn save_restore_is_bitwise_repeatable() {
 }
 
 #[test]
+fn steps_are_counted_and_timed_per_data() {
+    let mut d = Data::new(model()).unwrap();
+    assert_eq!(d.steps_taken(), 0);
+    let saved = d.save();
+    drive(&mut d, 30, 0.0);
+    d.forward().unwrap();
+    d.kinematics().unwrap();
+    d.restore(&saved).unwrap();
+    d.step_n(12).unwrap();
+    // Only mj_step calls count; restore does not reset the counter.
+    assert_eq!(d.steps_taken(), 42);
+    assert!(d.step_time() > std::time::Duration::ZERO);
+    // A NaN control makes the step warn and poison the Data: that step ran and
+    // counts, the refused one after it does not.
+    d.ctrl_mut()[0] = f64::NAN;
+    assert!(d.step().is_err());
+    assert!(d.step().is_err());
+    assert_eq!(d.steps_taken(), 43);
+}
+
+#[test]
 fn rollouts_are_identical_on_one_and_two_threads() {
     let m = model();
     let run = |threads: usize| -> Vec<Vec<u64>> {

@@ -5,6 +5,7 @@ use std::cell::Cell;
 use std::marker::PhantomData;
 use std::ptr::NonNull;
 use std::sync::Arc;
+use std::time::{Duration, Instant};
 
 use nalgebra::{
     DMatrix, Isometry3, Matrix3, Quaternion, Rotation3, Translation3, UnitQuaternion, Vector3,
@@ -66,6 +67,10 @@ pub struct Data {
     model: Arc<Model>,
     poisoned: bool,
     seen_warnings: [i32; NWARN],
+    /// `mj_step` calls made on this Data (see [`Data::steps_taken`]).
+    steps_taken: u64,
+    /// Wall time spent inside those calls.
+    step_time: Duration,
     _not_sync: PhantomData<Cell<()>>,
 }
 
@@ -175,6 +180,8 @@ impl Data {
             model,
             poisoned: false,
             seen_warnings: [0; NWARN],
+            steps_taken: 0,
+            step_time: Duration::ZERO,
             _not_sync: PhantomData,
         };
         d.forward()?;
@@ -256,10 +263,32 @@ impl Data {
         }
     }
 
-    /// `mj_step`: advance one timestep.
+    /// `mj_step`: advance one timestep. Counted in [`Data::steps_taken`] and
+    /// timed in [`Data::step_time`] (also when it fails).
     pub fn step(&mut self) -> MjResult<()> {
+        let t0 = Instant::now();
         // SAFETY: m and d are valid and belong together (d was made from m).
-        self.call("mj_step", |m, d| unsafe { ffi::mj_step(m, d) })
+        let r = self.call("mj_step", |m, d| unsafe { ffi::mj_step(m, d) });
+        self.step_time += t0.elapsed();
+        if !matches!(r, Err(MjError::Poisoned)) {
+            self.steps_taken += 1;
+        }
+        r
+    }
+
+    /// Number of `mj_step` calls made on this Data since it was created (not
+    /// reset by `reset`/`restore`; a call refused because the Data was
+    /// poisoned does not count). Differences of this counter are how the push
+    /// planner counts its simulated steps, so every step it takes is counted
+    /// exactly once.
+    pub fn steps_taken(&self) -> u64 {
+        self.steps_taken
+    }
+
+    /// Wall time spent inside `mj_step` on this Data since it was created
+    /// (two clock reads per step, ≈ 0.1 % of a step of the push scenes).
+    pub fn step_time(&self) -> Duration {
+        self.step_time
     }
 
     /// `n` steps; stops at the first error.
