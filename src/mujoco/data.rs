@@ -362,6 +362,25 @@ impl Data {
         }
     }
 
+    /// [`Data::save`] into an existing `State`, reusing its buffers (no
+    /// allocation once `s` has the model's sizes).
+    pub fn save_into(&self, s: &mut State) {
+        fn put(dst: &mut Vec<f64>, src: &[f64]) {
+            dst.clear();
+            dst.extend_from_slice(src);
+        }
+        s.time = self.time();
+        put(&mut s.qpos, self.qpos());
+        put(&mut s.qvel, self.qvel());
+        put(&mut s.act, self.act());
+        put(&mut s.ctrl, self.ctrl());
+        put(&mut s.qfrc_applied, self.qfrc_applied());
+        put(&mut s.xfrc_applied, self.xfrc_applied());
+        put(&mut s.mocap_pos, self.mocap_pos());
+        put(&mut s.mocap_quat, self.mocap_quat());
+        put(&mut s.qacc_warmstart, self.qacc_warmstart());
+    }
+
     /// Restores a state saved from a Data of the same model (resets first if poisoned).
     /// Derived quantities (poses, contacts) are stale until `forward`.
     pub fn restore(&mut self, s: &State) -> MjResult<()> {

@@ -7,7 +7,7 @@
 //! geoms `flange_a` and `flange_b`, and the table `table` (a box, or a plane
 //! through the table top).
 
-use std::sync::Arc;
+use std::sync::{Arc, Mutex};
 
 use nalgebra::{Isometry3, Point3, UnitQuaternion, Vector3};
 use rand::Rng;
@@ -69,6 +69,23 @@ const FACE_TOL: f64 = 1e-3;
 /// A contact is attributed to the face whose outward normal is within ~35° of it.
 const FACE_NORMAL_COS: f64 = 0.8;
 
+/// Spare `Data` of one model for the planner's workers (see [`PushWorld::with_data`]).
+#[derive(Default)]
+struct DataPool(Mutex<Vec<Data>>);
+
+impl DataPool {
+    fn lock(&self) -> std::sync::MutexGuard<'_, Vec<Data>> {
+        // A worker that panicked while holding the lock left the list intact.
+        self.0.lock().unwrap_or_else(|e| e.into_inner())
+    }
+}
+
+impl std::fmt::Debug for DataPool {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "DataPool({} spare)", self.lock().len())
+    }
+}
+
 /// The model and the named things the push planner needs.
 #[derive(Debug, Clone)]
 pub struct PushWorld {
@@ -84,6 +101,11 @@ pub struct PushWorld {
     /// Height of the table top (m).
     pub table_top: f64,
     pub workspace: Workspace,
+    /// ρ of `workspace`, computed once: `L` of a sector takes ~10⁵ distance
+    /// evaluations. Recomputed by [`PushWorld::metric`] if `workspace` changed.
+    cached_metric: (Workspace, PoseMetric),
+    /// Spare `Data` of `model`, shared by clones of this world.
+    pool: Arc<DataPool>,
 }
 
 impl PushWorld {
@@ -117,6 +139,8 @@ impl PushWorld {
             table,
             table_top,
             workspace,
+            cached_metric: (workspace, workspace.metric()),
+            pool: Arc::default(),
         })
     }
 
@@ -143,7 +167,28 @@ impl PushWorld {
 
     /// The pose metric ρ of this workspace (eq. 5.4).
     pub fn metric(&self) -> PoseMetric {
-        self.workspace.metric()
+        if self.cached_metric.0 == self.workspace {
+            self.cached_metric.1
+        } else {
+            self.workspace.metric()
+        }
+    }
+
+    /// Runs `f` on a spare `Data` of this world's model and keeps the Data for
+    /// the next caller, so the planner's workers do not allocate an mjData
+    /// (≈ 1 MB, plus an `mj_forward`) per candidate push. At most one Data
+    /// per concurrent caller is ever made. The Data holds whatever its last
+    /// user left in it: `f` must set the full state it depends on first
+    /// (`restore`), as every user in the planner does.
+    pub fn with_data<R>(&self, f: impl FnOnce(&mut Data) -> R) -> MjResult<R> {
+        let spare = self.pool.lock().pop();
+        let mut data = match spare {
+            Some(d) => d,
+            None => Data::new(self.model.clone())?,
+        };
+        let r = f(&mut data);
+        self.pool.lock().push(data);
+        Ok(r)
     }
 
     /// The object pose held in `data` (qpos; no `forward` needed).
