@@ -22,6 +22,16 @@
 //!   node's full state, so the object (and table) are where the push will
 //!   meet them; only the pusher's joints are moved; the joint-space push is the pusher's
 //!   `line_trajectory`, so pushes that leave the reach anywhere are dropped.
+//!
+//! Bit-level history: MuJoCo 2.2.2's `mj_kinematics` renormalises the free
+//! joint's quaternion in `qpos` in place, and that is not idempotent in the
+//! last bit (a settled state's quaternion can flip between two neighbouring
+//! values on every call). Face points come from geom poses, so a candidate's
+//! last bits depend on how many kinematics passes (IK, sweeps, re-parking)
+//! the scratch `Data` saw since its restore. That is deterministic — the same
+//! seed makes the same calls on any thread count — and is kept as it is:
+//! code that replaces an `mj_forward` here by a cheaper call keeps exactly one
+//! `mj_kinematics` in its place, so candidates stay bitwise the same.
 
 use nalgebra::Vector3;
 use rand::seq::SliceRandom;
@@ -175,13 +185,20 @@ pub fn sample_random_action(
     rng: &mut ChaCha8Rng,
 ) -> MjResult<Option<Push>> {
     let faces = free_faces(world, pusher, scratch, state)?;
+    let home = pusher.home();
     for _ in 0..params.sample_attempts {
         if let Some(push) = try_random_push(world, pusher, scratch, &faces, params, rng)? {
             return Ok(Some(push));
         }
-        // The pusher's joints may have moved during IK/approach checks: park it again.
-        pusher.place(scratch, &pusher.home());
-        scratch.forward()?;
+        // The pusher's joints may have moved during IK/approach checks: park it
+        // again. Only poses matter to the next draw (face points, the ray,
+        // IK), so kinematics suffices; nothing is stepped on `scratch` before
+        // a restore. (One `mj_kinematics` per attempt, as the `mj_forward`
+        // this replaces: it renormalises the object's quaternion in qpos,
+        // which moves its last bits, so the number of calls shows in the
+        // sampled points; see the module notes.)
+        pusher.place(scratch, &home);
+        scratch.kinematics()?;
     }
     Ok(None)
 }
@@ -191,7 +208,7 @@ pub fn sample_random_action(
 /// `derive_rng(seed, [i])`, so the result is the same on any number of threads;
 /// slots that found nothing in `params.sample_attempts` attempts are dropped
 /// (order of the others is kept). Runs on the current rayon pool, one `Data`
-/// per worker.
+/// per worker from the world's pool ([`PushWorld::with_data`]).
 pub fn sample_random_actions(
     world: &PushWorld,
     pusher: &dyn Pusher,
@@ -202,14 +219,12 @@ pub fn sample_random_actions(
 ) -> MjResult<Vec<Push>> {
     let found: Vec<MjResult<Option<Push>>> = (0..n)
         .into_par_iter()
-        .map_init(
-            || Data::new(world.model.clone()),
-            |scratch, i| {
-                let scratch = scratch.as_mut().map_err(|e| e.clone())?;
+        .map(|i| {
+            world.with_data(|scratch| {
                 let mut rng = derive_rng(seed, &[i as u64]);
                 sample_random_action(world, pusher, scratch, state, params, &mut rng)
-            },
-        )
+            })?
+        })
         .collect();
     let mut out = Vec::with_capacity(n);
     for r in found {

@@ -489,7 +489,8 @@ impl Pusher for Katana {
     /// checked with MuJoCo's collision detection on `scratch` (its object pose
     /// as given, so copy the world state in first; only the arm joints are
     /// moved). No arm geom may touch the table or object; the fingertip may
-    /// touch only at `q` itself. `scratch` is restored afterwards.
+    /// touch only at `q` itself. `scratch` is restored afterwards (state and
+    /// kinematics; its contact list is left stale).
     fn approach_is_free(&self, scratch: &mut Data, q: &[f64]) -> MjResult<bool> {
         let saved = scratch.save();
         let goal = self.to_q(q);
@@ -504,7 +505,8 @@ impl Pusher for Katana {
             Ok(true)
         })();
         scratch.restore(&saved)?;
-        scratch.forward()?;
+        // Poses only (what the callers read); the contact list is stale.
+        scratch.kinematics()?;
         result
     }
 }
