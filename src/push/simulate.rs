@@ -25,6 +25,8 @@
 //! table for both pushers; nothing touches it there). The next push's
 //! approach is checked from home ([`Pusher::approach_is_free`]).
 
+use std::time::Duration;
+
 use nalgebra::{Isometry3, Vector3};
 
 use crate::mujoco::{Data, MjError, State};
@@ -62,8 +64,11 @@ pub struct SimOutcome {
     pub rho: f64,
     /// Full MuJoCo state after settling (with the pusher at home); the next push starts here.
     pub state: State,
-    /// MuJoCo steps simulated (push + withdraw + settle).
+    /// MuJoCo steps simulated (push + withdraw + settle): every `mj_step`
+    /// made on the Data during this push, counted by the Data itself.
     pub steps: usize,
+    /// Wall time spent inside those `mj_step` calls.
+    pub step_time: Duration,
     /// Tip centre at every Δt checkpoint of the push and the withdrawal (world frame).
     pub finger_path: Vec<Vector3<f64>>,
     /// Δt checkpoints of the push up to the best configuration (0 = none):
@@ -167,7 +172,7 @@ pub fn simulate_push(
     params: &PushParams,
 ) -> SimOutcome {
     let metric = world.metric();
-    let mut steps = 0;
+    let (steps0, time0) = (data.steps_taken(), data.step_time());
     let mut finger_path = Vec::new();
     let x0 = {
         let _ = data.restore(start);
@@ -176,16 +181,7 @@ pub fn simulate_push(
             .unwrap_or_else(|_| Isometry3::identity())
     };
     let mut best_checkpoint = 0;
-    let fail = |status: SimStatus, steps, finger_path, checkpoints| SimOutcome {
-        status,
-        pose: x0,
-        rho: metric.rho(x_rand, &x0),
-        state: start.clone(),
-        steps,
-        finger_path,
-        checkpoints,
-    };
-    let run = (|| -> Result<(Isometry3<f64>, bool, usize), MjError> {
+    let run = (|| -> Result<(Isometry3<f64>, bool), MjError> {
         data.restore(start)?;
         // Place the finger at the start of the line (end of the approach).
         pusher.place(data, push.q_start());
@@ -199,14 +195,14 @@ pub fn simulate_push(
         let mut progress = 0.0;
         let step_len = params.push_speed * data.model().timestep();
         let mut checkpoint = 0;
-        steps += drive(pusher, data, &push.waypoints, push.length(), params, |d| {
+        drive(pusher, data, &push.waypoints, push.length(), params, |d| {
             checkpoint += 1;
             progress += step_len * (params.dt / d.model().timestep()).round().max(1.0);
             d.kinematics()?;
             finger_path.push(pusher.tip_position(d));
             if let StopRule::After(n) = stop {
                 if checkpoint >= n {
-                    best = d.save();
+                    d.save_into(&mut best);
                     best_progress = progress.min(push.length());
                     best_checkpoint = checkpoint;
                     return Ok(false);
@@ -218,7 +214,7 @@ pub fn simulate_push(
                 return Ok(false); // first rise: stop, keep the best
             }
             if rho <= rho_prev {
-                best = d.save();
+                d.save_into(&mut best);
                 best_progress = progress.min(push.length());
                 best_checkpoint = checkpoint;
                 rho_prev = rho;
@@ -234,12 +230,15 @@ pub fn simulate_push(
         let q_now = pusher.joints(data);
         if best_progress > 0.0 {
             // Without contact yet (best = the start) there is nothing to withdraw from.
-            let mut scratch_ik = Data::new(world.model.clone())?;
-            scratch_ik.restore(&best)?;
-            if let Some(wp) =
-                pusher.line_trajectory(&mut scratch_ik, &tip, &back, params.waypoint_step, &q_now)
-            {
-                steps += drive(pusher, data, &wp, params.withdraw, params, |d| {
+            // The IK runs on `data` itself (it only moves the pusher's joints and
+            // recomputes kinematics); `best` and one `kinematics` afterwards give
+            // back exactly the state the withdrawal starts from (mj_kinematics
+            // renormalises the object's quaternion in qpos, last bits included).
+            let wp = pusher.line_trajectory(data, &tip, &back, params.waypoint_step, &q_now);
+            data.restore(&best)?;
+            data.kinematics()?;
+            if let Some(wp) = wp {
+                drive(pusher, data, &wp, params.withdraw, params, |d| {
                     d.kinematics()?;
                     finger_path.push(pusher.tip_position(d));
                     Ok(true)
@@ -249,14 +248,26 @@ pub fn simulate_push(
         // Park the pusher and let the object settle into a stable pose.
         pusher.place(data, &pusher.home());
         data.forward()?;
-        let (settled, n) = world.settle(data, &params.settle)?;
-        steps += n;
-        Ok((world.object_pose(data)?, settled, steps))
+        let (settled, _) = world.settle(data, &params.settle)?;
+        Ok((world.object_pose(data)?, settled))
     })();
 
+    // Every mj_step of this push (also those of a push that failed midway).
+    let steps = (data.steps_taken() - steps0) as usize;
+    let step_time = data.step_time() - time0;
+    let fail = |status: SimStatus, finger_path| SimOutcome {
+        status,
+        pose: x0,
+        rho: metric.rho(x_rand, &x0),
+        state: start.clone(),
+        steps,
+        step_time,
+        finger_path,
+        checkpoints: best_checkpoint,
+    };
     match run {
-        Err(e) => fail(SimStatus::Engine(e), steps, finger_path, best_checkpoint),
-        Ok((pose, settled, steps)) => {
+        Err(e) => fail(SimStatus::Engine(e), finger_path),
+        Ok((pose, settled)) => {
             let status = if pose.translation.vector.z < world.table_top - 0.05 {
                 SimStatus::Fell
             } else if !settled {
@@ -269,7 +280,7 @@ pub fn simulate_push(
                 SimStatus::Moved
             };
             if status != SimStatus::Moved {
-                return fail(status, steps, finger_path, best_checkpoint);
+                return fail(status, finger_path);
             }
             SimOutcome {
                 status,
@@ -277,6 +288,7 @@ pub fn simulate_push(
                 rho: metric.rho(x_rand, &pose),
                 state: data.save(),
                 steps,
+                step_time,
                 finger_path,
                 checkpoints: best_checkpoint,
             }
