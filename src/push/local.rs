@@ -16,20 +16,24 @@
 //! stores this iteration as a failure").
 //!
 //! Parallelism: the N candidates of one iteration are sampled and simulated
-//! on the current rayon pool, one MuJoCo `Data` per worker. Candidate i of
-//! local iteration j draws from `derive_rng(seed, [j, i])`, fixed before the
+//! on the current rayon pool in one pass (each slot samples its candidate and
+//! simulates it on the same worker), one MuJoCo `Data` per worker taken from
+//! the world's pool ([`PushWorld::with_data`]). Candidate i of local
+//! iteration j draws from `derive_rng(seed, [j, i])`, fixed before the
 //! parallel section; the best candidate is the lowest ρ, ties to the lowest
 //! index. The result depends only on the seed, never on the thread count.
+
+use std::time::Duration;
 
 use nalgebra::Isometry3;
 use rayon::prelude::*;
 
-use crate::mujoco::{Data, MjError, MjResult, State};
+use crate::mujoco::{MjResult, State};
 
-use super::actions::{sample_random_actions, Push};
+use super::actions::{sample_random_action, Push};
 use super::params::PushParams;
 use super::pusher::Pusher;
-use super::rng::derive_seed;
+use super::rng::{derive_rng, derive_seed};
 use super::simulate::{simulate_action, SimOutcome};
 use super::world::PushWorld;
 
@@ -58,6 +62,8 @@ pub struct Selection {
     pub outcomes: Vec<SimOutcome>,
     /// MuJoCo steps over all candidates.
     pub steps: usize,
+    /// Wall time inside `mj_step` over all candidates (summed over workers).
+    pub step_time: Duration,
 }
 
 /// SELECT_ACTION(x, Û, x_rand, Δt) (Alg. 3): simulate every candidate from
@@ -74,30 +80,71 @@ pub fn select_action(
 ) -> MjResult<Selection> {
     let outcomes: Vec<MjResult<SimOutcome>> = candidates
         .par_iter()
-        .map_init(
-            || Data::new(world.model.clone()),
-            |data, push| {
-                let data = data.as_mut().map_err(|e: &mut MjError| e.clone())?;
-                Ok(simulate_action(
-                    world, pusher, data, state, push, x_rand, params,
-                ))
-            },
-        )
+        .map(|push| {
+            world
+                .with_data(|data| simulate_action(world, pusher, data, state, push, x_rand, params))
+        })
         .collect();
     let outcomes: Vec<SimOutcome> = outcomes.into_iter().collect::<MjResult<_>>()?;
+    Ok(select_best(candidates.to_vec(), outcomes, rho_now))
+}
+
+/// ρ_best ← ∞; for all u: if ρ' < ρ_best then keep (ties: first index wins).
+fn select_best(candidates: Vec<Push>, outcomes: Vec<SimOutcome>, rho_now: f64) -> Selection {
     let steps = outcomes.iter().map(|o| o.steps).sum();
-    // ρ_best ← ∞; for all u: if ρ' < ρ_best then keep (ties: first index wins).
+    let step_time = outcomes.iter().map(|o| o.step_time).sum();
     let mut best: Option<usize> = None;
     for (i, o) in outcomes.iter().enumerate() {
         if o.is_candidate() && o.rho < rho_now && best.map_or(true, |b| o.rho < outcomes[b].rho) {
             best = Some(i);
         }
     }
-    Ok(Selection {
+    Selection {
         best: best.map(|i| (i, candidates[i].clone(), outcomes[i].clone())),
         outcomes,
         steps,
-    })
+        step_time,
+    }
+}
+
+/// One local iteration's SAMPLE_RANDOM_ACTIONS(x, N) and SELECT_ACTION in a
+/// single parallel pass: slot i draws its candidate from `derive_rng(seed,
+/// [i])` (as [`sample_random_actions`](super::actions::sample_random_actions)) and simulates it at once on the same
+/// worker and `Data`, so no worker waits at a barrier between sampling and
+/// simulating. Candidates, outcomes and the selection are exactly those of
+/// `sample_random_actions` followed by [`select_action`].
+fn sample_and_select(
+    world: &PushWorld,
+    pusher: &dyn Pusher,
+    state: &State,
+    x_rand: &Isometry3<f64>,
+    rho_now: f64,
+    params: &PushParams,
+    seed: u64,
+) -> MjResult<Selection> {
+    let slots: Vec<MjResult<Option<(Push, SimOutcome)>>> = (0..params.n)
+        .into_par_iter()
+        .map(|i| {
+            world.with_data(|data| {
+                let mut rng = derive_rng(seed, &[i as u64]);
+                let Some(push) =
+                    sample_random_action(world, pusher, data, state, params, &mut rng)?
+                else {
+                    return Ok(None);
+                };
+                let out = simulate_action(world, pusher, data, state, &push, x_rand, params);
+                Ok(Some((push, out)))
+            })?
+        })
+        .collect();
+    let (mut candidates, mut outcomes) = (Vec::new(), Vec::new());
+    for slot in slots {
+        if let Some((push, out)) = slot? {
+            candidates.push(push);
+            outcomes.push(out);
+        }
+    }
+    Ok(select_best(candidates, outcomes, rho_now))
 }
 
 /// π and what it cost.
@@ -113,6 +160,8 @@ pub struct LocalPlan {
     pub candidates: usize,
     /// MuJoCo steps simulated.
     pub sim_steps: usize,
+    /// Wall time inside `mj_step` (summed over workers).
+    pub step_time: Duration,
 }
 
 impl LocalPlan {
@@ -144,19 +193,20 @@ pub fn local_push_planner(
         }
         let j = plan.iterations as u64;
         plan.iterations += 1;
-        // Û ← SAMPLE_RANDOM_ACTIONS(x, N)
-        let candidates = sample_random_actions(
+        // Û ← SAMPLE_RANDOM_ACTIONS(x, N);
+        // x_best, u_best, ρ_best ← SELECT_ACTION(x, Û, x_rand, Δt)
+        let sel = sample_and_select(
             world,
             pusher,
             &state,
-            params.n,
+            x_rand,
+            rho,
             params,
             derive_seed(seed, &[j]),
         )?;
-        plan.candidates += candidates.len();
-        // x_best, u_best, ρ_best ← SELECT_ACTION(x, Û, x_rand, Δt)
-        let sel = select_action(world, pusher, &state, &candidates, x_rand, rho, params)?;
+        plan.candidates += sel.outcomes.len();
         plan.sim_steps += sel.steps;
+        plan.step_time += sel.step_time;
         // if u_best = ∅: store as failure and repeat
         let Some((_, push, outcome)) = sel.best else {
             plan.failures += 1;
