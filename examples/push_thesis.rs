@@ -68,7 +68,7 @@ fn main() -> anyhow::Result<()> {
         solved += p.is_solved() as usize;
         times.push(p.elapsed);
         println!(
-            "seed {seed}: task {}→{} {:.1} cm / {:.0}°: {:?} nodes {} iters {} pushes {} err {:.1} cm {:.1}° (rho {:.3}), {:.1} s, {} steps, {:.0} steps/s, {} candidates",
+            "seed {seed}: task {}→{} {:.1} cm / {:.0}°: {:?} nodes {} iters {} pushes {} err {:.1} cm {:.1}° (rho {:.3}), {:.1} s, {} steps, {:.0} steps/s (mj_step {:.0} % of worker time), {} candidates",
             class(&task.start),
             class(&task.goal),
             dt * 100.0,
@@ -83,6 +83,7 @@ fn main() -> anyhow::Result<()> {
             p.elapsed,
             p.sim_steps,
             p.sim_steps as f64 / p.elapsed,
+            100.0 * p.step_time / (rayon::current_num_threads() as f64 * p.elapsed),
             p.candidates
         );
     }

@@ -21,15 +21,22 @@ fn bench(out: &Path, extra: &[&str]) {
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
 }
 
-/// push_runs.csv without its timing columns (planning_time_s, steps_per_s).
+/// push_runs.csv without its timing columns (planning_time_s, steps_per_s,
+/// mj_step_share, stepping_steps_per_s) and the thread count they ran on.
 fn runs_without_timing(dir: &Path) -> Vec<String> {
     let text = std::fs::read_to_string(dir.join("push_runs.csv")).unwrap();
     let mut lines = text.lines();
     let header: Vec<&str> = lines.next().unwrap().split(',').collect();
-    let skip: Vec<usize> = ["planning_time_s", "steps_per_s"]
-        .iter()
-        .map(|c| header.iter().position(|h| h == c).unwrap())
-        .collect();
+    let skip: Vec<usize> = [
+        "planning_time_s",
+        "steps_per_s",
+        "mj_step_share",
+        "stepping_steps_per_s",
+        "threads",
+    ]
+    .iter()
+    .map(|c| header.iter().position(|h| h == c).unwrap())
+    .collect();
     lines
         .map(|l| {
             l.split(',')
@@ -68,6 +75,19 @@ fn shards_merge_and_resume_reproduce_the_single_run() {
     for png in ["push_fig5_1.png", "push_fig5_2.png"] {
         assert!(single.join(png).exists(), "{png}");
     }
+    // push_meta.json: the planner's steps/s next to mujoco-testspeed's.
+    let meta: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(single.join("push_meta.json")).unwrap())
+            .unwrap();
+    let speed = &meta["speed"];
+    assert_eq!(speed["threads"], 1, "{speed}");
+    assert_eq!(speed["scene"], "push/finger_polyflap.xml", "{speed}");
+    assert!(
+        speed["planner_steps_per_s"].as_f64().unwrap() > 1000.0,
+        "{speed}"
+    );
+    let share = speed["mj_step_share"].as_f64().unwrap();
+    assert!(share > 0.2 && share <= 1.0, "{speed}");
     let log = std::fs::read_to_string(tmp.path().join("push.log")).unwrap();
     assert!(
         log.contains("4 planners") && log.contains("push_N=8") && log.contains("time REAL"),

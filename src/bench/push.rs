@@ -26,7 +26,9 @@ use crate::push::rrt::path_to;
 use crate::push::trial::{run_trial, Config, Robot, Setup, Task, TrialSpec};
 use crate::push::RrtParams;
 
-/// One row of `push_runs.csv`: one trial. Timing columns: `planning_time_s`, `steps_per_s`.
+/// One row of `push_runs.csv`: one trial. Timing columns: `planning_time_s`,
+/// `steps_per_s`, `mj_step_share`, `stepping_steps_per_s` (and `threads`, the
+/// condition they were measured under).
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct PushRunRow {
     pub config: String,
@@ -57,9 +59,28 @@ pub struct PushRunRow {
     pub start_trans_err_m: f64,
     pub start_rot_err_deg: f64,
     pub planning_time_s: f64,
+    /// Every `mj_step` of planning (all plans), counted by the MuJoCo `Data`s.
     pub sim_steps: usize,
+    /// `sim_steps / planning_time_s`: the planner's simulated steps per second
+    /// of wall time (compare with `mujoco-testspeed`, see `push_meta.json`).
     pub steps_per_s: f64,
     pub perturb: f64,
+    /// `mj_step` calls of executing the plans in the perturbed world (not in
+    /// `sim_steps`: execution is not part of `planning_time_s`).
+    #[serde(default)]
+    pub exec_sim_steps: usize,
+    /// Worker threads of the planner.
+    #[serde(default)]
+    pub threads: usize,
+    /// Share of the workers' planning time spent inside `mj_step`:
+    /// Σ step time / (threads × planning_time_s).
+    #[serde(default)]
+    pub mj_step_share: f64,
+    /// Steps per second the `mj_step` calls alone ran at, summed over threads
+    /// (threads × sim_steps / Σ step time): the planner's ceiling if nothing
+    /// but stepping took time; compare with `mujoco-testspeed`.
+    #[serde(default)]
+    pub stepping_steps_per_s: f64,
 }
 
 /// One row of `push_nodes.csv`: one new RRT node (plus each plan's root).
@@ -109,11 +130,12 @@ impl SweepSize {
     };
 }
 
-/// Turns a trial's report into its CSV rows.
+/// Turns a trial's report (planned on `threads` workers) into its CSV rows.
 pub fn rows(
     spec: &TrialSpec,
     setup: &Setup,
     report: &ExecReport,
+    threads: usize,
 ) -> (PushRunRow, Vec<PushNodeRow>) {
     let metric = setup.world.metric();
     let mut nodes = Vec::new();
@@ -176,9 +198,15 @@ pub fn rows(
         start_trans_err_m: start_err.trans,
         start_rot_err_deg: start_err.rot_deg,
         planning_time_s: report.planning_time,
-        sim_steps: report.sim_steps,
-        steps_per_s: report.sim_steps as f64 / report.planning_time.max(1e-9),
+        sim_steps: report.planning_steps,
+        steps_per_s: report.planning_steps as f64 / report.planning_time.max(1e-9),
         perturb: spec.perturbation.friction,
+        exec_sim_steps: report.execution_steps,
+        threads,
+        mj_step_share: report.planning_step_time
+            / (threads.max(1) as f64 * report.planning_time.max(1e-9)),
+        stepping_steps_per_s: (threads.max(1) * report.planning_steps) as f64
+            / report.planning_step_time.max(1e-9),
     };
     (run, nodes)
 }
@@ -198,6 +226,116 @@ pub struct PushOptions {
 
 pub const RUNS_CSV: &str = "push_runs.csv";
 pub const NODES_CSV: &str = "push_nodes.csv";
+
+/// The planner's simulated steps per second against `mujoco-testspeed` on the
+/// same scene and thread count (the `speed` object of `push_meta.json`).
+///
+/// `planner_steps_per_s` = Σ sim_steps / Σ planning_time over the trials
+/// planned on `threads` workers. It splits into `mj_step_share` (the share of
+/// the workers' planning time spent inside `mj_step`) times
+/// `stepping_steps_per_s` (the rate of the `mj_step` calls alone): the first
+/// is what the planner's own code costs, the second what the physics of the
+/// pushes costs per step (contact-rich pushing needs more solver iterations
+/// than `mujoco-testspeed`'s resting scene).
+#[derive(Debug, Clone, Serialize)]
+pub struct SpeedReport {
+    pub scene: String,
+    pub threads: usize,
+    pub trials: usize,
+    pub sim_steps: usize,
+    pub planning_time_s: f64,
+    pub planner_steps_per_s: f64,
+    pub mj_step_share: f64,
+    pub stepping_steps_per_s: f64,
+    /// Best of the `mujoco-testspeed` runs before and after the sweep (steps/s
+    /// summed over threads, as `physics.csv`); None if it is not installed.
+    pub testspeed_steps_per_s: Option<f64>,
+    /// planner_steps_per_s / testspeed_steps_per_s.
+    pub ratio_vs_testspeed: Option<f64>,
+    /// stepping_steps_per_s / testspeed_steps_per_s.
+    pub stepping_ratio_vs_testspeed: Option<f64>,
+    /// 1-minute load average before and after the sweep (the host is shared).
+    pub load_average: [Option<f64>; 2],
+}
+
+impl SpeedReport {
+    /// Aggregates the runs planned on `threads` workers.
+    pub fn new(
+        scene: &str,
+        threads: usize,
+        runs: &[PushRunRow],
+        testspeed: Option<f64>,
+        load_average: [Option<f64>; 2],
+    ) -> SpeedReport {
+        let runs: Vec<&PushRunRow> = runs
+            .iter()
+            .filter(|r| r.threads == threads && r.sim_steps > 0)
+            .collect();
+        let steps: usize = runs.iter().map(|r| r.sim_steps).sum();
+        let time: f64 = runs.iter().map(|r| r.planning_time_s).sum();
+        // Σ step time = Σ share · threads · planning time.
+        let step_time: f64 = runs
+            .iter()
+            .map(|r| r.mj_step_share * threads as f64 * r.planning_time_s)
+            .sum();
+        let rate = steps as f64 / time.max(1e-9);
+        let stepping = (threads * steps) as f64 / step_time.max(1e-9);
+        let round3 = |x: f64| (x * 1000.0).round() / 1000.0;
+        SpeedReport {
+            scene: scene.into(),
+            threads,
+            trials: runs.len(),
+            sim_steps: steps,
+            planning_time_s: time,
+            planner_steps_per_s: rate.round(),
+            mj_step_share: round3(step_time / (threads as f64 * time.max(1e-9))),
+            stepping_steps_per_s: stepping.round(),
+            testspeed_steps_per_s: testspeed.map(f64::round),
+            ratio_vs_testspeed: testspeed.map(|t| round3(rate / t)),
+            stepping_ratio_vs_testspeed: testspeed.map(|t| round3(stepping / t)),
+            load_average,
+        }
+    }
+
+    /// One line for the log.
+    pub fn line(&self) -> String {
+        let vs = |r: Option<f64>| r.map_or("-".to_string(), |r| format!("{r:.2}×"));
+        format!(
+            "push  speed on {} thread(s): planner {:.0} steps/s, mj_step {:.0} % of worker time \
+             (stepping alone {:.0} steps/s); mujoco-testspeed {} → {} (stepping alone {}); load {}",
+            self.threads,
+            self.planner_steps_per_s,
+            self.mj_step_share * 100.0,
+            self.stepping_steps_per_s,
+            self.testspeed_steps_per_s
+                .map_or("not installed".to_string(), |t| format!("{t:.0} steps/s")),
+            vs(self.ratio_vs_testspeed),
+            vs(self.stepping_ratio_vs_testspeed),
+            self.load_average
+                .iter()
+                .map(|l| l.map_or("?".to_string(), |l| format!("{l:.2}")))
+                .collect::<Vec<_>>()
+                .join(" → ")
+        )
+    }
+}
+
+/// The 1-minute load average (Linux), for the record next to speed figures.
+pub fn load_average() -> Option<f64> {
+    std::fs::read_to_string("/proc/loadavg")
+        .ok()?
+        .split_whitespace()
+        .next()?
+        .parse()
+        .ok()
+}
+
+/// Best of `repeats` runs of `mujoco-testspeed` on `scene` with `threads` threads.
+pub fn best_testspeed(scene: &Path, threads: usize, steps: usize, repeats: usize) -> Option<f64> {
+    (0..repeats)
+        .filter_map(|_| super::physics::testspeed(scene, steps, threads))
+        .reduce(f64::max)
+}
 
 pub fn run(ctx: &Context, opts: &PushOptions) -> Result<()> {
     let setup = Setup::load(opts.robot, &ctx.mjcf)?;
@@ -230,7 +368,11 @@ pub fn run(ctx: &Context, opts: &PushOptions) -> Result<()> {
             Appender::create(&nodes_path)?,
         )
     };
-    let meta = serde_json::json!({
+    let scene = ctx.mjcf.join(opts.robot.scene());
+    let (ts_steps, ts_repeats) = if ctx.quick { (4_000, 1) } else { (20_000, 3) };
+    let load_before = load_average();
+    let testspeed_before = best_testspeed(&scene, ctx.threads, ts_steps, ts_repeats);
+    let mut meta = serde_json::json!({
         "suite": "push",
         "meta": ctx.meta,
         "robot": opts.robot.name(),
@@ -272,8 +414,11 @@ pub fn run(ctx: &Context, opts: &PushOptions) -> Result<()> {
             };
             let result = pool.install(|| run_trial(&setup, &spec, &mut |_, _| {}));
             let (run, nodes) = match result {
-                Ok(report) => rows(&spec, &setup, &report),
-                Err(e) => (error_row(&spec, &setup, &e.to_string()), Vec::new()),
+                Ok(report) => rows(&spec, &setup, &report, ctx.threads),
+                Err(e) => (
+                    error_row(&spec, &setup, &e.to_string(), ctx.threads),
+                    Vec::new(),
+                ),
             };
             eprintln!(
                 "push  {:<5} trial {:>2}  {:<12} nodes {:>4}  pushes {:>2}  re-plans {}  error {:.3} m / {:.1}°  {:.1} s",
@@ -292,6 +437,24 @@ pub fn run(ctx: &Context, opts: &PushOptions) -> Result<()> {
     let all_nodes: Vec<PushNodeRow> = read_rows(&nodes_path)?;
     charts(&ctx.out, &all_nodes)?;
     summary_line(&all_runs);
+    // Planner steps/s against mujoco-testspeed on the same scene and threads.
+    let testspeed_after = best_testspeed(&scene, ctx.threads, ts_steps, ts_repeats);
+    let speed = SpeedReport::new(
+        opts.robot.scene(),
+        ctx.threads,
+        &all_runs,
+        [testspeed_before, testspeed_after]
+            .into_iter()
+            .flatten()
+            .reduce(f64::max),
+        [load_before, load_average()],
+    );
+    eprintln!("{}", speed.line());
+    meta["speed"] = serde_json::to_value(&speed)?;
+    std::fs::write(
+        ctx.out.join("push_meta.json"),
+        serde_json::to_string_pretty(&meta)?,
+    )?;
     if let Some(path) = &opts.ompl_log {
         let log = ompl_experiment(&all_runs, ctx, opts, clock.elapsed().as_secs_f64());
         std::fs::write(path, log.render())
@@ -426,7 +589,7 @@ pub fn replot(dir: &Path) -> Result<bool> {
     Ok(true)
 }
 
-fn error_row(spec: &TrialSpec, setup: &Setup, msg: &str) -> PushRunRow {
+fn error_row(spec: &TrialSpec, setup: &Setup, msg: &str, threads: usize) -> PushRunRow {
     let e = setup
         .world
         .metric()
@@ -454,6 +617,10 @@ fn error_row(spec: &TrialSpec, setup: &Setup, msg: &str) -> PushRunRow {
         sim_steps: 0,
         steps_per_s: 0.0,
         perturb: spec.perturbation.friction,
+        exec_sim_steps: 0,
+        threads,
+        mj_step_share: 0.0,
+        stepping_steps_per_s: 0.0,
     }
 }
 

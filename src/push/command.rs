@@ -95,7 +95,7 @@ pub fn run(a: PushArgs) -> Result<()> {
     if tty {
         eprintln!();
     }
-    let (run, nodes) = rows(&spec, &setup, &report);
+    let (run, nodes) = rows(&spec, &setup, &report, threads);
     println!("status          {}", run.status);
     println!(
         "final error     {:.4} m, {:.2}° (ρ {:.4})",
@@ -117,6 +117,20 @@ pub fn run(a: PushArgs) -> Result<()> {
         "simulated       {} steps, {:.0} steps/s while planning",
         run.sim_steps, run.steps_per_s
     );
+    println!(
+        "mj_step         {:.0} % of worker time while planning (stepping alone {:.0} steps/s); {} steps executing",
+        run.mj_step_share * 100.0,
+        run.stepping_steps_per_s,
+        run.exec_sim_steps
+    );
+    let scene = mjcf.join(setup.robot.scene());
+    if let Some(t) = crate::bench::push::best_testspeed(&scene, threads, 20_000, 1) {
+        println!(
+            "testspeed       {t:.0} steps/s (mujoco-testspeed, same scene, {threads} thread(s)): planner {:.2}×, stepping alone {:.2}×",
+            run.steps_per_s / t,
+            run.stepping_steps_per_s / t
+        );
+    }
 
     std::fs::create_dir_all(&a.out)
         .with_context(|| format!("cannot create {}", a.out.display()))?;

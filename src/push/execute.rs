@@ -138,8 +138,12 @@ pub struct ExecReport {
     pub replans: usize,
     /// Planning wall time over all plans (s).
     pub planning_time: f64,
-    /// MuJoCo steps: planning plus execution.
-    pub sim_steps: usize,
+    /// MuJoCo steps of planning (all plans; the steps `planning_time` paid for).
+    pub planning_steps: usize,
+    /// Wall time inside those steps' `mj_step` calls, summed over workers (s).
+    pub planning_step_time: f64,
+    /// MuJoCo steps of executing the plans in the real world (not timed).
+    pub execution_steps: usize,
 }
 
 impl ExecReport {
@@ -170,8 +174,8 @@ pub fn plan_and_execute(
     let mut data = Data::new(real.model.clone())?;
     let mut plans: Vec<Plan> = Vec::new();
     let mut executed = Vec::new();
-    let mut sim_steps = 0;
-    let mut planning_time = 0.0;
+    let (mut planning_steps, mut execution_steps) = (0, 0);
+    let (mut planning_time, mut planning_step_time) = (0.0, 0.0);
 
     let status = 'trial: loop {
         if rrt_params.satisfied.test(&observed, goal) {
@@ -193,7 +197,8 @@ pub fn plan_and_execute(
             &mut |r| on_node(k, r),
         )?;
         planning_time += plan.elapsed;
-        sim_steps += plan.sim_steps;
+        planning_steps += plan.sim_steps;
+        planning_step_time += plan.step_time;
         let steps: Vec<_> = plan.path.iter().skip(1).cloned().collect();
         let solved = plan.status == PlanStatus::Solved;
         plans.push(plan);
@@ -215,7 +220,7 @@ pub fn plan_and_execute(
                 StopRule::After(step.checkpoints),
                 push_params,
             );
-            sim_steps += out.steps;
+            execution_steps += out.steps;
             match &out.status {
                 SimStatus::Engine(e) => break 'trial ExecStatus::Engine(e.clone()),
                 SimStatus::Fell | SimStatus::OutsideEnvelope => {
@@ -251,7 +256,9 @@ pub fn plan_and_execute(
         final_pose: observed,
         final_error: metric.error(&observed, goal),
         planning_time,
-        sim_steps,
+        planning_steps,
+        planning_step_time,
+        execution_steps,
     })
 }
 

@@ -27,7 +27,7 @@
 //!   starts from exactly the physics the planner saw.
 
 use std::f64::consts::PI;
-use std::time::Instant;
+use std::time::{Duration, Instant};
 
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 use rand::Rng;
@@ -120,7 +120,12 @@ pub struct Plan {
     pub iterations: usize,
     /// Candidate pushes simulated.
     pub candidates: usize,
+    /// Every `mj_step` made while planning (the root's settling, then each
+    /// candidate's push, withdrawal and settling), counted by the `Data`s.
     pub sim_steps: usize,
+    /// Wall time inside those `mj_step` calls, summed over workers (s). With
+    /// `elapsed` and the thread count: the share of planning spent stepping.
+    pub step_time: f64,
     /// Wall time (s).
     pub elapsed: f64,
 }
@@ -167,6 +172,26 @@ pub fn settled_state(
     x: &Isometry3<f64>,
     params: &PushParams,
 ) -> Result<(State, Isometry3<f64>), PlanError> {
+    settle_at(world, pusher, x, params).map(|s| (s.state, s.pose))
+}
+
+/// [`settled_state`] with what the settling cost.
+pub(crate) struct Settled {
+    pub state: State,
+    pub pose: Isometry3<f64>,
+    /// `mj_step` calls made and the wall time inside them.
+    pub steps: usize,
+    pub step_time: Duration,
+}
+
+pub(crate) fn settle_at(
+    world: &PushWorld,
+    pusher: &dyn Pusher,
+    x: &Isometry3<f64>,
+    params: &PushParams,
+) -> Result<Settled, PlanError> {
+    // A fresh Data (not a pooled one): the start state is built from the
+    // model's defaults, not restored, so nothing may be left over in it.
     let mut d = Data::new(world.model.clone())?;
     d.set_free_joint_pose(world.object_joint, x)?;
     pusher.place(&mut d, &pusher.home());
@@ -177,8 +202,12 @@ pub fn settled_state(
             "the object does not come to rest at the start pose".into(),
         ));
     }
-    let pose = world.object_pose(&d)?;
-    Ok((d.save(), pose))
+    Ok(Settled {
+        pose: world.object_pose(&d)?,
+        state: d.save(),
+        steps: d.steps_taken() as usize,
+        step_time: d.step_time(),
+    })
 }
 
 /// The polyflap's stable resting orientations before yaw (see the module docs).
@@ -257,15 +286,18 @@ pub fn build_rrt_observed(
     let mut rng = derive_rng(seed, &[0]);
 
     // T.init(x_init)
-    let (root_state, root_pose) = settled_state(world, pusher, start, push_params)?;
+    let root = settle_at(world, pusher, start, push_params)?;
+    let root_pose = root.pose;
     let mut nodes = vec![TreeNode {
-        pose: root_pose,
-        state: root_state,
+        pose: root.pose,
+        state: root.state,
         parent: None,
         edge: Vec::new(),
     }];
     let mut records = Vec::new();
-    let (mut iterations, mut candidates, mut sim_steps) = (0, 0, 0);
+    let (mut iterations, mut candidates) = (0, 0);
+    // Every mj_step of this plan, the root's settling included.
+    let (mut sim_steps, mut step_time) = (root.steps, root.step_time);
     let mut status = None;
     if params.satisfied.test(&root_pose, goal) {
         status = Some(PlanStatus::Solved);
@@ -314,6 +346,7 @@ pub fn build_rrt_observed(
         )?;
         candidates += local.candidates;
         sim_steps += local.sim_steps;
+        step_time += local.step_time;
         let mut pi = local.steps;
         if pi.is_empty() {
             continue;
@@ -380,6 +413,7 @@ pub fn build_rrt_observed(
         iterations,
         candidates,
         sim_steps,
+        step_time: step_time.as_secs_f64(),
         elapsed: clock.elapsed().as_secs_f64(),
     })
 }
