@@ -522,6 +522,39 @@ impl Data {
         Ok((lin, ang))
     }
 
+    /// The geom pairs of the active contacts, without forces or allocation
+    /// (what a collision query needs; valid after `collision`/`forward`/`step`).
+    pub fn contact_geoms(&self) -> impl Iterator<Item = (usize, usize)> + '_ {
+        (0..self.ncon()).map(move |i| {
+            // SAFETY: i < ncon ≤ nconmax, the length of d->contact.
+            let c = unsafe { &*self.raw().contact.add(i) };
+            (c.geom1 as usize, c.geom2 as usize)
+        })
+    }
+
+    /// Jacobians of a site written into `jacp` and `jacr` (3×nv each,
+    /// row-major, as MuJoCo lays them out), with no allocation.
+    pub fn jac_site_into(&self, site: usize, jacp: &mut [f64], jacr: &mut [f64]) -> MjResult<()> {
+        self.check_id("site", site, self.model.nsite())?;
+        let n = 3 * self.model.nv();
+        if jacp.len() != n || jacr.len() != n {
+            return Err(MjError::InvalidArgument(format!(
+                "Jacobian buffers need 3·nv = {n} values"
+            )));
+        }
+        // SAFETY: jacp/jacr hold 3*nv doubles; site id checked.
+        unsafe {
+            ffi::mj_jacSite(
+                self.model.as_ptr(),
+                self.ptr.as_ptr(),
+                jacp.as_mut_ptr(),
+                jacr.as_mut_ptr(),
+                site as i32,
+            )
+        };
+        Ok(())
+    }
+
     /// Active contacts with their forces (valid after `forward`/`step`).
     pub fn contacts(&self) -> Vec<Contact> {
         let n = self.ncon();

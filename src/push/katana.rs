@@ -255,15 +255,20 @@ impl Katana {
         }
     }
 
-    /// Arm columns of the site Jacobians (translation, rotation), after kinematics.
-    fn jacobians(&self, data: &Data) -> MjResult<(Jac, Jac)> {
-        let (jp, jr) = data.jac_site(self.site)?;
+    /// Arm columns of the site Jacobians (translation, rotation), after
+    /// kinematics. `buf` (6·nv, reused across IK iterations) receives MuJoCo's
+    /// full 3×nv Jacobians.
+    fn jacobians(&self, data: &Data, buf: &mut [f64]) -> MjResult<(Jac, Jac)> {
+        let nv = data.model().nv();
+        buf.fill(0.0);
+        let (jp, jr) = buf.split_at_mut(3 * nv);
+        data.jac_site_into(self.site, jp, jr)?;
         let mut p = Jac::zeros();
         let mut r = Jac::zeros();
         for (c, &d) in self.dof_adr.iter().enumerate() {
             for row in 0..3 {
-                p[(row, c)] = jp[(row, d)];
-                r[(row, c)] = jr[(row, d)];
+                p[(row, c)] = jp[row * nv + d];
+                r[(row, c)] = jr[row * nv + d];
             }
         }
         Ok((p, r))
@@ -282,11 +287,12 @@ impl Katana {
     /// put a link at the table.
     fn descend(&self, scratch: &mut Data, target: &Vector3<f64>, start: &Q) -> Option<(Q, f64)> {
         let mut q = self.clamp(start);
+        let mut jac_buf = vec![0.0; 6 * scratch.model().nv()];
         for _ in 0..IK_ITERS {
             self.set_arm(scratch, &q);
             scratch.kinematics().ok()?;
             let e = target - self.tip(scratch);
-            let (jp, jr) = self.jacobians(scratch).ok()?;
+            let (jp, jr) = self.jacobians(scratch, &mut jac_buf).ok()?;
             let axis = self.finger_axis(scratch);
             // Primary task, DLS: dq = Jᵀ (J Jᵀ + λ² I)⁻¹ e.
             let jjt = jp * jp.transpose() + Matrix3::identity() * (IK_LAMBDA * IK_LAMBDA);
@@ -378,8 +384,8 @@ impl Katana {
                 Err(e) => return Err(e),
             }
             let last = i == n && tip_at_end;
-            let hit = scratch.contacts().iter().any(|c| {
-                [c.geom1, c.geom2]
+            let hit = scratch.contact_geoms().any(|(g1, g2)| {
+                [g1, g2]
                     .iter()
                     .any(|&g| self.is_arm_geom(g) && !(last && g == self.tip_geom))
             });

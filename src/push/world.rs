@@ -462,9 +462,8 @@ impl Finger {
     }
 
     fn touches_anything(&self, data: &Data) -> bool {
-        data.contacts()
-            .iter()
-            .any(|c| c.geom1 == self.geom || c.geom2 == self.geom)
+        data.contact_geoms()
+            .any(|(g1, g2)| g1 == self.geom || g2 == self.geom)
     }
 }
 
