@@ -23,7 +23,7 @@ use crate::mujoco::{Data, MjError, MjResult, Model};
 use super::params::{PushParams, RrtParams};
 use super::pusher::Pusher;
 use super::rng::derive_seed;
-use super::rrt::{build_rrt_observed, settled_state, NodeRecord, Plan, PlanError, PlanStatus};
+use super::rrt::{build_rrt_observed, settle_at, NodeRecord, Plan, PlanError, PlanStatus};
 use super::simulate::{simulate_push, SimStatus, StopRule};
 use super::world::PushWorld;
 
@@ -142,7 +142,8 @@ pub struct ExecReport {
     pub planning_steps: usize,
     /// Wall time inside those steps' `mj_step` calls, summed over workers (s).
     pub planning_step_time: f64,
-    /// MuJoCo steps of executing the plans in the real world (not timed).
+    /// MuJoCo steps of executing the plans in the real world, its settling at
+    /// the start included (not timed).
     pub execution_steps: usize,
 }
 
@@ -169,12 +170,14 @@ pub fn plan_and_execute(
     on_node: &mut dyn FnMut(usize, &NodeRecord),
 ) -> Result<ExecReport, PlanError> {
     let metric = world.metric();
-    let (mut state, mut observed) = settled_state(real, pusher, start, push_params)?;
+    let settled = settle_at(real, pusher, start, push_params)?;
+    let (mut state, mut observed) = (settled.state, settled.pose);
     let start_pose = observed;
     let mut data = Data::new(real.model.clone())?;
     let mut plans: Vec<Plan> = Vec::new();
     let mut executed = Vec::new();
-    let (mut planning_steps, mut execution_steps) = (0, 0);
+    // The real world's settling at the start is part of executing.
+    let (mut planning_steps, mut execution_steps) = (0, settled.steps);
     let (mut planning_time, mut planning_step_time) = (0.0, 0.0);
 
     let status = 'trial: loop {
