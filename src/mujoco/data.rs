@@ -316,6 +316,25 @@ impl Data {
         })
     }
 
+    /// `mj_kinematics` alone: body, geom and site poses (not the com
+    /// quantities Jacobians need, see [`Data::kinematics`]).
+    pub fn positions(&mut self) -> MjResult<()> {
+        // SAFETY: m and d are valid and belong together.
+        self.call("mj_kinematics", |m, d| unsafe { ffi::mj_kinematics(m, d) })
+    }
+
+    /// `mj_collision` on the poses already computed (by `positions`,
+    /// `kinematics` or `forward`): the contact list, no constraint solve.
+    pub fn collide(&mut self) -> MjResult<()> {
+        // SAFETY: as in `collision`.
+        self.call("mj_collision", |m, d| unsafe {
+            ffi::mj_collision(m, d);
+            for i in 0..(*d).ncon.max(0) as usize {
+                (*(*d).contact.add(i)).efc_address = -1;
+            }
+        })
+    }
+
     /// `mj_kinematics` + `mj_collision`: poses and the contact list only, no
     /// constraint solve — what a collision query needs, several times cheaper
     /// than `forward` (which also runs the solver on the contacts).

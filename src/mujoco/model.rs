@@ -287,6 +287,14 @@ impl Model {
     pub fn gravity(&self) -> [f64; 3] {
         self.raw().opt.gravity
     }
+    /// Explicit `<contact><pair>` definitions (they bypass contype/conaffinity).
+    pub fn npair(&self) -> usize {
+        self.raw().npair as usize
+    }
+    /// Whether `<option><flag override="enable">` replaces contact margins.
+    pub fn contact_override(&self) -> bool {
+        self.raw().opt.enableflags & ffi::mjtEnableBit_::mjENBL_OVERRIDE as i32 != 0
+    }
 
     fn raw_mut(&mut self) -> &mut ffi::mjModel {
         // SAFETY: `&mut self` guarantees exclusive access to the model.
@@ -331,6 +339,8 @@ model_slices! {
     body_mocapid: c_int = body_mocapid[nbody * 1];
     body_mass: f64 = body_mass[nbody * 1];
     body_rootid: c_int = body_rootid[nbody * 1];
+    /// Id of the body each body is welded to (0: static, welded to the world).
+    body_weldid: c_int = body_weldid[nbody * 1];
     geom_bodyid: c_int = geom_bodyid[ngeom * 1];
     geom_type: c_int = geom_type[ngeom * 1];
     /// Geom size parameters (3 per geom, meaning depends on type).
@@ -339,7 +349,10 @@ model_slices! {
     geom_quat: f64 = geom_quat[ngeom * 4];
     /// Sliding, torsional, rolling friction per geom.
     geom_friction: f64 = geom_friction[ngeom * 3];
+    /// Radius of each geom's bounding sphere about its frame (0 for planes).
     geom_rbound: f64 = geom_rbound[ngeom * 1];
+    /// Contact margin per geom (contacts are made below this distance).
+    geom_margin: f64 = geom_margin[ngeom * 1];
     geom_group: c_int = geom_group[ngeom * 1];
     geom_contype: c_int = geom_contype[ngeom * 1];
     geom_conaffinity: c_int = geom_conaffinity[ngeom * 1];

@@ -130,6 +130,11 @@ pub struct Katana {
     high_bodies: [usize; 3],
     /// Per geom: true if it belongs to the arm (base plate included).
     arm_geom: Vec<bool>,
+    /// The geom pairs (arm geom, other geom, contact margin) MuJoCo could
+    /// make an arm contact from, for the approach sweep's bounding-sphere
+    /// pre-test; `None` if the model has explicit contact pairs or a margin
+    /// override, and every sample goes to `mj_collision`.
+    sweep_pairs: Option<Vec<(usize, usize, f64)>>,
     /// World position of the base axis foot (m).
     base: Vector3<f64>,
     /// The envelope used by [`Pusher::in_envelope`]; public so experiments can narrow it.
@@ -174,11 +179,12 @@ impl Katana {
             }
             b = parents[b] as usize;
         };
-        let arm_geom = model
+        let arm_geom: Vec<bool> = model
             .geom_bodyid()
             .iter()
             .map(|&b| in_arm(b as usize))
             .collect();
+        let sweep_pairs = Self::sweep_pairs(model, &arm_geom);
         let bp = &model.body_pos()[3 * base_body..3 * base_body + 3];
         Ok(Katana {
             qpos_adr,
@@ -191,8 +197,64 @@ impl Katana {
             tip_radius: model.geom_size()[3 * tip_geom],
             high_bodies,
             arm_geom,
+            sweep_pairs,
             base: Vector3::new(bp[0], bp[1], bp[2]),
             envelope: Envelope::default(),
+        })
+    }
+
+    /// Pairs of an arm geom and any other geom that pass MuJoCo's own contact
+    /// filters (contype/conaffinity, not welded to the same body), with the
+    /// pair's margin (the larger geom margin, as MuJoCo uses).
+    fn sweep_pairs(model: &Model, arm_geom: &[bool]) -> Option<Vec<(usize, usize, f64)>> {
+        if model.npair() > 0 || model.contact_override() {
+            return None;
+        }
+        let (body, weld) = (model.geom_bodyid(), model.body_weldid());
+        let (ct, ca, margin) = (
+            model.geom_contype(),
+            model.geom_conaffinity(),
+            model.geom_margin(),
+        );
+        let mut pairs = Vec::new();
+        for g in (0..model.ngeom()).filter(|&g| arm_geom[g]) {
+            for h in (0..model.ngeom()).filter(|&h| h != g) {
+                let compatible = ct[g] & ca[h] != 0 || ct[h] & ca[g] != 0;
+                let welded = weld[body[g] as usize] == weld[body[h] as usize];
+                // An arm–arm pair appears once.
+                if compatible && !welded && !(arm_geom[h] && h < g) {
+                    pairs.push((g, h, margin[g].max(margin[h])));
+                }
+            }
+        }
+        Some(pairs)
+    }
+
+    /// False only if no pair of [`Katana::sweep_pairs`] can be in contact at
+    /// the poses in `data`: each arm geom's bounding sphere is farther than
+    /// the margin from the other geom's bounding sphere, or above a plane by
+    /// more than the margin. Then `mj_collision` can make no contact with an
+    /// arm geom (it skips such pairs by the same sphere test, and a plane
+    /// contact needs a point of the geom within the margin of the plane).
+    fn may_touch(&self, data: &Data) -> bool {
+        let Some(pairs) = &self.sweep_pairs else {
+            return true;
+        };
+        let model = data.model();
+        let (rbound, xpos, xmat) = (model.geom_rbound(), data.geom_xpos(), data.geom_xmat());
+        let centre = |g: usize| Vector3::new(xpos[3 * g], xpos[3 * g + 1], xpos[3 * g + 2]);
+        // A relative slack far above rounding, far below any contact distance.
+        const SLACK: f64 = 1e-9;
+        pairs.iter().any(|&(g, h, margin)| {
+            let (cg, ch) = (centre(g), centre(h));
+            if model.geom_is_plane(h) {
+                let normal = Vector3::new(xmat[9 * h + 2], xmat[9 * h + 5], xmat[9 * h + 8]);
+                (cg - ch).dot(&normal) <= rbound[g] + margin + SLACK
+            } else if rbound[g] > 0.0 && rbound[h] > 0.0 {
+                (cg - ch).norm() <= rbound[g] + rbound[h] + margin + SLACK
+            } else {
+                true
+            }
         })
     }
 
@@ -376,8 +438,13 @@ impl Katana {
         for i in 0..=n {
             let q = a + (b - a) * (i as f64 / n as f64);
             self.set_arm(scratch, &q);
-            // Kinematics + contact list only: the solver's forces are not needed here.
-            match scratch.collision() {
+            // Poses, then the contact list only where an arm geom may touch
+            // something (most samples are in free space): no solver forces.
+            scratch.positions()?;
+            if !self.may_touch(scratch) {
+                continue;
+            }
+            match scratch.collide() {
                 Ok(()) => {}
                 // A full contact buffer means the arm is deep in something.
                 Err(MjError::Warning { .. }) => return Ok(false),
