@@ -5,6 +5,7 @@ use std::cell::Cell;
 use std::marker::PhantomData;
 use std::ptr::NonNull;
 use std::sync::Arc;
+use std::time::{Duration, Instant};
 
 use nalgebra::{
     DMatrix, Isometry3, Matrix3, Quaternion, Rotation3, Translation3, UnitQuaternion, Vector3,
@@ -66,6 +67,10 @@ pub struct Data {
     model: Arc<Model>,
     poisoned: bool,
     seen_warnings: [i32; NWARN],
+    /// `mj_step` calls made on this Data (see [`Data::steps_taken`]).
+    steps_taken: u64,
+    /// Wall time spent inside those calls.
+    step_time: Duration,
     _not_sync: PhantomData<Cell<()>>,
 }
 
@@ -175,6 +180,8 @@ impl Data {
             model,
             poisoned: false,
             seen_warnings: [0; NWARN],
+            steps_taken: 0,
+            step_time: Duration::ZERO,
             _not_sync: PhantomData,
         };
         d.forward()?;
@@ -256,10 +263,32 @@ impl Data {
         }
     }
 
-    /// `mj_step`: advance one timestep.
+    /// `mj_step`: advance one timestep. Counted in [`Data::steps_taken`] and
+    /// timed in [`Data::step_time`] (also when it fails).
     pub fn step(&mut self) -> MjResult<()> {
+        let t0 = Instant::now();
         // SAFETY: m and d are valid and belong together (d was made from m).
-        self.call("mj_step", |m, d| unsafe { ffi::mj_step(m, d) })
+        let r = self.call("mj_step", |m, d| unsafe { ffi::mj_step(m, d) });
+        self.step_time += t0.elapsed();
+        if !matches!(r, Err(MjError::Poisoned)) {
+            self.steps_taken += 1;
+        }
+        r
+    }
+
+    /// Number of `mj_step` calls made on this Data since it was created (not
+    /// reset by `reset`/`restore`; a call refused because the Data was
+    /// poisoned does not count). Differences of this counter are how the push
+    /// planner counts its simulated steps, so every step it takes is counted
+    /// exactly once.
+    pub fn steps_taken(&self) -> u64 {
+        self.steps_taken
+    }
+
+    /// Wall time spent inside `mj_step` on this Data since it was created
+    /// (two clock reads per step, ≈ 0.1 % of a step of the push scenes).
+    pub fn step_time(&self) -> Duration {
+        self.step_time
     }
 
     /// `n` steps; stops at the first error.
@@ -284,6 +313,25 @@ impl Data {
         self.call("mj_kinematics", |m, d| unsafe {
             ffi::mj_kinematics(m, d);
             ffi::mj_comPos(m, d);
+        })
+    }
+
+    /// `mj_kinematics` alone: body, geom and site poses (not the com
+    /// quantities Jacobians need, see [`Data::kinematics`]).
+    pub fn positions(&mut self) -> MjResult<()> {
+        // SAFETY: m and d are valid and belong together.
+        self.call("mj_kinematics", |m, d| unsafe { ffi::mj_kinematics(m, d) })
+    }
+
+    /// `mj_collision` on the poses already computed (by `positions`,
+    /// `kinematics` or `forward`): the contact list, no constraint solve.
+    pub fn collide(&mut self) -> MjResult<()> {
+        // SAFETY: as in `collision`.
+        self.call("mj_collision", |m, d| unsafe {
+            ffi::mj_collision(m, d);
+            for i in 0..(*d).ncon.max(0) as usize {
+                (*(*d).contact.add(i)).efc_address = -1;
+            }
         })
     }
 
@@ -331,6 +379,25 @@ impl Data {
             mocap_quat: self.mocap_quat().to_vec(),
             qacc_warmstart: self.qacc_warmstart().to_vec(),
         }
+    }
+
+    /// [`Data::save`] into an existing `State`, reusing its buffers (no
+    /// allocation once `s` has the model's sizes).
+    pub fn save_into(&self, s: &mut State) {
+        fn put(dst: &mut Vec<f64>, src: &[f64]) {
+            dst.clear();
+            dst.extend_from_slice(src);
+        }
+        s.time = self.time();
+        put(&mut s.qpos, self.qpos());
+        put(&mut s.qvel, self.qvel());
+        put(&mut s.act, self.act());
+        put(&mut s.ctrl, self.ctrl());
+        put(&mut s.qfrc_applied, self.qfrc_applied());
+        put(&mut s.xfrc_applied, self.xfrc_applied());
+        put(&mut s.mocap_pos, self.mocap_pos());
+        put(&mut s.mocap_quat, self.mocap_quat());
+        put(&mut s.qacc_warmstart, self.qacc_warmstart());
     }
 
     /// Restores a state saved from a Data of the same model (resets first if poisoned).
@@ -472,6 +539,39 @@ impl Data {
         let lin = (qv[0] * qv[0] + qv[1] * qv[1] + qv[2] * qv[2]).sqrt();
         let ang = (qv[3] * qv[3] + qv[4] * qv[4] + qv[5] * qv[5]).sqrt();
         Ok((lin, ang))
+    }
+
+    /// The geom pairs of the active contacts, without forces or allocation
+    /// (what a collision query needs; valid after `collision`/`forward`/`step`).
+    pub fn contact_geoms(&self) -> impl Iterator<Item = (usize, usize)> + '_ {
+        (0..self.ncon()).map(move |i| {
+            // SAFETY: i < ncon ≤ nconmax, the length of d->contact.
+            let c = unsafe { &*self.raw().contact.add(i) };
+            (c.geom1 as usize, c.geom2 as usize)
+        })
+    }
+
+    /// Jacobians of a site written into `jacp` and `jacr` (3×nv each,
+    /// row-major, as MuJoCo lays them out), with no allocation.
+    pub fn jac_site_into(&self, site: usize, jacp: &mut [f64], jacr: &mut [f64]) -> MjResult<()> {
+        self.check_id("site", site, self.model.nsite())?;
+        let n = 3 * self.model.nv();
+        if jacp.len() != n || jacr.len() != n {
+            return Err(MjError::InvalidArgument(format!(
+                "Jacobian buffers need 3·nv = {n} values"
+            )));
+        }
+        // SAFETY: jacp/jacr hold 3*nv doubles; site id checked.
+        unsafe {
+            ffi::mj_jacSite(
+                self.model.as_ptr(),
+                self.ptr.as_ptr(),
+                jacp.as_mut_ptr(),
+                jacr.as_mut_ptr(),
+                site as i32,
+            )
+        };
+        Ok(())
     }
 
     /// Active contacts with their forces (valid after `forward`/`step`).

@@ -130,6 +130,11 @@ pub struct Katana {
     high_bodies: [usize; 3],
     /// Per geom: true if it belongs to the arm (base plate included).
     arm_geom: Vec<bool>,
+    /// The geom pairs (arm geom, other geom, contact margin) MuJoCo could
+    /// make an arm contact from, for the approach sweep's bounding-sphere
+    /// pre-test; `None` if the model has explicit contact pairs or a margin
+    /// override, and every sample goes to `mj_collision`.
+    sweep_pairs: Option<Vec<(usize, usize, f64)>>,
     /// World position of the base axis foot (m).
     base: Vector3<f64>,
     /// The envelope used by [`Pusher::in_envelope`]; public so experiments can narrow it.
@@ -174,11 +179,12 @@ impl Katana {
             }
             b = parents[b] as usize;
         };
-        let arm_geom = model
+        let arm_geom: Vec<bool> = model
             .geom_bodyid()
             .iter()
             .map(|&b| in_arm(b as usize))
             .collect();
+        let sweep_pairs = Self::sweep_pairs(model, &arm_geom);
         let bp = &model.body_pos()[3 * base_body..3 * base_body + 3];
         Ok(Katana {
             qpos_adr,
@@ -191,8 +197,64 @@ impl Katana {
             tip_radius: model.geom_size()[3 * tip_geom],
             high_bodies,
             arm_geom,
+            sweep_pairs,
             base: Vector3::new(bp[0], bp[1], bp[2]),
             envelope: Envelope::default(),
+        })
+    }
+
+    /// Pairs of an arm geom and any other geom that pass MuJoCo's own contact
+    /// filters (contype/conaffinity, not welded to the same body), with the
+    /// pair's margin (the larger geom margin, as MuJoCo uses).
+    fn sweep_pairs(model: &Model, arm_geom: &[bool]) -> Option<Vec<(usize, usize, f64)>> {
+        if model.npair() > 0 || model.contact_override() {
+            return None;
+        }
+        let (body, weld) = (model.geom_bodyid(), model.body_weldid());
+        let (ct, ca, margin) = (
+            model.geom_contype(),
+            model.geom_conaffinity(),
+            model.geom_margin(),
+        );
+        let mut pairs = Vec::new();
+        for g in (0..model.ngeom()).filter(|&g| arm_geom[g]) {
+            for h in (0..model.ngeom()).filter(|&h| h != g) {
+                let compatible = ct[g] & ca[h] != 0 || ct[h] & ca[g] != 0;
+                let welded = weld[body[g] as usize] == weld[body[h] as usize];
+                // An arm–arm pair appears once.
+                if compatible && !welded && !(arm_geom[h] && h < g) {
+                    pairs.push((g, h, margin[g].max(margin[h])));
+                }
+            }
+        }
+        Some(pairs)
+    }
+
+    /// False only if no pair of [`Katana::sweep_pairs`] can be in contact at
+    /// the poses in `data`: each arm geom's bounding sphere is farther than
+    /// the margin from the other geom's bounding sphere, or above a plane by
+    /// more than the margin. Then `mj_collision` can make no contact with an
+    /// arm geom (it skips such pairs by the same sphere test, and a plane
+    /// contact needs a point of the geom within the margin of the plane).
+    fn may_touch(&self, data: &Data) -> bool {
+        let Some(pairs) = &self.sweep_pairs else {
+            return true;
+        };
+        let model = data.model();
+        let (rbound, xpos, xmat) = (model.geom_rbound(), data.geom_xpos(), data.geom_xmat());
+        let centre = |g: usize| Vector3::new(xpos[3 * g], xpos[3 * g + 1], xpos[3 * g + 2]);
+        // A relative slack far above rounding, far below any contact distance.
+        const SLACK: f64 = 1e-9;
+        pairs.iter().any(|&(g, h, margin)| {
+            let (cg, ch) = (centre(g), centre(h));
+            if model.geom_is_plane(h) {
+                let normal = Vector3::new(xmat[9 * h + 2], xmat[9 * h + 5], xmat[9 * h + 8]);
+                (cg - ch).dot(&normal) <= rbound[g] + margin + SLACK
+            } else if rbound[g] > 0.0 && rbound[h] > 0.0 {
+                (cg - ch).norm() <= rbound[g] + rbound[h] + margin + SLACK
+            } else {
+                true
+            }
         })
     }
 
@@ -255,15 +317,20 @@ impl Katana {
         }
     }
 
-    /// Arm columns of the site Jacobians (translation, rotation), after kinematics.
-    fn jacobians(&self, data: &Data) -> MjResult<(Jac, Jac)> {
-        let (jp, jr) = data.jac_site(self.site)?;
+    /// Arm columns of the site Jacobians (translation, rotation), after
+    /// kinematics. `buf` (6·nv, reused across IK iterations) receives MuJoCo's
+    /// full 3×nv Jacobians.
+    fn jacobians(&self, data: &Data, buf: &mut [f64]) -> MjResult<(Jac, Jac)> {
+        let nv = data.model().nv();
+        buf.fill(0.0);
+        let (jp, jr) = buf.split_at_mut(3 * nv);
+        data.jac_site_into(self.site, jp, jr)?;
         let mut p = Jac::zeros();
         let mut r = Jac::zeros();
         for (c, &d) in self.dof_adr.iter().enumerate() {
             for row in 0..3 {
-                p[(row, c)] = jp[(row, d)];
-                r[(row, c)] = jr[(row, d)];
+                p[(row, c)] = jp[row * nv + d];
+                r[(row, c)] = jr[row * nv + d];
             }
         }
         Ok((p, r))
@@ -282,11 +349,12 @@ impl Katana {
     /// put a link at the table.
     fn descend(&self, scratch: &mut Data, target: &Vector3<f64>, start: &Q) -> Option<(Q, f64)> {
         let mut q = self.clamp(start);
+        let mut jac_buf = vec![0.0; 6 * scratch.model().nv()];
         for _ in 0..IK_ITERS {
             self.set_arm(scratch, &q);
             scratch.kinematics().ok()?;
             let e = target - self.tip(scratch);
-            let (jp, jr) = self.jacobians(scratch).ok()?;
+            let (jp, jr) = self.jacobians(scratch, &mut jac_buf).ok()?;
             let axis = self.finger_axis(scratch);
             // Primary task, DLS: dq = Jᵀ (J Jᵀ + λ² I)⁻¹ e.
             let jjt = jp * jp.transpose() + Matrix3::identity() * (IK_LAMBDA * IK_LAMBDA);
@@ -370,16 +438,21 @@ impl Katana {
         for i in 0..=n {
             let q = a + (b - a) * (i as f64 / n as f64);
             self.set_arm(scratch, &q);
-            // Kinematics + contact list only: the solver's forces are not needed here.
-            match scratch.collision() {
+            // Poses, then the contact list only where an arm geom may touch
+            // something (most samples are in free space): no solver forces.
+            scratch.positions()?;
+            if !self.may_touch(scratch) {
+                continue;
+            }
+            match scratch.collide() {
                 Ok(()) => {}
                 // A full contact buffer means the arm is deep in something.
                 Err(MjError::Warning { .. }) => return Ok(false),
                 Err(e) => return Err(e),
             }
             let last = i == n && tip_at_end;
-            let hit = scratch.contacts().iter().any(|c| {
-                [c.geom1, c.geom2]
+            let hit = scratch.contact_geoms().any(|(g1, g2)| {
+                [g1, g2]
                     .iter()
                     .any(|&g| self.is_arm_geom(g) && !(last && g == self.tip_geom))
             });
@@ -489,7 +562,8 @@ impl Pusher for Katana {
     /// checked with MuJoCo's collision detection on `scratch` (its object pose
     /// as given, so copy the world state in first; only the arm joints are
     /// moved). No arm geom may touch the table or object; the fingertip may
-    /// touch only at `q` itself. `scratch` is restored afterwards.
+    /// touch only at `q` itself. `scratch` is restored afterwards (state and
+    /// kinematics; its contact list is left stale).
     fn approach_is_free(&self, scratch: &mut Data, q: &[f64]) -> MjResult<bool> {
         let saved = scratch.save();
         let goal = self.to_q(q);
@@ -504,7 +578,58 @@ impl Pusher for Katana {
             Ok(true)
         })();
         scratch.restore(&saved)?;
-        scratch.forward()?;
+        // Poses only (what the callers read); the contact list is stale.
+        scratch.kinematics()?;
         result
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use std::sync::Arc;
+
+    use rand::{Rng, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
+
+    use super::*;
+    use crate::push::PushWorld;
+
+    /// The sweep's pre-test never hides an arm contact `mj_collision` would
+    /// make, and it does let most free-space samples skip `mj_collision`.
+    #[test]
+    fn sweep_pretest_never_hides_an_arm_contact() {
+        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/mjcf/push/katana_polyflap.xml");
+        let model = Arc::new(Model::from_file(path).unwrap());
+        let (world, arm) = PushWorld::katana(model.clone()).unwrap();
+        assert!(arm.sweep_pairs.as_ref().is_some_and(|p| !p.is_empty()));
+        let mut d = Data::new(model).unwrap();
+        let mut rng = ChaCha8Rng::seed_from_u64(4);
+        let (mut skipped, mut touching) = (0, 0);
+        for i in 0..4000 {
+            if i % 200 == 0 {
+                // A new object pose near the arm: flat, on its side or raised.
+                let x = nalgebra::Isometry3::translation(
+                    rng.gen_range(-0.15..0.15),
+                    rng.gen_range(-0.2..0.2),
+                    rng.gen_range(0.0..0.1),
+                );
+                d.set_free_joint_pose(world.object_joint, &x).unwrap();
+            }
+            let q = Q::from_fn(|j, _| rng.gen_range(arm.lo[j]..arm.hi[j]));
+            arm.set_arm(&mut d, &q);
+            d.positions().unwrap();
+            let may = arm.may_touch(&d);
+            d.collide().unwrap();
+            let hit = d
+                .contact_geoms()
+                .any(|(a, b)| arm.is_arm_geom(a) || arm.is_arm_geom(b));
+            assert!(may || !hit, "sample {i}: an arm contact at q = {q:?}");
+            skipped += !may as usize;
+            touching += hit as usize;
+        }
+        assert!(
+            skipped > 400 && touching > 400,
+            "{skipped} skipped, {touching} touching"
+        );
     }
 }
