@@ -103,7 +103,18 @@ fn main() -> anyhow::Result<()> {
                 "{name} {seed} | plan {:?}, verify {} | reached {} ({:.1} mm, {:.1} mm, {}) | lift {} \
                  ({:.3} m, {:.1} mm, {:.2}, {}) {}| {:.1} s",
                 r.status,
-                if check.ok() { "ok" } else { "FAIL" },
+                if check.ok() {
+                    "ok".to_string()
+                } else {
+                    format!(
+                        "FAIL (approach contacts {}, deepest {:.1} mm; closing violations {}; \
+                         ends in goal {})",
+                        check.approach_collisions,
+                        check.approach_depth * 1e3,
+                        check.closing_violations,
+                        check.ends_in_goal
+                    )
+                },
                 if reached { "yes" } else { "NO" },
                 wrist_err * 1e3,
                 moved * 1e3,
