@@ -45,14 +45,13 @@
 //! the surface where the hypotheses disagree (on the jug: mostly the grasp
 //! file's straight-down approach, where the fingers sweep the rim). Measured
 //! over 20 seeds (results/grasp_plan_accept.txt): trajectories differ in
-//! 11/20; over the 18 exact pairs Σ(1−J) of the planned part plain 9.70, IG
-//! 11.32 (whole path 37.50 vs 39.12), IG higher in 8/18, lower in 1/18; path
-//! length per seed IG/plain median 1.00, max 1.03. Where they coincide the
-//! cheapest approach of the plain cost is also the most informative one, or
-//! the IG discount α·(1−J)·d (≤ ~3 cm on a 10 cm approach) does not pay for
-//! the detour to another approach. The one seed where IG gathers less is the
-//! randomised level-2 roadmap (both use the same approach; IG's path is
-//! shorter).
+//! 10/20; over the 20 pairs (all exact) Σ(1−J) of the planned part plain
+//! 9.51, IG 12.42 (whole path 34.90 vs 37.80), IG higher in 10/20, lower in
+//! 0/20; path length per seed IG/plain median 1.00, max 1.02. Where they
+//! coincide the cheapest approach of the plain cost is also the most
+//! informative one, or the IG discount α·(1−J)·d (≤ ~3 cm on a 10 cm
+//! approach) does not pay for the detour to another approach. (Before the
+//! arm roadmap grew while unsolved, 2 of the 20 were Approximate for both.)
 //!
 //! Σ(1−J) is reported over the whole trajectory, densified at the PRM's edge
 //! resolution, so plain and IG plans are compared on the same measure, and
