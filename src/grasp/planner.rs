@@ -329,16 +329,7 @@ pub fn plan_reach_to_grasp_from(
             traj.push(touch);
         }
         traj.push(goal.clone());
-        let path_length = traj
-            .windows(2)
-            .map(|w| {
-                w[0].iter()
-                    .zip(&w[1])
-                    .map(|(a, b)| (a - b).powi(2))
-                    .sum::<f64>()
-                    .sqrt()
-            })
-            .sum();
+        let path_length = path_length(&traj);
         return PlanResult {
             status: PlanStatus::Exact,
             trajectory: traj,
@@ -434,17 +425,7 @@ pub fn plan_reach_to_grasp_from(
         PlanStatus::Approximate => out.trajectory = p.trajectory,
         _ => {}
     }
-    out.stats.path_length = out
-        .trajectory
-        .windows(2)
-        .map(|w| {
-            w[0].iter()
-                .zip(&w[1])
-                .map(|(a, b)| (a - b).powi(2))
-                .sum::<f64>()
-                .sqrt()
-        })
-        .sum();
+    out.stats.path_length = path_length(&out.trajectory);
     if cost.has_information() && !out.trajectory.is_empty() {
         let mut info = |t: &[Vec<f64>]| -> f64 {
             densify(t, &ranges, res)
@@ -460,6 +441,19 @@ pub fn plan_reach_to_grasp_from(
     out.stats.collision_checks = validity.checks() + terminal.checks();
     out.stats.time = t0.elapsed().as_secs_f64();
     out
+}
+
+/// Σ‖Δq‖ over the straight joint-space segments of `traj` (rad).
+fn path_length(traj: &[Vec<f64>]) -> f64 {
+    traj.windows(2)
+        .map(|w| {
+            w[0].iter()
+                .zip(&w[1])
+                .map(|(a, b)| (a - b).powi(2))
+                .sum::<f64>()
+                .sqrt()
+        })
+        .sum()
 }
 
 /// The pre-grasp wrist offsets (object frame) offered as approaches: the
