@@ -8,7 +8,10 @@
 //! Measured (default parameters, N = 8, 2 threads on a shared, loaded 2-core
 //! VM): Fig. 5.3 task solved on seeds 1–10 (10/10), 45–197 iterations,
 //! 18–52 pushes, final 4.7–5.9 cm / 0.1–7.3°, 17–82 s (median ≈ 57 s);
-//! random flat tasks seeds 1–5: 5/5 in 3–39 s.
+//! random flat tasks seeds 1–5: 5/5 in 3–39 s. Again after the planner's
+//! speed work (same plans, bit for bit), 2 threads, the VM otherwise idle:
+//! seeds 1–5 solved in 10.1, 17.2, 25.2, 33.8, 42.7 s (median 25 s; the
+//! code before it: 10.1, 18.6, 30.4, 34.1 s and seed 5 disturbed, median 30 s).
 
 use std::sync::Arc;
 
