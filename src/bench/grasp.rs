@@ -28,7 +28,7 @@ use serde::{Deserialize, Serialize};
 use super::ompl_log::{OmplExperiment, OmplPlanner, OmplType};
 use super::plot::{band_grid, BandSeries, Panel};
 use super::stats::{mean_ci95, wilson95};
-use super::sweep::{read_rows, Appender, Shard};
+use super::sweep::{read_rows, read_shards, Appender, Shard};
 use super::Context;
 use crate::grasp::scenario::ObjectModel;
 use crate::grasp::strategy::{Iteration, IterationEnd, Strategy, StrategyOutcome, StrategyParams};
@@ -970,19 +970,11 @@ pub fn ompl_experiment(
 /// `spamplan merge` for the grasp suite: shard outputs → one results set in
 /// the order a single run writes.
 pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<bool> {
-    let mut runs: Vec<GraspRunRow> = Vec::new();
-    let mut iters: Vec<GraspIterationRow> = Vec::new();
-    let mut found = false;
-    for d in dirs {
-        if d.join(RUNS_CSV).exists() {
-            found = true;
-            runs.extend(read_rows::<GraspRunRow>(&d.join(RUNS_CSV))?);
-            iters.extend(read_rows::<GraspIterationRow>(&d.join(ITERATIONS_CSV))?);
-        }
-    }
-    if !found {
+    let Some((runs, iters)) =
+        read_shards::<GraspRunRow, GraspIterationRow>(dirs, RUNS_CSV, ITERATIONS_CSV)?
+    else {
         return Ok(false);
-    }
+    };
     let (mut runs, mut iters, _) = complete_trials(runs, iters);
     let meta_dir = dirs.iter().find(|d| d.join(META_JSON).exists());
     let order = meta_dir.and_then(|d| Order::of_dir(d)).unwrap_or(Order {

@@ -18,7 +18,7 @@ use serde::{Deserialize, Serialize};
 
 use super::ompl_log::{OmplExperiment, OmplPlanner, OmplType};
 use super::plot::{band_panels, mean_band, BandSeries, Panel};
-use super::sweep::{read_rows, Appender, Shard};
+use super::sweep::{read_rows, read_shards, Appender, Shard};
 use super::Context;
 use crate::push::execute::{ExecParams, ExecReport, Perturbation};
 use crate::push::rng::derive_seed;
@@ -553,19 +553,11 @@ fn config_rank(label: &str) -> usize {
 /// `spamplan merge` for the push suite: shard outputs → one results set in the
 /// order a single run writes (configuration, trial; nodes by plan and node).
 pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<bool> {
-    let mut runs: Vec<PushRunRow> = Vec::new();
-    let mut nodes: Vec<PushNodeRow> = Vec::new();
-    let mut found = false;
-    for d in dirs {
-        if d.join(RUNS_CSV).exists() {
-            found = true;
-            runs.extend(read_rows::<PushRunRow>(&d.join(RUNS_CSV))?);
-            nodes.extend(read_rows::<PushNodeRow>(&d.join(NODES_CSV))?);
-        }
-    }
-    if !found {
+    let Some((mut runs, mut nodes)) =
+        read_shards::<PushRunRow, PushNodeRow>(dirs, RUNS_CSV, NODES_CSV)?
+    else {
         return Ok(false);
-    }
+    };
     let mut seen = BTreeSet::new();
     runs.retain(|r| seen.insert((r.config.clone(), r.trial)));
     let mut seen_nodes = BTreeSet::new();

@@ -119,6 +119,27 @@ impl Appender {
     }
 }
 
+/// The rows of a suite's two CSVs (`runs`, `detail`) over every shard
+/// directory that has `runs`, concatenated in directory order; None if no
+/// directory has it (for `merge`).
+pub fn read_shards<R, D>(
+    dirs: &[std::path::PathBuf],
+    runs: &str,
+    detail: &str,
+) -> Result<Option<(Vec<R>, Vec<D>)>>
+where
+    R: DeserializeOwned + Serialize,
+    D: DeserializeOwned + Serialize,
+{
+    let mut out: Option<(Vec<R>, Vec<D>)> = None;
+    for d in dirs.iter().filter(|d| d.join(runs).exists()) {
+        let (r, x) = out.get_or_insert_with(|| (Vec::new(), Vec::new()));
+        r.extend(read_rows::<R>(&d.join(runs))?);
+        x.extend(read_rows::<D>(&d.join(detail))?);
+    }
+    Ok(out)
+}
+
 /// Checks that merge inputs exist before anything is written.
 pub fn check_dirs(dirs: &[std::path::PathBuf]) -> Result<()> {
     if dirs.is_empty() {
