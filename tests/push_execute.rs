@@ -119,3 +119,48 @@ fn bad_perturbations_are_refused() {
     )
     .is_err());
 }
+
+/// The Katana's reach is its whole tip envelope, larger than the inset
+/// workspace the planner keeps nodes in: a re-plan may start from an observed
+/// pose between the two, a pose outside the reach is refused, and the
+/// executing world loses the object only outside the reach.
+#[test]
+fn katana_replans_from_just_outside_the_workspace_but_not_outside_the_reach() {
+    use spamplan::push::{build_rrt, PlanError};
+    use std::sync::Arc;
+    let model = Arc::new(
+        spamplan::mujoco::Model::from_file(
+            Path::new(env!("CARGO_MANIFEST_DIR")).join("mjcf/push/katana_polyflap.xml"),
+        )
+        .unwrap(),
+    );
+    let (world, arm) = PushWorld::katana(model).unwrap();
+    let (ws, reach) = (world.workspace.sector.unwrap(), world.reach.sector.unwrap());
+    assert!(reach.r_min < ws.r_min && reach.r_max > ws.r_max && reach.half_angle > ws.half_angle);
+    let at = |r: f64| {
+        let p = ws.at(r, 0.0, 0.0);
+        parse_pose(&format!("{},{},30", p.x, p.y), &world).unwrap()
+    };
+    let between = at(0.5 * (reach.r_min + ws.r_min));
+    let outside = at(reach.r_min - 0.02);
+    let goal = at(0.5 * (ws.r_min + ws.r_max));
+    assert!(!world.in_workspace(&between.translation.vector));
+    assert!(world.in_reach(&between.translation.vector));
+    let rrt = RrtParams {
+        max_iterations: Some(4),
+        ..RrtParams::default()
+    };
+    let params = PushParams::default();
+    let plan = build_rrt(&world, &arm, &between, &goal, &params, &rrt, 3).unwrap();
+    assert!(plan.nodes.len() > 1, "no push from the edge of the reach");
+    for n in &plan.nodes[1..] {
+        assert!(world.in_workspace(&n.pose.translation.vector), "node left the workspace");
+    }
+    match build_rrt(&world, &arm, &outside, &goal, &params, &rrt, 3) {
+        Err(PlanError::InvalidStart(m)) => assert!(m.contains("outside the pusher's reach"), "{m}"),
+        other => panic!("expected InvalidStart, got {other:?}"),
+    }
+    let real = perturbed_world(&world, &Perturbation::uniform(0.1)).unwrap();
+    assert!(real.in_workspace(&between.translation.vector));
+    assert!(!real.in_workspace(&outside.translation.vector));
+}

@@ -11,7 +11,10 @@
 //! observed. With no perturbation the execution reproduces the plan exactly.
 //! If the observed pose deviates from the planned one by more than
 //! [`ExecParams::deviation`], or the path ends short of the goal, the planner
-//! is run again from the observed pose.
+//! is run again from the observed pose. The object is lost only when a push
+//! leaves it outside the pusher's reach ([`PushWorld::reach`]), which is wider
+//! than the workspace the planner keeps its nodes in, so an executed push that
+//! lands a little off a node near the workspace's edge is re-planned from.
 
 use std::sync::Arc;
 
@@ -74,7 +77,9 @@ pub struct ExecParams {
     /// Default 3 cm / 9°: half the goal's translational tolerance and its full
     /// rotational one, so a deviation this large would likely cost the goal.
     pub deviation: Satisfied,
-    /// Give up after this many re-plans.
+    /// Give up after this many re-plans. Default 10: with a 10 % perturbation
+    /// the N = 8 trials that reached the goal needed 6–7 (bench seed 1, trials
+    /// 0–4, `examples/push_exec_study.rs`), so 5 gave up on every one of them.
     pub max_replans: usize,
 }
 
@@ -85,7 +90,7 @@ impl Default for ExecParams {
                 trans: 0.03,
                 rot_deg: 9.0,
             },
-            max_replans: 5,
+            max_replans: 10,
         }
     }
 }
@@ -97,7 +102,7 @@ pub enum ExecStatus {
     Reached,
     /// The goal was not reached within `max_replans` re-plans.
     ReplanLimit,
-    /// The object left the reachable envelope or the table in the real world.
+    /// The object left the pusher's reach or the table in the real world.
     LostObject,
     /// MuJoCo failed in the real world.
     Engine(MjError),
@@ -265,7 +270,12 @@ pub fn plan_and_execute(
     })
 }
 
-/// The executing world: `world`'s scene with `p` applied.
+/// The executing world: `world`'s scene with `p` applied. Its workspace is
+/// the planner's reach: the planner keeps nodes inside its (inset) workspace,
+/// and the executed object is lost only when it leaves the reach, since
+/// anywhere inside it the planner can start again.
 pub fn perturbed_world(world: &PushWorld, p: &Perturbation) -> MjResult<PushWorld> {
-    PushWorld::new(Arc::new(p.apply(world)?), world.workspace)
+    let mut real = PushWorld::new(Arc::new(p.apply(world)?), world.reach)?;
+    real.reach = world.reach;
+    Ok(real)
 }

@@ -277,6 +277,22 @@ impl Katana {
         Workspace::sector(sector, -0.01, 0.15)
     }
 
+    /// Where the object can still be pushed at all: its frame inside the tip
+    /// envelope itself (no inset). The planner keeps nodes in the inset
+    /// [`Katana::workspace`]; an executed push that lands a few centimetres off
+    /// a node near its edge leaves the object in here, and execution re-plans
+    /// from it rather than giving the object up (§5.3 re-planning).
+    pub fn reach(&self) -> Workspace {
+        let e = &self.envelope;
+        let sector = Sector {
+            centre: self.base.xy(),
+            r_min: e.r_min,
+            r_max: e.r_max,
+            half_angle: e.half_angle,
+        };
+        Workspace::sector(sector, -0.01, 0.15)
+    }
+
     /// Lower and upper joint limits (rad).
     pub fn limits(&self) -> (Vec<f64>, Vec<f64>) {
         (self.lo.as_slice().to_vec(), self.hi.as_slice().to_vec())

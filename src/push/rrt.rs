@@ -144,7 +144,23 @@ impl Plan {
 /// Checks that a pose is finite, has a unit rotation (|q| within 1e-6 of 1)
 /// and that its position lies in the world's workspace (for the finger: its
 /// envelope; for the Katana: the sector of [`Katana::workspace`](super::Katana::workspace)).
+/// Goals, user-given starts and RRT nodes must pass this.
 pub fn validate_pose(world: &PushWorld, x: &Isometry3<f64>) -> Result<(), String> {
+    validate_in(x, |t| world.in_workspace(t), "the workspace (the pusher's reach)")
+}
+
+/// [`validate_pose`] against the world's reach, which contains the workspace:
+/// the root of a re-plan is the observed pose, which may lie a little outside
+/// the workspace after an executed push ([`Katana::reach`](super::Katana::reach)).
+pub fn validate_start(world: &PushWorld, x: &Isometry3<f64>) -> Result<(), String> {
+    validate_in(x, |t| world.in_reach(t), "the pusher's reach")
+}
+
+fn validate_in(
+    x: &Isometry3<f64>,
+    inside: impl Fn(&Vector3<f64>) -> bool,
+    region: &str,
+) -> Result<(), String> {
     let t = x.translation.vector;
     let q = x.rotation.quaternion();
     if !t.iter().chain(q.coords.iter()).all(|v| v.is_finite()) {
@@ -156,9 +172,9 @@ pub fn validate_pose(world: &PushWorld, x: &Isometry3<f64>) -> Result<(), String
             q.norm()
         ));
     }
-    if !world.in_workspace(&t) {
+    if !inside(&t) {
         return Err(format!(
-            "position ({:.3}, {:.3}, {:.3}) m is outside the workspace (the pusher's reach)",
+            "position ({:.3}, {:.3}, {:.3}) m is outside {region}",
             t.x, t.y, t.z
         ));
     }
@@ -280,7 +296,7 @@ pub fn build_rrt_observed(
     on_node: &mut dyn FnMut(&NodeRecord),
 ) -> Result<Plan, PlanError> {
     validate_pose(world, goal).map_err(PlanError::InvalidGoal)?;
-    validate_pose(world, start).map_err(PlanError::InvalidStart)?;
+    validate_start(world, start).map_err(PlanError::InvalidStart)?;
     let clock = Instant::now();
     let metric = world.metric();
     let mut rng = derive_rng(seed, &[0]);

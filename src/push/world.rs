@@ -101,6 +101,11 @@ pub struct PushWorld {
     /// Height of the table top (m).
     pub table_top: f64,
     pub workspace: Workspace,
+    /// Where the object can still be pushed (⊇ `workspace`): a start or an
+    /// observed pose in here can be planned from; an executed push that leaves
+    /// it loses the object. The Katana's is its whole tip envelope
+    /// ([`Katana::reach`]); by default the workspace itself.
+    pub reach: Workspace,
     /// ρ of `workspace`, computed once: `L` of a sector takes ~10⁵ distance
     /// evaluations. Recomputed by [`PushWorld::metric`] if `workspace` changed.
     cached_metric: (Workspace, PoseMetric),
@@ -139,6 +144,7 @@ impl PushWorld {
             table,
             table_top,
             workspace,
+            reach: workspace,
             cached_metric: (workspace, workspace.metric()),
             pool: Arc::default(),
         })
@@ -156,8 +162,14 @@ impl PushWorld {
     /// the object workspace derived from its envelope ([`Katana::workspace`]).
     pub fn katana(model: Arc<Model>) -> MjResult<(PushWorld, Katana)> {
         let arm = Katana::new(&model)?;
-        let world = PushWorld::new(model, arm.workspace())?;
+        let mut world = PushWorld::new(model, arm.workspace())?;
+        world.reach = arm.reach();
         Ok((world, arm))
+    }
+
+    /// Whether an object position (object frame, m) is in the reach.
+    pub fn in_reach(&self, p: &Vector3<f64>) -> bool {
+        self.reach.contains(p)
     }
 
     /// Whether an object position (object frame, m) is in the workspace.
