@@ -19,7 +19,10 @@ fn main() -> anyhow::Result<()> {
     let first: usize = args.get(2).map_or(Ok(0), |a| a.parse())?;
     let last: usize = args.get(3).map_or(Ok(first), |a| a.parse())?;
     let max_replans: usize = args.get(4).map_or(Ok(5), |a| a.parse())?;
-    let perturb: f64 = args.get(5).map_or(Ok(0.1), |a| a.parse())?;
+    let perturb: f64 = match args.get(5).map(String::as_str) {
+        None | Some("same") => 0.0,
+        Some(a) => a.parse()?,
+    };
 
     let (c, config) = Config::thesis()
         .into_iter()
@@ -45,7 +48,23 @@ fn main() -> anyhow::Result<()> {
                 ..ExecParams::default()
             },
         };
-        let r = run_trial(&setup, &spec, &mut |_, _| {})?;
+        // PERTURB "same": execute in the planner's own world (no model copy).
+        let r = if args.get(5).map(String::as_str) == Some("same") {
+            spamplan::push::plan_and_execute(
+                &setup.world,
+                &setup.world,
+                setup.pusher.as_ref(),
+                &spec.task.start,
+                &spec.task.goal,
+                &spec.config.push,
+                &spec.rrt,
+                &spec.exec,
+                spec.seed,
+                &mut |_, _| {},
+            )?
+        } else {
+            run_trial(&setup, &spec, &mut |_, _| {})?
+        };
         let metric = setup.world.metric();
         for (i, p) in r.plans.iter().enumerate() {
             println!(

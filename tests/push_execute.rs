@@ -154,7 +154,10 @@ fn katana_replans_from_just_outside_the_workspace_but_not_outside_the_reach() {
     let plan = build_rrt(&world, &arm, &between, &goal, &params, &rrt, 3).unwrap();
     assert!(plan.nodes.len() > 1, "no push from the edge of the reach");
     for n in &plan.nodes[1..] {
-        assert!(world.in_workspace(&n.pose.translation.vector), "node left the workspace");
+        assert!(
+            world.in_workspace(&n.pose.translation.vector),
+            "node left the workspace"
+        );
     }
     match build_rrt(&world, &arm, &outside, &goal, &params, &rrt, 3) {
         Err(PlanError::InvalidStart(m)) => assert!(m.contains("outside the pusher's reach"), "{m}"),
@@ -163,4 +166,38 @@ fn katana_replans_from_just_outside_the_workspace_but_not_outside_the_reach() {
     let real = perturbed_world(&world, &Perturbation::uniform(0.1)).unwrap();
     assert!(real.in_workspace(&between.translation.vector));
     assert!(!real.in_workspace(&outside.translation.vector));
+}
+
+/// On the Katana, with no perturbation, every executed push lands exactly on
+/// its planned node: each plan is rooted at the executing world's own state.
+#[test]
+fn katana_without_perturbation_execution_reproduces_the_plan() {
+    let s = Setup::load(
+        Robot::Katana,
+        &Path::new(env!("CARGO_MANIFEST_DIR")).join("mjcf"),
+    )
+    .unwrap();
+    let ws = s.world.workspace.sector.unwrap();
+    let pose = |r: f64, az: f64, yaw: f64| {
+        let p = ws.at(r, az, 0.0);
+        format!("{},{},{yaw}", p.x, p.y)
+    };
+    let real = perturbed_world(&s.world, &Perturbation::NONE).unwrap();
+    let r = trial(
+        &s,
+        &real,
+        &pose(0.30, -0.2, 0.0),
+        &pose(0.36, 0.1, 40.0),
+        40,
+        0,
+    );
+    assert!(r.executed.len() >= 3, "only {} pushes", r.executed.len());
+    for (i, e) in r.executed.iter().enumerate() {
+        let d = (e.observed.translation.vector - e.planned.translation.vector).norm();
+        let a = e.observed.rotation.angle_to(&e.planned.rotation);
+        assert!(
+            d < 1e-9 && a < 1e-9,
+            "push {i}: executed pose differs from the plan by {d} m, {a} rad"
+        );
+    }
 }

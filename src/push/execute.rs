@@ -8,7 +8,11 @@
 //! executed as planned: the same fingertip line for the same number of Δt
 //! steps as in the planner's rollout (open loop, as a robot replays a planned
 //! motion), then the finger withdraws, the object settles and its pose is
-//! observed. With no perturbation the execution reproduces the plan exactly.
+//! observed. Every (re-)plan is rooted at the executing world's observed
+//! MuJoCo state (the object at rest where it lies, the pusher parked), so with
+//! no perturbation the execution reproduces the plan exactly: pushes are
+//! sensitive enough that re-settling the observed pose in the planner's model
+//! gave 6 mm / 2° deviations after a few pushes even with identical physics.
 //! If the observed pose deviates from the planned one by more than
 //! [`ExecParams::deviation`], or the path ends short of the goal, the planner
 //! is run again from the observed pose. The object is lost only when a push
@@ -26,7 +30,7 @@ use crate::mujoco::{Data, MjError, MjResult, Model};
 use super::params::{PushParams, RrtParams};
 use super::pusher::Pusher;
 use super::rng::derive_seed;
-use super::rrt::{build_rrt_observed, settle_at, NodeRecord, Plan, PlanError, PlanStatus};
+use super::rrt::{build_rrt_from_state, settle_at, NodeRecord, Plan, PlanError, PlanStatus};
 use super::simulate::{simulate_push, SimStatus, StopRule};
 use super::world::PushWorld;
 
@@ -194,10 +198,12 @@ pub fn plan_and_execute(
         }
         // Plan from the observed pose (a fresh, seed-derived RRT per re-plan).
         let k = plans.len();
-        let plan = build_rrt_observed(
+        // The root is the world's observed state itself (the object at rest
+        // where it lies, the pusher parked), not the pose settled afresh.
+        let plan = build_rrt_from_state(
             world,
             pusher,
-            &observed,
+            &state,
             goal,
             push_params,
             rrt_params,

@@ -146,7 +146,11 @@ impl Plan {
 /// envelope; for the Katana: the sector of [`Katana::workspace`](super::Katana::workspace)).
 /// Goals, user-given starts and RRT nodes must pass this.
 pub fn validate_pose(world: &PushWorld, x: &Isometry3<f64>) -> Result<(), String> {
-    validate_in(x, |t| world.in_workspace(t), "the workspace (the pusher's reach)")
+    validate_in(
+        x,
+        |t| world.in_workspace(t),
+        "the workspace (the pusher's reach)",
+    )
 }
 
 /// [`validate_pose`] against the world's reach, which contains the workspace:
@@ -298,11 +302,74 @@ pub fn build_rrt_observed(
     validate_pose(world, goal).map_err(PlanError::InvalidGoal)?;
     validate_start(world, start).map_err(PlanError::InvalidStart)?;
     let clock = Instant::now();
+    let root = settle_at(world, pusher, start, push_params)?;
+    grow_rrt(
+        world,
+        pusher,
+        root,
+        clock,
+        goal,
+        push_params,
+        params,
+        seed,
+        on_node,
+    )
+}
+
+/// [`build_rrt_observed`] rooted at a full MuJoCo state of `world`'s model
+/// (the object at rest, the pusher parked) instead of a pose to settle: the
+/// executing world's observed state, so that with no perturbation the first
+/// push of a re-plan starts from exactly the physics the world is in.
+#[allow(clippy::too_many_arguments)]
+pub fn build_rrt_from_state(
+    world: &PushWorld,
+    pusher: &dyn Pusher,
+    start: &State,
+    goal: &Isometry3<f64>,
+    push_params: &PushParams,
+    params: &RrtParams,
+    seed: u64,
+    on_node: &mut dyn FnMut(&NodeRecord),
+) -> Result<Plan, PlanError> {
+    let pose = world.object_pose_in(start);
+    validate_pose(world, goal).map_err(PlanError::InvalidGoal)?;
+    validate_start(world, &pose).map_err(PlanError::InvalidStart)?;
+    let root = Settled {
+        state: start.clone(),
+        pose,
+        steps: 0,
+        step_time: Duration::ZERO,
+    };
+    grow_rrt(
+        world,
+        pusher,
+        root,
+        Instant::now(),
+        goal,
+        push_params,
+        params,
+        seed,
+        on_node,
+    )
+}
+
+/// Alg. 1's loop from a settled root.
+#[allow(clippy::too_many_arguments)]
+fn grow_rrt(
+    world: &PushWorld,
+    pusher: &dyn Pusher,
+    root: Settled,
+    clock: Instant,
+    goal: &Isometry3<f64>,
+    push_params: &PushParams,
+    params: &RrtParams,
+    seed: u64,
+    on_node: &mut dyn FnMut(&NodeRecord),
+) -> Result<Plan, PlanError> {
     let metric = world.metric();
     let mut rng = derive_rng(seed, &[0]);
 
     // T.init(x_init)
-    let root = settle_at(world, pusher, start, push_params)?;
     let root_pose = root.pose;
     let mut nodes = vec![TreeNode {
         pose: root.pose,
