@@ -4,7 +4,8 @@
 //! tasks and seeds (bench seed 1, ≤ 1000 RRT iterations per plan).
 //!
 //! `cargo run --release --example push_exec_study -- CONFIG FIRST LAST [MAX_REPLANS] [PERTURB]`
-//! e.g. `-- N=8 0 9 5 0.1`. CONFIG is N=4, N=8, N=12 or nRRT.
+//! e.g. `-- N=8 0 9 10 0.1`. CONFIG is N=4, N=8, N=12 or nRRT; PERTURB
+//! `same` executes in the planner's own world instead of a perturbed copy.
 
 use std::path::Path;
 
