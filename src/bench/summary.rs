@@ -549,12 +549,20 @@ fn push_section(s: &mut String, push: &[PushRunRow]) {
     if !rrt.is_empty() {
         let planned = rrt.iter().filter(|r| r.planned_success).count();
         let executed = rrt.iter().filter(|r| r.success).count();
+        let p = rrt[0].perturb;
+        let world = if rrt.iter().any(|r| r.perturb != p) {
+            "executing worlds of several perturbations".to_string()
+        } else if p == 0.0 {
+            "executing world = the planner's physics, as in the thesis".to_string()
+        } else {
+            format!("executing world's polyflap friction and mass × {:.2}", 1.0 + p)
+        };
         let _ = writeln!(
             s,
-            "Thesis (§5.4.3): every trial of N = 4, 8, 12 reaches the goal (30/30) in simulation. This run: first plan reached it in {}, execution in the perturbed world in {} — {}.\n",
-            pct(planned, rrt.len()),
+            "Thesis (§5.4.3): every planned and executed trial of N = 4, 8, 12 reaches the goal (30/30). This run ({world}): execution with re-planning reached it in {}, the first plan alone in {} — {}.\n",
             pct(executed, rrt.len()),
-            verdict(planned == rrt.len())
+            pct(planned, rrt.len()),
+            verdict(executed == rrt.len())
         );
     }
     let _ = writeln!(s, "Charts: `push_fig5_1.png`, `push_fig5_2.png`.\n");
