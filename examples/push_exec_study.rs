@@ -4,8 +4,7 @@
 //! tasks and seeds (bench seed 1, ≤ 1000 RRT iterations per plan).
 //!
 //! `cargo run --release --example push_exec_study -- CONFIG FIRST LAST [MAX_REPLANS] [PERTURB]`
-//! e.g. `-- N=8 0 9 10 0.1`. CONFIG is N=4, N=8, N=12 or nRRT; PERTURB
-//! `same` executes in the planner's own world instead of a perturbed copy.
+//! e.g. `-- N=8 0 9 10 0.1`. CONFIG is N=4, N=8, N=12 or nRRT.
 
 use std::path::Path;
 
@@ -20,10 +19,7 @@ fn main() -> anyhow::Result<()> {
     let first: usize = args.get(2).map_or(Ok(0), |a| a.parse())?;
     let last: usize = args.get(3).map_or(Ok(first), |a| a.parse())?;
     let max_replans: usize = args.get(4).map_or(Ok(5), |a| a.parse())?;
-    let perturb: f64 = match args.get(5).map(String::as_str) {
-        None | Some("same") => 0.0,
-        Some(a) => a.parse()?,
-    };
+    let perturb: f64 = args.get(5).map_or(Ok(0.1), |a| a.parse())?;
 
     let (c, config) = Config::thesis()
         .into_iter()
@@ -49,23 +45,7 @@ fn main() -> anyhow::Result<()> {
                 ..ExecParams::default()
             },
         };
-        // PERTURB "same": execute in the planner's own world (no model copy).
-        let r = if args.get(5).map(String::as_str) == Some("same") {
-            spamplan::push::plan_and_execute(
-                &setup.world,
-                &setup.world,
-                setup.pusher.as_ref(),
-                &spec.task.start,
-                &spec.task.goal,
-                &spec.config.push,
-                &spec.rrt,
-                &spec.exec,
-                spec.seed,
-                &mut |_, _| {},
-            )?
-        } else {
-            run_trial(&setup, &spec, &mut |_, _| {})?
-        };
+        let r = run_trial(&setup, &spec, &mut |_, _| {})?;
         let metric = setup.world.metric();
         for (i, p) in r.plans.iter().enumerate() {
             println!(

@@ -51,12 +51,8 @@ fn trial(
     .unwrap()
 }
 
-#[test]
-fn without_perturbation_execution_reproduces_the_plan() {
-    let s = setup();
-    let real = perturbed_world(&s.world, &Perturbation::NONE).unwrap();
-    let r = trial(&s, &real, "0.0,0.0,0", "0.12,0.0,30", 6, 0);
-    assert!(!r.executed.is_empty(), "the plan has pushes to execute");
+/// Every executed push landed on its planned node (to 1e-9 m and rad).
+fn assert_executed_as_planned(r: &ExecReport) {
     for (i, e) in r.executed.iter().enumerate() {
         let d = (e.observed.translation.vector - e.planned.translation.vector).norm();
         let a = e.observed.rotation.angle_to(&e.planned.rotation);
@@ -65,6 +61,15 @@ fn without_perturbation_execution_reproduces_the_plan() {
             "push {i}: executed pose differs from the plan by {d} m, {a} rad"
         );
     }
+}
+
+#[test]
+fn without_perturbation_execution_reproduces_the_plan() {
+    let s = setup();
+    let real = perturbed_world(&s.world, &Perturbation::NONE).unwrap();
+    let r = trial(&s, &real, "0.0,0.0,0", "0.12,0.0,30", 6, 0);
+    assert!(!r.executed.is_empty(), "the plan has pushes to execute");
+    assert_executed_as_planned(&r);
     assert_eq!(r.replans, 0);
 }
 
@@ -192,12 +197,5 @@ fn katana_without_perturbation_execution_reproduces_the_plan() {
         0,
     );
     assert!(r.executed.len() >= 3, "only {} pushes", r.executed.len());
-    for (i, e) in r.executed.iter().enumerate() {
-        let d = (e.observed.translation.vector - e.planned.translation.vector).norm();
-        let a = e.observed.rotation.angle_to(&e.planned.rotation);
-        assert!(
-            d < 1e-9 && a < 1e-9,
-            "push {i}: executed pose differs from the plan by {d} m, {a} rad"
-        );
-    }
+    assert_executed_as_planned(&r);
 }

@@ -555,7 +555,10 @@ fn push_section(s: &mut String, push: &[PushRunRow]) {
         } else if p == 0.0 {
             "executing world = the planner's physics, as in the thesis".to_string()
         } else {
-            format!("executing world's polyflap friction and mass × {:.2}", 1.0 + p)
+            format!(
+                "executing world's polyflap friction and mass × {:.2}",
+                1.0 + p
+            )
         };
         let _ = writeln!(
             s,
