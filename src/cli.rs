@@ -250,6 +250,9 @@ pub struct BenchArgs {
     /// Grasp suite: comma-separated view conditions, random query views per trial, each 1-7 (default 1,3,5,7).
     #[arg(long, value_parser = view_list)]
     pub views: Option<ViewList>,
+    /// Push suite: comma-separated configurations out of N=4,N=8,N=12,nRRT (default all four); seeds do not depend on the selection.
+    #[arg(long, value_parser = config_list)]
+    pub configs: Option<ConfigList>,
     /// Robot for the push suite.
     #[arg(long, value_enum, default_value_t = RobotName::Katana)]
     pub robot: RobotName,
@@ -270,6 +273,30 @@ pub struct BenchArgs {
 /// `--objects a,b,…`.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct ObjectList(pub Vec<String>);
+
+/// `--configs N=8,nRRT`: push configuration labels, in the thesis's order.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct ConfigList(pub Vec<String>);
+
+fn config_list(s: &str) -> Result<ConfigList, String> {
+    let known: Vec<String> = crate::push::trial::Config::thesis()
+        .into_iter()
+        .map(|c| c.label)
+        .collect();
+    let asked: Vec<&str> = s.split(',').map(str::trim).collect();
+    if let Some(bad) = asked.iter().find(|a| !known.iter().any(|k| k == *a)) {
+        return Err(format!(
+            "unknown push configuration '{bad}' (known: {})",
+            known.join(", ")
+        ));
+    }
+    Ok(ConfigList(
+        known
+            .into_iter()
+            .filter(|k| asked.contains(&k.as_str()))
+            .collect(),
+    ))
+}
 
 /// `--views 1,3,…`.
 #[derive(Debug, Clone, PartialEq, Eq)]

@@ -111,6 +111,16 @@ fn shards_merge_and_resume_reproduce_the_single_run() {
     assert_eq!(runs_without_timing(&two), runs);
     assert_eq!(node_keys(&two), node_keys(&single));
 
+    // A selection of configurations: the same rows as in the whole sweep.
+    let some = tmp.path().join("some");
+    bench(&some, &["--configs", "nRRT, N=8"]);
+    let want: Vec<String> = runs
+        .iter()
+        .filter(|r| r.starts_with("N=8,") || r.starts_with("nRRT,"))
+        .cloned()
+        .collect();
+    assert_eq!(runs_without_timing(&some), want);
+
     // Shards + merge = the single run.
     let (s0, s1, merged) = (
         tmp.path().join("s0"),
@@ -174,6 +184,7 @@ fn bad_sweep_arguments_are_one_line_errors() {
     for args in [
         vec!["bench", "--shard", "2/2"],
         vec!["bench", "--shard", "x"],
+        vec!["bench", "--suite", "push", "--configs", "N=5"],
         vec!["merge", "/no/such/dir"],
         vec!["plot", "/no/such/dir"],
     ] {

@@ -102,6 +102,7 @@ impl Context {
                     }
                 },
                 perturb: a.perturb,
+                configs: a.configs.clone().map(|c| c.0),
                 resume: a.resume,
                 shard,
                 ompl_log: ompl_log("push"),

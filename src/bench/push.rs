@@ -224,11 +224,28 @@ pub struct PushOptions {
     pub robot: Robot,
     pub size: SweepSize,
     pub perturb: f64,
+    /// Labels of the configurations to run (`None`: all of [`Config::thesis`]).
+    pub configs: Option<Vec<String>>,
     /// Continue from the CSVs in the output directory.
     pub resume: bool,
     pub shard: Shard,
     /// Also write the runs as an OMPL benchmark log.
     pub ompl_log: Option<PathBuf>,
+}
+
+impl PushOptions {
+    /// Whether `--configs` selects this configuration.
+    pub fn is_selected(&self, c: &Config) -> bool {
+        self.configs.as_ref().map_or(true, |v| v.contains(&c.label))
+    }
+
+    /// The selected configurations, in the thesis's order.
+    pub fn selected(&self) -> Vec<Config> {
+        Config::thesis()
+            .into_iter()
+            .filter(|c| self.is_selected(c))
+            .collect()
+    }
 }
 
 pub const RUNS_CSV: &str = "push_runs.csv";
@@ -386,7 +403,7 @@ pub fn run(ctx: &Context, opts: &PushOptions) -> Result<()> {
         "trials_per_config": opts.size.trials,
         "max_iterations": opts.size.max_iterations,
         "perturb": opts.perturb,
-        "configs": Config::thesis().iter().map(|c| serde_json::json!({
+        "configs": opts.selected().iter().map(|c| serde_json::json!({
             "label": c.label, "n": c.push.n, "epsilon": c.push.epsilon,
             "zeta2": c.push.zeta2, "zeta3": c.push.zeta3,
         })).collect::<Vec<_>>(),
@@ -401,7 +418,11 @@ pub fn run(ctx: &Context, opts: &PushOptions) -> Result<()> {
         .collect::<Result<_>>()?;
     let clock = std::time::Instant::now();
     let mut job = 0;
+    // `c` stays the thesis index, so a selection changes no seed.
     for (c, config) in Config::thesis().into_iter().enumerate() {
+        if !opts.is_selected(&config) {
+            continue;
+        }
         for (t, task) in tasks.iter().enumerate() {
             job += 1;
             if !opts.shard.takes(job - 1) || done.contains(&(config.label.clone(), t)) {
@@ -495,7 +516,8 @@ pub fn ompl_experiment(
         ("final rotational error", Real, |r| r.final_rot_err_deg),
         ("simulated steps", Integer, |r| r.sim_steps as f64),
     ];
-    let planners = Config::thesis()
+    let planners = opts
+        .selected()
         .iter()
         .map(|c| OmplPlanner {
             name: format!("push_{}", c.label),
