@@ -59,16 +59,24 @@ fn main() -> anyhow::Result<()> {
         }
         for e in &r.executed {
             let d = metric.error(&e.observed, &e.planned);
+            let m = metric.error(&e.predicted, &e.planned);
             println!(
-                "    plan {} push: deviation {:.3} m / {:5.1}°  observed z {:.3}",
-                e.plan, d.trans, d.rot_deg, e.observed.translation.z
+                "    plan {} push{}: deviation {:.3} m / {:5.1}° (predicted {:.3} m / {:5.1}°)  observed z {:.3}",
+                e.plan,
+                if e.reselected { " (re-selected)" } else { "" },
+                d.trans,
+                d.rot_deg,
+                m.trans,
+                m.rot_deg,
+                e.observed.translation.z
             );
         }
         reached += r.reached() as usize;
         println!(
-            "{label} trial {t}: {} re-plans {} final {:.3} m / {:.1}° at {:.3?}  planning {:.1} s",
+            "{label} trial {t}: {} re-plans {} re-selected {} final {:.3} m / {:.1}° at {:.3?}  planning {:.1} s",
             r.status.name(),
             r.replans,
+            r.reselected,
             r.final_error.trans,
             r.final_error.rot_deg,
             r.final_pose.translation.vector.as_slice(),

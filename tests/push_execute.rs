@@ -61,6 +61,7 @@ fn assert_executed_as_planned(r: &ExecReport) {
             "push {i}: executed pose differs from the plan by {d} m, {a} rad"
         );
     }
+    assert_eq!(r.reselected, 0, "no push needed re-selecting");
 }
 
 #[test]
@@ -100,6 +101,35 @@ fn a_perturbed_world_disagrees_and_triggers_replanning() {
         r.replans >= 1,
         "a deviation or an unreached goal must trigger a re-plan"
     );
+    // The tracker re-selected pushes from where the object really was, each
+    // predicted (in the planner's model) to bring it nearer its target node.
+    let metric = s.world.metric();
+    let reselected: Vec<_> = r
+        .executed
+        .iter()
+        .enumerate()
+        .filter(|(_, e)| e.reselected)
+        .collect();
+    assert_eq!(reselected.len(), r.reselected);
+    assert!(
+        r.reselected >= 1,
+        "a missed node must be tracked with a fresh push"
+    );
+    for (i, e) in reselected {
+        let before = if i == 0 {
+            r.start
+        } else {
+            r.executed[i - 1].observed
+        };
+        let (now, predicted) = (
+            metric.rho(&e.planned, &before),
+            metric.rho(&e.planned, &e.predicted),
+        );
+        assert!(
+            predicted < now,
+            "push {i}: re-selected push predicted ρ {predicted} not below {now}"
+        );
+    }
 }
 
 #[test]

@@ -53,6 +53,10 @@ pub struct PushRunRow {
     /// Pushes executed in the real world.
     pub pushes: usize,
     pub replans: usize,
+    /// Executed pushes the tracker chose in place of the plan's own (the plan's
+    /// push carried along with the object, or a fresh one; `push::tracking`).
+    #[serde(default)]
+    pub reselected: usize,
     pub final_trans_err_m: f64,
     pub final_rot_err_deg: f64,
     pub final_rho: f64,
@@ -199,6 +203,7 @@ pub fn rows(
         planned_pushes: first.map_or(0, |p| p.pushes()),
         pushes: report.executed.len(),
         replans: report.replans,
+        reselected: report.reselected,
         final_trans_err_m: report.final_error.trans,
         final_rot_err_deg: report.final_error.rot_deg,
         final_rho: report.final_error.rho,
@@ -449,8 +454,8 @@ pub fn run(ctx: &Context, opts: &PushOptions) -> Result<()> {
                 ),
             };
             eprintln!(
-                "push  {:<5} trial {:>2}  {:<12} nodes {:>4}  pushes {:>2}  re-plans {}  error {:.3} m / {:.1}°  {:.1} s",
-                run.config, run.trial, run.status, run.nodes, run.pushes, run.replans,
+                "push  {:<5} trial {:>2}  {:<12} nodes {:>4}  pushes {:>2} ({} re-selected)  re-plans {}  error {:.3} m / {:.1}°  {:.1} s",
+                run.config, run.trial, run.status, run.nodes, run.pushes, run.reselected, run.replans,
                 run.final_trans_err_m, run.final_rot_err_deg, run.planning_time_s
             );
             // Nodes first, then the run row that marks the trial as done.
@@ -512,6 +517,7 @@ pub fn ompl_experiment(
         ("iterations", Integer, |r| r.iterations as f64),
         ("pushes", Integer, |r| r.pushes as f64),
         ("replans", Integer, |r| r.replans as f64),
+        ("reselected pushes", Integer, |r| r.reselected as f64),
         ("final translational error", Real, |r| r.final_trans_err_m),
         ("final rotational error", Real, |r| r.final_rot_err_deg),
         ("simulated steps", Integer, |r| r.sim_steps as f64),
@@ -629,6 +635,7 @@ fn error_row(spec: &TrialSpec, setup: &Setup, msg: &str, threads: usize) -> Push
         planned_pushes: 0,
         pushes: 0,
         replans: 0,
+        reselected: 0,
         final_trans_err_m: e.trans,
         final_rot_err_deg: e.rot_deg,
         final_rho: e.rho,

@@ -129,6 +129,22 @@ pub fn try_random_push(
     ) else {
         return Ok(None);
     };
+    line_push(world, pusher, scratch, p1, p2, params)
+}
+
+/// The push along the straight line from surface point `p1` (in) to `p2`
+/// (out), extended by d beyond each, if it is a candidate: it enters and
+/// leaves through the faces, stays clear of the table, meets the object
+/// first, is reachable along its whole line and has a collision-free
+/// approach. `scratch` as for [`try_random_push`].
+pub fn line_push(
+    world: &PushWorld,
+    pusher: &dyn Pusher,
+    scratch: &mut Data,
+    p1: SurfacePoint,
+    p2: SurfacePoint,
+    params: &PushParams,
+) -> MjResult<Option<Push>> {
     // Join them by a straight line through the object: in at p1, out at p2.
     let gap = p2.point - p1.point;
     if gap.norm() < MIN_POINT_GAP {

@@ -108,8 +108,8 @@ pub fn run(a: PushArgs) -> Result<()> {
         run.iterations
     );
     println!(
-        "pushes          {} executed ({} on the first plan)",
-        run.pushes, run.planned_pushes
+        "pushes          {} executed ({} on the first plan; {} re-selected while tracking)",
+        run.pushes, run.planned_pushes, run.reselected
     );
     println!("re-plans        {}", run.replans);
     println!("planning time   {:.2} s", run.planning_time_s);

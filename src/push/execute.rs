@@ -4,23 +4,31 @@
 //!
 //! In simulation both worlds are MuJoCo; the real one is the same scene with
 //! the polyflap's friction and mass scaled by a [`Perturbation`], so the
-//! planner's predictions are only approximately right. Each planned push is
-//! executed as planned: the same fingertip line for the same number of Δt
-//! steps as in the planner's rollout (open loop, as a robot replays a planned
-//! motion), then the finger withdraws, the object settles and its pose is
-//! observed. Every (re-)plan is rooted at the executing world's observed
-//! MuJoCo state (the object at rest where it lies, the pusher parked), so with
-//! no perturbation the execution reproduces the plan exactly: pushes are
+//! planner's predictions are only approximately right. A push is executed
+//! open loop, as a robot replays a planned motion: a fingertip line for a
+//! fixed number of Δt steps, then the finger withdraws, the object settles
+//! and its pose is observed. Which push is executed towards the next node is
+//! decided by the tracker ([`track`]): from the observed state it compares,
+//! in the planner's model, the plan's own push, that push carried along with
+//! the object, and N fresh candidates, and takes the one predicted to land
+//! nearest the node. When the worlds agree that is always the plan's own push.
+//!
+//! Every (re-)plan is rooted at the executing world's observed MuJoCo state
+//! (the object at rest where it lies, the pusher parked), so with no
+//! perturbation the execution reproduces the plan exactly: pushes are
 //! sensitive enough that re-settling the observed pose in the planner's model
 //! gave 6 mm / 2° deviations after a few pushes even with identical physics.
-//! If the observed pose deviates from the planned one by more than
-//! [`ExecParams::deviation`], or the path ends short of the goal, the planner
-//! is run again from the observed pose. The object is lost only when a push
-//! leaves it outside the pusher's reach ([`PushWorld::reach`]), which is wider
-//! than the workspace the planner keeps its nodes in, so an executed push that
-//! lands a little off a node near the workspace's edge is re-planned from.
+//! If the observed pose still misses a node by more than
+//! [`ExecParams::deviation`] after [`ExecParams::corrections`] re-selected
+//! pushes, if the model sees no push that brings the object nearer, or if the
+//! goal is not reached at the path's end, the planner is run again from the
+//! observed state. The object is lost only when a push leaves it outside the
+//! pusher's reach ([`PushWorld::reach`]), which is wider than the workspace
+//! the planner keeps its nodes in, so an executed push that lands a little
+//! off a node near the workspace's edge is re-planned from.
 
 use std::sync::Arc;
+use std::time::Instant;
 
 use nalgebra::Isometry3;
 
@@ -32,6 +40,7 @@ use super::pusher::Pusher;
 use super::rng::derive_seed;
 use super::rrt::{build_rrt_from_state, settle_at, NodeRecord, Plan, PlanError, PlanStatus};
 use super::simulate::{simulate_push, SimStatus, StopRule};
+use super::tracking::{track, PlannedPush};
 use super::world::PushWorld;
 
 /// How the executing world differs from the planner's model (relative changes:
@@ -85,6 +94,9 @@ pub struct ExecParams {
     /// the N = 8 trials that reached the goal needed 6–7 (bench seed 1, trials
     /// 0–4, `examples/push_exec_study.rs`), so 5 gave up on every one of them.
     pub max_replans: usize,
+    /// Re-selected pushes towards a node the world missed before a whole new
+    /// RRT is built ([`track`]). Default 2.
+    pub corrections: usize,
 }
 
 impl Default for ExecParams {
@@ -95,6 +107,7 @@ impl Default for ExecParams {
                 rot_deg: 9.0,
             },
             max_replans: 10,
+            corrections: 2,
         }
     }
 }
@@ -128,8 +141,13 @@ impl ExecStatus {
 pub struct ExecutedPush {
     /// Index of the plan (0 = the first, 1.. = re-plans) this push came from.
     pub plan: usize,
+    /// The node the push aimed at (the goal itself for a push after the last node).
     pub planned: Isometry3<f64>,
+    /// Where the planner's model said the executed push would leave the object.
+    pub predicted: Isometry3<f64>,
     pub observed: Isometry3<f64>,
+    /// True when the tracker chose a fresh push over the plan's own (tracking.rs).
+    pub reselected: bool,
     pub push: super::actions::Push,
     pub finger_path: Vec<nalgebra::Vector3<f64>>,
 }
@@ -145,6 +163,8 @@ pub struct ExecReport {
     pub final_pose: Isometry3<f64>,
     pub final_error: PoseError,
     pub replans: usize,
+    /// Executed pushes the tracker re-selected instead of the plan's own.
+    pub reselected: usize,
     /// Planning wall time over all plans (s).
     pub planning_time: f64,
     /// MuJoCo steps of planning (all plans; the steps `planning_time` paid for).
@@ -188,6 +208,7 @@ pub fn plan_and_execute(
     // The real world's settling at the start is part of executing.
     let (mut planning_steps, mut execution_steps) = (0, settled.steps);
     let (mut planning_time, mut planning_step_time) = (0.0, 0.0);
+    let mut reselected = 0;
 
     let status = 'trial: loop {
         if rrt_params.satisfied.test(&observed, goal) {
@@ -213,57 +234,103 @@ pub fn plan_and_execute(
         planning_time += plan.elapsed;
         planning_steps += plan.sim_steps;
         planning_step_time += plan.step_time;
+        // The nodes to execute towards, each with the plan's own push and the
+        // node it was planned from, then the goal itself (tracking.rs).
         let steps: Vec<_> = plan.path.iter().skip(1).cloned().collect();
+        let parents: Vec<_> = plan.path.iter().map(|s| s.pose).collect();
         let solved = plan.status == PlanStatus::Solved;
         plans.push(plan);
         if steps.is_empty() && !solved {
             continue; // nothing to execute: try again with the next seed
         }
-        // Execute the pushes one by one and watch for deviations.
-        for step in steps {
-            let push = step
-                .push
-                .expect("every path step after the start has a push");
-            let out = simulate_push(
-                real,
-                pusher,
-                &mut data,
-                &state,
-                &push,
-                &step.pose,
-                StopRule::After(step.checkpoints),
-                push_params,
-            );
-            execution_steps += out.steps;
-            match &out.status {
-                SimStatus::Engine(e) => break 'trial ExecStatus::Engine(e.clone()),
-                SimStatus::Fell | SimStatus::OutsideEnvelope => {
-                    observed = out.pose;
-                    break 'trial ExecStatus::LostObject;
+        let mut targets: Vec<(Isometry3<f64>, Option<PlannedPush>)> = steps
+            .iter()
+            .zip(&parents)
+            .map(|(s, parent)| {
+                let push = s
+                    .push
+                    .as_ref()
+                    .expect("every path step after the start has a push");
+                let planned = PlannedPush {
+                    push,
+                    checkpoints: s.checkpoints,
+                    parent: *parent,
+                };
+                (s.pose, Some(planned))
+            })
+            .collect();
+        if solved {
+            targets.push((*goal, None));
+        }
+        for (target, planned) in targets {
+            let mut attempt = 0;
+            loop {
+                let j = executed.len() as u64;
+                let t0 = Instant::now();
+                let choice = track(
+                    world,
+                    pusher,
+                    &state,
+                    &target,
+                    if attempt == 0 { planned } else { None },
+                    push_params,
+                    derive_seed(seed, &[3, k as u64, j, attempt as u64]),
+                )?;
+                planning_time += t0.elapsed().as_secs_f64();
+                let Some(choice) = choice else {
+                    continue 'trial; // the model sees no way nearer: re-plan
+                };
+                planning_steps += choice.sim_steps;
+                planning_step_time += choice.step_time.as_secs_f64();
+                reselected += (!choice.planned) as usize;
+                let out = simulate_push(
+                    real,
+                    pusher,
+                    &mut data,
+                    &state,
+                    &choice.push,
+                    &choice.predicted,
+                    StopRule::After(choice.checkpoints),
+                    push_params,
+                );
+                execution_steps += out.steps;
+                match &out.status {
+                    SimStatus::Engine(e) => break 'trial ExecStatus::Engine(e.clone()),
+                    SimStatus::Fell | SimStatus::OutsideEnvelope => {
+                        observed = out.pose;
+                        break 'trial ExecStatus::LostObject;
+                    }
+                    // A push that did nothing or did not settle leaves the state as it was.
+                    SimStatus::NoEffect | SimStatus::Unsettled | SimStatus::Moved => {}
                 }
-                // A push that did nothing or did not settle leaves the state as it was.
-                SimStatus::NoEffect | SimStatus::Unsettled | SimStatus::Moved => {}
-            }
-            state = out.state.clone();
-            observed = out.pose;
-            executed.push(ExecutedPush {
-                plan: k,
-                planned: step.pose,
-                observed,
-                push,
-                finger_path: out.finger_path,
-            });
-            if rrt_params.satisfied.test(&observed, goal) {
-                break 'trial ExecStatus::Reached;
-            }
-            if !exec.deviation.test(&observed, &step.pose) {
-                continue 'trial; // the world disagrees: re-plan from here
+                state = out.state.clone();
+                observed = out.pose;
+                executed.push(ExecutedPush {
+                    plan: k,
+                    planned: target,
+                    predicted: choice.predicted,
+                    observed,
+                    reselected: !choice.planned,
+                    push: choice.push,
+                    finger_path: out.finger_path,
+                });
+                if rrt_params.satisfied.test(&observed, goal) {
+                    break 'trial ExecStatus::Reached;
+                }
+                if exec.deviation.test(&observed, &target) {
+                    break; // on track: the next node
+                }
+                attempt += 1;
+                if attempt > exec.corrections {
+                    continue 'trial; // the world still disagrees: re-plan from here
+                }
             }
         }
     };
     Ok(ExecReport {
         status,
         replans: plans.len().saturating_sub(1),
+        reselected,
         plans,
         executed,
         start: start_pose,

@@ -113,7 +113,7 @@ fn select_best(candidates: Vec<Push>, outcomes: Vec<SimOutcome>, rho_now: f64) -
 /// worker and `Data`, so no worker waits at a barrier between sampling and
 /// simulating. Candidates, outcomes and the selection are exactly those of
 /// `sample_random_actions` followed by [`select_action`].
-fn sample_and_select(
+pub(crate) fn sample_and_select(
     world: &PushWorld,
     pusher: &dyn Pusher,
     state: &State,

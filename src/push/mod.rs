@@ -8,6 +8,7 @@
 //! * [`simulate`] — SIMULATE_ACTION (Alg. 4);
 //! * [`local`] — LOCAL_PUSH_PLANNER and SELECT_ACTION (Alg. 2–3);
 //! * [`rrt`] — BUILD_RRT (Alg. 1);
+//! * [`execute`], [`tracking`] — execution with re-planning in a perturbed world;
 //! * [`task`] — start/goal tasks: the Fig. 5.3 example and random ones (§5.4);
 //! * [`workspace`] — where object poses may lie, and `L` of eq. (5.4);
 //! * [`params`] — every tunable, with its default and source.
@@ -24,6 +25,7 @@ pub mod rng;
 pub mod rrt;
 pub mod simulate;
 pub mod task;
+pub mod tracking;
 pub mod trial;
 pub mod workspace;
 pub mod world;

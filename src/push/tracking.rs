@@ -1,0 +1,183 @@
+//! Following a push plan from where the object really is (execution with
+//! re-planning, thesis §5.3 and §1.4.1).
+//!
+//! A plan's push was chosen for the exact state of its parent node. Once the
+//! executing world has disagreed a little (within [`ExecParams::deviation`](super::ExecParams)),
+//! replaying that push open loop from the observed state compounds the error:
+//! the finger meets the object a few millimetres elsewhere and the next node
+//! is missed by more. Before each executed push the tracker therefore runs
+//! SELECT_ACTION (Alg. 3) once more in the planner's model, from the observed
+//! state towards the planned node: the planned push (as planned, the same Δt
+//! checkpoints), the same push carried along with the object to where it
+//! really is, and N fresh SAMPLE_RANDOM_ACTIONS candidates (Alg. 4's
+//! first-rise rule towards the node) compete, and the push predicted to land
+//! nearest the node is executed. This is the local planner of Alg. 2 used as
+//! the controller between re-plans; a whole new RRT is built only when the
+//! world still misses the node after [`ExecParams::corrections`](super::ExecParams) such pushes.
+//!
+//! When the observed state is the planned parent state itself (the first push
+//! of every plan, and every push when the worlds agree), the planned push is
+//! predicted to land on its node exactly and is executed as planned without
+//! sampling, so an unperturbed execution still reproduces the plan.
+
+use std::time::Duration;
+
+use nalgebra::Isometry3;
+
+use crate::mujoco::{MjResult, State};
+
+use super::actions::{free_faces, line_push, Push};
+use super::local::sample_and_select;
+use super::params::PushParams;
+use super::pusher::Pusher;
+use super::simulate::{simulate_push, StopRule};
+use super::world::{PushWorld, SurfacePoint};
+
+/// ρ below which a predicted pose is the planned node itself (≈ 1 µm).
+const EXACT: f64 = 1e-6;
+
+/// The push the tracker executes next and what the model predicts of it.
+#[derive(Debug, Clone)]
+pub struct TrackedPush {
+    pub push: Push,
+    /// Δt checkpoints to execute (`StopRule::After`).
+    pub checkpoints: usize,
+    /// The settled pose the planner's model predicts.
+    pub predicted: Isometry3<f64>,
+    /// ρ(target, predicted).
+    pub rho: f64,
+    /// True when this is the plan's own push as planned, false when the push
+    /// was carried along with the object or freshly sampled.
+    pub planned: bool,
+    /// Candidates simulated to choose it (0: the planned push alone).
+    pub candidates: usize,
+    /// MuJoCo steps of that choice, in the planner's model.
+    pub sim_steps: usize,
+    /// Wall time inside those steps' `mj_step` calls, summed over workers.
+    pub step_time: Duration,
+}
+
+/// The plan's own push for the next node: the push, its Δt checkpoints and
+/// the pose of the node it was planned from.
+#[derive(Debug, Clone, Copy)]
+pub struct PlannedPush<'a> {
+    pub push: &'a Push,
+    pub checkpoints: usize,
+    pub parent: Isometry3<f64>,
+}
+
+/// `push` carried along with the object from `from` to `to`: the same line
+/// through the same points of the object, re-solved by IK; `None` if it is no
+/// longer a candidate there (see [`line_push`]).
+pub fn relative_push(
+    world: &PushWorld,
+    pusher: &dyn Pusher,
+    state: &State,
+    push: &Push,
+    from: &Isometry3<f64>,
+    to: &Isometry3<f64>,
+    params: &PushParams,
+) -> MjResult<Option<Push>> {
+    let t = to * from.inverse();
+    let carry = |p: &SurfacePoint| SurfacePoint {
+        face: p.face,
+        point: t.transform_point(&p.point.into()).coords,
+        normal: t.transform_vector(&p.normal),
+    };
+    world.with_data(|d| {
+        free_faces(world, pusher, d, state)?;
+        line_push(
+            world,
+            pusher,
+            d,
+            carry(&push.entry),
+            carry(&push.exit),
+            params,
+        )
+    })?
+}
+
+/// SELECT_ACTION from the observed `state` towards `target` in the planner's
+/// `world`. Candidates, in order (ties go to the first): the plan's own push
+/// as planned, the same push carried along with the object to where it
+/// really is ([`relative_push`]), then N random candidates drawn from
+/// `seed`. `None` when no push is predicted to bring the object nearer to
+/// `target` than it is.
+pub fn track(
+    world: &PushWorld,
+    pusher: &dyn Pusher,
+    state: &State,
+    target: &Isometry3<f64>,
+    planned: Option<PlannedPush>,
+    params: &PushParams,
+    seed: u64,
+) -> MjResult<Option<TrackedPush>> {
+    let metric = world.metric();
+    let observed = world.object_pose_in(state);
+    let rho_now = metric.rho(target, &observed);
+    let mut best: Option<TrackedPush> = None;
+    let (mut sim_steps, mut step_time, mut candidates) = (0, Duration::ZERO, 0);
+    if let Some(plan) = planned {
+        // The plan's own push first; when it is not exact, the carried one.
+        let mut next = Some((plan.push.clone(), true));
+        while let Some((push, as_planned)) = next.take() {
+            let out = world.with_data(|d| {
+                let rule = StopRule::After(plan.checkpoints);
+                simulate_push(world, pusher, d, state, &push, target, rule, params)
+            })?;
+            candidates += 1;
+            sim_steps += out.steps;
+            step_time += out.step_time;
+            if out.is_candidate() && out.rho < best.as_ref().map_or(rho_now, |b| b.rho) {
+                best = Some(TrackedPush {
+                    push,
+                    checkpoints: out.checkpoints,
+                    predicted: out.pose,
+                    rho: out.rho,
+                    planned: as_planned,
+                    candidates,
+                    sim_steps,
+                    step_time,
+                });
+            }
+            if best.as_ref().is_some_and(|b| b.rho < EXACT) {
+                return Ok(best);
+            }
+            if as_planned {
+                let carried = relative_push(
+                    world,
+                    pusher,
+                    state,
+                    plan.push,
+                    &plan.parent,
+                    &observed,
+                    params,
+                )?;
+                next = carried.map(|p| (p, false));
+            }
+        }
+    }
+    let bar = best.as_ref().map_or(rho_now, |b| b.rho);
+    let sel = sample_and_select(world, pusher, state, target, bar, params, seed)?;
+    sim_steps += sel.steps;
+    step_time += sel.step_time;
+    candidates += sel.outcomes.len();
+    if let Some((_, push, out)) = sel.best {
+        best = Some(TrackedPush {
+            push,
+            checkpoints: out.checkpoints,
+            predicted: out.pose,
+            rho: out.rho,
+            planned: false,
+            candidates,
+            sim_steps,
+            step_time,
+        });
+    }
+    Ok(best.map(|b| TrackedPush {
+        candidates,
+        sim_steps,
+        step_time,
+        ..b
+    }))
+}
