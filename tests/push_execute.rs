@@ -51,9 +51,18 @@ fn trial(
     .unwrap()
 }
 
-/// Every executed push landed on its planned node (to 1e-9 m and rad).
-fn assert_executed_as_planned(r: &ExecReport) {
+/// Every executed push of a plan's path was the plan's own and landed on its
+/// node (to 1e-9 m and rad); the only other pushes are the tracker's after a
+/// path's end, aimed at the goal itself (the plans here are iteration-capped).
+fn assert_executed_as_planned(r: &ExecReport, goal: &str, s: &Setup) {
+    let goal = parse_pose(goal, &s.world).unwrap();
+    let mut own = 0;
     for (i, e) in r.executed.iter().enumerate() {
+        if e.reselected {
+            assert_eq!(e.planned, goal, "push {i} was re-selected on the path");
+            continue;
+        }
+        own += 1;
         let d = (e.observed.translation.vector - e.planned.translation.vector).norm();
         let a = e.observed.rotation.angle_to(&e.planned.rotation);
         assert!(
@@ -61,7 +70,8 @@ fn assert_executed_as_planned(r: &ExecReport) {
             "push {i}: executed pose differs from the plan by {d} m, {a} rad"
         );
     }
-    assert_eq!(r.reselected, 0, "no push needed re-selecting");
+    let path: usize = r.plans.iter().map(|p| p.pushes()).sum();
+    assert_eq!(own, path, "every planned push was executed as planned");
 }
 
 #[test]
@@ -70,7 +80,7 @@ fn without_perturbation_execution_reproduces_the_plan() {
     let real = perturbed_world(&s.world, &Perturbation::NONE).unwrap();
     let r = trial(&s, &real, "0.0,0.0,0", "0.12,0.0,30", 6, 0);
     assert!(!r.executed.is_empty(), "the plan has pushes to execute");
-    assert_executed_as_planned(&r);
+    assert_executed_as_planned(&r, "0.12,0.0,30", &s);
     assert_eq!(r.replans, 0);
 }
 
@@ -218,14 +228,8 @@ fn katana_without_perturbation_execution_reproduces_the_plan() {
         format!("{},{},{yaw}", p.x, p.y)
     };
     let real = perturbed_world(&s.world, &Perturbation::NONE).unwrap();
-    let r = trial(
-        &s,
-        &real,
-        &pose(0.30, -0.2, 0.0),
-        &pose(0.36, 0.1, 40.0),
-        40,
-        0,
-    );
+    let goal = pose(0.36, 0.1, 40.0);
+    let r = trial(&s, &real, &pose(0.30, -0.2, 0.0), &goal, 40, 0);
     assert!(r.executed.len() >= 3, "only {} pushes", r.executed.len());
-    assert_executed_as_planned(&r);
+    assert_executed_as_planned(&r, &goal, &s);
 }

@@ -20,8 +20,9 @@
 //! gave 6 mm / 2° deviations after a few pushes even with identical physics.
 //! If the observed pose still misses a node by more than
 //! [`ExecParams::deviation`] after [`ExecParams::corrections`] re-selected
-//! pushes, if the model sees no push that brings the object nearer, or if the
-//! goal is not reached at the path's end, the planner is run again from the
+//! pushes, if the model predicts no push that lands within that deviation of
+//! the node, or if the goal is not reached at the path's end (after the same
+//! corrections towards the goal itself), the planner is run again from the
 //! observed state. The object is lost only when a push leaves it outside the
 //! pusher's reach ([`PushWorld::reach`]), which is wider than the workspace
 //! the planner keeps its nodes in, so an executed push that lands a little
@@ -259,9 +260,9 @@ pub fn plan_and_execute(
                 (s.pose, Some(planned))
             })
             .collect();
-        if solved {
-            targets.push((*goal, None));
-        }
+        // Also after a path that ended short of the goal (an iteration-capped
+        // plan's best node is often a few millimetres outside the tolerance).
+        targets.push((*goal, None));
         for (target, planned) in targets {
             let mut attempt = 0;
             loop {
@@ -280,6 +281,12 @@ pub fn plan_and_execute(
                 let Some(choice) = choice else {
                     continue 'trial; // the model sees no way nearer: re-plan
                 };
+                // A node the model itself says will be missed is re-planned
+                // from here rather than pushed towards (towards the goal, any
+                // predicted gain is worth a push).
+                if planned.is_some() && !exec.deviation.test(&choice.predicted, &target) {
+                    continue 'trial;
+                }
                 planning_steps += choice.sim_steps;
                 planning_step_time += choice.step_time.as_secs_f64();
                 reselected += (!choice.planned) as usize;
