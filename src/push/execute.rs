@@ -91,12 +91,15 @@ pub struct ExecParams {
     /// Default 3 cm / 9°: half the goal's translational tolerance and its full
     /// rotational one, so a deviation this large would likely cost the goal.
     pub deviation: Satisfied,
-    /// Give up after this many re-plans. Default 10: with a 10 % perturbation
-    /// the N = 8 trials that reached the goal needed 6–7 (bench seed 1, trials
-    /// 0–4, `examples/push_exec_study.rs`), so 5 gave up on every one of them.
+    /// Give up after this many re-plans. Default 10: before tracking, with a
+    /// 10 % perturbation, the N = 8 trials that reached the goal needed 6–7
+    /// (bench seed 1, trials 0–4, `examples/push_exec_study.rs`), so 5 gave up
+    /// on every one of them; with tracking they need 2–5.
     pub max_replans: usize,
-    /// Re-selected pushes towards a node the world missed before a whole new
-    /// RRT is built ([`track`]). Default 2.
+    /// Pushes re-selected towards a node the world missed (or, after the path,
+    /// towards the goal) before a whole new RRT is built ([`track`]). Default
+    /// 2: one correction and one more try cost 2 × (N + 2) simulated pushes, a
+    /// few RRT iterations' worth, against hundreds for a re-plan.
     pub corrections: usize,
 }
 

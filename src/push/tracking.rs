@@ -30,7 +30,7 @@ use super::actions::{free_faces, line_push, Push};
 use super::local::sample_and_select;
 use super::params::PushParams;
 use super::pusher::Pusher;
-use super::simulate::{simulate_push, StopRule};
+use super::simulate::{simulate_push, SimOutcome, StopRule};
 use super::world::{PushWorld, SurfacePoint};
 
 /// ρ below which a predicted pose is the planned node itself (≈ 1 µm).
@@ -101,8 +101,11 @@ pub fn relative_push(
 /// `world`. Candidates, in order (ties go to the first): the plan's own push
 /// as planned, the same push carried along with the object to where it
 /// really is ([`relative_push`]), then N random candidates drawn from
-/// `seed`. `None` when no push is predicted to bring the object nearer to
-/// `target` than it is.
+/// `seed`; the two own pushes are simulated while the N candidates are (one
+/// rayon pass, as SELECT_ACTION's). When the object lies exactly at the
+/// node the push was planned from, the model's prediction is the node
+/// itself and the plan's push is taken without simulating anything. `None`
+/// when no push is predicted to bring the object nearer to `target` than it is.
 pub fn track(
     world: &PushWorld,
     pusher: &dyn Pusher,
@@ -115,69 +118,78 @@ pub fn track(
     let metric = world.metric();
     let observed = world.object_pose_in(state);
     let rho_now = metric.rho(target, &observed);
-    let mut best: Option<TrackedPush> = None;
-    let (mut sim_steps, mut step_time, mut candidates) = (0, Duration::ZERO, 0);
-    if let Some(plan) = planned {
-        // The plan's own push first; when it is not exact, the carried one.
-        let mut next = Some((plan.push.clone(), true));
-        while let Some((push, as_planned)) = next.take() {
-            let out = world.with_data(|d| {
-                let rule = StopRule::After(plan.checkpoints);
-                simulate_push(world, pusher, d, state, &push, target, rule, params)
-            })?;
-            candidates += 1;
-            sim_steps += out.steps;
-            step_time += out.step_time;
-            if out.is_candidate() && out.rho < best.as_ref().map_or(rho_now, |b| b.rho) {
-                best = Some(TrackedPush {
-                    push,
-                    checkpoints: out.checkpoints,
-                    predicted: out.pose,
-                    rho: out.rho,
-                    planned: as_planned,
-                    candidates,
-                    sim_steps,
-                    step_time,
-                });
-            }
-            if best.as_ref().is_some_and(|b| b.rho < EXACT) {
-                return Ok(best);
-            }
-            if as_planned {
-                let carried = relative_push(
-                    world,
-                    pusher,
-                    state,
-                    plan.push,
-                    &plan.parent,
-                    &observed,
-                    params,
-                )?;
-                next = carried.map(|p| (p, false));
-            }
+    if let Some(plan) = planned.filter(|p| metric.rho(&p.parent, &observed) < EXACT) {
+        return Ok(Some(TrackedPush {
+            push: plan.push.clone(),
+            checkpoints: plan.checkpoints,
+            predicted: *target,
+            rho: 0.0,
+            planned: true,
+            candidates: 0,
+            sim_steps: 0,
+            step_time: Duration::ZERO,
+        }));
+    }
+    let (own, sel) = rayon::join(
+        || own_candidates(world, pusher, state, target, planned, &observed, params),
+        || sample_and_select(world, pusher, state, target, rho_now, params, seed),
+    );
+    let (own, sel) = (own?, sel?);
+    let sim_steps = own.iter().map(|o| o.2.steps).sum::<usize>() + sel.steps;
+    let step_time = own.iter().map(|o| o.2.step_time).sum::<Duration>() + sel.step_time;
+    let candidates = own.len() + sel.outcomes.len();
+    let mut best: Option<(Push, bool, SimOutcome)> = None;
+    let random = sel.best.map(|(_, push, out)| (push, false, out));
+    for (push, as_planned, out) in own.into_iter().chain(random) {
+        let bar = best.as_ref().map_or(rho_now, |b| b.2.rho);
+        if out.is_candidate() && out.rho < bar {
+            best = Some((push, as_planned, out));
         }
     }
-    let bar = best.as_ref().map_or(rho_now, |b| b.rho);
-    let sel = sample_and_select(world, pusher, state, target, bar, params, seed)?;
-    sim_steps += sel.steps;
-    step_time += sel.step_time;
-    candidates += sel.outcomes.len();
-    if let Some((_, push, out)) = sel.best {
-        best = Some(TrackedPush {
-            push,
-            checkpoints: out.checkpoints,
-            predicted: out.pose,
-            rho: out.rho,
-            planned: false,
-            candidates,
-            sim_steps,
-            step_time,
-        });
-    }
-    Ok(best.map(|b| TrackedPush {
+    Ok(best.map(|(push, planned, out)| TrackedPush {
+        push,
+        checkpoints: out.checkpoints,
+        predicted: out.pose,
+        rho: out.rho,
+        planned,
         candidates,
         sim_steps,
         step_time,
-        ..b
     }))
+}
+
+/// The plan's own push and the carried one, each with its predicted outcome
+/// (the `bool` is true for the plan's own push as planned).
+fn own_candidates(
+    world: &PushWorld,
+    pusher: &dyn Pusher,
+    state: &State,
+    target: &Isometry3<f64>,
+    planned: Option<PlannedPush>,
+    observed: &Isometry3<f64>,
+    params: &PushParams,
+) -> MjResult<Vec<(Push, bool, SimOutcome)>> {
+    let Some(plan) = planned else {
+        return Ok(Vec::new());
+    };
+    let carried = relative_push(
+        world,
+        pusher,
+        state,
+        plan.push,
+        &plan.parent,
+        observed,
+        params,
+    )?;
+    let mut out = Vec::new();
+    for (push, as_planned) in
+        std::iter::once((plan.push.clone(), true)).chain(carried.map(|p| (p, false)))
+    {
+        let o = world.with_data(|d| {
+            let rule = StopRule::After(plan.checkpoints);
+            simulate_push(world, pusher, d, state, &push, target, rule, params)
+        })?;
+        out.push((push, as_planned, o));
+    }
+    Ok(out)
 }
