@@ -120,6 +120,18 @@ fn shards_merge_and_resume_reproduce_the_single_run() {
         .cloned()
         .collect();
     assert_eq!(runs_without_timing(&some), want);
+    // Resumed with one more configuration: the meta lists all three it holds.
+    bench(&some, &["--configs", "N=4", "--resume"]);
+    let meta: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(some.join("push_meta.json")).unwrap())
+            .unwrap();
+    let labels: Vec<&str> = meta["configs"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|c| c["label"].as_str().unwrap())
+        .collect();
+    assert_eq!(labels, ["N=4", "N=8", "nRRT"]);
 
     // Shards + merge = the single run.
     let (s0, s1, merged) = (

@@ -253,6 +253,19 @@ impl PushOptions {
     }
 }
 
+/// The `configs` list of `push_meta.json`.
+fn configs_json(configs: &[Config]) -> serde_json::Value {
+    configs
+        .iter()
+        .map(|c| {
+            serde_json::json!({
+                "label": c.label, "n": c.push.n, "epsilon": c.push.epsilon,
+                "zeta2": c.push.zeta2, "zeta3": c.push.zeta3,
+            })
+        })
+        .collect()
+}
+
 pub const RUNS_CSV: &str = "push_runs.csv";
 pub const NODES_CSV: &str = "push_nodes.csv";
 
@@ -408,10 +421,7 @@ pub fn run(ctx: &Context, opts: &PushOptions) -> Result<()> {
         "trials_per_config": opts.size.trials,
         "max_iterations": opts.size.max_iterations,
         "perturb": opts.perturb,
-        "configs": opts.selected().iter().map(|c| serde_json::json!({
-            "label": c.label, "n": c.push.n, "epsilon": c.push.epsilon,
-            "zeta2": c.push.zeta2, "zeta3": c.push.zeta3,
-        })).collect::<Vec<_>>(),
+        "configs": configs_json(&opts.selected()),
     });
     std::fs::write(
         ctx.out.join("push_meta.json"),
@@ -484,6 +494,13 @@ pub fn run(ctx: &Context, opts: &PushOptions) -> Result<()> {
     );
     eprintln!("{}", speed.line());
     meta["speed"] = serde_json::to_value(&speed)?;
+    // A resumed run may add configurations to those already in the CSVs:
+    // the meta lists every configuration the runs hold.
+    let held: Vec<Config> = Config::thesis()
+        .into_iter()
+        .filter(|c| opts.is_selected(c) || all_runs.iter().any(|r| r.config == c.label))
+        .collect();
+    meta["configs"] = configs_json(&held);
     std::fs::write(
         ctx.out.join("push_meta.json"),
         serde_json::to_string_pretty(&meta)?,
