@@ -94,7 +94,7 @@ pub struct ExecParams {
     /// Give up after this many re-plans. Default 10: before tracking, with a
     /// 10 % perturbation, the N = 8 trials that reached the goal needed 6–7
     /// (bench seed 1, trials 0–4, `examples/push_exec_study.rs`), so 5 gave up
-    /// on every one of them; with tracking they need 2–5.
+    /// on every one of them; with tracking they need 2–6 (`results/push_full`).
     pub max_replans: usize,
     /// Pushes re-selected towards a node the world missed (or, after the path,
     /// towards the goal) before a whole new RRT is built ([`track`]). Default
@@ -150,7 +150,8 @@ pub struct ExecutedPush {
     /// Where the planner's model said the executed push would leave the object.
     pub predicted: Isometry3<f64>,
     pub observed: Isometry3<f64>,
-    /// True when the tracker chose a fresh push over the plan's own (tracking.rs).
+    /// True when the tracker chose another push (the plan's own carried along
+    /// with the object, or a fresh one) over the plan's own (tracking.rs).
     pub reselected: bool,
     pub push: super::actions::Push,
     pub finger_path: Vec<nalgebra::Vector3<f64>>,

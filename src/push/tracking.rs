@@ -13,7 +13,8 @@
 //! first-rise rule towards the node) compete, and the push predicted to land
 //! nearest the node is executed. This is the local planner of Alg. 2 used as
 //! the controller between re-plans; a whole new RRT is built only when the
-//! world still misses the node after [`ExecParams::corrections`](super::ExecParams) such pushes.
+//! model predicts no push that lands within the deviation of the node, or
+//! the world still misses it after [`ExecParams::corrections`](super::ExecParams) such pushes.
 //!
 //! When the observed state is the planned parent state itself (the first push
 //! of every plan, and every push when the worlds agree), the planned push is
