@@ -239,29 +239,29 @@ pub fn plan_and_execute(
         planning_time += plan.elapsed;
         planning_steps += plan.sim_steps;
         planning_step_time += plan.step_time;
-        // The nodes to execute towards, each with the plan's own push and the
-        // node it was planned from, then the goal itself (tracking.rs).
-        let steps: Vec<_> = plan.path.iter().skip(1).cloned().collect();
-        let parents: Vec<_> = plan.path.iter().map(|s| s.pose).collect();
         let solved = plan.status == PlanStatus::Solved;
+        let has_pushes = plan.path.len() > 1;
         plans.push(plan);
-        if steps.is_empty() && !solved {
+        if !has_pushes && !solved {
             continue; // nothing to execute: try again with the next seed
         }
-        let mut targets: Vec<(Isometry3<f64>, Option<PlannedPush>)> = steps
-            .iter()
-            .zip(&parents)
-            .map(|(s, parent)| {
-                let push = s
+        // The nodes to execute towards, each with the plan's own push and the
+        // node it was planned from (consecutive path steps), then the goal
+        // itself (tracking.rs).
+        let path = &plans[k].path;
+        let mut targets: Vec<(Isometry3<f64>, Option<PlannedPush>)> = path
+            .windows(2)
+            .map(|w| {
+                let push = w[1]
                     .push
                     .as_ref()
                     .expect("every path step after the start has a push");
                 let planned = PlannedPush {
                     push,
-                    checkpoints: s.checkpoints,
-                    parent: *parent,
+                    checkpoints: w[1].checkpoints,
+                    parent: w[0].pose,
                 };
-                (s.pose, Some(planned))
+                (w[1].pose, Some(planned))
             })
             .collect();
         // Also after a path that ended short of the goal (an iteration-capped
