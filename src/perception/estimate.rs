@@ -90,7 +90,43 @@ fn modes(belief: &Belief, params: &EstimateParams) -> Vec<(Isometry3<f64>, f64)>
     out
 }
 
-/// Estimates one pose from `belief`. None for an empty belief.
+/// The kernel and merge scales for `belief`: the defaults, widened to
+/// Silverman's rule of thumb when the belief is broader than they suit.
+///
+/// The defaults (1.5 cm, 12°) fit the surflet-pair beliefs of a good
+/// calibration (millimetre spread). A belief spread by a centimetre-scale
+/// calibration error (σ ≈ 4 cm per axis at 6 cm) holds only a few particles
+/// per 1.5 cm kernel, so its mean-shift modes are sampling noise: measured
+/// with `examples/initial_error.rs`, the estimate then lands 1–3 cm farther
+/// from the truth than the fit it was spread from. Silverman's bandwidth for
+/// N samples in d = 6 dimensions, `h = σ · (4 / ((d + 2) N))^(1/(d+4))`
+/// (Silverman 1986, eq. 4.14), with σ the belief's per-axis spread, scales
+/// with the belief; the merge thresholds keep their ratio to the bandwidth.
+/// For a millimetre belief the defaults are larger and stay as they are.
+pub fn adapted_params(belief: &Belief, params: &EstimateParams) -> EstimateParams {
+    let Some(best) = belief.best() else {
+        return *params;
+    };
+    let n = belief.len().max(1) as f64;
+    let d = 6.0;
+    let factor = (4.0 / ((d + 2.0) * n)).powf(1.0 / (d + 4.0));
+    let spread = belief.spread(&best.pose);
+    let per_axis = 1.0 / 3f64.sqrt();
+    let h_pos = factor * spread.position_std * per_axis;
+    let h_rot = factor * spread.mean_angle_deg * per_axis;
+    let scale_pos = (h_pos / params.bandwidth_pos).max(1.0);
+    let scale_rot = (h_rot / params.bandwidth_rot_deg).max(1.0);
+    EstimateParams {
+        bandwidth_pos: params.bandwidth_pos * scale_pos,
+        merge_pos: params.merge_pos * scale_pos,
+        bandwidth_rot_deg: params.bandwidth_rot_deg * scale_rot,
+        merge_rot_deg: params.merge_rot_deg * scale_rot,
+        ..*params
+    }
+}
+
+/// Estimates one pose from `belief` with the [`adapted_params`] scales.
+/// None for an empty belief.
 pub fn estimate(
     belief: &Belief,
     estimator: Estimator,
@@ -99,6 +135,7 @@ pub fn estimate(
     if belief.is_empty() {
         return None;
     }
+    let params = &adapted_params(belief, params);
     let modes = modes(belief, params);
     match estimator {
         Estimator::MeanShift => Some(Estimate {

@@ -179,7 +179,7 @@ impl Default for FittingParams {
 }
 
 /// Estimating one pose from a belief (§6.3.2 mean-shift, §7.3.1 clustering).
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct EstimateParams {
     /// Gaussian bandwidth on position (m). Default 1.5 cm.
     pub bandwidth_pos: f64,
