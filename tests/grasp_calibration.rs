@@ -42,3 +42,55 @@ fn the_error_is_drawn_once_per_trial_and_moves_the_estimate() {
     // the robot's belief covers the truth it cannot see
     assert!(three.truth_in_belief, "truth outside the spread belief");
 }
+
+#[test]
+fn every_perceived_particle_rests_on_the_table() {
+    let m = model();
+    let s = Scenario::perceive_with(&m, Some(1), &Calibration { pose_error_cm: 6.0 }, 11).unwrap();
+    // the truth itself rests there: its lowest model point is at the rest height
+    assert!((s.rest.lowest_at(&s.truth) - s.rest.lowest).abs() < 0.005);
+    for p in &s.belief.particles {
+        let z = s.rest.lowest_at(&p.pose);
+        assert!(
+            (z - s.rest.lowest).abs() < 1e-9,
+            "a particle's lowest point at {z} m, the table rest height {} m",
+            s.rest.lowest
+        );
+    }
+}
+
+#[test]
+#[ignore = "slow (a minute): run with --include-ignored, as CI does"]
+fn every_particle_rests_on_the_table_after_a_contact_update() {
+    use spamplan::grasp::episode::run_strategy;
+    use spamplan::grasp::strategy::{Strategy, StrategyParams};
+    let m = model();
+    let params = StrategyParams {
+        max_iterations: 3,
+        keep_beliefs: true,
+        ..Default::default()
+    };
+    let mut updates = 0;
+    for seed in [11u64, 12, 13] {
+        let s = Scenario::perceive_with(&m, Some(1), &Calibration { pose_error_cm: 6.0 }, seed)
+            .unwrap();
+        let out = run_strategy(&s, Strategy::Mycroft, &params, seed);
+        for it in out.iterations.iter().filter(|i| i.updated) {
+            let snap = it.snapshot.as_ref().expect("kept beliefs");
+            updates += 1;
+            for p in &snap.after {
+                let z = s.rest.lowest_at(p);
+                assert!(
+                    (z - s.rest.lowest).abs() < 1e-9,
+                    "seed {seed} iteration {}: a particle's lowest point at {z} m after the update, rest height {} m",
+                    it.index,
+                    s.rest.lowest
+                );
+            }
+        }
+    }
+    assert!(
+        updates > 0,
+        "no contact updated a belief in three 6 cm trials"
+    );
+}

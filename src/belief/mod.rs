@@ -7,10 +7,12 @@
 //! * [`hypotheses`]: the k planning hypotheses around the estimate.
 //! * [`observation`]: the contact likelihood shared by planner and filter.
 //! * [`update`]: the particle-filter update from a contact reading.
+//! * [`table`]: the table as a constraint: hypotheses rest on it.
 
 pub mod hypotheses;
 pub mod observation;
 pub mod particles;
+pub mod table;
 pub mod update;
 
 pub use particles::{Belief, Particle, Spread};

@@ -20,6 +20,7 @@ use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
 use crate::belief::hypotheses::{Hypotheses, DEFAULT_K};
+use crate::belief::table::TableRest;
 use crate::belief::{Belief, Particle};
 use crate::geometry::CloudTree;
 use crate::grasp::planning::cost::CostKind;
@@ -56,6 +57,8 @@ pub struct ObjectModel {
     pub symmetry: Option<Unit<Vector3<f64>>>,
     /// The robot world with this object (placed at the origin).
     pub world: GraspWorld,
+    /// The model cloud's rest height on the table (the belief's table constraint).
+    pub rest: TableRest,
 }
 
 impl ObjectModel {
@@ -85,6 +88,11 @@ impl ObjectModel {
         let world =
             GraspWorld::compose(&mjcf.join("grasp/robot.xml"), &spec, &Isometry3::identity())?;
         let symmetry = symmetry_axis(&world.model, &world.object_geoms);
+        // the object at rest in the middle of the placement region
+        let mut d = world.new_data()?;
+        let (rx, ry) = (world.region.x, world.region.y);
+        let at_rest = world.place_at(&mut d, 0.5 * (rx.0 + rx.1), 0.5 * (ry.0 + ry.1), 0.0)?;
+        let rest = TableRest::new(&model.points, &at_rest).context("empty model cloud")?;
         Ok(ObjectModel {
             spec,
             model,
@@ -92,6 +100,7 @@ impl ObjectModel {
             table,
             symmetry,
             world,
+            rest,
         })
     }
 
@@ -110,8 +119,11 @@ pub struct Scenario {
     /// Model cloud, object frame, with normals.
     pub model: Cloud,
     pub cloud: Arc<CloudTree>,
-    /// The full particle belief (one particle at the truth for [`Scenario::truth_only`]).
+    /// The full particle belief (one particle at the truth for
+    /// [`Scenario::truth_only`]), every particle at rest on the table.
     pub belief: Belief,
+    /// The table constraint the belief keeps after every update.
+    pub rest: TableRest,
     /// The k = 5 planning hypotheses (p¹ = estimate).
     pub hypotheses: Hypotheses,
     /// Query views and the share of the model they cover (0..1, at the cloud's
@@ -185,6 +197,7 @@ impl Scenario {
             views: 0,
             coverage: 1.0,
             symmetry: m.symmetry,
+            rest: m.rest.clone(),
             calibration: Calibration::exact(),
             calibration_error: Isometry3::identity(),
             truth_in_belief: true,
@@ -213,7 +226,9 @@ impl Scenario {
         let fitted = m
             .table
             .belief(&believed, seed.wrapping_add(stream::SCENARIO_FITTING));
-        let belief = calibration.spread(&fitted, &centre, &mut cal_rng);
+        let belief = m
+            .rest
+            .project(&calibration.spread(&fitted, &centre, &mut cal_rng));
         let hypotheses = hypotheses_of(&belief, &mut rng)?;
         Ok(Scenario {
             truth_in_belief: truth_in_belief(&belief, &truth),
