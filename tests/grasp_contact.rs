@@ -16,7 +16,7 @@ use rand_chacha::ChaCha8Rng;
 use spamplan::belief::observation::Touched;
 use spamplan::belief::observation::{ObservationModel, ObservationParams};
 use spamplan::belief::update::{
-    effective_sample_size, explains_contact, resample, update, weigh, ContactObservation,
+    effective_sample_size, explains_contact, resample, update, weigh, ContactObservation, Kernel,
     UpdateParams,
 };
 use spamplan::belief::{Belief, Particle};
@@ -307,7 +307,7 @@ fn resampling_keeps_count_favours_heavy_and_jitter_keeps_particles_distinct() {
     });
     let mut b = Belief::new(ps);
     assert!((effective_sample_size(&b) - 3.96).abs() < 0.05);
-    resample(&mut b, &UpdateParams::default(), &mut rng);
+    resample(&mut b, &Kernel::isotropic(0.002, 0.01), &mut rng);
     assert_eq!(b.len(), 100);
     assert!((effective_sample_size(&b) - 100.0).abs() < 1e-9);
     let near = b

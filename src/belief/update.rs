@@ -39,11 +39,11 @@
 //! with the planning defaults.
 //!
 //! **Resampling.** Systematic resampling (one uniform offset, N evenly spaced
-//! pointers) after every update, then a jitter so the copies of one particle
-//! stay distinct: position + N(0, σ_p² I) (world frame), rotation
-//! ∘ exp(N(0, σ_r² I)) (object frame), with σ the regularised-filter kernel
-//! of [`regularised_jitter`] (half the prior's spread for 300–500
-//! particles), at least σ_p = 2 mm and σ_r = 0.01 rad ≈ 0.6°. Seeded RNG.
+//! pointers) after every update, then the regularised filter's kernel
+//! ([`regularised_kernel`]: Gaussian, covariance h²· the weighted
+//! posterior's, at least σ_p = 2 mm and σ_r = 0.01 rad ≈ 0.6° per axis) so
+//! the copies of one particle stay distinct and keep the posterior's shape.
+//! Seeded RNG.
 //!
 //! **Recovery (thesis Fig. 7.14: the truth outside the belief).** If no
 //! particle explains every contacting fingertip — each `Pr(y=1)` below the
@@ -59,9 +59,9 @@
 //! not this object (a false detection, or something else in the way) and is
 //! skipped, as environment contacts are.
 
-use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
+use nalgebra::{Isometry3, Matrix3, Translation3, UnitQuaternion, Vector3};
 use rand::Rng;
-use rand_distr::{Distribution, Normal};
+use rand_distr::StandardNormal;
 
 use crate::belief::observation::{ObservationModel, ObservationParams, Touched};
 use crate::belief::{Belief, Particle};
@@ -217,15 +217,38 @@ pub fn weigh(
 
 /// `pose' = Translation(δt) · pose · exp(δr)`, δt ~ N(0, σ_p²), δr ~ N(0, σ_r²) per axis.
 pub fn jitter(pose: &Isometry3<f64>, params: &UpdateParams, rng: &mut impl Rng) -> Isometry3<f64> {
-    let np = Normal::new(0.0, params.jitter_pos.max(0.0)).expect("σ ≥ 0");
-    let nr = Normal::new(0.0, params.jitter_rot.max(0.0)).expect("σ ≥ 0");
-    let dt = Vector3::from_fn(|_, _| np.sample(rng));
-    let dr = Vector3::from_fn(|_, _| nr.sample(rng));
-    Translation3::from(dt) * pose * UnitQuaternion::from_scaled_axis(dr)
+    Kernel::isotropic(params.jitter_pos, params.jitter_rot).apply(pose, rng)
 }
 
-/// Systematic resampling to the same count, uniform weights, then [`jitter`].
-pub fn resample(belief: &mut Belief, params: &UpdateParams, rng: &mut impl Rng) {
+/// A resampling kernel: `pose' = Translation(L_p z₁) · pose · exp(L_r z₂)`
+/// with z₁, z₂ ~ N(0, I₃), `L_p` a factor of the position covariance (world
+/// frame, m) and `L_r` of the rotation-vector covariance (object frame, rad).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Kernel {
+    pub pos: Matrix3<f64>,
+    pub rot: Matrix3<f64>,
+}
+
+impl Kernel {
+    /// σ_p (m) and σ_r (rad) on every axis.
+    pub fn isotropic(sigma_pos: f64, sigma_rot: f64) -> Kernel {
+        Kernel {
+            pos: Matrix3::identity() * sigma_pos.max(0.0),
+            rot: Matrix3::identity() * sigma_rot.max(0.0),
+        }
+    }
+
+    /// One draw of the kernel around `pose` (three normals for the position, then three for the rotation).
+    pub fn apply(&self, pose: &Isometry3<f64>, rng: &mut impl Rng) -> Isometry3<f64> {
+        let z1 = Vector3::from_fn(|_, _| rng.sample::<f64, _>(StandardNormal));
+        let z2 = Vector3::from_fn(|_, _| rng.sample::<f64, _>(StandardNormal));
+        Translation3::from(self.pos * z1) * pose * UnitQuaternion::from_scaled_axis(self.rot * z2)
+    }
+}
+
+/// Systematic resampling to the same count, uniform weights, then one draw
+/// of `kernel` per copy.
+pub fn resample(belief: &mut Belief, kernel: &Kernel, rng: &mut impl Rng) {
     let n = belief.len();
     if n == 0 {
         return;
@@ -241,7 +264,7 @@ pub fn resample(belief: &mut Belief, params: &UpdateParams, rng: &mut impl Rng) 
             cum += b.particles[i].weight;
         }
         out.push(Particle {
-            pose: jitter(&b.particles[i].pose, params, rng),
+            pose: kernel.apply(&b.particles[i].pose, rng),
             weight: step,
         });
         u += step;
@@ -316,33 +339,59 @@ pub fn gate(belief: &mut Belief, center: &Isometry3<f64>, radius: f64) -> usize 
     dropped
 }
 
-/// The jitter of a regularised particle filter (Musso, Oudjane & Le Gland
-/// 2001): after resampling each copy is moved by a kernel of bandwidth
-/// h·σ, σ = the *prior's* per-axis spread (before this update's weights),
-/// h = (4 / (N (d + 2)))^(1/(d+4)) with d = 6, never below the fixed
-/// [`UpdateParams::jitter_pos`] / [`UpdateParams::jitter_rot`]. Why: one
-/// decisive contact leaves a handful of survivors (ESS 2–7 of 300
-/// measured), and with a 2 mm jitter the belief can then move only ~2 mm per
-/// update; a finger that keeps touching the same flat face (which says
-/// nothing about the directions along it) then meets the same face on every
-/// re-plan. With the kernel the survivors spread by about half the prior's
-/// spread and the next contacts can pull the belief the rest of the way
-/// (`examples/grasp_strategies.rs`, tests/grasp_strategies.rs).
-pub fn regularised_jitter(belief: &Belief, params: &UpdateParams) -> UpdateParams {
+/// The kernel of a regularised particle filter (Musso, Oudjane & Le Gland
+/// 2001, the post-regularised filter): after resampling each copy is moved
+/// by a Gaussian of covariance h²·Σ, with Σ the *weighted posterior's*
+/// covariance (position in the world frame, rotation vectors about the
+/// heaviest particle in the object frame; the two blocks separately) and
+/// h = (4 / (N (d + 2)))^(1/(d+4)), d = 6, plus the fixed floor
+/// [`UpdateParams::jitter_pos`] / [`UpdateParams::jitter_rot`] on every axis.
+///
+/// Why the posterior, and why the full covariance: a contact measures the
+/// distance to one face, so it leaves the belief tight along that face's
+/// normal and as wide as before along the face. A kernel from the posterior
+/// keeps that shape: the copies stay spread where the contact said nothing
+/// (the next contact can still pull them there) and tight where it was
+/// decisive. An isotropic kernel sized from the *prior* would add half the
+/// prior's spread back along the measured normal after every update.
+pub fn regularised_kernel(belief: &Belief, params: &UpdateParams) -> Kernel {
+    let floor = Kernel::isotropic(params.jitter_pos, params.jitter_rot);
+    let Some(best) = belief.best().map(|b| b.pose) else {
+        return floor;
+    };
     let n = belief.len().max(1) as f64;
     let d = 6.0;
     let h = (4.0 / (n * (d + 2.0))).powf(1.0 / (d + 4.0));
-    let Some(best) = belief.best() else {
-        return *params;
+    let w: f64 = belief.particles.iter().map(|p| p.weight).sum();
+    if w <= 0.0 || !w.is_finite() {
+        return floor;
+    }
+    let rv = |p: &Particle| (best.rotation.inverse() * p.pose.rotation).scaled_axis();
+    let cov = |f: &dyn Fn(&Particle) -> Vector3<f64>| {
+        let mean: Vector3<f64> = belief
+            .particles
+            .iter()
+            .map(|p| f(p) * p.weight)
+            .sum::<Vector3<f64>>()
+            / w;
+        belief
+            .particles
+            .iter()
+            .map(|p| {
+                let e = f(p) - mean;
+                e * e.transpose() * p.weight
+            })
+            .sum::<Matrix3<f64>>()
+            / w
     };
-    let spread = belief.spread(&best.pose);
-    let per_axis = 1.0 / 3f64.sqrt();
-    UpdateParams {
-        jitter_pos: params.jitter_pos.max(h * spread.position_std * per_axis),
-        jitter_rot: params
-            .jitter_rot
-            .max(h * spread.mean_angle_deg.to_radians() * per_axis),
-        ..*params
+    let factor = |c: Matrix3<f64>, sigma_floor: f64| {
+        let m = c * (h * h) + Matrix3::identity() * (sigma_floor * sigma_floor);
+        m.cholesky()
+            .map_or(Matrix3::identity() * sigma_floor, |l| l.l())
+    };
+    Kernel {
+        pos: factor(cov(&|p| p.pose.translation.vector), params.jitter_pos),
+        rot: factor(cov(&rv), params.jitter_rot),
     }
 }
 
@@ -355,12 +404,7 @@ pub fn recover(
     rng: &mut impl Rng,
 ) {
     // draw hypotheses by the current weights (no jitter yet), then move each onto the contact
-    let exact = UpdateParams {
-        jitter_pos: 0.0,
-        jitter_rot: 0.0,
-        ..*params
-    };
-    resample(belief, &exact, rng);
+    resample(belief, &Kernel::isotropic(0.0, 0.0), rng);
     for p in &mut belief.particles {
         p.pose = jitter(&shift_to_contact(model, obs, &p.pose), params, rng);
     }
@@ -400,9 +444,9 @@ pub fn update(
         recover(belief, model, obs, params, rng);
         report.recovered = true;
     }
-    let regularised = regularised_jitter(belief, params);
     report.path_readings = weigh(belief, model, obs, params);
     report.ess = effective_sample_size(belief);
-    resample(belief, &regularised, rng);
+    let kernel = regularised_kernel(belief, params);
+    resample(belief, &kernel, rng);
     report
 }
