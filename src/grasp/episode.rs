@@ -127,6 +127,8 @@ struct Episode<'a> {
     x_root: Vec<f64>,
     /// Where the next plan starts.
     x: Vec<f64>,
+    /// The configurations the robot passed through from x_root to `x`.
+    trail: Vec<Vec<f64>>,
     /// What the final error is scored on: the last estimate and the object's
     /// pose when it was made (contacts and the closing hand move it later).
     score: (Isometry3<f64>, Isometry3<f64>),
@@ -193,6 +195,7 @@ impl<'a> Episode<'a> {
             om,
             ranges,
             x: x_root.clone(),
+            trail: Vec::new(),
             x_root,
             score: (initial_estimate, s.truth),
             out,
@@ -211,7 +214,20 @@ impl<'a> Episode<'a> {
         let truth_now = self.s.world.object_pose(&self.data).unwrap_or(self.s.truth);
         let error_before = self.s.error(&est, &truth_now);
         self.score = (est, truth_now);
-        let (plan, mut it) = self.plan(index, &hyps, error_before);
+        let (mut plan, mut it) = self.plan(index, &hyps, error_before);
+        if plan.is_none() && it.plan_status == PrmStatus::InvalidStart && self.x != self.x_root {
+            // the updated estimate overlaps where the robot withdrew to: go
+            // all the way back the way it came, and plan from x_root
+            if !self.retreat(&mut it) {
+                it.end = IterationEnd::Unstable;
+                return self.stop(it, ti, observer, RunStatus::Unstable);
+            }
+            let spent = (it.plan_time, it.plan_samples, it.exec_steps);
+            (plan, it) = self.plan(index, &hyps, error_before);
+            it.plan_time += spent.0;
+            it.plan_samples += spent.1;
+            it.exec_steps += spent.2;
+        }
         let Some(plan) = plan else {
             return self.stop(it, ti, observer, RunStatus::NoPlan);
         };
@@ -415,6 +431,9 @@ impl<'a> Episode<'a> {
             &params.update,
             &mut self.rng,
         );
+        if !report.skipped {
+            self.belief = s.rest.project(&self.belief);
+        }
         it.updated = !report.skipped;
         it.recovered = report.recovered;
         it.ess = report.ess;
@@ -468,7 +487,35 @@ impl<'a> Episode<'a> {
                 return false;
             }
         }
+        self.trail.extend(executed);
+        self.trail.extend(back.iter().cloned());
+        self.trail.dedup();
         self.x = back.last().cloned().unwrap_or_else(|| self.x_root.clone());
+        true
+    }
+
+    /// Goes back along the trail to x_root (the way the robot came, so free
+    /// of the object as it was); false when the simulation failed.
+    fn retreat(&mut self, it: &mut Iteration) -> bool {
+        let mut back: Vec<Vec<f64>> = self.trail.iter().rev().cloned().collect();
+        back.push(self.x_root.clone());
+        back.dedup();
+        if back.len() >= 2 {
+            let e = execute(
+                &self.s.world,
+                &mut self.data,
+                &back,
+                &self.params.exec,
+                &mut NoMonitor,
+            );
+            it.exec_steps += e.steps;
+            if let ExecStatus::SimulationError(_) = e.status {
+                return false;
+            }
+        }
+        it.retreated = true;
+        self.trail.clear();
+        self.x = self.x_root.clone();
         true
     }
 

@@ -254,6 +254,9 @@ pub struct Iteration {
     pub error_after: PoseError,
     pub updated: bool,
     pub recovered: bool,
+    /// The start was invalid for the updated estimate: the robot went back
+    /// to x_root along the way it came before this iteration's plan.
+    pub retreated: bool,
     /// Effective sample size before resampling.
     pub ess: f64,
     pub exec_steps: usize,
@@ -290,6 +293,7 @@ impl Iteration {
             error_after: error_before,
             updated: false,
             recovered: false,
+            retreated: false,
             ess: 0.0,
             exec_steps: 0,
             progress: 0.0,

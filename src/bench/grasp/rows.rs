@@ -93,6 +93,8 @@ pub struct GraspIterationRow {
     pub updated: bool,
     /// The update collapsed the belief and it was re-seeded.
     pub recovered: bool,
+    /// The robot went back to x_root before this plan (its start was invalid).
+    pub retreated: bool,
     /// Effective sample size before resampling.
     pub ess: f64,
     pub plan_samples: usize,
@@ -144,6 +146,7 @@ pub(crate) fn iteration_row(job: &Job, st: Strategy, it: &Iteration) -> GraspIte
         error_after_deg: a.2,
         updated: it.updated,
         recovered: it.recovered,
+        retreated: it.retreated,
         ess: it.ess,
         plan_samples: it.plan_samples,
         path_length: it.path_length,

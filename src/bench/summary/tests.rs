@@ -66,6 +66,7 @@ fn update(strategy: Strategy, better: bool) -> GraspIterationRow {
         error_after_deg: a,
         updated: true,
         recovered: false,
+        retreated: false,
         ess: 10.0,
         plan_samples: 1000,
         path_length: 1.0,
