@@ -40,9 +40,10 @@
 //!
 //! **Resampling.** Systematic resampling (one uniform offset, N evenly spaced
 //! pointers) after every update, then the regularised filter's kernel
-//! ([`regularised_kernel`]: Gaussian, covariance h²· the weighted
-//! posterior's, at least σ_p = 2 mm and σ_r = 0.01 rad ≈ 0.6° per axis) so
-//! the copies of one particle stay distinct and keep the posterior's shape.
+//! ([`regularised_kernel`]: Liu–West shrinkage towards the mean, then a
+//! Gaussian of covariance h²· the weighted posterior's, at least σ_p = 2 mm
+//! and σ_r = 0.01 rad ≈ 0.6° per axis) so the copies of one particle stay
+//! distinct and keep the posterior's shape and spread.
 //! Seeded RNG.
 //!
 //! **Recovery (thesis Fig. 7.14: the truth outside the belief).** If no
@@ -220,21 +221,41 @@ pub fn jitter(pose: &Isometry3<f64>, params: &UpdateParams, rng: &mut impl Rng) 
     Kernel::isotropic(params.jitter_pos, params.jitter_rot).apply(pose, rng)
 }
 
-/// A resampling kernel: `pose' = Translation(L_p z₁) · pose · exp(L_r z₂)`
-/// with z₁, z₂ ~ N(0, I₃), `L_p` a factor of the position covariance (world
-/// frame, m) and `L_r` of the rotation-vector covariance (object frame, rad).
+/// A resampling kernel: each copy of particle `x` becomes
+/// `Translation(m_p + L_p z₁) · (rotation exp(m_r) about the reference) ·
+/// exp(L_r z₂)`, with z₁, z₂ ~ N(0, I₃), `L_p` a factor of the position
+/// covariance (world frame, m), `L_r` of the rotation-vector covariance
+/// (object frame, rad), and `m` the particle shrunk towards the belief's
+/// mean by `shrink` (Liu & West 2001: `m = a·x + (1 − a)·x̄`, a = √(1 − h²),
+/// so that adding the kernel keeps the belief's mean and covariance instead
+/// of inflating the covariance by 1 + h² at every update). `shrink = 1`
+/// (no centre) is a plain jitter around each copy.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Kernel {
     pub pos: Matrix3<f64>,
     pub rot: Matrix3<f64>,
+    /// a ∈ (0, 1] and the centre it shrinks towards: the weighted mean
+    /// position (world) and the reference rotation with the mean rotation
+    /// vector about it (object frame).
+    pub shrink: Option<Shrink>,
+}
+
+/// The Liu–West shrinkage of a [`Kernel`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Shrink {
+    pub a: f64,
+    pub mean_pos: Vector3<f64>,
+    pub reference: UnitQuaternion<f64>,
+    pub mean_rot: Vector3<f64>,
 }
 
 impl Kernel {
-    /// σ_p (m) and σ_r (rad) on every axis.
+    /// σ_p (m) and σ_r (rad) on every axis, no shrinkage.
     pub fn isotropic(sigma_pos: f64, sigma_rot: f64) -> Kernel {
         Kernel {
             pos: Matrix3::identity() * sigma_pos.max(0.0),
             rot: Matrix3::identity() * sigma_rot.max(0.0),
+            shrink: None,
         }
     }
 
@@ -242,7 +263,19 @@ impl Kernel {
     pub fn apply(&self, pose: &Isometry3<f64>, rng: &mut impl Rng) -> Isometry3<f64> {
         let z1 = Vector3::from_fn(|_, _| rng.sample::<f64, _>(StandardNormal));
         let z2 = Vector3::from_fn(|_, _| rng.sample::<f64, _>(StandardNormal));
-        Translation3::from(self.pos * z1) * pose * UnitQuaternion::from_scaled_axis(self.rot * z2)
+        let centre = match &self.shrink {
+            None => *pose,
+            Some(s) => {
+                let t = pose.translation.vector * s.a + s.mean_pos * (1.0 - s.a);
+                let r = (s.reference.inverse() * pose.rotation).scaled_axis();
+                let r = r * s.a + s.mean_rot * (1.0 - s.a);
+                Isometry3::from_parts(
+                    Translation3::from(t),
+                    s.reference * UnitQuaternion::from_scaled_axis(r),
+                )
+            }
+        };
+        Translation3::from(self.pos * z1) * centre * UnitQuaternion::from_scaled_axis(self.rot * z2)
     }
 }
 
@@ -340,20 +373,23 @@ pub fn gate(belief: &mut Belief, center: &Isometry3<f64>, radius: f64) -> usize 
 }
 
 /// The kernel of a regularised particle filter (Musso, Oudjane & Le Gland
-/// 2001, the post-regularised filter): after resampling each copy is moved
-/// by a Gaussian of covariance h²·Σ, with Σ the *weighted posterior's*
-/// covariance (position in the world frame, rotation vectors about the
-/// heaviest particle in the object frame; the two blocks separately) and
-/// h = (4 / (N (d + 2)))^(1/(d+4)), d = 6, plus the fixed floor
-/// [`UpdateParams::jitter_pos`] / [`UpdateParams::jitter_rot`] on every axis.
+/// 2001, the post-regularised filter) with Liu & West's (2001) shrinkage:
+/// after resampling each copy is moved towards the belief's mean by
+/// a = √(1 − h²) and then by a Gaussian of covariance h²·Σ, with Σ the
+/// *weighted posterior's* covariance (position in the world frame, rotation
+/// vectors about the heaviest particle in the object frame; the two blocks
+/// separately) and h = (4 / (N (d + 2)))^(1/(d+4)), d = 6, plus the fixed
+/// floor [`UpdateParams::jitter_pos`] / [`UpdateParams::jitter_rot`] on
+/// every axis.
 ///
 /// Why the posterior, and why the full covariance: a contact measures the
 /// distance to one face, so it leaves the belief tight along that face's
 /// normal and as wide as before along the face. A kernel from the posterior
 /// keeps that shape: the copies stay spread where the contact said nothing
 /// (the next contact can still pull them there) and tight where it was
-/// decisive. An isotropic kernel sized from the *prior* would add half the
-/// prior's spread back along the measured normal after every update.
+/// decisive. Why the shrinkage: without it every update inflates the
+/// covariance by 1 + h² (h ≈ 0.5 for 500 particles: +25 %), so a run of
+/// uninformative contacts lets the belief diffuse away from the truth.
 pub fn regularised_kernel(belief: &Belief, params: &UpdateParams) -> Kernel {
     let floor = Kernel::isotropic(params.jitter_pos, params.jitter_rot);
     let Some(best) = belief.best().map(|b| b.pose) else {
@@ -367,14 +403,14 @@ pub fn regularised_kernel(belief: &Belief, params: &UpdateParams) -> Kernel {
         return floor;
     }
     let rv = |p: &Particle| (best.rotation.inverse() * p.pose.rotation).scaled_axis();
-    let cov = |f: &dyn Fn(&Particle) -> Vector3<f64>| {
+    let moments = |f: &dyn Fn(&Particle) -> Vector3<f64>| {
         let mean: Vector3<f64> = belief
             .particles
             .iter()
             .map(|p| f(p) * p.weight)
             .sum::<Vector3<f64>>()
             / w;
-        belief
+        let cov = belief
             .particles
             .iter()
             .map(|p| {
@@ -382,16 +418,25 @@ pub fn regularised_kernel(belief: &Belief, params: &UpdateParams) -> Kernel {
                 e * e.transpose() * p.weight
             })
             .sum::<Matrix3<f64>>()
-            / w
+            / w;
+        (mean, cov)
     };
     let factor = |c: Matrix3<f64>, sigma_floor: f64| {
         let m = c * (h * h) + Matrix3::identity() * (sigma_floor * sigma_floor);
         m.cholesky()
             .map_or(Matrix3::identity() * sigma_floor, |l| l.l())
     };
+    let (mean_pos, cov_pos) = moments(&|p| p.pose.translation.vector);
+    let (mean_rot, cov_rot) = moments(&rv);
     Kernel {
-        pos: factor(cov(&|p| p.pose.translation.vector), params.jitter_pos),
-        rot: factor(cov(&rv), params.jitter_rot),
+        pos: factor(cov_pos, params.jitter_pos),
+        rot: factor(cov_rot, params.jitter_rot),
+        shrink: Some(Shrink {
+            a: (1.0 - h * h).max(0.0).sqrt(),
+            mean_pos,
+            reference: best.rotation,
+            mean_rot,
+        }),
     }
 }
 
