@@ -39,7 +39,7 @@ use crate::mujoco::{Data, MjError, MjResult, Model};
 use crate::planner_status::PlannerStatus;
 use crate::push::params::{PushParams, RrtParams};
 use crate::push::pusher::Pusher;
-use crate::push::rrt::{build_rrt_from_state, settle_at, NodeRecord, Plan, PlanError};
+use crate::push::rrt::{build_rrt_from_state, settle_at, NodeRecord, Plan, PlanError, RrtProblem};
 use crate::push::simulate::{simulate_push, SimStatus, StopRule};
 use crate::push::tracking::{track, PlannedPush};
 use crate::push::world::PushWorld;
@@ -227,16 +227,15 @@ pub fn plan_and_execute(
         let k = plans.len();
         // The root is the world's observed state itself (the object at rest
         // where it lies, the pusher parked), not the pose settled afresh.
-        let plan = build_rrt_from_state(
+        let problem = RrtProblem {
             world,
             pusher,
-            &state,
             goal,
             push_params,
-            rrt_params,
-            derive_seed(seed, &[stream::EXEC_TRACK, k as u64]),
-            &mut |r| on_node(k, r),
-        )?;
+            params: rrt_params,
+            seed: derive_seed(seed, &[stream::EXEC_TRACK, k as u64]),
+        };
+        let plan = build_rrt_from_state(&problem, &state, &mut |r| on_node(k, r))?;
         planning_time += plan.elapsed;
         planning_steps += plan.sim_steps;
         planning_step_time += plan.step_time;

@@ -33,7 +33,7 @@ pub use katana::Katana;
 pub use local::{local_push_planner, select_action, LocalPlan, PushStep};
 pub use params::{PushParams, RrtParams, SettleParams};
 pub use pusher::Pusher;
-pub use rrt::{build_rrt, build_rrt_observed, NodeRecord, Plan, PlanError, RrtStatus};
+pub use rrt::{build_rrt, build_rrt_observed, NodeRecord, Plan, PlanError, RrtProblem, RrtStatus};
 pub use simulate::{simulate_action, SimOutcome, SimStatus};
 pub use task::PushTask;
 pub use workspace::{Aabb, Sector, Workspace};

@@ -32,7 +32,7 @@ use std::time::{Duration, Instant};
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 use rand::Rng;
 
-use crate::geometry::PoseError;
+use crate::geometry::{PoseError, PoseMetric};
 use crate::mujoco::{Data, MjError, State};
 
 use crate::planner_status::PlannerStatus;
@@ -277,6 +277,18 @@ pub fn random_state<R: Rng>(
     None
 }
 
+/// What one BUILD_RRT call plans in and towards: the model world, the
+/// pusher, the goal G, the push and RRT parameters and the seed.
+#[derive(Clone, Copy)]
+pub struct RrtProblem<'a> {
+    pub world: &'a PushWorld,
+    pub pusher: &'a dyn Pusher,
+    pub goal: &'a Isometry3<f64>,
+    pub push_params: &'a PushParams,
+    pub params: &'a RrtParams,
+    pub seed: u64,
+}
+
 /// BUILD_RRT(x_init, Δt, G) (Alg. 1) from `start` towards `goal`.
 /// The result depends only on the arguments and `seed` (unless `max_time` cuts it).
 pub fn build_rrt(
@@ -288,65 +300,44 @@ pub fn build_rrt(
     params: &RrtParams,
     seed: u64,
 ) -> Result<Plan, PlanError> {
-    build_rrt_observed(
+    let problem = RrtProblem {
         world,
         pusher,
-        start,
         goal,
         push_params,
         params,
         seed,
-        &mut |_| {},
-    )
+    };
+    build_rrt_observed(&problem, start, &mut |_| {})
 }
 
 /// [`build_rrt`] that reports every new node to `on_node` as it is added
 /// (for progress displays); the plan is the same.
-#[allow(clippy::too_many_arguments)]
 pub fn build_rrt_observed(
-    world: &PushWorld,
-    pusher: &dyn Pusher,
+    problem: &RrtProblem,
     start: &Isometry3<f64>,
-    goal: &Isometry3<f64>,
-    push_params: &PushParams,
-    params: &RrtParams,
-    seed: u64,
     on_node: &mut dyn FnMut(&NodeRecord),
 ) -> Result<Plan, PlanError> {
-    validate_pose(world, goal).map_err(PlanError::InvalidGoal)?;
+    let world = problem.world;
+    validate_pose(world, problem.goal).map_err(PlanError::InvalidGoal)?;
     validate_start(world, start).map_err(PlanError::InvalidStart)?;
     let clock = Instant::now();
-    let root = settle_at(world, pusher, start, push_params)?;
-    grow_rrt(
-        world,
-        pusher,
-        root,
-        clock,
-        goal,
-        push_params,
-        params,
-        seed,
-        on_node,
-    )
+    let root = settle_at(world, problem.pusher, start, problem.push_params)?;
+    grow_rrt(problem, root, clock, on_node)
 }
 
 /// [`build_rrt_observed`] rooted at a full MuJoCo state of `world`'s model
 /// (the object at rest, the pusher parked) instead of a pose to settle: the
 /// executing world's observed state, so that with no perturbation the first
 /// push of a re-plan starts from exactly the physics the world is in.
-#[allow(clippy::too_many_arguments)]
 pub fn build_rrt_from_state(
-    world: &PushWorld,
-    pusher: &dyn Pusher,
+    problem: &RrtProblem,
     start: &State,
-    goal: &Isometry3<f64>,
-    push_params: &PushParams,
-    params: &RrtParams,
-    seed: u64,
     on_node: &mut dyn FnMut(&NodeRecord),
 ) -> Result<Plan, PlanError> {
+    let world = problem.world;
     let pose = world.object_pose_in(start);
-    validate_pose(world, goal).map_err(PlanError::InvalidGoal)?;
+    validate_pose(world, problem.goal).map_err(PlanError::InvalidGoal)?;
     validate_start(world, &pose).map_err(PlanError::InvalidStart)?;
     let root = Settled {
         state: start.clone(),
@@ -354,97 +345,177 @@ pub fn build_rrt_from_state(
         steps: 0,
         step_time: Duration::ZERO,
     };
-    grow_rrt(
-        world,
-        pusher,
-        root,
-        Instant::now(),
-        goal,
-        push_params,
-        params,
-        seed,
-        on_node,
-    )
+    grow_rrt(problem, root, Instant::now(), on_node)
+}
+
+/// The tree T and the counters of Alg. 1's loop.
+struct Growth {
+    nodes: Vec<TreeNode>,
+    records: Vec<NodeRecord>,
+    iterations: usize,
+    candidates: usize,
+    /// Every mj_step of this plan, the root's settling included.
+    sim_steps: usize,
+    step_time: Duration,
+    clock: Instant,
+}
+
+impl Growth {
+    /// T.init(x_init)
+    fn init(root: Settled, clock: Instant) -> Growth {
+        Growth {
+            nodes: vec![TreeNode {
+                pose: root.pose,
+                state: root.state,
+                parent: None,
+                edge: Vec::new(),
+            }],
+            records: Vec::new(),
+            iterations: 0,
+            candidates: 0,
+            sim_steps: root.steps,
+            step_time: root.step_time,
+            clock,
+        }
+    }
+
+    /// The limit that ends the loop before another iteration, if any.
+    fn limit_reached(&self, params: &RrtParams) -> Option<RrtStatus> {
+        if self.nodes.len() >= params.zeta1 {
+            return Some(RrtStatus::NodeLimit);
+        }
+        if params.max_iterations.is_some_and(|m| self.iterations >= m) {
+            return Some(RrtStatus::IterationLimit);
+        }
+        if params.max_time.is_some_and(|t| self.clock.elapsed() >= t) {
+            return Some(RrtStatus::TimeLimit);
+        }
+        None
+    }
+
+    /// π ← LOCAL_PUSH_PLANNER(x_near, x_rand, Δt) in iteration `k`, its cost
+    /// added to the counters.
+    fn local_plan(
+        &mut self,
+        problem: &RrtProblem,
+        near: usize,
+        x_rand: &Isometry3<f64>,
+        k: usize,
+    ) -> Result<Vec<PushStep>, PlanError> {
+        let local = local_push_planner(
+            problem.world,
+            problem.pusher,
+            &self.nodes[near].state,
+            x_rand,
+            problem.push_params,
+            derive_seed(problem.seed, &[stream::RRT_ITERATION, k as u64]),
+        )?;
+        self.candidates += local.candidates;
+        self.sim_steps += local.sim_steps;
+        self.step_time += local.step_time;
+        Ok(local.steps)
+    }
+
+    /// x_new ← NEW_STATE(x_near, π); T.add_vertex(x_new); T.add_edge(x_near,
+    /// x_new, π), recorded and reported to `on_node`.
+    fn add_node(
+        &mut self,
+        near: usize,
+        pi: Vec<PushStep>,
+        k: usize,
+        error_to_goal: impl Fn(&Isometry3<f64>) -> PoseError,
+        on_node: &mut dyn FnMut(&NodeRecord),
+    ) {
+        let last = pi.last().expect("π is not empty");
+        let node = TreeNode {
+            pose: last.pose,
+            state: last.state.clone(),
+            parent: Some(near),
+            edge: pi,
+        };
+        let depth = path_to(&self.nodes, near).len() + 1;
+        self.records.push(NodeRecord {
+            node: self.nodes.len(),
+            iteration: k,
+            depth,
+            error: error_to_goal(&node.pose),
+            elapsed: self.clock.elapsed().as_secs_f64(),
+            sim_steps: self.sim_steps,
+        });
+        on_node(self.records.last().expect("just pushed"));
+        self.nodes.push(node);
+    }
+
+    /// The plan along the path to `best_node`.
+    fn into_plan(self, status: RrtStatus, best_node: usize, goal_error: PoseError) -> Plan {
+        let path = solution_path(&self.nodes, best_node);
+        Plan {
+            status,
+            path,
+            goal_error,
+            best_node,
+            nodes: self.nodes,
+            records: self.records,
+            iterations: self.iterations,
+            candidates: self.candidates,
+            sim_steps: self.sim_steps,
+            step_time: self.step_time.as_secs_f64(),
+            elapsed: self.clock.elapsed().as_secs_f64(),
+        }
+    }
+}
+
+/// x_rand ← RANDOM_STATE() with goal bias (`None` when no workspace pose was
+/// drawn within the tries).
+fn random_target<R: Rng>(problem: &RrtProblem, rng: &mut R) -> Option<Isometry3<f64>> {
+    let params = problem.params;
+    if rng.gen_bool(params.goal_bias.clamp(0.0, 1.0)) {
+        Some(*problem.goal)
+    } else {
+        random_state(problem.world, params.sample_tries, rng)
+    }
+}
+
+/// The node nearest `x` under ρ, ties to the oldest.
+fn nearest(nodes: &[TreeNode], metric: &PoseMetric, x: &Isometry3<f64>) -> usize {
+    nodes
+        .iter()
+        .enumerate()
+        .map(|(i, n)| (i, metric.rho(&n.pose, x)))
+        .fold((0, f64::INFINITY), |b, c| if c.1 < b.1 { c } else { b })
+        .0
 }
 
 /// Alg. 1's loop from a settled root.
-#[allow(clippy::too_many_arguments)]
 fn grow_rrt(
-    world: &PushWorld,
-    pusher: &dyn Pusher,
+    problem: &RrtProblem,
     root: Settled,
     clock: Instant,
-    goal: &Isometry3<f64>,
-    push_params: &PushParams,
-    params: &RrtParams,
-    seed: u64,
     on_node: &mut dyn FnMut(&NodeRecord),
 ) -> Result<Plan, PlanError> {
-    let metric = world.metric();
-    let mut rng = derive_rng(seed, &[stream::RRT_SAMPLER]);
+    let (goal, params) = (problem.goal, problem.params);
+    let metric = problem.world.metric();
+    let mut rng = derive_rng(problem.seed, &[stream::RRT_SAMPLER]);
 
-    // T.init(x_init)
-    let root_pose = root.pose;
-    let mut nodes = vec![TreeNode {
-        pose: root.pose,
-        state: root.state,
-        parent: None,
-        edge: Vec::new(),
-    }];
-    let mut records = Vec::new();
-    let (mut iterations, mut candidates) = (0, 0);
-    // Every mj_step of this plan, the root's settling included.
-    let (mut sim_steps, mut step_time) = (root.steps, root.step_time);
+    let mut tree = Growth::init(root, clock);
     let mut status = None;
-    if params.satisfied.test(&root_pose, goal) {
+    if params.satisfied.test(&tree.nodes[0].pose, goal) {
         status = Some(RrtStatus::Solved);
     }
 
     while status.is_none() {
-        if nodes.len() >= params.zeta1 {
-            status = Some(RrtStatus::NodeLimit);
+        if let Some(limit) = tree.limit_reached(params) {
+            status = Some(limit);
             break;
         }
-        if params.max_iterations.is_some_and(|m| iterations >= m) {
-            status = Some(RrtStatus::IterationLimit);
-            break;
-        }
-        if params.max_time.is_some_and(|t| clock.elapsed() >= t) {
-            status = Some(RrtStatus::TimeLimit);
-            break;
-        }
-        let k = iterations;
-        iterations += 1;
+        let k = tree.iterations;
+        tree.iterations += 1;
 
-        // x_rand ← RANDOM_STATE() (with goal bias)
-        let x_rand = if rng.gen_bool(params.goal_bias.clamp(0.0, 1.0)) {
-            *goal
-        } else {
-            match random_state(world, params.sample_tries, &mut rng) {
-                Some(x) => x,
-                None => continue,
-            }
+        let Some(x_rand) = random_target(problem, &mut rng) else {
+            continue;
         };
-        // x_near ← NEAREST_NEIGHBOUR(x_rand, T)
-        let near = nodes
-            .iter()
-            .enumerate()
-            .map(|(i, n)| (i, metric.rho(&n.pose, &x_rand)))
-            .fold((0, f64::INFINITY), |b, c| if c.1 < b.1 { c } else { b })
-            .0;
-        // π ← LOCAL_PUSH_PLANNER(x_near, x_rand, Δt)
-        let local = local_push_planner(
-            world,
-            pusher,
-            &nodes[near].state,
-            &x_rand,
-            push_params,
-            derive_seed(seed, &[stream::RRT_ITERATION, k as u64]),
-        )?;
-        candidates += local.candidates;
-        sim_steps += local.sim_steps;
-        step_time += local.step_time;
-        let mut pi = local.steps;
+        let near = nearest(&tree.nodes, &metric, &x_rand);
+        let mut pi = tree.local_plan(problem, near, &x_rand, k)?;
         if pi.is_empty() {
             continue;
         }
@@ -453,45 +524,28 @@ fn grow_rrt(
             pi.truncate(s + 1);
             status = Some(RrtStatus::Solved);
         }
-        // x_new ← NEW_STATE(x_near, π); T.add_vertex(x_new); T.add_edge(x_near, x_new, π)
-        let last = pi.last().expect("π is not empty");
-        let node = TreeNode {
-            pose: last.pose,
-            state: last.state.clone(),
-            parent: Some(near),
-            edge: pi,
-        };
-        let depth = path_to(&nodes, near).len() + 1;
-        records.push(NodeRecord {
-            node: nodes.len(),
-            iteration: k,
-            depth,
-            error: metric.error(&node.pose, goal),
-            elapsed: clock.elapsed().as_secs_f64(),
-            sim_steps,
-        });
-        on_node(records.last().expect("just pushed"));
-        nodes.push(node);
+        tree.add_node(near, pi, k, |x| metric.error(x, goal), on_node);
     }
 
     // The path to the node nearest the goal (the satisfying one if solved).
     let status = status.expect("loop ends with a status");
     let best_node = if status == RrtStatus::Solved {
-        nodes.len() - 1
+        tree.nodes.len() - 1
     } else {
-        nodes
-            .iter()
-            .enumerate()
-            .map(|(i, n)| (i, metric.rho(&n.pose, goal)))
-            .fold((0, f64::INFINITY), |b, c| if c.1 < b.1 { c } else { b })
-            .0
+        nearest(&tree.nodes, &metric, goal)
     };
+    let goal_error = metric.error(&tree.nodes[best_node].pose, goal);
+    Ok(tree.into_plan(status, best_node, goal_error))
+}
+
+/// The start pose, then the pose after each push on the edges root → `node`.
+fn solution_path(nodes: &[TreeNode], node: usize) -> Vec<PathStep> {
     let mut path = vec![PathStep {
         pose: nodes[0].pose,
         push: None,
         checkpoints: 0,
     }];
-    for i in path_to(&nodes, best_node).into_iter().skip(1) {
+    for i in path_to(nodes, node).into_iter().skip(1) {
         for step in &nodes[i].edge {
             path.push(PathStep {
                 pose: step.pose,
@@ -500,19 +554,7 @@ fn grow_rrt(
             });
         }
     }
-    Ok(Plan {
-        status,
-        path,
-        goal_error: metric.error(&nodes[best_node].pose, goal),
-        best_node,
-        nodes,
-        records,
-        iterations,
-        candidates,
-        sim_steps,
-        step_time: step_time.as_secs_f64(),
-        elapsed: clock.elapsed().as_secs_f64(),
-    })
+    path
 }
 
 /// Node indices root → `node`.
