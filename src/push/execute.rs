@@ -34,12 +34,14 @@ use std::time::Instant;
 use nalgebra::Isometry3;
 
 use crate::geometry::{PoseError, Satisfied};
-use crate::mujoco::{Data, MjError, MjResult, Model};
+use crate::mujoco::{Data, MjError, MjResult, Model, State};
 
 use crate::planner_status::PlannerStatus;
 use crate::push::params::{PushParams, RrtParams};
 use crate::push::pusher::Pusher;
-use crate::push::rrt::{build_rrt_from_state, settle_at, NodeRecord, Plan, PlanError, RrtProblem};
+use crate::push::rrt::{
+    build_rrt_from_state, settle_at, NodeRecord, PathStep, Plan, PlanError, RrtProblem, Settled,
+};
 use crate::push::simulate::{simulate_push, SimStatus, StopRule};
 use crate::push::tracking::{track, PlannedPush};
 use crate::push::world::PushWorld;
@@ -204,154 +206,262 @@ pub fn plan_and_execute(
     seed: u64,
     on_node: &mut dyn FnMut(usize, &NodeRecord),
 ) -> Result<ExecReport, PlanError> {
+    let trial = ExecTrial {
+        world,
+        real,
+        pusher,
+        goal,
+        push_params,
+        rrt_params,
+        exec,
+        seed,
+    };
     let metric = world.metric();
     let settled = settle_at(real, pusher, start, push_params)?;
-    let (mut state, mut observed) = (settled.state, settled.pose);
-    let start_pose = observed;
-    let mut data = Data::new(real.model.clone())?;
+    let start_pose = settled.pose;
+    let mut run = Execution::new(settled, Data::new(real.model.clone())?);
     let mut plans: Vec<Plan> = Vec::new();
-    let mut executed = Vec::new();
-    // The real world's settling at the start is part of executing.
-    let (mut planning_steps, mut execution_steps) = (0, settled.steps);
-    let (mut planning_time, mut planning_step_time) = (0.0, 0.0);
-    let mut reselected = 0;
 
     let status = 'trial: loop {
-        if rrt_params.satisfied.test(&observed, goal) {
+        if rrt_params.satisfied.test(&run.observed, goal) {
             break ExecStatus::Reached;
         }
         if plans.len() > exec.max_replans {
             break ExecStatus::ReplanLimit;
         }
-        // Plan from the observed pose (a fresh, seed-derived RRT per re-plan).
         let k = plans.len();
-        // The root is the world's observed state itself (the object at rest
-        // where it lies, the pusher parked), not the pose settled afresh.
-        let problem = RrtProblem {
-            world,
-            pusher,
-            goal,
-            push_params,
-            params: rrt_params,
-            seed: derive_seed(seed, &[stream::EXEC_TRACK, k as u64]),
-        };
-        let plan = build_rrt_from_state(&problem, &state, &mut |r| on_node(k, r))?;
-        planning_time += plan.elapsed;
-        planning_steps += plan.sim_steps;
-        planning_step_time += plan.step_time;
+        let plan = run.replan(&trial, k, on_node)?;
         let solved = plan.status.exact();
         let has_pushes = plan.path.len() > 1;
         plans.push(plan);
         if !has_pushes && !solved {
             continue; // nothing to execute: try again with the next seed
         }
-        // The nodes to execute towards, each with the plan's own push and the
-        // node it was planned from (consecutive path steps), then the goal
-        // itself (tracking.rs).
-        let path = &plans[k].path;
-        let mut targets: Vec<(Isometry3<f64>, Option<PlannedPush>)> = path
-            .windows(2)
-            .map(|w| {
-                let push = w[1]
-                    .push
-                    .as_ref()
-                    .expect("every path step after the start has a push");
-                let planned = PlannedPush {
-                    push,
-                    checkpoints: w[1].checkpoints,
-                    parent: w[0].pose,
-                };
-                (w[1].pose, Some(planned))
-            })
-            .collect();
-        // Also after a path that ended short of the goal (an iteration-capped
-        // plan's best node is often a few millimetres outside the tolerance).
-        targets.push((*goal, None));
-        for (target, planned) in targets {
-            let mut attempt = 0;
-            loop {
-                let j = executed.len() as u64;
-                let t0 = Instant::now();
-                let choice = track(
-                    world,
-                    pusher,
-                    &state,
-                    &target,
-                    if attempt == 0 { planned } else { None },
-                    push_params,
-                    derive_seed(seed, &[stream::EXEC_CORRECT, k as u64, j, attempt as u64]),
-                )?;
-                planning_time += t0.elapsed().as_secs_f64();
-                let Some(choice) = choice else {
-                    continue 'trial; // the model sees no way nearer: re-plan
-                };
-                // A node the model itself says will be missed is re-planned
-                // from here rather than pushed towards (towards the goal, any
-                // predicted gain is worth a push).
-                if planned.is_some() && !exec.deviation.test(&choice.predicted, &target) {
-                    continue 'trial;
-                }
-                planning_steps += choice.sim_steps;
-                planning_step_time += choice.step_time.as_secs_f64();
-                reselected += (!choice.planned) as usize;
-                let out = simulate_push(
-                    real,
-                    pusher,
-                    &mut data,
-                    &state,
-                    &choice.push,
-                    &choice.predicted,
-                    StopRule::After(choice.checkpoints),
-                    push_params,
-                );
-                execution_steps += out.steps;
-                match &out.status {
-                    SimStatus::Engine(e) => break 'trial ExecStatus::Engine(e.clone()),
-                    SimStatus::Fell | SimStatus::OutsideEnvelope => {
-                        observed = out.pose;
-                        break 'trial ExecStatus::LostObject;
-                    }
-                    // A push that did nothing or did not settle leaves the state as it was.
-                    SimStatus::NoEffect | SimStatus::Unsettled | SimStatus::Moved => {}
-                }
-                state = out.state.clone();
-                observed = out.pose;
-                executed.push(ExecutedPush {
-                    plan: k,
-                    planned: target,
-                    predicted: choice.predicted,
-                    observed,
-                    reselected: !choice.planned,
-                    push: choice.push,
-                    finger_path: out.finger_path,
-                });
-                if rrt_params.satisfied.test(&observed, goal) {
-                    break 'trial ExecStatus::Reached;
-                }
-                if exec.deviation.test(&observed, &target) {
-                    break; // on track: the next node
-                }
-                attempt += 1;
-                if attempt > exec.corrections {
-                    continue 'trial; // the world still disagrees: re-plan from here
-                }
+        for (target, planned) in targets(&plans[k].path, goal) {
+            match run.reach(&trial, k, &target, planned)? {
+                Next::Target => {}
+                Next::Replan => continue 'trial,
+                Next::End(status) => break 'trial status,
             }
         }
     };
     Ok(ExecReport {
         status,
         replans: plans.len().saturating_sub(1),
-        reselected,
+        reselected: run.reselected,
         plans,
-        executed,
+        executed: run.executed,
         start: start_pose,
-        final_pose: observed,
-        final_error: metric.error(&observed, goal),
-        planning_time,
-        planning_steps,
-        planning_step_time,
-        execution_steps,
+        final_pose: run.observed,
+        final_error: metric.error(&run.observed, goal),
+        planning_time: run.planning_time,
+        planning_steps: run.planning_steps,
+        planning_step_time: run.planning_step_time,
+        execution_steps: run.execution_steps,
     })
+}
+
+/// What one [`plan_and_execute`] trial plans in, executes in and aims at.
+struct ExecTrial<'a> {
+    world: &'a PushWorld,
+    real: &'a PushWorld,
+    pusher: &'a dyn Pusher,
+    goal: &'a Isometry3<f64>,
+    push_params: &'a PushParams,
+    rrt_params: &'a RrtParams,
+    exec: &'a ExecParams,
+    seed: u64,
+}
+
+/// What comes after executing towards a target.
+enum Next {
+    /// On track: the next target.
+    Target,
+    /// The world disagrees with the plan: re-plan from the observed state.
+    Replan,
+    /// The trial is over.
+    End(ExecStatus),
+}
+
+/// The executing world's state and the trial's tallies.
+struct Execution {
+    state: State,
+    observed: Isometry3<f64>,
+    data: Data,
+    executed: Vec<ExecutedPush>,
+    planning_steps: usize,
+    execution_steps: usize,
+    planning_time: f64,
+    planning_step_time: f64,
+    reselected: usize,
+}
+
+impl Execution {
+    fn new(settled: Settled, data: Data) -> Execution {
+        Execution {
+            state: settled.state,
+            observed: settled.pose,
+            data,
+            executed: Vec::new(),
+            // The real world's settling at the start is part of executing.
+            planning_steps: 0,
+            execution_steps: settled.steps,
+            planning_time: 0.0,
+            planning_step_time: 0.0,
+            reselected: 0,
+        }
+    }
+
+    /// Plan `k` from the observed state (a fresh, seed-derived RRT per re-plan).
+    fn replan(
+        &mut self,
+        trial: &ExecTrial,
+        k: usize,
+        on_node: &mut dyn FnMut(usize, &NodeRecord),
+    ) -> Result<Plan, PlanError> {
+        let problem = RrtProblem {
+            world: trial.world,
+            pusher: trial.pusher,
+            goal: trial.goal,
+            push_params: trial.push_params,
+            params: trial.rrt_params,
+            seed: derive_seed(trial.seed, &[stream::EXEC_TRACK, k as u64]),
+        };
+        // The root is the world's observed state itself (the object at rest
+        // where it lies, the pusher parked), not the pose settled afresh.
+        let plan = build_rrt_from_state(&problem, &self.state, &mut |r| on_node(k, r))?;
+        self.planning_time += plan.elapsed;
+        self.planning_steps += plan.sim_steps;
+        self.planning_step_time += plan.step_time;
+        Ok(plan)
+    }
+
+    /// Pushes of plan `k` towards `target`: the planned one first, then up to
+    /// [`ExecParams::corrections`] re-selected ones while the world misses it.
+    fn reach(
+        &mut self,
+        trial: &ExecTrial,
+        k: usize,
+        target: &Isometry3<f64>,
+        planned: Option<PlannedPush>,
+    ) -> Result<Next, PlanError> {
+        let mut attempt = 0;
+        loop {
+            if let Some(next) = self.push_towards(trial, k, target, planned, attempt)? {
+                return Ok(next);
+            }
+            if trial.rrt_params.satisfied.test(&self.observed, trial.goal) {
+                return Ok(Next::End(ExecStatus::Reached));
+            }
+            if trial.exec.deviation.test(&self.observed, target) {
+                return Ok(Next::Target); // on track: the next node
+            }
+            attempt += 1;
+            if attempt > trial.exec.corrections {
+                return Ok(Next::Replan); // the world still disagrees: re-plan from here
+            }
+        }
+    }
+
+    /// One push chosen by the tracker (offered the plan's own push `planned`
+    /// on the first attempt only) and executed in the real world; `Some` when
+    /// it ends the tracking of `target` before the pose is judged.
+    fn push_towards(
+        &mut self,
+        trial: &ExecTrial,
+        k: usize,
+        target: &Isometry3<f64>,
+        planned: Option<PlannedPush>,
+        attempt: usize,
+    ) -> Result<Option<Next>, PlanError> {
+        let j = self.executed.len() as u64;
+        let t0 = Instant::now();
+        let choice = track(
+            trial.world,
+            trial.pusher,
+            &self.state,
+            target,
+            if attempt == 0 { planned } else { None },
+            trial.push_params,
+            derive_seed(
+                trial.seed,
+                &[stream::EXEC_CORRECT, k as u64, j, attempt as u64],
+            ),
+        )?;
+        self.planning_time += t0.elapsed().as_secs_f64();
+        let Some(choice) = choice else {
+            return Ok(Some(Next::Replan)); // the model sees no way nearer: re-plan
+        };
+        // A node the model itself says will be missed is re-planned
+        // from here rather than pushed towards (towards the goal, any
+        // predicted gain is worth a push).
+        if planned.is_some() && !trial.exec.deviation.test(&choice.predicted, target) {
+            return Ok(Some(Next::Replan));
+        }
+        self.planning_steps += choice.sim_steps;
+        self.planning_step_time += choice.step_time.as_secs_f64();
+        self.reselected += (!choice.planned) as usize;
+        let out = simulate_push(
+            trial.real,
+            trial.pusher,
+            &mut self.data,
+            &self.state,
+            &choice.push,
+            &choice.predicted,
+            StopRule::After(choice.checkpoints),
+            trial.push_params,
+        );
+        self.execution_steps += out.steps;
+        match &out.status {
+            SimStatus::Engine(e) => return Ok(Some(Next::End(ExecStatus::Engine(e.clone())))),
+            SimStatus::Fell | SimStatus::OutsideEnvelope => {
+                self.observed = out.pose;
+                return Ok(Some(Next::End(ExecStatus::LostObject)));
+            }
+            // A push that did nothing or did not settle leaves the state as it was.
+            SimStatus::NoEffect | SimStatus::Unsettled | SimStatus::Moved => {}
+        }
+        self.state = out.state.clone();
+        self.observed = out.pose;
+        self.executed.push(ExecutedPush {
+            plan: k,
+            planned: *target,
+            predicted: choice.predicted,
+            observed: self.observed,
+            reselected: !choice.planned,
+            push: choice.push,
+            finger_path: out.finger_path,
+        });
+        Ok(None)
+    }
+}
+
+/// The nodes to execute towards, each with the plan's own push and the node
+/// it was planned from (consecutive path steps), then the goal itself
+/// (tracking.rs).
+fn targets<'p>(
+    path: &'p [PathStep],
+    goal: &Isometry3<f64>,
+) -> Vec<(Isometry3<f64>, Option<PlannedPush<'p>>)> {
+    let mut targets: Vec<(Isometry3<f64>, Option<PlannedPush>)> = path
+        .windows(2)
+        .map(|w| {
+            let push = w[1]
+                .push
+                .as_ref()
+                .expect("every path step after the start has a push");
+            let planned = PlannedPush {
+                push,
+                checkpoints: w[1].checkpoints,
+                parent: w[0].pose,
+            };
+            (w[1].pose, Some(planned))
+        })
+        .collect();
+    // Also after a path that ended short of the goal (an iteration-capped
+    // plan's best node is often a few millimetres outside the tolerance).
+    targets.push((*goal, None));
+    targets
 }
 
 /// The executing world: `world`'s scene with `p` applied. Its workspace is
