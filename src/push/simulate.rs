@@ -29,6 +29,7 @@ use std::time::Duration;
 
 use nalgebra::{Isometry3, Vector3};
 
+use crate::geometry::PoseMetric;
 use crate::mujoco::{Data, MjError, State};
 
 use crate::push::actions::Push;
@@ -171,24 +172,120 @@ pub fn simulate_push(
     stop: StopRule,
     params: &PushParams,
 ) -> SimOutcome {
-    let metric = world.metric();
+    let sim = PushSim {
+        world,
+        pusher,
+        push,
+        x_rand,
+        stop,
+        params,
+        metric: world.metric(),
+    };
     let (steps0, time0) = (data.steps_taken(), data.step_time());
-    let mut finger_path = Vec::new();
+    let mut trace = Trace::default();
     let x0 = {
         let _ = data.restore(start);
         world
             .object_pose(data)
             .unwrap_or_else(|_| Isometry3::identity())
     };
-    let mut best_checkpoint = 0;
-    let run = (|| -> Result<(Isometry3<f64>, bool), MjError> {
+    let run = sim.run(data, start, &mut trace);
+
+    // Every mj_step of this push (also those of a push that failed midway).
+    let steps = (data.steps_taken() - steps0) as usize;
+    let step_time = data.step_time() - time0;
+    let Trace {
+        finger_path,
+        best_checkpoint,
+    } = trace;
+    let fail = |status: SimStatus, finger_path| SimOutcome {
+        status,
+        pose: x0,
+        rho: sim.metric.rho(x_rand, &x0),
+        state: start.clone(),
+        steps,
+        step_time,
+        finger_path,
+        checkpoints: best_checkpoint,
+    };
+    match run {
+        Err(e) => fail(SimStatus::Engine(e), finger_path),
+        Ok((pose, settled)) => {
+            let status = sim.status(&x0, &pose, settled);
+            if status != SimStatus::Moved {
+                return fail(status, finger_path);
+            }
+            SimOutcome {
+                status,
+                pose,
+                rho: sim.metric.rho(x_rand, &pose),
+                state: data.save(),
+                steps,
+                step_time,
+                finger_path,
+                checkpoints: best_checkpoint,
+            }
+        }
+    }
+}
+
+/// One push to simulate: in which world, by which pusher, towards what and
+/// when to stop.
+struct PushSim<'a> {
+    world: &'a PushWorld,
+    pusher: &'a dyn Pusher,
+    push: &'a Push,
+    x_rand: &'a Isometry3<f64>,
+    stop: StopRule,
+    params: &'a PushParams,
+    metric: PoseMetric,
+}
+
+/// What a push leaves behind, also when it fails midway.
+#[derive(Default)]
+struct Trace {
+    /// Tip centre at the start and every Δt checkpoint.
+    finger_path: Vec<Vector3<f64>>,
+    /// Δt checkpoints up to the best configuration.
+    best_checkpoint: usize,
+}
+
+/// The configuration a push is cut back to and how far along the line it is.
+struct Best {
+    state: State,
+    progress: f64,
+}
+
+impl PushSim<'_> {
+    /// Push, withdraw, park and settle from `start`: the settled object pose
+    /// and whether it came to rest.
+    fn run(
+        &self,
+        data: &mut Data,
+        start: &State,
+        trace: &mut Trace,
+    ) -> Result<(Isometry3<f64>, bool), MjError> {
+        let (world, pusher) = (self.world, self.pusher);
         data.restore(start)?;
         // Place the finger at the start of the line (end of the approach).
-        pusher.place(data, push.q_start());
+        pusher.place(data, self.push.q_start());
         data.forward()?;
-        finger_path.push(pusher.tip_position(data));
+        trace.finger_path.push(pusher.tip_position(data));
 
-        // Alg. 4: push in steps of Δt while ρ(x_rand, x') keeps falling.
+        let best = self.push_to_best(data, trace)?;
+        self.withdraw(data, &best, trace)?;
+        // Park the pusher and let the object settle into a stable pose.
+        pusher.place(data, &pusher.home());
+        data.forward()?;
+        let (settled, _) = world.settle(data, &self.params.settle)?;
+        Ok((world.object_pose(data)?, settled))
+    }
+
+    /// Alg. 4: push in steps of Δt while ρ(x_rand, x') keeps falling (or for
+    /// the checkpoints of [`StopRule::After`]); the best configuration seen.
+    fn push_to_best(&self, data: &mut Data, trace: &mut Trace) -> Result<Best, MjError> {
+        let (world, pusher, push, params) = (self.world, self.pusher, self.push, self.params);
+        let (metric, x_rand, stop) = (&self.metric, self.x_rand, self.stop);
         let mut rho_prev = metric.rho(x_rand, &world.object_pose(data)?);
         let mut best = data.save();
         let mut best_progress = 0.0;
@@ -199,12 +296,12 @@ pub fn simulate_push(
             checkpoint += 1;
             progress += step_len * (params.dt / d.model().timestep()).round().max(1.0);
             d.kinematics()?;
-            finger_path.push(pusher.tip_position(d));
+            trace.finger_path.push(pusher.tip_position(d));
             if let StopRule::After(n) = stop {
                 if checkpoint >= n {
                     d.save_into(&mut best);
                     best_progress = progress.min(push.length());
-                    best_checkpoint = checkpoint;
+                    trace.best_checkpoint = checkpoint;
                     return Ok(false);
                 }
                 return Ok(true);
@@ -216,82 +313,58 @@ pub fn simulate_push(
             if rho <= rho_prev {
                 d.save_into(&mut best);
                 best_progress = progress.min(push.length());
-                best_checkpoint = checkpoint;
+                trace.best_checkpoint = checkpoint;
                 rho_prev = rho;
             }
             Ok(true)
         })?;
+        Ok(Best {
+            state: best,
+            progress: best_progress,
+        })
+    }
 
-        // Back to the best configuration, then withdraw the finger along the line.
-        data.restore(&best)?;
+    /// Back to the best configuration, then withdraw the finger along the line.
+    fn withdraw(&self, data: &mut Data, best: &Best, trace: &mut Trace) -> Result<(), MjError> {
+        let (pusher, params) = (self.pusher, self.params);
+        data.restore(&best.state)?;
         data.kinematics()?;
         let tip = pusher.tip_position(data);
-        let back = tip - push.direction() * params.withdraw;
+        let back = tip - self.push.direction() * params.withdraw;
         let q_now = pusher.joints(data);
-        if best_progress > 0.0 {
+        if best.progress > 0.0 {
             // Without contact yet (best = the start) there is nothing to withdraw from.
             // The IK runs on `data` itself (it only moves the pusher's joints and
             // recomputes kinematics); `best` and one `kinematics` afterwards give
             // back exactly the state the withdrawal starts from (mj_kinematics
             // renormalises the object's quaternion in qpos, last bits included).
             let wp = pusher.line_trajectory(data, &tip, &back, params.waypoint_step, &q_now);
-            data.restore(&best)?;
+            data.restore(&best.state)?;
             data.kinematics()?;
             if let Some(wp) = wp {
                 drive(pusher, data, &wp, params.withdraw, params, |d| {
                     d.kinematics()?;
-                    finger_path.push(pusher.tip_position(d));
+                    trace.finger_path.push(pusher.tip_position(d));
                     Ok(true)
                 })?;
             }
         }
-        // Park the pusher and let the object settle into a stable pose.
-        pusher.place(data, &pusher.home());
-        data.forward()?;
-        let (settled, _) = world.settle(data, &params.settle)?;
-        Ok((world.object_pose(data)?, settled))
-    })();
+        Ok(())
+    }
 
-    // Every mj_step of this push (also those of a push that failed midway).
-    let steps = (data.steps_taken() - steps0) as usize;
-    let step_time = data.step_time() - time0;
-    let fail = |status: SimStatus, finger_path| SimOutcome {
-        status,
-        pose: x0,
-        rho: metric.rho(x_rand, &x0),
-        state: start.clone(),
-        steps,
-        step_time,
-        finger_path,
-        checkpoints: best_checkpoint,
-    };
-    match run {
-        Err(e) => fail(SimStatus::Engine(e), finger_path),
-        Ok((pose, settled)) => {
-            let status = if pose.translation.vector.z < world.table_top - 0.05 {
-                SimStatus::Fell
-            } else if !settled {
-                SimStatus::Unsettled
-            } else if !world.in_workspace(&pose.translation.vector) {
-                SimStatus::OutsideEnvelope
-            } else if metric.rho(&x0, &pose) < params.min_effect {
-                SimStatus::NoEffect
-            } else {
-                SimStatus::Moved
-            };
-            if status != SimStatus::Moved {
-                return fail(status, finger_path);
-            }
-            SimOutcome {
-                status,
-                pose,
-                rho: metric.rho(x_rand, &pose),
-                state: data.save(),
-                steps,
-                step_time,
-                finger_path,
-                checkpoints: best_checkpoint,
-            }
+    /// Whether the settled `pose` reached from `x0` is a candidate.
+    fn status(&self, x0: &Isometry3<f64>, pose: &Isometry3<f64>, settled: bool) -> SimStatus {
+        let world = self.world;
+        if pose.translation.vector.z < world.table_top - 0.05 {
+            SimStatus::Fell
+        } else if !settled {
+            SimStatus::Unsettled
+        } else if !world.in_workspace(&pose.translation.vector) {
+            SimStatus::OutsideEnvelope
+        } else if self.metric.rho(x0, pose) < self.params.min_effect {
+            SimStatus::NoEffect
+        } else {
+            SimStatus::Moved
         }
     }
 }
