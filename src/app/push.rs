@@ -2,25 +2,73 @@
 //! re-planning in a perturbed world, reported and drawn.
 
 use std::io::{IsTerminal, Write};
+use std::path::Path;
 use std::time::Instant;
 
 use anyhow::{Context as _, Result};
 
-use crate::bench::push::rows;
+use crate::bench::push::{rows, PushRunRow};
 use crate::bench::record::write_csv;
 use crate::bench::Context;
 use crate::cli::PushArgs;
 use crate::world::scenes;
 
 use crate::plot::push_trial::{draw_solution, Frame};
-use crate::push::execute::{ExecParams, Perturbation};
+use crate::push::execute::{ExecParams, ExecReport, Perturbation};
 use crate::push::rrt::validate_pose;
 use crate::push::trial::{parse_pose, run_trial, Config, Setup, Task, TrialSpec};
-use crate::push::RrtParams;
+use crate::push::{NodeRecord, RrtParams};
 
 pub fn run(a: PushArgs) -> Result<()> {
     let mjcf = scenes::mjcf_dir(&a.mjcf)?;
     let setup = Setup::load(crate::app::robot(a.robot), &mjcf)?;
+    let spec = trial_spec(&a, &setup)?;
+    let (start, goal) = (spec.task.start, spec.task.goal);
+    let threads = a
+        .threads
+        .map(|t| t as usize)
+        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    let pool = Context::pool(threads)?;
+    let e0 = setup.world.metric().error(&start, &goal);
+    eprintln!(
+        "push  {} robot, {}, seed {}: start→goal {:.3} m, {:.1}°, executing world perturbed by {:+.0} %",
+        setup.robot.name(),
+        spec.config.label,
+        a.seed,
+        e0.trans,
+        e0.rot_deg,
+        a.perturb * 100.0
+    );
+    let tty = std::io::stderr().is_terminal();
+    let mut on_node = progress_line(tty);
+    let report = pool.install(|| run_trial(&setup, &spec, &mut on_node))?;
+    if tty {
+        eprintln!();
+    }
+    let (run, nodes) = rows(&spec, &setup, &report, threads);
+    print_summary(&run, &report);
+    let scene = mjcf.join(setup.robot.scene());
+    if let Some(t) = crate::bench::push::best_testspeed(&scene, threads, 20_000, 1) {
+        println!(
+            "testspeed       {t:.0} steps/s (mujoco-testspeed, same scene, {threads} thread(s)): planner {:.2}×, stepping alone {:.2}×",
+            run.steps_per_s / t,
+            run.stepping_steps_per_s / t
+        );
+    }
+
+    std::fs::create_dir_all(&a.out)
+        .with_context(|| format!("cannot create {}", a.out.display()))?;
+    let csv = a.out.join("push_trial_nodes.csv");
+    write_csv(&csv, &nodes)?;
+    let png = a.out.join("push_trial.png");
+    draw_trial(&png, &spec, &setup, &report, &run)?;
+    println!("wrote           {} and {}", csv.display(), png.display());
+    Ok(())
+}
+
+/// The trial the arguments ask for: the task (a random or the thesis's one,
+/// with `--start`/`--goal` overriding its poses), planner and limits.
+fn trial_spec(a: &PushArgs, setup: &Setup) -> Result<TrialSpec> {
     let random = if a.thesis_example {
         setup.thesis_task()?
     } else {
@@ -43,7 +91,7 @@ pub fn run(a: PushArgs) -> Result<()> {
         Config::rrt(a.n as usize)
     };
     config.push.n = a.n as usize;
-    let spec = TrialSpec {
+    Ok(TrialSpec {
         config,
         trial: 0,
         seed: a.seed,
@@ -55,26 +103,15 @@ pub fn run(a: PushArgs) -> Result<()> {
             ..RrtParams::default()
         },
         exec: ExecParams::default(),
-    };
-    let threads = a
-        .threads
-        .map(|t| t as usize)
-        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
-    let pool = Context::pool(threads)?;
-    let e0 = setup.world.metric().error(&start, &goal);
-    eprintln!(
-        "push  {} robot, {}, seed {}: start→goal {:.3} m, {:.1}°, executing world perturbed by {:+.0} %",
-        setup.robot.name(),
-        spec.config.label,
-        a.seed,
-        e0.trans,
-        e0.rot_deg,
-        a.perturb * 100.0
-    );
-    let tty = std::io::stderr().is_terminal();
+    })
+}
+
+/// Reports each new RRT node on stderr: on a terminal one line rewritten in
+/// place, otherwise every tenth node.
+fn progress_line(tty: bool) -> impl FnMut(usize, &NodeRecord) {
     let clock = Instant::now();
     let mut best = f64::INFINITY;
-    let mut on_node = |plan: usize, r: &crate::push::NodeRecord| {
+    move |plan: usize, r: &NodeRecord| {
         best = best.min(r.error.rho);
         let line = format!(
             "plan {plan}  nodes {:>4}  best ρ {:.4}  this node {:.3} m / {:.1}°  elapsed {:.1} s",
@@ -90,12 +127,11 @@ pub fn run(a: PushArgs) -> Result<()> {
         } else if (r.node + 1) % 10 == 0 {
             eprintln!("{line}");
         }
-    };
-    let report = pool.install(|| run_trial(&setup, &spec, &mut on_node))?;
-    if tty {
-        eprintln!();
     }
-    let (run, nodes) = rows(&spec, &setup, &report, threads);
+}
+
+/// The trial's outcome, cost and simulation speed on stdout.
+fn print_summary(run: &PushRunRow, report: &ExecReport) {
     println!("status          {}", run.status);
     println!(
         "final error     {:.4} m, {:.2}° (ρ {:.4})",
@@ -123,19 +159,16 @@ pub fn run(a: PushArgs) -> Result<()> {
         run.stepping_steps_per_s,
         run.exec_sim_steps
     );
-    let scene = mjcf.join(setup.robot.scene());
-    if let Some(t) = crate::bench::push::best_testspeed(&scene, threads, 20_000, 1) {
-        println!(
-            "testspeed       {t:.0} steps/s (mujoco-testspeed, same scene, {threads} thread(s)): planner {:.2}×, stepping alone {:.2}×",
-            run.steps_per_s / t,
-            run.stepping_steps_per_s / t
-        );
-    }
+}
 
-    std::fs::create_dir_all(&a.out)
-        .with_context(|| format!("cannot create {}", a.out.display()))?;
-    let csv = a.out.join("push_trial_nodes.csv");
-    write_csv(&csv, &nodes)?;
+/// The start and every observed pose with the push that led there, drawn to `png`.
+fn draw_trial(
+    png: &Path,
+    spec: &TrialSpec,
+    setup: &Setup,
+    report: &ExecReport,
+    run: &PushRunRow,
+) -> Result<()> {
     let mut frames = vec![Frame {
         pose: report.start,
         push: None,
@@ -144,9 +177,8 @@ pub fn run(a: PushArgs) -> Result<()> {
         pose: e.observed,
         push: Some((e.push.start, e.push.end)),
     }));
-    let png = a.out.join("push_trial.png");
     draw_solution(
-        &png,
+        png,
         &format!(
             "{} — {} push(es), {} re-plan(s), final error {:.1} cm / {:.1}° ({})",
             spec.config.label,
@@ -158,8 +190,6 @@ pub fn run(a: PushArgs) -> Result<()> {
         ),
         &setup.world,
         &frames,
-        &goal,
-    )?;
-    println!("wrote           {} and {}", csv.display(), png.display());
-    Ok(())
+        &spec.task.goal,
+    )
 }
