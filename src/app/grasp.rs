@@ -10,9 +10,9 @@ use anyhow::{bail, Context as _, Result};
 use crate::cli::GraspArgs;
 use crate::grasp::episode::fmt_error;
 use crate::grasp::planning::planner::goal_config;
-use crate::grasp::scenario::ObjectModel;
-use crate::grasp::strategy::{ReplanFrom, Strategy, StrategyParams};
-use crate::grasp::trial::run_trial;
+use crate::grasp::scenario::{ObjectModel, Scenario};
+use crate::grasp::strategy::{Iteration, ReplanFrom, Strategy, StrategyOutcome, StrategyParams};
+use crate::grasp::trial::{run_trial, GraspTrial};
 use crate::perception::calibration::Calibration;
 use crate::plot::belief::draw_update;
 
@@ -37,8 +37,44 @@ pub fn run(a: GraspArgs) -> Result<()> {
     let (strategies, params) = params_of(&a)?;
     let model = ObjectModel::new(&a.object, &a.mjcf, a.seed)?;
     let views = (a.views > 0).then_some(a.views as usize);
-    // the grasp file must be reachable where the object stands
-    let probe = crate::grasp::scenario::Scenario::perceive(&model, None, a.seed)?;
+    check_reachable(&model, &params, a.seed)?;
+    std::fs::create_dir_all(&a.out).with_context(|| format!("creating {}", a.out.display()))?;
+    let calibration = Calibration {
+        pose_error_cm: a.pose_error,
+    };
+    let (s, trial) = run_trial(
+        &model,
+        views,
+        &calibration,
+        a.seed,
+        &strategies,
+        &params,
+        &mut print_iteration,
+    )?;
+    println!(
+        "object    {} at ({:.3}, {:.3}, {:.3}); {} view(s), coverage {:.0} %",
+        trial.object,
+        s.truth.translation.x,
+        s.truth.translation.y,
+        s.truth.translation.z,
+        trial.views,
+        trial.coverage * 100.0
+    );
+    let mut written: Vec<PathBuf> = Vec::new();
+    for o in &trial.outcomes {
+        print_outcome(o);
+        draw_updates(&a, &s, &trial, o, &mut written)?;
+    }
+    for p in &written {
+        println!("wrote     {}", p.display());
+    }
+    Ok(())
+}
+
+/// Refuses an object whose grasp file the arm cannot reach where the object
+/// stands.
+fn check_reachable(model: &ObjectModel, params: &StrategyParams, seed: u64) -> Result<()> {
+    let probe = crate::grasp::scenario::Scenario::perceive(model, None, seed)?;
     if goal_config(
         &probe.world,
         &probe.object,
@@ -54,99 +90,91 @@ pub fn run(a: GraspArgs) -> Result<()> {
         );
     }
     drop(probe);
-    std::fs::create_dir_all(&a.out).with_context(|| format!("creating {}", a.out.display()))?;
-    let calibration = Calibration {
-        pose_error_cm: a.pose_error,
+    Ok(())
+}
+
+/// One line per strategy iteration: the plan, how the episode ended, the
+/// fingers in contact and the estimate's error.
+fn print_iteration(st: Strategy, it: &Iteration) {
+    let plan = format!("{:?} in {:.2} s", it.plan_status, it.plan_time);
+    let fingers: Vec<&str> = (0..5)
+        .filter(|&f| it.fingers[f])
+        .map(|f| crate::world::joints::FINGERS[f])
+        .collect();
+    let update = if it.updated {
+        format!(
+            "; estimate error {} → {}{}",
+            fmt_error(&it.error_before),
+            fmt_error(&it.error_after),
+            if it.recovered { " (re-seeded)" } else { "" }
+        )
+    } else {
+        format!("; estimate error {}", fmt_error(&it.error_before))
     };
-    let (s, trial) = run_trial(
-        &model,
-        views,
-        &calibration,
-        a.seed,
-        &strategies,
-        &params,
-        &mut |st, it| {
-            let plan = format!("{:?} in {:.2} s", it.plan_status, it.plan_time);
-            let fingers: Vec<&str> = (0..5)
-                .filter(|&f| it.fingers[f])
-                .map(|f| crate::world::joints::FINGERS[f])
-                .collect();
-            let update = if it.updated {
-                format!(
-                    "; estimate error {} → {}{}",
-                    fmt_error(&it.error_before),
-                    fmt_error(&it.error_after),
-                    if it.recovered { " (re-seeded)" } else { "" }
-                )
-            } else {
-                format!("; estimate error {}", fmt_error(&it.error_before))
-            };
-            println!(
-                "{:<10} iteration {:>2}: plan {plan}; {} [{}]{}{update}",
-                st.name(),
-                it.index,
-                it.end.name(),
-                fingers.join(","),
-                match it.touched {
-                    Some(t) => format!(" touched {t:?}"),
-                    None => String::new(),
-                },
-            );
-        },
-    )?;
     println!(
-        "object    {} at ({:.3}, {:.3}, {:.3}); {} view(s), coverage {:.0} %",
-        trial.object,
-        s.truth.translation.x,
-        s.truth.translation.y,
-        s.truth.translation.z,
-        trial.views,
-        trial.coverage * 100.0
+        "{:<10} iteration {:>2}: plan {plan}; {} [{}]{}{update}",
+        st.name(),
+        it.index,
+        it.end.name(),
+        fingers.join(","),
+        match it.touched {
+            Some(t) => format!(" touched {t:?}"),
+            None => String::new(),
+        },
     );
-    let mut written: Vec<PathBuf> = Vec::new();
-    for o in &trial.outcomes {
-        println!(
-            "{:<10} {}: {} iteration(s); error initial {} final {}; grasp error {:.1} mm / {:.1}°; quality {}; plan {:.2} s; total {:.2} s{}",
-            o.strategy.label(),
-            if o.success { "SUCCESS" } else { "FAILURE" },
-            o.iterations.len(),
-            fmt_error(&o.initial_error),
-            fmt_error(&o.final_error),
-            o.grasp_error_linear * 1e3,
-            o.grasp_error_deg,
-            o.quality.map_or("-".to_string(), |q| format!("{q:.3e}")),
-            o.plan_time,
-            o.total_time,
-            if o.success {
-                String::new()
-            } else {
-                format!(" [{}{}]", o.status.name(), o.lift.as_ref().map_or(String::new(), |l| format!(": {}", l.note)))
-            }
-        );
-        for it in &o.iterations {
-            let Some(snap) = &it.snapshot else { continue };
-            let png = a.out.join(format!(
-                "grasp_{}_{}_{}_it{}.png",
-                trial.object,
-                a.seed,
-                o.strategy.name(),
-                it.index
-            ));
-            let title = format!(
-                "{} {} iteration {}: {} — error {} → {}",
-                trial.object,
-                o.strategy.label(),
-                it.index,
-                it.end.name(),
-                fmt_error(&it.error_before),
-                fmt_error(&it.error_after)
-            );
-            draw_update(&png, &title, &s, snap)?;
-            written.push(png);
+}
+
+/// The summary line of one strategy.
+fn print_outcome(o: &StrategyOutcome) {
+    println!(
+        "{:<10} {}: {} iteration(s); error initial {} final {}; grasp error {:.1} mm / {:.1}°; quality {}; plan {:.2} s; total {:.2} s{}",
+        o.strategy.label(),
+        if o.success { "SUCCESS" } else { "FAILURE" },
+        o.iterations.len(),
+        fmt_error(&o.initial_error),
+        fmt_error(&o.final_error),
+        o.grasp_error_linear * 1e3,
+        o.grasp_error_deg,
+        o.quality.map_or("-".to_string(), |q| format!("{q:.3e}")),
+        o.plan_time,
+        o.total_time,
+        if o.success {
+            String::new()
+        } else {
+            format!(" [{}{}]", o.status.name(), o.lift.as_ref().map_or(String::new(), |l| format!(": {}", l.note)))
         }
-    }
-    for p in &written {
-        println!("wrote     {}", p.display());
+    );
+}
+
+/// The belief before and after every update of strategy outcome `o`, one
+/// image per iteration with a snapshot, added to `written`.
+fn draw_updates(
+    a: &GraspArgs,
+    s: &Scenario,
+    trial: &GraspTrial,
+    o: &StrategyOutcome,
+    written: &mut Vec<PathBuf>,
+) -> Result<()> {
+    for it in &o.iterations {
+        let Some(snap) = &it.snapshot else { continue };
+        let png = a.out.join(format!(
+            "grasp_{}_{}_{}_it{}.png",
+            trial.object,
+            a.seed,
+            o.strategy.name(),
+            it.index
+        ));
+        let title = format!(
+            "{} {} iteration {}: {} — error {} → {}",
+            trial.object,
+            o.strategy.label(),
+            it.index,
+            it.end.name(),
+            fmt_error(&it.error_before),
+            fmt_error(&it.error_after)
+        );
+        draw_update(&png, &title, s, snap)?;
+        written.push(png);
     }
     Ok(())
 }
