@@ -1,5 +1,7 @@
 //! `spamplan bench`: the command-line request turned into a [`bench::Context`].
 
+use std::path::PathBuf;
+
 use anyhow::{Context as _, Result};
 
 use crate::bench::{self, grasp, push, sweep, RunMeta, Suite};
@@ -38,18 +40,43 @@ pub fn context(a: &BenchArgs) -> Result<bench::Context> {
         index: s.index,
         count: s.count,
     });
-    // One OMPL log per suite: FILE for a single suite; FILE_push.EXT and
-    // FILE_grasp.EXT when `all` runs both (ompl_benchmark_statistics.py
-    // reads one experiment per file).
-    let ompl_log = |suite: &str| {
-        a.ompl_log.as_ref().map(|p| {
-            if a.suite == SuiteName::All {
-                bench::suffixed(p, suite)
-            } else {
-                p.clone()
-            }
-        })
-    };
+    let grasp = grasp_options(a, shard);
+    Ok(bench::Context {
+        out: a.out.clone(),
+        mjcf,
+        threads,
+        seed: a.seed,
+        quick: a.quick,
+        meta: RunMeta::collect(a.seed, threads),
+        push: push::PushOptions {
+            robot: super::robot(a.robot),
+            size: push_size(a),
+            perturb: a.perturb,
+            configs,
+            resume: a.resume,
+            shard,
+            ompl_log: ompl_log(a, "push"),
+        },
+        grasp,
+    })
+}
+
+/// One OMPL log per suite: FILE for a single suite; FILE_push.EXT and
+/// FILE_grasp.EXT when `all` runs both (ompl_benchmark_statistics.py reads
+/// one experiment per file).
+fn ompl_log(a: &BenchArgs, suite: &str) -> Option<PathBuf> {
+    a.ompl_log.as_ref().map(|p| {
+        if a.suite == SuiteName::All {
+            bench::suffixed(p, suite)
+        } else {
+            p.clone()
+        }
+    })
+}
+
+/// The grasp suite's options: its size (`--quick`, `--full` or `--trials`),
+/// objects, views, pose errors, resumption and shard.
+fn grasp_options(a: &BenchArgs, shard: sweep::Shard) -> grasp::GraspOptions {
     let grasp_trials = a.trials.map_or(
         if a.quick {
             grasp::GraspSize::QUICK
@@ -63,7 +90,7 @@ pub fn context(a: &BenchArgs) -> Result<bench::Context> {
     let grasp = grasp::GraspOptions {
         resume: a.resume,
         shard,
-        ompl_log: ompl_log("grasp"),
+        ompl_log: ompl_log(a, "grasp"),
         stop_after: a.stop_after_trials.map(|k| k as usize),
         ..grasp::GraspOptions::new(
             a.objects.clone().map(|o| o.0),
@@ -71,45 +98,31 @@ pub fn context(a: &BenchArgs) -> Result<bench::Context> {
             grasp_trials,
         )
     };
-    let grasp = match &a.pose_error {
+    match &a.pose_error {
         Some(p) => grasp::GraspOptions {
             pose_errors: p.0.clone(),
             ..grasp
         },
         None => grasp,
+    }
+}
+
+/// The push sweep's size (`--quick`, `--full`, the one for `all`, or the
+/// default), with `--trials` overriding its trial count.
+fn push_size(a: &BenchArgs) -> push::SweepSize {
+    let base = if a.quick {
+        push::SweepSize::QUICK
+    } else if a.full {
+        push::SweepSize::FULL
+    } else if a.suite == SuiteName::All {
+        push::SweepSize::ALL_SUITES
+    } else {
+        push::SweepSize::DEFAULT
     };
-    Ok(bench::Context {
-        out: a.out.clone(),
-        mjcf,
-        threads,
-        seed: a.seed,
-        quick: a.quick,
-        meta: RunMeta::collect(a.seed, threads),
-        push: push::PushOptions {
-            robot: super::robot(a.robot),
-            size: {
-                let base = if a.quick {
-                    push::SweepSize::QUICK
-                } else if a.full {
-                    push::SweepSize::FULL
-                } else if a.suite == SuiteName::All {
-                    push::SweepSize::ALL_SUITES
-                } else {
-                    push::SweepSize::DEFAULT
-                };
-                push::SweepSize {
-                    trials: a.trials.map_or(base.trials, |t| t as usize),
-                    ..base
-                }
-            },
-            perturb: a.perturb,
-            configs,
-            resume: a.resume,
-            shard,
-            ompl_log: ompl_log("push"),
-        },
-        grasp,
-    })
+    push::SweepSize {
+        trials: a.trials.map_or(base.trials, |t| t as usize),
+        ..base
+    }
 }
 
 /// `--configs`: the asked labels, checked and put in the thesis's order.
