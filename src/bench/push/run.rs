@@ -114,36 +114,13 @@ pub fn run(ctx: &Context, opts: &PushOptions) -> Result<()> {
     let pool = Context::pool(ctx.threads)?;
     let runs_path = ctx.out.join(RUNS_CSV);
     let nodes_path = ctx.out.join(NODES_CSV);
-    // --resume: trials with a run row are done; node rows of unfinished trials
-    // (written before their run row) are dropped so nothing is duplicated.
-    let done: BTreeSet<(String, usize)> = if opts.resume {
-        let runs: Vec<PushRunRow> = read_rows(&runs_path)?;
-        let done: BTreeSet<_> = runs.iter().map(|r| (r.config.clone(), r.trial)).collect();
-        let nodes: Vec<PushNodeRow> = read_rows(&nodes_path)?;
-        let kept: Vec<_> = nodes
-            .into_iter()
-            .filter(|n| done.contains(&(n.config.clone(), n.trial)))
-            .collect();
-        crate::bench::record::write_csv(&nodes_path, &kept)?;
-        done
+    let done = if opts.resume {
+        resumed_trials(&runs_path, &nodes_path)?
     } else {
         BTreeSet::new()
     };
-    let (mut runs, mut node_csv) = if opts.resume {
-        (
-            Appender::append(&runs_path)?,
-            Appender::append(&nodes_path)?,
-        )
-    } else {
-        (
-            Appender::create(&runs_path)?,
-            Appender::create(&nodes_path)?,
-        )
-    };
-    let scene = ctx.mjcf.join(opts.robot.scene());
-    let (ts_steps, ts_repeats) = if ctx.quick { (4_000, 1) } else { (20_000, 3) };
-    let load_before = load_average();
-    let testspeed_before = best_testspeed(&scene, ctx.threads, ts_steps, ts_repeats);
+    let mut csvs = SweepCsvs::open(opts.resume, &runs_path, &nodes_path)?;
+    let baseline = SpeedBaseline::measure(ctx, opts);
     let mut meta = serde_json::json!({
         "suite": "push",
         "meta": ctx.meta,
@@ -153,10 +130,7 @@ pub fn run(ctx: &Context, opts: &PushOptions) -> Result<()> {
         "perturb": opts.perturb,
         "configs": configs_json(&opts.selected()),
     });
-    std::fs::write(
-        ctx.out.join("push_meta.json"),
-        serde_json::to_string_pretty(&meta)?,
-    )?;
+    write_meta(ctx, &meta)?;
     // The same T tasks for every configuration.
     let tasks: Vec<Task> = (0..opts.size.trials)
         .map(|t| setup.random_task(derive_seed(ctx.seed, &[stream::PUSH_TASK, t as u64])))
@@ -173,55 +147,17 @@ pub fn run(ctx: &Context, opts: &PushOptions) -> Result<()> {
             if !opts.shard.takes(job - 1) || done.contains(&(config.label.clone(), t)) {
                 continue;
             }
-            let spec = TrialSpec {
-                config: config.clone(),
-                trial: t,
-                seed: derive_seed(ctx.seed, &[stream::PUSH_TRIAL, c as u64, t as u64]),
-                task: *task,
-                perturbation: Perturbation::uniform(opts.perturb),
-                rrt: RrtParams {
-                    max_iterations: Some(opts.size.max_iterations),
-                    ..RrtParams::default()
-                },
-                exec: ExecParams::default(),
-            };
-            let result = pool.install(|| run_trial(&setup, &spec, &mut |_, _| {}));
-            let (run, nodes) = match result {
-                Ok(report) => rows(&spec, &setup, &report, ctx.threads),
-                Err(e) => (
-                    error_row(&spec, &setup, &e.to_string(), ctx.threads),
-                    Vec::new(),
-                ),
-            };
-            eprintln!(
-                "push  {:<5} trial {:>2}  {:<12} nodes {:>4}  pushes {:>2} ({} re-selected)  re-plans {}  error {:.3} m / {:.1}°  {:.1} s",
-                run.config, run.trial, run.status, run.nodes, run.pushes, run.reselected, run.replans,
-                run.final_trans_err_m, run.final_rot_err_deg, run.planning_time_s
-            );
-            // Nodes first, then the run row that marks the trial as done.
-            for n in &nodes {
-                node_csv.push(n)?;
-            }
-            runs.push(&run)?;
+            let spec = trial_spec(ctx, opts, c, &config, t, task);
+            let (run, nodes) = run_one(&setup, &pool, &spec, ctx.threads);
+            csvs.push(&run, &nodes)?;
         }
     }
-    drop((runs, node_csv));
+    drop(csvs);
     let all_runs: Vec<PushRunRow> = read_rows(&runs_path)?;
     let all_nodes: Vec<PushNodeRow> = read_rows(&nodes_path)?;
     charts(&ctx.out, &all_nodes)?;
     summary_line(&all_runs);
-    // Planner steps/s against mujoco-testspeed on the same scene and threads.
-    let testspeed_after = best_testspeed(&scene, ctx.threads, ts_steps, ts_repeats);
-    let speed = SpeedReport::new(
-        opts.robot.scene(),
-        ctx.threads,
-        &all_runs,
-        [testspeed_before, testspeed_after]
-            .into_iter()
-            .flatten()
-            .reduce(f64::max),
-        [load_before, load_average()],
-    );
+    let speed = baseline.report(ctx, opts, &all_runs);
     eprintln!("{}", speed.line());
     meta["speed"] = serde_json::to_value(&speed)?;
     // A resumed run may add configurations to those already in the CSVs:
@@ -231,10 +167,7 @@ pub fn run(ctx: &Context, opts: &PushOptions) -> Result<()> {
         .filter(|c| opts.is_selected(c) || all_runs.iter().any(|r| r.config == c.label))
         .collect();
     meta["configs"] = configs_json(&held);
-    std::fs::write(
-        ctx.out.join("push_meta.json"),
-        serde_json::to_string_pretty(&meta)?,
-    )?;
+    write_meta(ctx, &meta)?;
     if let Some(path) = &opts.ompl_log {
         let log = ompl_experiment(&all_runs, ctx, opts, clock.elapsed().as_secs_f64());
         std::fs::write(path, log.render())
@@ -243,6 +176,140 @@ pub fn run(ctx: &Context, opts: &PushOptions) -> Result<()> {
     }
     Ok(())
 }
+
+/// --resume: trials with a run row are done; node rows of unfinished trials
+/// (written before their run row) are dropped so nothing is duplicated.
+fn resumed_trials(runs_path: &Path, nodes_path: &Path) -> Result<BTreeSet<(String, usize)>> {
+    let runs: Vec<PushRunRow> = read_rows(runs_path)?;
+    let done: BTreeSet<_> = runs.iter().map(|r| (r.config.clone(), r.trial)).collect();
+    let nodes: Vec<PushNodeRow> = read_rows(nodes_path)?;
+    let kept: Vec<_> = nodes
+        .into_iter()
+        .filter(|n| done.contains(&(n.config.clone(), n.trial)))
+        .collect();
+    crate::bench::record::write_csv(nodes_path, &kept)?;
+    Ok(done)
+}
+
+/// The sweep's run and node CSVs, written as trials finish.
+struct SweepCsvs {
+    runs: Appender,
+    nodes: Appender,
+}
+
+impl SweepCsvs {
+    /// Appending to the CSVs (`resume`) or created afresh.
+    fn open(resume: bool, runs_path: &Path, nodes_path: &Path) -> Result<SweepCsvs> {
+        let (runs, nodes) = if resume {
+            (Appender::append(runs_path)?, Appender::append(nodes_path)?)
+        } else {
+            (Appender::create(runs_path)?, Appender::create(nodes_path)?)
+        };
+        Ok(SweepCsvs { runs, nodes })
+    }
+
+    /// Nodes first, then the run row that marks the trial as done.
+    fn push(&mut self, run: &PushRunRow, nodes: &[PushNodeRow]) -> Result<()> {
+        for n in nodes {
+            self.nodes.push(n)?;
+        }
+        self.runs.push(run)
+    }
+}
+
+/// `mujoco-testspeed` and the load average before the sweep, for the speed
+/// report after it.
+struct SpeedBaseline {
+    scene: PathBuf,
+    steps: usize,
+    repeats: usize,
+    testspeed: Option<f64>,
+    load: Option<f64>,
+}
+
+impl SpeedBaseline {
+    fn measure(ctx: &Context, opts: &PushOptions) -> SpeedBaseline {
+        let scene = ctx.mjcf.join(opts.robot.scene());
+        let (steps, repeats) = if ctx.quick { (4_000, 1) } else { (20_000, 3) };
+        let load = load_average();
+        let testspeed = best_testspeed(&scene, ctx.threads, steps, repeats);
+        SpeedBaseline {
+            scene,
+            steps,
+            repeats,
+            testspeed,
+            load,
+        }
+    }
+
+    /// Planner steps/s against mujoco-testspeed on the same scene and threads
+    /// (the best of the runs before and after the sweep).
+    fn report(&self, ctx: &Context, opts: &PushOptions, runs: &[PushRunRow]) -> SpeedReport {
+        let testspeed_after = best_testspeed(&self.scene, ctx.threads, self.steps, self.repeats);
+        SpeedReport::new(
+            opts.robot.scene(),
+            ctx.threads,
+            runs,
+            [self.testspeed, testspeed_after]
+                .into_iter()
+                .flatten()
+                .reduce(f64::max),
+            [self.load, load_average()],
+        )
+    }
+}
+
+fn write_meta(ctx: &Context, meta: &serde_json::Value) -> Result<()> {
+    std::fs::write(
+        ctx.out.join("push_meta.json"),
+        serde_json::to_string_pretty(meta)?,
+    )?;
+    Ok(())
+}
+
+/// Trial `t` of configuration `c` (its thesis index) on `task`.
+fn trial_spec(
+    ctx: &Context,
+    opts: &PushOptions,
+    c: usize,
+    config: &Config,
+    t: usize,
+    task: &Task,
+) -> TrialSpec {
+    TrialSpec {
+        config: config.clone(),
+        trial: t,
+        seed: derive_seed(ctx.seed, &[stream::PUSH_TRIAL, c as u64, t as u64]),
+        task: *task,
+        perturbation: Perturbation::uniform(opts.perturb),
+        rrt: RrtParams {
+            max_iterations: Some(opts.size.max_iterations),
+            ..RrtParams::default()
+        },
+        exec: ExecParams::default(),
+    }
+}
+
+/// One trial on `pool`, its rows (an error row if it failed) and its log line.
+fn run_one(
+    setup: &Setup,
+    pool: &rayon::ThreadPool,
+    spec: &TrialSpec,
+    threads: usize,
+) -> (PushRunRow, Vec<PushNodeRow>) {
+    let result = pool.install(|| run_trial(setup, spec, &mut |_, _| {}));
+    let (run, nodes) = match result {
+        Ok(report) => rows(spec, setup, &report, threads),
+        Err(e) => (error_row(spec, setup, &e.to_string(), threads), Vec::new()),
+    };
+    eprintln!(
+        "push  {:<5} trial {:>2}  {:<12} nodes {:>4}  pushes {:>2} ({} re-selected)  re-plans {}  error {:.3} m / {:.1}°  {:.1} s",
+        run.config, run.trial, run.status, run.nodes, run.pushes, run.reselected, run.replans,
+        run.final_trans_err_m, run.final_rot_err_deg, run.planning_time_s
+    );
+    (run, nodes)
+}
+
 pub(crate) fn summary_line(runs: &[PushRunRow]) {
     let mut by: BTreeMap<&str, (usize, usize, usize, usize)> = BTreeMap::new();
     for r in runs {
