@@ -122,13 +122,8 @@ pub fn run(ctx: &Context, opts: &GraspOptions) -> Result<()> {
         views: opts.views.clone(),
         pose_errors: opts.pose_errors.clone(),
     };
-    // --resume: complete trials are done; rows of a trial cut by the
-    // interruption are dropped so nothing is duplicated.
     let done = if opts.resume {
-        let (runs, iters, done) = complete_trials(read_rows(&runs_path)?, read_rows(&iters_path)?);
-        crate::bench::record::write_csv(&iters_path, &iters)?;
-        crate::bench::record::write_csv(&runs_path, &runs)?;
-        done
+        resumed_trials(&runs_path, &iters_path)?
     } else {
         BTreeSet::new()
     };
@@ -139,9 +134,63 @@ pub fn run(ctx: &Context, opts: &GraspOptions) -> Result<()> {
         .filter(|j| opts.shard.takes(j.index))
         .filter(|j| !done.contains(&(j.object.clone(), j.views, pe_key(j.pose_error_cm), j.trial)))
         .collect();
+    let models = build_models(ctx, opts, &pending)?;
 
-    // One model per object with work to do, built in parallel, before any
-    // file is truncated (a bad object file fails here).
+    let (runs_w, iters_w) = if opts.resume {
+        (
+            Appender::append(&runs_path)?,
+            Appender::append(&iters_path)?,
+        )
+    } else {
+        (
+            Appender::create(&runs_path)?,
+            Appender::create(&iters_path)?,
+        )
+    };
+    write_meta(ctx, opts, total_jobs)?;
+    announce(ctx, opts, pending.len(), done.len());
+
+    let clock = Instant::now();
+    let sink = Sink {
+        runs: runs_w,
+        iters: iters_w,
+        finished: 0,
+        error: None,
+    };
+    run_pending(ctx, opts, &pending, &models, sink, clock)?;
+
+    // Canonical order on disk.
+    let (mut runs, mut iters, _) = complete_trials(read_rows(&runs_path)?, read_rows(&iters_path)?);
+    order.sort(&mut runs, &mut iters);
+    crate::bench::record::write_csv(&iters_path, &iters)?;
+    crate::bench::record::write_csv(&runs_path, &runs)?;
+    charts(&ctx.out, &runs, &order)?;
+    summary_lines(&runs);
+    if let Some(path) = &opts.ompl_log {
+        let log = ompl_experiment(&runs, ctx, opts, clock.elapsed().as_secs_f64());
+        std::fs::write(path, log.render())
+            .with_context(|| format!("cannot write {}", path.display()))?;
+        eprintln!("grasp wrote OMPL benchmark log {}", path.display());
+    }
+    Ok(())
+}
+
+/// --resume: complete trials are done; rows of a trial cut by the
+/// interruption are dropped so nothing is duplicated.
+fn resumed_trials(runs_path: &Path, iters_path: &Path) -> Result<BTreeSet<Key>> {
+    let (runs, iters, done) = complete_trials(read_rows(runs_path)?, read_rows(iters_path)?);
+    crate::bench::record::write_csv(iters_path, &iters)?;
+    crate::bench::record::write_csv(runs_path, &runs)?;
+    Ok(done)
+}
+
+/// One model per object with work to do, built in parallel, before any
+/// file is truncated (a bad object file fails here).
+fn build_models(
+    ctx: &Context,
+    opts: &GraspOptions,
+    pending: &[Job],
+) -> Result<BTreeMap<String, ObjectModel>> {
     let pool = Context::pool(ctx.threads)?;
     let needed: Vec<(String, String)> = opts
         .objects
@@ -168,22 +217,14 @@ pub fn run(ctx: &Context, opts: &GraspOptions) -> Result<()> {
         );
     }
     drop(pool);
+    Ok(models)
+}
 
-    let (runs_w, iters_w) = if opts.resume {
-        (
-            Appender::append(&runs_path)?,
-            Appender::append(&iters_path)?,
-        )
-    } else {
-        (
-            Appender::create(&runs_path)?,
-            Appender::create(&iters_path)?,
-        )
-    };
-    write_meta(ctx, opts, total_jobs)?;
+/// The log line of what the sweep is about to run.
+fn announce(ctx: &Context, opts: &GraspOptions, pending: usize, done: usize) {
     eprintln!(
         "grasp {} trial(s) to run ({} object(s) × {} view condition(s) × {} trial(s){}{}) on {} thread(s)",
-        pending.len(),
+        pending,
         opts.objects.len(),
         opts.views.len(),
         opts.trials,
@@ -192,97 +233,123 @@ pub fn run(ctx: &Context, opts: &GraspOptions) -> Result<()> {
         } else {
             String::new()
         },
-        if done.is_empty() {
+        if done == 0 {
             String::new()
         } else {
-            format!(", {} already done", done.len())
+            format!(", {} already done", done)
         },
         ctx.threads
     );
+}
 
-    // Workers pull jobs in canonical order; each has its own one-thread rayon
-    // pool so nested parallel code inside a trial stays on its worker and
-    // `--threads` bounds the CPU use.
-    let clock = Instant::now();
-    let next = AtomicUsize::new(0);
-    let sink = Mutex::new(Sink {
-        runs: runs_w,
-        iters: iters_w,
-        finished: 0,
-        error: None,
-    });
-    let workers = ctx.threads.min(pending.len());
+/// Workers pull jobs in canonical order; each has its own one-thread rayon
+/// pool so nested parallel code inside a trial stays on its worker and
+/// `--threads` bounds the CPU use. The first error (or `--stop-after`) stops
+/// every worker after its current trial.
+fn run_pending(
+    ctx: &Context,
+    opts: &GraspOptions,
+    pending: &[Job],
+    models: &BTreeMap<String, ObjectModel>,
+    sink: Sink,
+    clock: Instant,
+) -> Result<()> {
+    let workers = Workers {
+        opts,
+        pending,
+        models,
+        next: AtomicUsize::new(0),
+        sink: Mutex::new(sink),
+        clock,
+        count: ctx.threads.min(pending.len()),
+    };
     std::thread::scope(|scope| {
-        for _ in 0..workers {
-            scope.spawn(|| {
-                let local = match Context::pool(1) {
-                    Ok(p) => p,
-                    Err(e) => {
-                        sink.lock().unwrap().error.get_or_insert(e);
-                        return;
-                    }
-                };
-                loop {
-                    if sink.lock().unwrap().error.is_some() {
-                        return;
-                    }
-                    let i = next.fetch_add(1, Ordering::SeqCst);
-                    let Some(job) = pending.get(i) else { return };
-                    let t0 = Instant::now();
-                    let (runs, iters) =
-                        local.install(|| run_job(&models[&job.object], job, &opts.params));
-                    let mut s = sink.lock().unwrap();
-                    if let Err(e) = s.write(&runs, &iters) {
-                        s.error.get_or_insert(e);
-                        return;
-                    }
-                    s.finished += 1;
-                    let n = s.finished;
-                    if opts.stop_after == Some(n) {
-                        s.error
-                            .get_or_insert(anyhow::anyhow!("stopped after {n} trial(s) as asked"));
-                        return;
-                    }
-                    // Throughput so far; meaningless until every worker finished one.
-                    let eta = if n < workers {
-                        "–".to_string()
-                    } else {
-                        let per = clock.elapsed().as_secs_f64() / n as f64;
-                        fmt_duration(per * (pending.len() - n) as f64)
-                    };
-                    eprintln!(
-                        "grasp {n}/{} trials, ETA {eta}  {}; {:.1} s",
-                        pending.len(),
-                        progress_line(&runs),
-                        t0.elapsed().as_secs_f64()
-                    );
-                }
-            });
+        for _ in 0..workers.count {
+            scope.spawn(|| workers.work());
         }
     });
     let Sink {
         runs, iters, error, ..
-    } = sink.into_inner().unwrap();
+    } = workers.sink.into_inner().unwrap();
     drop((runs, iters));
-    if let Some(e) = error {
-        return Err(e);
+    match error {
+        Some(e) => Err(e),
+        None => Ok(()),
+    }
+}
+
+/// What the sweep's workers share.
+struct Workers<'a> {
+    opts: &'a GraspOptions,
+    pending: &'a [Job],
+    models: &'a BTreeMap<String, ObjectModel>,
+    /// The next job to take.
+    next: AtomicUsize,
+    sink: Mutex<Sink>,
+    clock: Instant,
+    /// Number of workers.
+    count: usize,
+}
+
+impl Workers<'_> {
+    /// One worker: jobs until none is left or an error stops the sweep.
+    fn work(&self) {
+        let local = match Context::pool(1) {
+            Ok(p) => p,
+            Err(e) => {
+                self.sink.lock().unwrap().error.get_or_insert(e);
+                return;
+            }
+        };
+        loop {
+            if self.sink.lock().unwrap().error.is_some() {
+                return;
+            }
+            let i = self.next.fetch_add(1, Ordering::SeqCst);
+            let Some(job) = self.pending.get(i) else {
+                return;
+            };
+            let t0 = Instant::now();
+            let (runs, iters) =
+                local.install(|| run_job(&self.models[&job.object], job, &self.opts.params));
+            if !self.finish(&runs, &iters, t0) {
+                return;
+            }
+        }
     }
 
-    // Canonical order on disk.
-    let (mut runs, mut iters, _) = complete_trials(read_rows(&runs_path)?, read_rows(&iters_path)?);
-    order.sort(&mut runs, &mut iters);
-    crate::bench::record::write_csv(&iters_path, &iters)?;
-    crate::bench::record::write_csv(&runs_path, &runs)?;
-    charts(&ctx.out, &runs, &order)?;
-    summary_lines(&runs);
-    if let Some(path) = &opts.ompl_log {
-        let log = ompl_experiment(&runs, ctx, opts, clock.elapsed().as_secs_f64());
-        std::fs::write(path, log.render())
-            .with_context(|| format!("cannot write {}", path.display()))?;
-        eprintln!("grasp wrote OMPL benchmark log {}", path.display());
+    /// Writes a finished trial's rows and logs the progress; false when the
+    /// sweep is to stop.
+    fn finish(&self, runs: &[GraspRunRow], iters: &[GraspIterationRow], t0: Instant) -> bool {
+        let mut s = self.sink.lock().unwrap();
+        if let Err(e) = s.write(runs, iters) {
+            s.error.get_or_insert(e);
+            return false;
+        }
+        s.finished += 1;
+        let n = s.finished;
+        if self.opts.stop_after == Some(n) {
+            s.error
+                .get_or_insert(anyhow::anyhow!("stopped after {n} trial(s) as asked"));
+            return false;
+        }
+        // Throughput so far; meaningless until every worker finished one.
+        let eta = if n < self.count {
+            "–".to_string()
+        } else {
+            let per = self.clock.elapsed().as_secs_f64() / n as f64;
+            fmt_duration(per * (self.pending.len() - n) as f64)
+        };
+        eprintln!(
+            "grasp {n}/{} trials, ETA {eta}  {}; {:.1} s",
+            self.pending.len(),
+            progress_line(runs),
+            t0.elapsed().as_secs_f64()
+        );
+        true
     }
-    Ok(())
 }
+
 pub(crate) fn write_meta(ctx: &Context, opts: &GraspOptions, total_jobs: usize) -> Result<()> {
     let meta = serde_json::json!({
         "suite": "grasp",
