@@ -36,102 +36,122 @@ pub(crate) fn strategy_color(st: Strategy) -> usize {
 /// x = mean model coverage of each view condition; means with 95 % t
 /// intervals, success rates with 95 % Wilson intervals.
 pub(crate) fn figure_panels(rows: &[&GraspRunRow], order: &Order) -> Vec<Panel> {
-    let conditions: Vec<(f64, Vec<&GraspRunRow>)> = views_in(rows, order)
-        .into_iter()
-        .filter_map(|v| {
-            let rs: Vec<&GraspRunRow> = rows.iter().copied().filter(|r| r.views == v).collect();
-            mean_coverage(&rs).map(|x| (x, rs))
-        })
-        .collect();
-    let mut conditions = conditions;
-    conditions.sort_by(|a, b| a.0.total_cmp(&b.0));
-    let of = |st: Strategy, rs: &[&GraspRunRow]| -> Vec<GraspRunRow> {
-        rs.iter()
-            .filter(|r| r.strategy == st.name())
-            .map(|r| (*r).clone())
-            .collect()
-    };
-    // Means over the trials that ran (perception succeeded), clipped at 0:
-    // every plotted quantity is non-negative.
-    let mean_series =
-        |label: String, color: usize, f: &dyn Fn(&[&GraspRunRow]) -> Vec<f64>| BandSeries {
+    let conditions = Conditions::of(rows, order);
+    vec![
+        conditions.iterations_panel(),
+        conditions.success_panel(),
+        conditions.error_panel(
+            "(c) linear error: initial vs final",
+            "mm",
+            |r| r.initial_error_linear_m.map(|e| e * 1e3),
+            |r| r.final_error_linear_m.map(|e| e * 1e3),
+        ),
+        conditions.error_panel(
+            "(d) rotational error: initial vs final",
+            "quaternion distance 1 − |⟨q, q′⟩|",
+            |r| r.initial_error_quat,
+            |r| r.final_error_quat,
+        ),
+    ]
+}
+
+/// The strategies that re-plan, whose iterations and final errors are drawn.
+const REPLANNING: [Strategy; 2] = [Strategy::Mycroft, Strategy::Ir3ne];
+
+/// The rows of each view condition with their mean coverage, by coverage.
+struct Conditions<'a>(Vec<(f64, Vec<&'a GraspRunRow>)>);
+
+impl<'a> Conditions<'a> {
+    fn of(rows: &[&'a GraspRunRow], order: &Order) -> Conditions<'a> {
+        let conditions: Vec<(f64, Vec<&GraspRunRow>)> = views_in(rows, order)
+            .into_iter()
+            .filter_map(|v| {
+                let rs: Vec<&GraspRunRow> = rows.iter().copied().filter(|r| r.views == v).collect();
+                mean_coverage(&rs).map(|x| (x, rs))
+            })
+            .collect();
+        let mut conditions = conditions;
+        conditions.sort_by(|a, b| a.0.total_cmp(&b.0));
+        Conditions(conditions)
+    }
+
+    /// Means over the trials that ran (perception succeeded), clipped at 0:
+    /// every plotted quantity is non-negative.
+    fn mean_series(
+        &self,
+        label: String,
+        color: usize,
+        f: &dyn Fn(&[&GraspRunRow]) -> Vec<f64>,
+    ) -> BandSeries {
+        BandSeries {
             label,
             color: Some(color),
-            points: conditions
+            points: self
+                .0
                 .iter()
                 .filter_map(|(x, rs)| mean_ci95(&f(rs)).map(|(m, lo, hi)| (*x, m, lo.max(0.0), hi)))
                 .collect(),
-        };
-    let per_strategy = |st: Strategy, g: fn(&GraspRunRow) -> Option<f64>| {
-        move |rs: &[&GraspRunRow]| -> Vec<f64> {
-            of(st, rs)
+        }
+    }
+
+    fn iterations_panel(&self) -> Panel {
+        Panel {
+            title: "(a) mean iterations".into(),
+            x_label: X_LABEL.into(),
+            y_label: "iterations".into(),
+            series: REPLANNING
                 .iter()
-                .filter(|r| r.coverage_pct.is_some())
-                .filter_map(g)
-                .collect()
+                .map(|&st| {
+                    self.mean_series(
+                        st.label().into(),
+                        strategy_color(st),
+                        &per_strategy(st, |r| Some(r.iterations as f64)),
+                    )
+                })
+                .collect(),
+            y_range: None,
         }
-    };
-    // The initial estimate is shared by the strategies of a trial: count it once.
-    let initial = |g: fn(&GraspRunRow) -> Option<f64>| {
-        move |rs: &[&GraspRunRow]| -> Vec<f64> {
-            let mut seen = BTreeSet::new();
-            rs.iter()
-                .filter(|r| seen.insert((r.object.clone(), r.views, r.trial)))
-                .filter_map(|r| g(r))
-                .collect()
+    }
+
+    fn success_panel(&self) -> Panel {
+        Panel {
+            title: "(b) success rate".into(),
+            x_label: X_LABEL.into(),
+            y_label: "success (%)".into(),
+            series: STRATEGIES
+                .iter()
+                .map(|&st| BandSeries {
+                    label: st.label().into(),
+                    color: Some(strategy_color(st)),
+                    points: self
+                        .0
+                        .iter()
+                        .filter_map(|(x, rs)| {
+                            let r = of_strategy(st, rs);
+                            let k = r.iter().filter(|r| r.success).count();
+                            wilson95(k, r.len())
+                                .map(|(p, lo, hi)| (*x, p * 100.0, lo * 100.0, hi * 100.0))
+                        })
+                        .collect(),
+                })
+                .collect(),
+            y_range: Some((-2.0, 102.0)),
         }
-    };
-    let replanning = [Strategy::Mycroft, Strategy::Ir3ne];
-    let x_label = "model coverage (%)".to_string();
-    let iterations = Panel {
-        title: "(a) mean iterations".into(),
-        x_label: x_label.clone(),
-        y_label: "iterations".into(),
-        series: replanning
-            .iter()
-            .map(|&st| {
-                mean_series(
-                    st.label().into(),
-                    strategy_color(st),
-                    &per_strategy(st, |r| Some(r.iterations as f64)),
-                )
-            })
-            .collect(),
-        y_range: None,
-    };
-    let success = Panel {
-        title: "(b) success rate".into(),
-        x_label: x_label.clone(),
-        y_label: "success (%)".into(),
-        series: STRATEGIES
-            .iter()
-            .map(|&st| BandSeries {
-                label: st.label().into(),
-                color: Some(strategy_color(st)),
-                points: conditions
-                    .iter()
-                    .filter_map(|(x, rs)| {
-                        let r = of(st, rs);
-                        let k = r.iter().filter(|r| r.success).count();
-                        wilson95(k, r.len())
-                            .map(|(p, lo, hi)| (*x, p * 100.0, lo * 100.0, hi * 100.0))
-                    })
-                    .collect(),
-            })
-            .collect(),
-        y_range: Some((-2.0, 102.0)),
-    };
-    let error_panel = |title: &str,
-                       y_label: &str,
-                       init: fn(&GraspRunRow) -> Option<f64>,
-                       fin: fn(&GraspRunRow) -> Option<f64>| {
-        let mut series = vec![mean_series(
-            "initial estimate".into(),
-            INITIAL_COLOR,
-            &initial(init),
-        )];
-        for &st in &replanning {
-            series.push(mean_series(
+    }
+
+    /// The initial estimate's error `init` against each re-planning
+    /// strategy's final error `fin`.
+    fn error_panel(
+        &self,
+        title: &str,
+        y_label: &str,
+        init: fn(&GraspRunRow) -> Option<f64>,
+        fin: fn(&GraspRunRow) -> Option<f64>,
+    ) -> Panel {
+        let mut series =
+            vec![self.mean_series("initial estimate".into(), INITIAL_COLOR, &initial(init))];
+        for &st in &REPLANNING {
+            series.push(self.mean_series(
                 format!("{} final", st.label()),
                 strategy_color(st),
                 &per_strategy(st, fin),
@@ -139,28 +159,48 @@ pub(crate) fn figure_panels(rows: &[&GraspRunRow], order: &Order) -> Vec<Panel> 
         }
         Panel {
             title: title.into(),
-            x_label: x_label.clone(),
+            x_label: X_LABEL.into(),
             y_label: y_label.into(),
             series,
             y_range: None,
         }
-    };
-    vec![
-        iterations,
-        success,
-        error_panel(
-            "(c) linear error: initial vs final",
-            "mm",
-            |r| r.initial_error_linear_m.map(|e| e * 1e3),
-            |r| r.final_error_linear_m.map(|e| e * 1e3),
-        ),
-        error_panel(
-            "(d) rotational error: initial vs final",
-            "quaternion distance 1 − |⟨q, q′⟩|",
-            |r| r.initial_error_quat,
-            |r| r.final_error_quat,
-        ),
-    ]
+    }
+}
+
+const X_LABEL: &str = "model coverage (%)";
+
+/// The rows of strategy `st`.
+fn of_strategy(st: Strategy, rs: &[&GraspRunRow]) -> Vec<GraspRunRow> {
+    rs.iter()
+        .filter(|r| r.strategy == st.name())
+        .map(|r| (*r).clone())
+        .collect()
+}
+
+/// `g` of strategy `st`'s trials that ran.
+fn per_strategy(
+    st: Strategy,
+    g: fn(&GraspRunRow) -> Option<f64>,
+) -> impl Fn(&[&GraspRunRow]) -> Vec<f64> {
+    move |rs: &[&GraspRunRow]| -> Vec<f64> {
+        of_strategy(st, rs)
+            .iter()
+            .filter(|r| r.coverage_pct.is_some())
+            .filter_map(g)
+            .collect()
+    }
+}
+
+/// `g` of each trial once: the initial estimate is shared by the strategies
+/// of a trial.
+fn initial(g: fn(&GraspRunRow) -> Option<f64>) -> impl Fn(&[&GraspRunRow]) -> Vec<f64> {
+    move |rs: &[&GraspRunRow]| -> Vec<f64> {
+        let mut seen = BTreeSet::new();
+        rs.iter()
+            .filter(|r| seen.insert((r.object.clone(), r.views, r.trial)))
+            .filter_map(|r| g(r))
+            .collect()
+    }
 }
 /// Chart file of one object.
 pub fn chart_name(object: &str) -> String {
