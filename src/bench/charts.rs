@@ -4,6 +4,8 @@
 use std::path::Path;
 
 use anyhow::{Context as _, Result};
+use plotters::coord::types::RangedCoordf64;
+use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use crate::plot::style::{ensure_font, PALETTE};
@@ -46,99 +48,129 @@ pub fn band_grid(path: &Path, title: &str, panels: &[Panel], cols: usize) -> Res
     let root = root.titled(title, ("sans-serif", 22))?;
     let areas = root.split_evenly((rows, cols));
     for (area, panel) in areas.iter().zip(panels) {
-        let pts = panel.series.iter().flat_map(|s| s.points.iter());
-        let (mut x0, mut x1, mut y0, mut y1) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
-        for &(x, m, lo, hi) in pts {
-            x0 = x0.min(x);
-            x1 = x1.max(x);
-            y0 = y0.min(lo.min(m));
-            y1 = y1.max(hi.max(m));
-        }
-        if x0 > x1 {
-            (x0, x1, y0, y1) = (0.0, 1.0, 0.0, 1.0);
-        }
-        if (x1 - x0).abs() < 1e-12 {
-            x1 = x0 + 1.0;
-        }
-        // A flat panel (every value equal) gets a range around its value.
-        let pad = if y1 - y0 > 1e-12 * y1.abs().max(1e-300) {
-            (y1 - y0) * 0.08
-        } else {
-            (y1.abs() * 0.5).max(1e-6)
-        };
-        let (y0, y1) = panel.y_range.unwrap_or((y0 - pad, y1 + pad));
-        let mut chart = ChartBuilder::on(area)
-            .caption(&panel.title, ("sans-serif", 17))
-            .margin(12)
-            .x_label_area_size(40)
-            .y_label_area_size(60)
-            .build_cartesian_2d(x0..x1, y0..y1)?;
-        chart
-            .configure_mesh()
-            .x_desc(&panel.x_label)
-            .y_desc(&panel.y_label)
-            .label_style(("sans-serif", 13))
-            .draw()?;
-        let n = panel.series.len();
-        for (i, s) in panel.series.iter().enumerate() {
-            let color = PALETTE[s.color.unwrap_or(i) % PALETTE.len()];
-            // A series that a later one lies on (equal values at half its
-            // points or more) is drawn wider, so it stays visible as an
-            // outline around it.
-            let covered = panel.series[i + 1..n]
-                .iter()
-                .filter(|t| {
-                    let shared = s
-                        .points
-                        .iter()
-                        .filter(|p| {
-                            t.points.iter().any(|q| {
-                                (p.0 - q.0).abs() <= 1e-9 * p.0.abs().max(1.0)
-                                    && (p.1 - q.1).abs() <= 1e-9 * p.1.abs().max(1e-12)
-                            })
-                        })
-                        .count();
-                    2 * shared >= s.points.len() && shared > 0
-                })
-                .count();
-            let width = 2 + covered.min(3) as u32;
-            if s.points.len() > 1 {
-                let mut band: Vec<(f64, f64)> = s.points.iter().map(|p| (p.0, p.3)).collect();
-                band.extend(s.points.iter().rev().map(|p| (p.0, p.2)));
-                chart.draw_series(std::iter::once(Polygon::new(
-                    band,
-                    color.mix(0.18).filled(),
-                )))?;
-            } else {
-                chart.draw_series(s.points.iter().map(|p| {
-                    PathElement::new(vec![(p.0, p.2), (p.0, p.3)], color.stroke_width(2))
-                }))?;
-            }
-            chart
-                .draw_series(LineSeries::new(
-                    s.points.iter().map(|p| (p.0, p.1)),
-                    color.stroke_width(width),
-                ))?
-                .label(s.label.clone())
-                .legend(move |(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 16, y)], color.stroke_width(2))
-                });
-            chart.draw_series(
-                s.points
-                    .iter()
-                    .map(|p| Circle::new((p.0, p.1), width + 1, color.filled())),
-            )?;
-        }
-        chart
-            .configure_series_labels()
-            .background_style(WHITE.mix(0.9))
-            .border_style(BLACK)
-            .label_font(("sans-serif", 13))
-            .position(SeriesLabelPosition::UpperRight)
-            .draw()?;
+        draw_panel(area, panel)?;
     }
     root.present()
         .with_context(|| format!("cannot write {}", path.display()))?;
+    Ok(())
+}
+
+type BandChart<'a, 'b> =
+    ChartContext<'a, BitMapBackend<'b>, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
+
+/// One panel: axes fitted to its series (or its fixed y range), the series
+/// and the legend.
+fn draw_panel(area: &DrawingArea<BitMapBackend, Shift>, panel: &Panel) -> Result<()> {
+    let (x0, x1, y0, y1) = panel_range(panel);
+    let mut chart = ChartBuilder::on(area)
+        .caption(&panel.title, ("sans-serif", 17))
+        .margin(12)
+        .x_label_area_size(40)
+        .y_label_area_size(60)
+        .build_cartesian_2d(x0..x1, y0..y1)?;
+    chart
+        .configure_mesh()
+        .x_desc(&panel.x_label)
+        .y_desc(&panel.y_label)
+        .label_style(("sans-serif", 13))
+        .draw()?;
+    for (i, s) in panel.series.iter().enumerate() {
+        let color = PALETTE[s.color.unwrap_or(i) % PALETTE.len()];
+        let width = 2 + covered(&panel.series, i).min(3) as u32;
+        draw_band_series(&mut chart, s, color, width)?;
+    }
+    chart
+        .configure_series_labels()
+        .background_style(WHITE.mix(0.9))
+        .border_style(BLACK)
+        .label_font(("sans-serif", 13))
+        .position(SeriesLabelPosition::UpperRight)
+        .draw()?;
+    Ok(())
+}
+
+/// The panel's x range and y range `(x0, x1, y0, y1)`: the data's, padded in y.
+fn panel_range(panel: &Panel) -> (f64, f64, f64, f64) {
+    let pts = panel.series.iter().flat_map(|s| s.points.iter());
+    let (mut x0, mut x1, mut y0, mut y1) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
+    for &(x, m, lo, hi) in pts {
+        x0 = x0.min(x);
+        x1 = x1.max(x);
+        y0 = y0.min(lo.min(m));
+        y1 = y1.max(hi.max(m));
+    }
+    if x0 > x1 {
+        (x0, x1, y0, y1) = (0.0, 1.0, 0.0, 1.0);
+    }
+    if (x1 - x0).abs() < 1e-12 {
+        x1 = x0 + 1.0;
+    }
+    // A flat panel (every value equal) gets a range around its value.
+    let pad = if y1 - y0 > 1e-12 * y1.abs().max(1e-300) {
+        (y1 - y0) * 0.08
+    } else {
+        (y1.abs() * 0.5).max(1e-6)
+    };
+    let (y0, y1) = panel.y_range.unwrap_or((y0 - pad, y1 + pad));
+    (x0, x1, y0, y1)
+}
+
+/// How many later series lie on series `i` (equal values at half its points
+/// or more): it is drawn wider, so it stays visible as an outline around them.
+fn covered(series: &[BandSeries], i: usize) -> usize {
+    let s = &series[i];
+    series[i + 1..series.len()]
+        .iter()
+        .filter(|t| {
+            let shared = s
+                .points
+                .iter()
+                .filter(|p| {
+                    t.points.iter().any(|q| {
+                        (p.0 - q.0).abs() <= 1e-9 * p.0.abs().max(1.0)
+                            && (p.1 - q.1).abs() <= 1e-9 * p.1.abs().max(1e-12)
+                    })
+                })
+                .count();
+            2 * shared >= s.points.len() && shared > 0
+        })
+        .count()
+}
+
+/// One series: its band (or error bars for a single point), mean line with
+/// legend entry, and point markers.
+fn draw_band_series(
+    chart: &mut BandChart,
+    s: &BandSeries,
+    color: RGBColor,
+    width: u32,
+) -> Result<()> {
+    if s.points.len() > 1 {
+        let mut band: Vec<(f64, f64)> = s.points.iter().map(|p| (p.0, p.3)).collect();
+        band.extend(s.points.iter().rev().map(|p| (p.0, p.2)));
+        chart.draw_series(std::iter::once(Polygon::new(
+            band,
+            color.mix(0.18).filled(),
+        )))?;
+    } else {
+        chart.draw_series(
+            s.points
+                .iter()
+                .map(|p| PathElement::new(vec![(p.0, p.2), (p.0, p.3)], color.stroke_width(2))),
+        )?;
+    }
+    chart
+        .draw_series(LineSeries::new(
+            s.points.iter().map(|p| (p.0, p.1)),
+            color.stroke_width(width),
+        ))?
+        .label(s.label.clone())
+        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 16, y)], color.stroke_width(2)));
+    chart.draw_series(
+        s.points
+            .iter()
+            .map(|p| Circle::new((p.0, p.1), width + 1, color.filled())),
+    )?;
     Ok(())
 }
 
