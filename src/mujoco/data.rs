@@ -7,13 +7,20 @@ use std::ptr::NonNull;
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 
-use nalgebra::{
-    DMatrix, Isometry3, Matrix3, Quaternion, Rotation3, Translation3, UnitQuaternion, Vector3,
-};
+use nalgebra::Vector3;
 
 use super::error::{MjError, MjResult};
 use super::model::{JointType, Model};
 use super::{ffi, handlers};
+
+mod contacts;
+mod jacobians;
+mod poses;
+mod state;
+
+pub use contacts::Contact;
+pub use poses::{quat_from_mj, quat_to_mj};
+pub use state::State;
 
 /// Names of `mjtWarning`, index = warning id.
 pub const WARNING_NAMES: [&str; 8] = [
@@ -27,39 +34,6 @@ pub const WARNING_NAMES: [&str; 8] = [
     "bad number in ctrl",
 ];
 const NWARN: usize = WARNING_NAMES.len();
-
-/// Everything `mj_step` depends on: restoring it makes the next rollout bitwise
-/// identical to the one that followed the save (shared/MUJOCO-2.2.md).
-#[derive(Debug, Clone, PartialEq)]
-pub struct State {
-    pub time: f64,
-    pub qpos: Vec<f64>,
-    pub qvel: Vec<f64>,
-    pub act: Vec<f64>,
-    pub ctrl: Vec<f64>,
-    pub qfrc_applied: Vec<f64>,
-    pub xfrc_applied: Vec<f64>,
-    pub mocap_pos: Vec<f64>,
-    pub mocap_quat: Vec<f64>,
-    pub qacc_warmstart: Vec<f64>,
-}
-
-/// One active contact, read after `forward`/`step`.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Contact {
-    pub geom1: usize,
-    pub geom2: usize,
-    pub body1: usize,
-    pub body2: usize,
-    /// Contact point, world frame (m).
-    pub pos: Vector3<f64>,
-    /// Contact normal, world frame, pointing from geom1 to geom2.
-    pub normal: Vector3<f64>,
-    /// Signed distance (m); negative = penetration.
-    pub dist: f64,
-    /// Force (normal, tangent1, tangent2) and torque in the contact frame (N, N·m).
-    pub force: [f64; 6],
-}
 
 /// A simulation state over a shared model.
 pub struct Data {
@@ -144,24 +118,6 @@ data_slices! {
     cvel, cvel_mut: cvel[nbody * 6];
     /// Body centres of mass, world frame (nbody × 3), valid after `forward`/`kinematics`.
     xipos, xipos_mut: xipos[nbody * 3];
-}
-
-fn iso_from_mat(p: &[f64], m: &[f64]) -> Isometry3<f64> {
-    let r = Rotation3::from_matrix_unchecked(Matrix3::from_row_slice(m));
-    Isometry3::from_parts(
-        Translation3::new(p[0], p[1], p[2]),
-        UnitQuaternion::from_rotation_matrix(&r),
-    )
-}
-
-/// MuJoCo (w, x, y, z) → nalgebra unit quaternion.
-pub fn quat_from_mj(q: &[f64]) -> UnitQuaternion<f64> {
-    UnitQuaternion::from_quaternion(Quaternion::new(q[0], q[1], q[2], q[3]))
-}
-
-/// nalgebra unit quaternion → MuJoCo (w, x, y, z).
-pub fn quat_to_mj(q: &UnitQuaternion<f64>) -> [f64; 4] {
-    [q.w, q.i, q.j, q.k]
 }
 
 impl Data {
@@ -365,96 +321,6 @@ impl Data {
         self.forward()
     }
 
-    /// Saves the full simulation state.
-    pub fn save(&self) -> State {
-        State {
-            time: self.time(),
-            qpos: self.qpos().to_vec(),
-            qvel: self.qvel().to_vec(),
-            act: self.act().to_vec(),
-            ctrl: self.ctrl().to_vec(),
-            qfrc_applied: self.qfrc_applied().to_vec(),
-            xfrc_applied: self.xfrc_applied().to_vec(),
-            mocap_pos: self.mocap_pos().to_vec(),
-            mocap_quat: self.mocap_quat().to_vec(),
-            qacc_warmstart: self.qacc_warmstart().to_vec(),
-        }
-    }
-
-    /// [`Data::save`] into an existing `State`, reusing its buffers (no
-    /// allocation once `s` has the model's sizes).
-    pub fn save_into(&self, s: &mut State) {
-        fn put(dst: &mut Vec<f64>, src: &[f64]) {
-            dst.clear();
-            dst.extend_from_slice(src);
-        }
-        s.time = self.time();
-        put(&mut s.qpos, self.qpos());
-        put(&mut s.qvel, self.qvel());
-        put(&mut s.act, self.act());
-        put(&mut s.ctrl, self.ctrl());
-        put(&mut s.qfrc_applied, self.qfrc_applied());
-        put(&mut s.xfrc_applied, self.xfrc_applied());
-        put(&mut s.mocap_pos, self.mocap_pos());
-        put(&mut s.mocap_quat, self.mocap_quat());
-        put(&mut s.qacc_warmstart, self.qacc_warmstart());
-    }
-
-    /// Restores a state saved from a Data of the same model (resets first if poisoned).
-    /// Derived quantities (poses, contacts) are stale until `forward`.
-    pub fn restore(&mut self, s: &State) -> MjResult<()> {
-        let check = |what: &str, got: usize, want: usize| {
-            if got == want {
-                Ok(())
-            } else {
-                Err(MjError::InvalidArgument(format!(
-                    "state {what} has {got} values, model needs {want}"
-                )))
-            }
-        };
-        check("qpos", s.qpos.len(), self.qpos().len())?;
-        check("qvel", s.qvel.len(), self.qvel().len())?;
-        check("act", s.act.len(), self.act().len())?;
-        check("ctrl", s.ctrl.len(), self.ctrl().len())?;
-        check(
-            "qfrc_applied",
-            s.qfrc_applied.len(),
-            self.qfrc_applied().len(),
-        )?;
-        check(
-            "xfrc_applied",
-            s.xfrc_applied.len(),
-            self.xfrc_applied().len(),
-        )?;
-        check("mocap_pos", s.mocap_pos.len(), self.mocap_pos().len())?;
-        check("mocap_quat", s.mocap_quat.len(), self.mocap_quat().len())?;
-        check(
-            "qacc_warmstart",
-            s.qacc_warmstart.len(),
-            self.qacc_warmstart().len(),
-        )?;
-        if self.poisoned {
-            let (m, d) = (self.model.as_ptr(), self.ptr.as_ptr());
-            // SAFETY: as in `reset`.
-            handlers::guard("mj_resetData", || unsafe { ffi::mj_resetData(m, d) })?;
-            self.poisoned = false;
-        }
-        self.set_time(s.time);
-        self.qpos_mut().copy_from_slice(&s.qpos);
-        self.qvel_mut().copy_from_slice(&s.qvel);
-        self.act_mut().copy_from_slice(&s.act);
-        self.ctrl_mut().copy_from_slice(&s.ctrl);
-        self.qfrc_applied_mut().copy_from_slice(&s.qfrc_applied);
-        self.xfrc_applied_mut().copy_from_slice(&s.xfrc_applied);
-        self.mocap_pos_mut().copy_from_slice(&s.mocap_pos);
-        self.mocap_quat_mut().copy_from_slice(&s.mocap_quat);
-        self.qacc_warmstart_mut().copy_from_slice(&s.qacc_warmstart);
-        for i in 0..NWARN {
-            self.seen_warnings[i] = self.raw().warning[i].number;
-        }
-        Ok(())
-    }
-
     fn check_id(&self, what: &str, id: usize, n: usize) -> MjResult<()> {
         if id < n {
             Ok(())
@@ -466,147 +332,6 @@ impl Data {
     }
 
     /// World pose of a body frame (valid after `forward`/`kinematics`).
-    pub fn body_pose(&self, body: usize) -> MjResult<Isometry3<f64>> {
-        self.check_id("body", body, self.model.nbody())?;
-        let p = &self.xpos()[body * 3..body * 3 + 3];
-        let q = &self.xquat()[body * 4..body * 4 + 4];
-        Ok(Isometry3::from_parts(
-            Translation3::new(p[0], p[1], p[2]),
-            quat_from_mj(q),
-        ))
-    }
-
-    /// World pose of a site (valid after `forward`/`kinematics`).
-    pub fn site_pose(&self, site: usize) -> MjResult<Isometry3<f64>> {
-        self.check_id("site", site, self.model.nsite())?;
-        Ok(iso_from_mat(
-            &self.site_xpos()[site * 3..site * 3 + 3],
-            &self.site_xmat()[site * 9..site * 9 + 9],
-        ))
-    }
-
-    /// World pose of a geom (valid after `forward`/`kinematics`).
-    pub fn geom_pose(&self, geom: usize) -> MjResult<Isometry3<f64>> {
-        self.check_id("geom", geom, self.model.ngeom())?;
-        Ok(iso_from_mat(
-            &self.geom_xpos()[geom * 3..geom * 3 + 3],
-            &self.geom_xmat()[geom * 9..geom * 9 + 9],
-        ))
-    }
-
-    fn free_adr(&self, joint: usize) -> MjResult<(usize, usize)> {
-        self.check_id("joint", joint, self.model.njnt())?;
-        if self.model.joint_type(joint) != Some(JointType::Free) {
-            return Err(MjError::InvalidArgument(format!(
-                "joint {} is not a free joint",
-                self.model
-                    .name(super::ObjKind::Joint, joint)
-                    .unwrap_or_else(|| joint.to_string())
-            )));
-        }
-        Ok((
-            self.model.jnt_qposadr()[joint] as usize,
-            self.model.jnt_dofadr()[joint] as usize,
-        ))
-    }
-
-    /// Pose held in a free joint's qpos (world frame for a top-level body).
-    pub fn free_joint_pose(&self, joint: usize) -> MjResult<Isometry3<f64>> {
-        let (a, _) = self.free_adr(joint)?;
-        let q = &self.qpos()[a..a + 7];
-        Ok(Isometry3::from_parts(
-            Translation3::new(q[0], q[1], q[2]),
-            quat_from_mj(&q[3..7]),
-        ))
-    }
-
-    /// Sets a free joint's pose and zeroes its velocity. Call `forward` afterwards.
-    pub fn set_free_joint_pose(&mut self, joint: usize, pose: &Isometry3<f64>) -> MjResult<()> {
-        let (a, v) = self.free_adr(joint)?;
-        let t = pose.translation.vector;
-        let q = quat_to_mj(&pose.rotation);
-        let qpos = self.qpos_mut();
-        qpos[a..a + 3].copy_from_slice(t.as_slice());
-        qpos[a + 3..a + 7].copy_from_slice(&q);
-        self.qvel_mut()[v..v + 6].fill(0.0);
-        Ok(())
-    }
-
-    /// Linear and angular speed of a free joint (m/s, rad/s).
-    pub fn free_joint_speed(&self, joint: usize) -> MjResult<(f64, f64)> {
-        let (_, v) = self.free_adr(joint)?;
-        let qv = &self.qvel()[v..v + 6];
-        let lin = (qv[0] * qv[0] + qv[1] * qv[1] + qv[2] * qv[2]).sqrt();
-        let ang = (qv[3] * qv[3] + qv[4] * qv[4] + qv[5] * qv[5]).sqrt();
-        Ok((lin, ang))
-    }
-
-    /// The geom pairs of the active contacts, without forces or allocation
-    /// (what a collision query needs; valid after `collision`/`forward`/`step`).
-    pub fn contact_geoms(&self) -> impl Iterator<Item = (usize, usize)> + '_ {
-        (0..self.ncon()).map(move |i| {
-            // SAFETY: i < ncon ≤ nconmax, the length of d->contact.
-            let c = unsafe { &*self.raw().contact.add(i) };
-            (c.geom1 as usize, c.geom2 as usize)
-        })
-    }
-
-    /// Jacobians of a site written into `jacp` and `jacr` (3×nv each,
-    /// row-major, as MuJoCo lays them out), with no allocation.
-    pub fn jac_site_into(&self, site: usize, jacp: &mut [f64], jacr: &mut [f64]) -> MjResult<()> {
-        self.check_id("site", site, self.model.nsite())?;
-        let n = 3 * self.model.nv();
-        if jacp.len() != n || jacr.len() != n {
-            return Err(MjError::InvalidArgument(format!(
-                "Jacobian buffers need 3·nv = {n} values"
-            )));
-        }
-        // SAFETY: jacp/jacr hold 3*nv doubles; site id checked.
-        unsafe {
-            ffi::mj_jacSite(
-                self.model.as_ptr(),
-                self.ptr.as_ptr(),
-                jacp.as_mut_ptr(),
-                jacr.as_mut_ptr(),
-                site as i32,
-            )
-        };
-        Ok(())
-    }
-
-    /// Active contacts with their forces (valid after `forward`/`step`).
-    pub fn contacts(&self) -> Vec<Contact> {
-        let n = self.ncon();
-        let gb = self.model.geom_bodyid();
-        let mut out = Vec::with_capacity(n);
-        for i in 0..n {
-            // SAFETY: i < ncon ≤ nconmax, the length of d->contact.
-            let c = unsafe { &*self.raw().contact.add(i) };
-            let mut f = [0.0f64; 6];
-            // SAFETY: i is a valid contact index and `f` has the 6 slots MuJoCo writes.
-            unsafe {
-                ffi::mj_contactForce(
-                    self.model.as_ptr(),
-                    self.ptr.as_ptr(),
-                    i as i32,
-                    f.as_mut_ptr(),
-                )
-            };
-            let (g1, g2) = (c.geom1 as usize, c.geom2 as usize);
-            out.push(Contact {
-                geom1: g1,
-                geom2: g2,
-                body1: gb[g1] as usize,
-                body2: gb[g2] as usize,
-                pos: Vector3::new(c.pos[0], c.pos[1], c.pos[2]),
-                normal: Vector3::new(c.frame[0], c.frame[1], c.frame[2]),
-                dist: c.dist,
-                force: f,
-            });
-        }
-        out
-    }
-
     /// Readings of one sensor (its `dim` values).
     pub fn sensor(&self, sensor: usize) -> MjResult<&[f64]> {
         self.check_id("sensor", sensor, self.model.nsensor())?;
@@ -657,71 +382,6 @@ impl Data {
             )
         };
         (geom >= 0 && dist >= 0.0).then_some((dist, geom as usize))
-    }
-
-    /// Translational and rotational Jacobians (3×nv each) of a world point attached to `body`.
-    pub fn jac_point(
-        &self,
-        body: usize,
-        point: &Vector3<f64>,
-    ) -> MjResult<(DMatrix<f64>, DMatrix<f64>)> {
-        self.check_id("body", body, self.model.nbody())?;
-        let nv = self.model.nv();
-        let (mut jp, mut jr) = (vec![0.0; 3 * nv], vec![0.0; 3 * nv]);
-        // SAFETY: jp/jr hold 3*nv doubles as mj_jac requires; body id checked.
-        unsafe {
-            ffi::mj_jac(
-                self.model.as_ptr(),
-                self.ptr.as_ptr(),
-                jp.as_mut_ptr(),
-                jr.as_mut_ptr(),
-                point.as_ptr(),
-                body as i32,
-            )
-        };
-        Ok((
-            DMatrix::from_row_slice(3, nv, &jp),
-            DMatrix::from_row_slice(3, nv, &jr),
-        ))
-    }
-
-    /// Jacobians of a body frame origin.
-    pub fn jac_body(&self, body: usize) -> MjResult<(DMatrix<f64>, DMatrix<f64>)> {
-        self.check_id("body", body, self.model.nbody())?;
-        let p = Vector3::from_column_slice(&self.xpos()[body * 3..body * 3 + 3]);
-        self.jac_point(body, &p)
-    }
-
-    /// Jacobians of a site.
-    pub fn jac_site(&self, site: usize) -> MjResult<(DMatrix<f64>, DMatrix<f64>)> {
-        self.check_id("site", site, self.model.nsite())?;
-        let nv = self.model.nv();
-        let (mut jp, mut jr) = (vec![0.0; 3 * nv], vec![0.0; 3 * nv]);
-        // SAFETY: jp/jr hold 3*nv doubles; site id checked.
-        unsafe {
-            ffi::mj_jacSite(
-                self.model.as_ptr(),
-                self.ptr.as_ptr(),
-                jp.as_mut_ptr(),
-                jr.as_mut_ptr(),
-                site as i32,
-            )
-        };
-        Ok((
-            DMatrix::from_row_slice(3, nv, &jp),
-            DMatrix::from_row_slice(3, nv, &jr),
-        ))
-    }
-
-    /// Copies the whole state of `src` (same model) into self, like `mj_copyData`.
-    pub fn copy_from(&mut self, src: &Data) -> MjResult<()> {
-        if !Arc::ptr_eq(&self.model, &src.model) {
-            return Err(MjError::InvalidArgument(
-                "copy_from needs Data of the same Model".into(),
-            ));
-        }
-        let s = src.save();
-        self.restore(&s)
     }
 }
 
