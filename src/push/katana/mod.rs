@@ -11,12 +11,14 @@
 //! * Approach check: a kinematic sweep in MuJoCo standing in for the thesis's
 //!   PRM (§5.3.2); see [`Katana::approach_is_free`].
 
-use nalgebra::{Matrix3, SMatrix, SVector, Vector3};
+use nalgebra::{SMatrix, SVector, Vector3};
 
 use crate::mujoco::{Data, MjError, MjResult, Model, ObjKind};
 use crate::push::workspace::{Sector, Workspace};
 use crate::push::Pusher;
 
+mod approach;
+mod ik;
 #[cfg(test)]
 mod tests;
 
@@ -41,34 +43,9 @@ const HIGH_BODIES: [&str; 3] = ["katana_link3", "katana_link4", "katana_link5"];
 /// in front of the base, well above anything the polyflap can reach (≤ 0.15 m).
 const HOME: [f64; DOF] = [0.0, -0.2, 0.8, 1.3, 0.0];
 
-/// IK: success if the tip centre is within this of the target (m); half the
-/// 1 mm the [`Pusher`] contract promises, so forward checks always pass.
-const IK_TOL: f64 = 5e-4;
-/// IK: iterations per start.
-const IK_ITERS: usize = 80;
-/// IK: damping of the least-squares step (m); small because the envelope keeps
-/// targets away from the stretched-arm singularity.
-const IK_LAMBDA: f64 = 0.01;
-/// IK: gain and cap (rad) of the null-space step that turns the finger down.
-const DOWN_GAIN: f64 = 0.5;
-const DOWN_STEP: f64 = 0.1;
-/// IK: largest joint step per iteration (rad), so DLS stays in its linear regime.
-const MAX_STEP: f64 = 0.25;
 /// A solution from the guess is kept at once if the finger's axis points at
 /// least this far down (z component of the unit axis; −0.5 ≙ 30° below horizontal).
 const DOWN_ENOUGH: f64 = -0.5;
-/// Elbow, wrist and flange frames must stay this high above the table (m):
-/// the radius of their capsules plus a margin.
-const LINK_CLEARANCE: f64 = 0.035;
-/// Approach check: largest joint change between collision samples (rad);
-/// 0.02 rad moves the tip at most ≈ 1.2 cm at full reach.
-const APPROACH_STEP: f64 = 0.02;
-/// Approach check: the pre-pose lifts the tip to at least this height (m),
-/// clear of an upright polyflap flange (0.10 m) plus the tip radius.
-const PRE_HEIGHT: f64 = 0.16;
-/// Approach check: spacing of the IK waypoints of the final descent (m).
-const DESCENT_STEP: f64 = 0.01;
-
 /// The region of tip positions treated as reachable for pushing (§5.4.1).
 ///
 /// An annular sector around the base axis: horizontal distance `r` from the
@@ -206,61 +183,6 @@ impl Katana {
         })
     }
 
-    /// Pairs of an arm geom and any other geom that pass MuJoCo's own contact
-    /// filters (contype/conaffinity, not welded to the same body), with the
-    /// pair's margin (the larger geom margin, as MuJoCo uses).
-    fn sweep_pairs(model: &Model, arm_geom: &[bool]) -> Option<Vec<(usize, usize, f64)>> {
-        if model.npair() > 0 || model.contact_override() {
-            return None;
-        }
-        let (body, weld) = (model.geom_bodyid(), model.body_weldid());
-        let (ct, ca, margin) = (
-            model.geom_contype(),
-            model.geom_conaffinity(),
-            model.geom_margin(),
-        );
-        let mut pairs = Vec::new();
-        for g in (0..model.ngeom()).filter(|&g| arm_geom[g]) {
-            for h in (0..model.ngeom()).filter(|&h| h != g) {
-                let compatible = ct[g] & ca[h] != 0 || ct[h] & ca[g] != 0;
-                let welded = weld[body[g] as usize] == weld[body[h] as usize];
-                // An arm–arm pair appears once.
-                if compatible && !welded && !(arm_geom[h] && h < g) {
-                    pairs.push((g, h, margin[g].max(margin[h])));
-                }
-            }
-        }
-        Some(pairs)
-    }
-
-    /// False only if no pair of [`Katana::sweep_pairs`] can be in contact at
-    /// the poses in `data`: each arm geom's bounding sphere is farther than
-    /// the margin from the other geom's bounding sphere, or above a plane by
-    /// more than the margin. Then `mj_collision` can make no contact with an
-    /// arm geom (it skips such pairs by the same sphere test, and a plane
-    /// contact needs a point of the geom within the margin of the plane).
-    fn may_touch(&self, data: &Data) -> bool {
-        let Some(pairs) = &self.sweep_pairs else {
-            return true;
-        };
-        let model = data.model();
-        let (rbound, xpos, xmat) = (model.geom_rbound(), data.geom_xpos(), data.geom_xmat());
-        let centre = |g: usize| Vector3::new(xpos[3 * g], xpos[3 * g + 1], xpos[3 * g + 2]);
-        // A relative slack far above rounding, far below any contact distance.
-        const SLACK: f64 = 1e-9;
-        pairs.iter().any(|&(g, h, margin)| {
-            let (cg, ch) = (centre(g), centre(h));
-            if model.geom_is_plane(h) {
-                let normal = Vector3::new(xmat[9 * h + 2], xmat[9 * h + 5], xmat[9 * h + 8]);
-                (cg - ch).dot(&normal) <= rbound[g] + margin + SLACK
-            } else if rbound[g] > 0.0 && rbound[h] > 0.0 {
-                (cg - ch).norm() <= rbound[g] + rbound[h] + margin + SLACK
-            } else {
-                true
-            }
-        })
-    }
-
     /// World position of the foot of the base (yaw) axis (m).
     pub fn base(&self) -> Vector3<f64> {
         self.base
@@ -336,167 +258,9 @@ impl Katana {
         }
     }
 
-    /// Arm columns of the site Jacobians (translation, rotation), after
-    /// kinematics. `buf` (6·nv, reused across IK iterations) receives MuJoCo's
-    /// full 3×nv Jacobians.
-    fn jacobians(&self, data: &Data, buf: &mut [f64]) -> MjResult<(Jac, Jac)> {
-        let nv = data.model().nv();
-        buf.fill(0.0);
-        let (jp, jr) = buf.split_at_mut(3 * nv);
-        data.jac_site_into(self.site, jp, jr)?;
-        let mut p = Jac::zeros();
-        let mut r = Jac::zeros();
-        for (c, &d) in self.dof_adr.iter().enumerate() {
-            for row in 0..3 {
-                p[(row, c)] = jp[row * nv + d];
-                r[(row, c)] = jr[row * nv + d];
-            }
-        }
-        Ok((p, r))
-    }
-
-    /// True if elbow, wrist and flange are clear above the table top.
-    fn links_clear(&self, data: &Data) -> bool {
-        let xpos = data.xpos();
-        self.high_bodies
-            .iter()
-            .all(|&b| xpos[3 * b + 2] >= LINK_CLEARANCE)
-    }
-
-    /// One damped-least-squares descent from `start`. Returns the solution and
-    /// the z component of its finger axis, or None if it did not converge or
-    /// put a link at the table.
-    fn descend(&self, scratch: &mut Data, target: &Vector3<f64>, start: &Q) -> Option<(Q, f64)> {
-        let mut q = self.clamp(start);
-        let mut jac_buf = vec![0.0; 6 * scratch.model().nv()];
-        for _ in 0..IK_ITERS {
-            self.set_arm(scratch, &q);
-            scratch.kinematics().ok()?;
-            let e = target - self.tip(scratch);
-            let (jp, jr) = self.jacobians(scratch, &mut jac_buf).ok()?;
-            let axis = self.finger_axis(scratch);
-            // Primary task, DLS: dq = Jᵀ (J Jᵀ + λ² I)⁻¹ e.
-            let jjt = jp * jp.transpose() + Matrix3::identity() * (IK_LAMBDA * IK_LAMBDA);
-            let dq1 = jp.transpose() * jjt.try_inverse()? * e;
-            // Secondary task: descend on the finger axis' z component. Rotating joint i
-            // turns the axis by ω_i × a, so ∂a_z/∂q_i = (ω_i × a)_z.
-            let grad = Q::from_fn(|i, _| jr.column(i).cross(&axis).z);
-            let mut dq2 = -DOWN_GAIN * null_project(&jp, &grad);
-            if dq2.norm() > DOWN_STEP {
-                dq2 *= DOWN_STEP / dq2.norm();
-            }
-            if e.norm() < 1e-5 && dq2.norm() < 1e-2 {
-                break;
-            }
-            let mut dq = dq1 + dq2;
-            if dq.norm() > MAX_STEP {
-                dq *= MAX_STEP / dq.norm();
-            }
-            q = self.clamp(&(q + dq));
-        }
-        self.set_arm(scratch, &q);
-        scratch.kinematics().ok()?;
-        let ok = (target - self.tip(scratch)).norm() < IK_TOL && self.links_clear(scratch);
-        ok.then(|| (q, self.finger_axis(scratch).z))
-    }
-
     fn tip(&self, data: &Data) -> Vector3<f64> {
         Vector3::from_column_slice(&data.site_xpos()[3 * self.site..3 * self.site + 3])
     }
-
-    /// Starts tried after the guess: the guess turned to face the target, then
-    /// fixed elbow-up postures facing it (wrist roll kept from the guess).
-    fn seeds(&self, target: &Vector3<f64>, guess: &Q) -> Vec<Q> {
-        let d = target - self.base;
-        let yaw = d.y.atan2(d.x);
-        let mut turned = *guess;
-        turned[0] = yaw;
-        let mut out = vec![turned];
-        for [s, e, w] in [
-            [0.3, 1.6, 1.2],
-            [0.8, 1.2, 1.0],
-            [1.2, 0.7, 1.0],
-            [-0.2, 2.0, 1.3],
-            [0.5, 0.6, 0.5],
-        ] {
-            out.push(Q::from_row_slice(&[yaw, s, e, w, guess[4]]));
-        }
-        out
-    }
-
-    /// Joint-space waypoints of an approach to `goal`: home, a pre-pose with
-    /// the tip raised above where `goal` puts it, then a straight vertical
-    /// descent solved by IK every [`DESCENT_STEP`] (so the tip does not swing
-    /// below its target as a long joint-space interpolation would), ending at
-    /// `goal` itself. Falls back to home → goal where IK fails.
-    fn approach_path(&self, scratch: &mut Data, goal: &Q) -> MjResult<Vec<Q>> {
-        let home = self.to_q(&HOME);
-        self.set_arm(scratch, goal);
-        scratch.kinematics()?;
-        let target = self.tip(scratch);
-        let mut above = target;
-        above.z = (target.z + 0.08).max(PRE_HEIGHT);
-        let Some(pre) = self.solve_ik(scratch, &above, goal.as_slice()) else {
-            return Ok(vec![home, *goal]);
-        };
-        let descent = self.line_trajectory(scratch, &above, &target, DESCENT_STEP, &pre);
-        let mut path = vec![home];
-        match descent {
-            // The last waypoint re-solves `target`; `goal` replaces it.
-            Some(d) => path.extend(d[..d.len() - 1].iter().map(|v| Q::from_row_slice(v))),
-            None => path.push(Q::from_row_slice(&pre)),
-        }
-        path.push(*goal);
-        Ok(path)
-    }
-
-    /// Sweeps `a → b` in joint space; false at the first sample where an arm
-    /// geom touches anything (the fingertip is allowed only at `b` if `tip_at_end`).
-    fn sweep_free(&self, scratch: &mut Data, a: &Q, b: &Q, tip_at_end: bool) -> MjResult<bool> {
-        let n = ((b - a).amax() / APPROACH_STEP).ceil().max(1.0) as usize;
-        for i in 0..=n {
-            let q = a + (b - a) * (i as f64 / n as f64);
-            self.set_arm(scratch, &q);
-            // Poses, then the contact list only where an arm geom may touch
-            // something (most samples are in free space): no solver forces.
-            scratch.positions()?;
-            if !self.may_touch(scratch) {
-                continue;
-            }
-            match scratch.collide() {
-                Ok(()) => {}
-                // A full contact buffer means the arm is deep in something.
-                Err(MjError::Warning { .. }) => return Ok(false),
-                Err(e) => return Err(e),
-            }
-            let last = i == n && tip_at_end;
-            let hit = scratch.contact_geoms().any(|(g1, g2)| {
-                [g1, g2]
-                    .iter()
-                    .any(|&g| self.is_arm_geom(g) && !(last && g == self.tip_geom))
-            });
-            if hit {
-                return Ok(false);
-            }
-        }
-        Ok(true)
-    }
-}
-
-/// `(I − J⁺J) g`: the part of `g` that leaves the tip where it is. Uses the
-/// exact pseudo-inverse (SVD) so the secondary task does not leak into the
-/// position error, as a damped projector would.
-fn null_project(j: &Jac, g: &Q) -> Q {
-    let svd = j.transpose().svd(true, false);
-    let Some(u) = svd.u else { return *g };
-    let mut out = *g;
-    for (k, s) in svd.singular_values.iter().enumerate() {
-        if *s > 1e-6 {
-            let v = u.column(k);
-            out -= v * v.dot(g);
-        }
-    }
-    out
 }
 
 impl Pusher for Katana {
@@ -576,8 +340,9 @@ impl Pusher for Katana {
 
     /// Kinematic sweep standing in for the thesis's PRM (§5.3.2): home → a
     /// pre-pose with the tip raised above its position at `q` (to
-    /// [`PRE_HEIGHT`], at least 8 cm) → straight down to `q` (see
-    /// `approach_path`), sampled every [`APPROACH_STEP`] rad, each sample
+    /// [`PRE_HEIGHT`](approach::PRE_HEIGHT), at least 8 cm) → straight down
+    /// to `q` (see `approach_path`), sampled every
+    /// [`APPROACH_STEP`](approach::APPROACH_STEP) rad, each sample
     /// checked with MuJoCo's collision detection on `scratch` (its object pose
     /// as given, so copy the world state in first; only the arm joints are
     /// moved). No arm geom may touch the table or object; the fingertip may
