@@ -170,138 +170,14 @@ pub struct ParsedLog {
 /// for granted: every count matches, every type is BOOLEAN, INTEGER or REAL,
 /// booleans are 0/1 and integers integral. For tests and for checking logs.
 pub fn parse(log: &str) -> Result<ParsedLog, String> {
-    let mut lines = log.lines();
-    let mut next = |what: &str| lines.next().ok_or(format!("log ends before {what}"));
-    let count = |line: &str, suffix: &str| -> Result<usize, String> {
-        line.strip_suffix(suffix)
-            .and_then(|n| n.trim().parse().ok())
-            .ok_or(format!("expected '<n>{suffix}', got {line:?}"))
-    };
-    let ty = |t: &str| match t {
-        "BOOLEAN" => Ok(OmplType::Boolean),
-        "INTEGER" => Ok(OmplType::Integer),
-        "REAL" => Ok(OmplType::Real),
-        o => Err(format!("unknown property type {o:?}")),
-    };
-    let mut line = next("the version")?;
-    if line.contains(" version ") {
-        line = next("the experiment")?;
-    }
-    let experiment = line
-        .strip_prefix("Experiment ")
-        .ok_or(format!("expected 'Experiment <name>', got {line:?}"))?
-        .to_string();
-    let mut line = next("the host")?;
-    if line.ends_with(" experiment properties") {
-        for _ in 0..count(line, " experiment properties")? {
-            let p = next("an experiment property")?;
-            let (lhs, _) = p
-                .split_once(" = ")
-                .ok_or(format!("bad experiment property {p:?}"))?;
-            ty(lhs.rsplit(' ').next().unwrap_or(""))?;
-        }
-        line = next("the host")?;
-    }
-    if !line.starts_with("Running on ") {
-        return Err(format!("expected 'Running on <host>', got {line:?}"));
-    }
-    let line = next("the date")?;
-    if !line.starts_with("Starting at ") {
-        return Err(format!("expected 'Starting at <date>', got {line:?}"));
-    }
-    // setup, then the optional cpu info
-    let mut line = next("the setup")?;
-    while line == "<<<|" {
-        while next("the end of a multi-line string")? != "|>>>" {}
-        line = next("the seed")?;
-    }
-    let seed = line
-        .strip_suffix(" is the random seed")
-        .and_then(|n| n.parse().ok())
-        .ok_or(format!(
-            "expected '<seed> is the random seed', got {line:?}"
-        ))?;
-    for suffix in [" seconds per run", " MB per run"] {
-        let l = next(suffix)?;
-        l.strip_suffix(suffix)
-            .and_then(|v| v.parse::<f64>().ok())
-            .ok_or(format!("expected '<x>{suffix}', got {l:?}"))?;
-    }
-    let runs_per_planner = count(next("the run count")?, " runs per planner")?;
-    let l = next("the total time")?;
-    l.strip_suffix(" seconds spent to collect the data")
-        .and_then(|v| v.parse::<f64>().ok())
-        .ok_or(format!("bad total time line {l:?}"))?;
-    let l = next("the enum count")?;
-    let enums = count(l, " enum types").or_else(|_| count(l, " enum type"))?;
-    for _ in 0..enums {
-        next("an enum")?;
-    }
+    let mut r = LogReader(log.lines());
+    let experiment = r.experiment()?;
+    r.host_and_date()?;
+    let seed = r.seed()?;
+    let runs_per_planner = r.limits_and_enums()?;
     let mut planners = Vec::new();
-    for _ in 0..count(next("the planner count")?, " planners")? {
-        let name = next("a planner name")?.to_string();
-        if name.contains(char::is_whitespace) || name.is_empty() {
-            return Err(format!("planner name {name:?} must be one word"));
-        }
-        let mut common = Vec::new();
-        for _ in 0..count(next("the common property count")?, " common properties")? {
-            let p = next("a common property")?;
-            let (k, v) = p
-                .split_once(" = ")
-                .ok_or(format!("bad common property {p:?}"))?;
-            common.push((k.to_string(), v.to_string()));
-        }
-        let mut properties = Vec::new();
-        for _ in 0..count(next("the property count")?, " properties for each run")? {
-            let p = next("a property")?;
-            let (n, t) = p.rsplit_once(' ').ok_or(format!("bad property {p:?}"))?;
-            properties.push((n.to_string(), ty(t)?));
-        }
-        let mut runs = Vec::new();
-        for _ in 0..count(next("the run count")?, " runs")? {
-            let l = next("a run")?;
-            let body = l
-                .strip_suffix("; ")
-                .ok_or(format!("run line {l:?} must end with '; '"))?;
-            let values: Vec<&str> = body.split("; ").collect();
-            if values.len() != properties.len() {
-                return Err(format!(
-                    "run line {l:?} has {} values for {} properties",
-                    values.len(),
-                    properties.len()
-                ));
-            }
-            let mut row = Vec::new();
-            for (v, (n, t)) in values.iter().zip(&properties) {
-                if v.is_empty() {
-                    row.push(None);
-                    continue;
-                }
-                let x: f64 = v
-                    .parse()
-                    .map_err(|_| format!("{n}: {v:?} is not a number"))?;
-                let ok = match t {
-                    OmplType::Boolean => x == 0.0 || x == 1.0,
-                    OmplType::Integer => !x.is_finite() || x.fract() == 0.0,
-                    OmplType::Real => true,
-                };
-                if !ok {
-                    return Err(format!("{n}: {v:?} is not a valid {t:?}"));
-                }
-                row.push(Some(x));
-            }
-            runs.push(row);
-        }
-        let end = next("the end of a planner")?;
-        if end != "." {
-            return Err(format!("planner {name} must end with '.', got {end:?}"));
-        }
-        planners.push(ParsedPlanner {
-            name,
-            common,
-            properties,
-            runs,
-        });
+    for _ in 0..count(r.next("the planner count")?, " planners")? {
+        planners.push(r.planner()?);
     }
     Ok(ParsedLog {
         experiment,
@@ -309,6 +185,179 @@ pub fn parse(log: &str) -> Result<ParsedLog, String> {
         runs_per_planner,
         planners,
     })
+}
+
+/// The lines of a log, each section read by one method.
+struct LogReader<'a>(std::str::Lines<'a>);
+
+impl<'a> LogReader<'a> {
+    /// The next line; `what` names it in the error at the end of the log.
+    fn next(&mut self, what: &str) -> Result<&'a str, String> {
+        self.0.next().ok_or(format!("log ends before {what}"))
+    }
+
+    /// The optional version line, then `Experiment <name>`.
+    fn experiment(&mut self) -> Result<String, String> {
+        let mut line = self.next("the version")?;
+        if line.contains(" version ") {
+            line = self.next("the experiment")?;
+        }
+        Ok(line
+            .strip_prefix("Experiment ")
+            .ok_or(format!("expected 'Experiment <name>', got {line:?}"))?
+            .to_string())
+    }
+
+    /// The optional experiment properties, the host and the date.
+    fn host_and_date(&mut self) -> Result<(), String> {
+        let mut line = self.next("the host")?;
+        if line.ends_with(" experiment properties") {
+            for _ in 0..count(line, " experiment properties")? {
+                let p = self.next("an experiment property")?;
+                let (lhs, _) = p
+                    .split_once(" = ")
+                    .ok_or(format!("bad experiment property {p:?}"))?;
+                property_type(lhs.rsplit(' ').next().unwrap_or(""))?;
+            }
+            line = self.next("the host")?;
+        }
+        if !line.starts_with("Running on ") {
+            return Err(format!("expected 'Running on <host>', got {line:?}"));
+        }
+        let line = self.next("the date")?;
+        if !line.starts_with("Starting at ") {
+            return Err(format!("expected 'Starting at <date>', got {line:?}"));
+        }
+        Ok(())
+    }
+
+    /// The setup, then the optional cpu info (multi-line strings), then the seed.
+    fn seed(&mut self) -> Result<u64, String> {
+        let mut line = self.next("the setup")?;
+        while line == "<<<|" {
+            while self.next("the end of a multi-line string")? != "|>>>" {}
+            line = self.next("the seed")?;
+        }
+        line.strip_suffix(" is the random seed")
+            .and_then(|n| n.parse().ok())
+            .ok_or(format!(
+                "expected '<seed> is the random seed', got {line:?}"
+            ))
+    }
+
+    /// Time and memory limits, the run count (returned), the total time and
+    /// the enum types.
+    fn limits_and_enums(&mut self) -> Result<usize, String> {
+        for suffix in [" seconds per run", " MB per run"] {
+            let l = self.next(suffix)?;
+            l.strip_suffix(suffix)
+                .and_then(|v| v.parse::<f64>().ok())
+                .ok_or(format!("expected '<x>{suffix}', got {l:?}"))?;
+        }
+        let runs_per_planner = count(self.next("the run count")?, " runs per planner")?;
+        let l = self.next("the total time")?;
+        l.strip_suffix(" seconds spent to collect the data")
+            .and_then(|v| v.parse::<f64>().ok())
+            .ok_or(format!("bad total time line {l:?}"))?;
+        let l = self.next("the enum count")?;
+        let enums = count(l, " enum types").or_else(|_| count(l, " enum type"))?;
+        for _ in 0..enums {
+            self.next("an enum")?;
+        }
+        Ok(runs_per_planner)
+    }
+
+    /// One planner: its name, common properties, run properties, runs and
+    /// the closing '.'.
+    fn planner(&mut self) -> Result<ParsedPlanner, String> {
+        let name = self.next("a planner name")?.to_string();
+        if name.contains(char::is_whitespace) || name.is_empty() {
+            return Err(format!("planner name {name:?} must be one word"));
+        }
+        let mut common = Vec::new();
+        for _ in 0..count(
+            self.next("the common property count")?,
+            " common properties",
+        )? {
+            let p = self.next("a common property")?;
+            let (k, v) = p
+                .split_once(" = ")
+                .ok_or(format!("bad common property {p:?}"))?;
+            common.push((k.to_string(), v.to_string()));
+        }
+        let mut properties = Vec::new();
+        for _ in 0..count(self.next("the property count")?, " properties for each run")? {
+            let p = self.next("a property")?;
+            let (n, t) = p.rsplit_once(' ').ok_or(format!("bad property {p:?}"))?;
+            properties.push((n.to_string(), property_type(t)?));
+        }
+        let mut runs = Vec::new();
+        for _ in 0..count(self.next("the run count")?, " runs")? {
+            runs.push(run_values(self.next("a run")?, &properties)?);
+        }
+        let end = self.next("the end of a planner")?;
+        if end != "." {
+            return Err(format!("planner {name} must end with '.', got {end:?}"));
+        }
+        Ok(ParsedPlanner {
+            name,
+            common,
+            properties,
+            runs,
+        })
+    }
+}
+
+/// `<n><suffix>`: the count n.
+fn count(line: &str, suffix: &str) -> Result<usize, String> {
+    line.strip_suffix(suffix)
+        .and_then(|n| n.trim().parse().ok())
+        .ok_or(format!("expected '<n>{suffix}', got {line:?}"))
+}
+
+fn property_type(t: &str) -> Result<OmplType, String> {
+    match t {
+        "BOOLEAN" => Ok(OmplType::Boolean),
+        "INTEGER" => Ok(OmplType::Integer),
+        "REAL" => Ok(OmplType::Real),
+        o => Err(format!("unknown property type {o:?}")),
+    }
+}
+
+/// The values of run line `l`, one per property (`None` where empty), each
+/// valid for its type.
+fn run_values(l: &str, properties: &[(String, OmplType)]) -> Result<Vec<Option<f64>>, String> {
+    let body = l
+        .strip_suffix("; ")
+        .ok_or(format!("run line {l:?} must end with '; '"))?;
+    let values: Vec<&str> = body.split("; ").collect();
+    if values.len() != properties.len() {
+        return Err(format!(
+            "run line {l:?} has {} values for {} properties",
+            values.len(),
+            properties.len()
+        ));
+    }
+    let mut row = Vec::new();
+    for (v, (n, t)) in values.iter().zip(properties) {
+        if v.is_empty() {
+            row.push(None);
+            continue;
+        }
+        let x: f64 = v
+            .parse()
+            .map_err(|_| format!("{n}: {v:?} is not a number"))?;
+        let ok = match t {
+            OmplType::Boolean => x == 0.0 || x == 1.0,
+            OmplType::Integer => !x.is_finite() || x.fract() == 0.0,
+            OmplType::Real => true,
+        };
+        if !ok {
+            return Err(format!("{n}: {v:?} is not a valid {t:?}"));
+        }
+        row.push(Some(x));
+    }
+    Ok(row)
 }
 
 #[cfg(test)]
