@@ -88,27 +88,46 @@ pub fn draw_solution(
     root.fill(&WHITE)?;
     let root = root.titled(title, ("sans-serif", 20))?;
     let panels = root.split_evenly((1, 2));
+    let solution = Solution {
+        world,
+        frames,
+        goal,
+    };
     // Axes: (0,1) = top view x–y, (0,2) = side view x–z.
     for (panel, (axis, name)) in panels
         .iter()
         .zip([(1usize, "top view (x–y)"), (2, "side view (x–z)")])
     {
-        let mut xs = Vec::new();
-        let mut ys = Vec::new();
-        for f in frames.iter().map(|f| f.pose).chain(std::iter::once(*goal)) {
-            for c in flange_corners(world, &f).iter().flatten() {
-                xs.push(c.x);
-                ys.push(c[axis]);
-            }
-        }
-        for f in frames {
-            if let Some((a, b)) = f.push {
-                xs.extend([a.x, b.x]);
-                ys.extend([a[axis], b[axis]]);
-            }
-        }
-        let (x0, x1) = bounds(&xs);
-        let (y0, y1) = bounds(&ys);
+        solution.draw_view(panel, axis, name)?;
+    }
+    root.present()
+        .with_context(|| format!("cannot write {}", path.display()))?;
+    Ok(())
+}
+
+type ViewChart<'a, 'b> = ChartContext<
+    'a,
+    BitMapBackend<'b>,
+    Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
+>;
+
+/// What [`draw_solution`] draws.
+struct Solution<'a> {
+    world: &'a PushWorld,
+    frames: &'a [Frame],
+    goal: &'a Isometry3<f64>,
+}
+
+impl Solution<'_> {
+    /// One view: x against world axis `axis` (1 = y, top view; 2 = z, side view).
+    fn draw_view(
+        &self,
+        panel: &DrawingArea<BitMapBackend, plotters::coord::Shift>,
+        axis: usize,
+        name: &str,
+    ) -> Result<()> {
+        let world = self.world;
+        let (x0, x1, y0, y1) = self.extent(axis);
         // Equal scale on both axes.
         let span = (x1 - x0).max(y1 - y0) * 1.1 + 0.02;
         let (cx, cy) = ((x0 + x1) / 2.0, (y0 + y1) / 2.0);
@@ -136,10 +155,38 @@ pub fn draw_solution(
                 RGBColor(120, 90, 60).stroke_width(2),
             )))?;
         }
-        let n = frames.len().max(1);
-        for (i, f) in frames.iter().enumerate() {
+        self.draw_frames(&mut chart, axis)?;
+        self.draw_goal(&mut chart, axis)
+    }
+
+    /// Bounds `(x0, x1, y0, y1)` of every flange corner and push in the view.
+    fn extent(&self, axis: usize) -> (f64, f64, f64, f64) {
+        let mut xs = Vec::new();
+        let mut ys = Vec::new();
+        let poses = self.frames.iter().map(|f| f.pose);
+        for f in poses.chain(std::iter::once(*self.goal)) {
+            for c in flange_corners(self.world, &f).iter().flatten() {
+                xs.push(c.x);
+                ys.push(c[axis]);
+            }
+        }
+        for f in self.frames {
+            if let Some((a, b)) = f.push {
+                xs.extend([a.x, b.x]);
+                ys.extend([a[axis], b[axis]]);
+            }
+        }
+        let (x0, x1) = bounds(&xs);
+        let (y0, y1) = bounds(&ys);
+        (x0, x1, y0, y1)
+    }
+
+    /// Each frame's flanges, fainter the earlier, and the push that led to it.
+    fn draw_frames(&self, chart: &mut ViewChart, axis: usize) -> Result<()> {
+        let n = self.frames.len().max(1);
+        for (i, f) in self.frames.iter().enumerate() {
             let alpha = 0.25 + 0.75 * (i + 1) as f64 / n as f64;
-            for (k, corners) in flange_corners(world, &f.pose).iter().enumerate() {
+            for (k, corners) in flange_corners(self.world, &f.pose).iter().enumerate() {
                 let poly = hull(corners.iter().map(|c| (c.x, c[axis])).collect());
                 let col = FLANGE_COLOURS[k];
                 chart.draw_series(std::iter::once(Polygon::new(
@@ -156,16 +203,16 @@ pub fn draw_solution(
                 )))?;
             }
             if let Some((a, b)) = f.push {
-                arrow(
-                    &mut chart,
-                    (a.x, a[axis]),
-                    (b.x, b[axis]),
-                    RGBColor(0, 140, 90),
-                )?;
+                arrow(chart, (a.x, a[axis]), (b.x, b[axis]), RGBColor(0, 140, 90))?;
             }
         }
+        Ok(())
+    }
+
+    /// The goal phantom and the start and goal labels.
+    fn draw_goal(&self, chart: &mut ViewChart, axis: usize) -> Result<()> {
         // The goal phantom: outline only, dashed look by a light grey stroke.
-        for corners in flange_corners(world, goal).iter() {
+        for corners in flange_corners(self.world, self.goal).iter() {
             let mut ring = hull(corners.iter().map(|c| (c.x, c[axis])).collect());
             if let Some(&p0) = ring.first() {
                 ring.push(p0);
@@ -175,7 +222,7 @@ pub fn draw_solution(
                 BLACK.mix(0.6).stroke_width(2),
             )))?;
         }
-        if let Some(f0) = frames.first() {
+        if let Some(f0) = self.frames.first() {
             let p = f0.pose.translation.vector;
             chart.draw_series(std::iter::once(Text::new(
                 "start",
@@ -183,16 +230,14 @@ pub fn draw_solution(
                 ("sans-serif", 13),
             )))?;
         }
-        let g = goal.translation.vector;
+        let g = self.goal.translation.vector;
         chart.draw_series(std::iter::once(Text::new(
             "goal",
             (g.x, g[axis]),
             ("sans-serif", 13),
         )))?;
+        Ok(())
     }
-    root.present()
-        .with_context(|| format!("cannot write {}", path.display()))?;
-    Ok(())
 }
 
 fn bounds(v: &[f64]) -> (f64, f64) {
