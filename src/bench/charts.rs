@@ -4,11 +4,10 @@
 use std::path::Path;
 
 use anyhow::{Context as _, Result};
-use plotters::coord::types::RangedCoordf64;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use crate::plot::style::{ensure_font, PALETTE};
+use crate::plot::style::{ensure_font, Chart, PALETTE};
 
 /// One line of a band chart: `(x, mean, low, high)` points, sorted by x.
 #[derive(Debug, Clone)]
@@ -54,9 +53,6 @@ pub fn band_grid(path: &Path, title: &str, panels: &[Panel], cols: usize) -> Res
         .with_context(|| format!("cannot write {}", path.display()))?;
     Ok(())
 }
-
-type BandChart<'a, 'b> =
-    ChartContext<'a, BitMapBackend<'b>, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
 
 /// One panel: axes fitted to its series (or its fixed y range), the series
 /// and the legend.
@@ -139,12 +135,7 @@ fn covered(series: &[BandSeries], i: usize) -> usize {
 
 /// One series: its band (or error bars for a single point), mean line with
 /// legend entry, and point markers.
-fn draw_band_series(
-    chart: &mut BandChart,
-    s: &BandSeries,
-    color: RGBColor,
-    width: u32,
-) -> Result<()> {
+fn draw_band_series(chart: &mut Chart, s: &BandSeries, color: RGBColor, width: u32) -> Result<()> {
     if s.points.len() > 1 {
         let mut band: Vec<(f64, f64)> = s.points.iter().map(|p| (p.0, p.3)).collect();
         band.extend(s.points.iter().rev().map(|p| (p.0, p.2)));

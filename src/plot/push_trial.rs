@@ -9,7 +9,7 @@ use nalgebra::{Isometry3, Point3, Translation3, Vector3};
 use plotters::prelude::*;
 
 use crate::mujoco::quat_from_mj;
-use crate::plot::style::ensure_font;
+use crate::plot::style::{ensure_font, Chart};
 
 use crate::push::world::PushWorld;
 
@@ -105,12 +105,6 @@ pub fn draw_solution(
     Ok(())
 }
 
-type ViewChart<'a, 'b> = ChartContext<
-    'a,
-    BitMapBackend<'b>,
-    Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
->;
-
 /// What [`draw_solution`] draws.
 struct Solution<'a> {
     world: &'a PushWorld,
@@ -182,7 +176,7 @@ impl Solution<'_> {
     }
 
     /// Each frame's flanges, fainter the earlier, and the push that led to it.
-    fn draw_frames(&self, chart: &mut ViewChart, axis: usize) -> Result<()> {
+    fn draw_frames(&self, chart: &mut Chart, axis: usize) -> Result<()> {
         let n = self.frames.len().max(1);
         for (i, f) in self.frames.iter().enumerate() {
             let alpha = 0.25 + 0.75 * (i + 1) as f64 / n as f64;
@@ -210,7 +204,7 @@ impl Solution<'_> {
     }
 
     /// The goal phantom and the start and goal labels.
-    fn draw_goal(&self, chart: &mut ViewChart, axis: usize) -> Result<()> {
+    fn draw_goal(&self, chart: &mut Chart, axis: usize) -> Result<()> {
         // The goal phantom: outline only, dashed look by a light grey stroke.
         for corners in flange_corners(self.world, self.goal).iter() {
             let mut ring = hull(corners.iter().map(|c| (c.x, c[axis])).collect());
