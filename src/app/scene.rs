@@ -9,7 +9,15 @@ use anyhow::{Context, Result};
 use crate::cli::SceneArgs;
 use crate::mujoco::{Data, MjError, Model};
 
+/// Longest simulation `scene` runs (s of simulated time): a day.
+pub const MAX_SECONDS: f64 = 86_400.0;
+
 pub fn scene(a: SceneArgs) -> Result<()> {
+    anyhow::ensure!(
+        a.seconds.is_finite() && a.seconds > 0.0 && a.seconds <= MAX_SECONDS,
+        "--seconds {} must be a positive number of seconds up to {MAX_SECONDS}",
+        a.seconds
+    );
     let model = Arc::new(Model::from_file(&a.file)?);
     println!("scene     {}", a.file.display());
     println!(
@@ -44,9 +52,15 @@ pub fn scene(a: SceneArgs) -> Result<()> {
         wall,
         done as f64 / wall.max(1e-12)
     );
-    match warning {
-        Some(w) => println!("warning   {w}"),
-        None => println!("warnings  none"),
+    let all = data.warnings();
+    if all.is_empty() {
+        println!("warnings  none");
     }
-    Ok(())
+    for (name, count) in &all {
+        println!("warning   {name}: raised {count} time(s)");
+    }
+    match warning {
+        Some(w) => anyhow::bail!("{}: the simulation failed: {w}", a.file.display()),
+        None => Ok(()),
+    }
 }

@@ -6,6 +6,7 @@
 
 pub mod charts;
 pub mod grasp;
+pub mod identity;
 pub mod meta;
 pub mod ompl_log;
 pub mod paired;

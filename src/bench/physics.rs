@@ -35,13 +35,16 @@ pub struct PhysicsRow {
     pub threads: usize,
     pub steps_per_thread: usize,
     pub repeats: usize,
-    /// Best over repeats, steps/s summed over threads.
-    pub steps_per_s: f64,
+    /// Best over repeats, steps/s summed over threads; empty when MuJoCo
+    /// raised a warning (a diverged run measures nothing).
+    pub steps_per_s: Option<f64>,
     /// `mujoco-testspeed` on the same scene/steps/threads (best over repeats), if installed.
     pub testspeed_steps_per_s: Option<f64>,
     /// steps_per_s / testspeed_steps_per_s.
     pub ratio_vs_testspeed: Option<f64>,
     pub warnings: usize,
+    /// `ok`, or `diverged` when any step raised a MuJoCo warning.
+    pub status: String,
     pub nq: usize,
     pub nv: usize,
     pub ngeom: usize,
@@ -169,10 +172,13 @@ pub fn run(ctx: &Context) -> Result<()> {
                 threads: t,
                 steps_per_thread: steps,
                 repeats,
-                steps_per_s: best.round(),
+                steps_per_s: (warnings == 0).then(|| best.round()),
                 testspeed_steps_per_s: best_ref.map(f64::round),
-                ratio_vs_testspeed: best_ref.map(|r| (best / r * 1000.0).round() / 1000.0),
+                ratio_vs_testspeed: best_ref
+                    .filter(|_| warnings == 0)
+                    .map(|r| (best / r * 1000.0).round() / 1000.0),
                 warnings,
+                status: if warnings == 0 { "ok" } else { "diverged" }.into(),
                 nq: model.nq(),
                 nv: model.nv(),
                 ngeom: model.ngeom(),
@@ -183,10 +189,13 @@ pub fn run(ctx: &Context) -> Result<()> {
                 git_commit: ctx.meta.git_commit.clone(),
             };
             eprintln!(
-                "physics  {:<28} threads {:>2}  {:>9.0} steps/s  (mujoco-testspeed {})",
+                "physics  {:<28} threads {:>2}  {:>9} steps/s  (mujoco-testspeed {})",
                 row.scene,
                 row.threads,
-                row.steps_per_s,
+                row.steps_per_s.map_or_else(
+                    || format!("diverged: {warnings} MuJoCo warning(s)"),
+                    |v| format!("{v:.0}")
+                ),
                 row.testspeed_steps_per_s
                     .map_or("not installed".to_string(), |r| format!("{r:.0}"))
             );
@@ -196,6 +205,21 @@ pub fn run(ctx: &Context) -> Result<()> {
     crate::bench::record::write_csv(&csv_path, &rows)?;
     physics_chart(&ctx.out.join("physics.png"), &rows)?;
     eprintln!("physics  wrote {} and physics.png", csv_path.display());
+    let diverged: Vec<String> = rows
+        .iter()
+        .filter(|r| r.status != "ok")
+        .map(|r| {
+            format!(
+                "{} ({} thread(s), {} warnings)",
+                r.scene, r.threads, r.warnings
+            )
+        })
+        .collect();
+    anyhow::ensure!(
+        diverged.is_empty(),
+        "physics: no steps/s for scenes whose simulation diverged: {}",
+        diverged.join(", ")
+    );
     Ok(())
 }
 
@@ -232,7 +256,7 @@ pub fn physics_chart(path: &Path, rows: &[PhysicsRow]) -> Result<()> {
     let value = |scene: &str, t: usize, ours: bool| -> Option<f64> {
         let r = rows.iter().find(|r| r.scene == scene && r.threads == t)?;
         if ours {
-            Some(r.steps_per_s)
+            r.steps_per_s
         } else {
             r.testspeed_steps_per_s
         }
@@ -240,7 +264,7 @@ pub fn physics_chart(path: &Path, rows: &[PhysicsRow]) -> Result<()> {
     // Log scale: the scenes' speeds differ by orders of magnitude.
     let vals = || {
         rows.iter()
-            .flat_map(|r| [Some(r.steps_per_s), r.testspeed_steps_per_s])
+            .flat_map(|r| [r.steps_per_s, r.testspeed_steps_per_s])
             .flatten()
             .filter(|v| *v > 0.0)
     };

@@ -241,6 +241,19 @@ impl Data {
         self.steps_taken
     }
 
+    /// Every MuJoCo warning raised on this Data so far, with its count
+    /// (`mjData.warning[i].number`), in `mjtWarning` order.
+    pub fn warnings(&self) -> Vec<(&'static str, i32)> {
+        self.raw()
+            .warning
+            .iter()
+            .take(NWARN)
+            .enumerate()
+            .filter(|(_, w)| w.number > 0)
+            .map(|(i, w)| (WARNING_NAMES[i], w.number))
+            .collect()
+    }
+
     /// Wall time spent inside `mj_step` on this Data since it was created
     /// (two clock reads per step, ≈ 0.1 % of a step of the push scenes).
     pub fn step_time(&self) -> Duration {

@@ -30,6 +30,7 @@ mod data;
 mod error;
 pub mod ffi;
 mod handlers;
+pub mod mjcf_numbers;
 mod model;
 pub mod version;
 

@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 use std::ptr::NonNull;
 
 use super::error::{MjError, MjResult};
-use super::{ffi, handlers, version};
+use super::{ffi, handlers, mjcf_numbers, version};
 
 /// Kinds of named MuJoCo objects we look up by name.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -108,6 +108,15 @@ impl Model {
                 reason: "file not found".into(),
             });
         }
+        if let Some(bad) = std::fs::read_to_string(path)
+            .ok()
+            .and_then(|t| mjcf_numbers::first_bad_number(&t))
+        {
+            return Err(MjError::Load {
+                file: path.to_path_buf(),
+                reason: bad,
+            });
+        }
         let cpath = c_path(path)?;
         let mut err = vec![0 as c_char; ERR_LEN];
         let raw = handlers::guard("mj_loadXML", || {
@@ -146,6 +155,9 @@ impl Model {
             file: PathBuf::from(name),
             reason,
         };
+        if let Some(bad) = mjcf_numbers::first_bad_number(xml) {
+            return Err(load_err(bad));
+        }
         let vname = if name.ends_with(".xml") {
             name.rsplit('/').next().unwrap_or(name).to_string()
         } else {

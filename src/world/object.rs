@@ -77,6 +77,13 @@ pub struct PreGrasp {
     pub joints: HandJoints,
 }
 
+/// Wrist positions and offsets farther than this from the object's origin (m)
+/// are not a grasp of a table-top object.
+pub const MAX_WRIST_DISTANCE: f64 = 1.0;
+
+/// More model views than this add nothing but time.
+pub const MAX_MODEL_VIEWS: u32 = 64;
+
 /// Contents of `NAME.grasp.toml`.
 #[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -106,7 +113,53 @@ impl GraspSpec {
                 file.display()
             );
         }
+        if spec.model_views > MAX_MODEL_VIEWS {
+            bail!(
+                "grasp file {}: field model_views = {} is more than {MAX_MODEL_VIEWS} views",
+                file.display(),
+                spec.model_views
+            );
+        }
+        for (field, value, unit, limit) in spec.numbers() {
+            if !value.is_finite() || value.abs() > limit {
+                bail!(
+                    "grasp file {}: field {field} = {value} {unit} is not a finite number within ±{limit} {unit}",
+                    file.display()
+                );
+            }
+        }
         Ok(spec)
+    }
+
+    /// Every number of the file: (field, value, unit, the bound on |value|).
+    fn numbers(&self) -> Vec<(String, f64, &'static str, f64)> {
+        let mut out = Vec::new();
+        for (i, v) in self.grasp.wrist_pos.iter().enumerate() {
+            out.push((format!("grasp.wrist_pos[{i}]"), *v, "m", MAX_WRIST_DISTANCE));
+        }
+        for (i, v) in self.grasp.wrist_quat.iter().enumerate() {
+            out.push((format!("grasp.wrist_quat[{i}]"), *v, "", 1e6));
+        }
+        for (i, v) in self.pregrasp.wrist_offset.iter().enumerate() {
+            out.push((
+                format!("pregrasp.wrist_offset[{i}]"),
+                *v,
+                "m",
+                MAX_WRIST_DISTANCE,
+            ));
+        }
+        for (table, joints) in [
+            ("grasp.joints", &self.grasp.joints),
+            ("pregrasp.joints", &self.pregrasp.joints),
+        ] {
+            for (name, v) in crate::world::joints::HAND_JOINTS
+                .iter()
+                .zip(joints.to_array())
+            {
+                out.push((format!("{table}.{name}"), v, "rad", std::f64::consts::PI));
+            }
+        }
+        out
     }
 
     /// Wrist (hand_base) pose in the object frame at the grasp.

@@ -237,6 +237,7 @@ fn all_jobs(seed: u64, opts: &GraspOptions) -> Vec<Job> {
 /// `spamplan merge` for the grasp suite: shard outputs → one results set in
 /// the order a single run writes.
 pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<bool> {
+    crate::bench::identity::check_merge(dirs, META_JSON)?;
     let Some((runs, iters)) =
         read_shards::<GraspRunRow, GraspIterationRow>(dirs, RUNS_CSV, ITERATIONS_CSV)?
     else {

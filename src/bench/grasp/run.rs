@@ -122,7 +122,9 @@ pub fn run(ctx: &Context, opts: &GraspOptions) -> Result<()> {
         views: opts.views.clone(),
         pose_errors: opts.pose_errors.clone(),
     };
+    let id = identity(ctx, opts)?;
     let done = if opts.resume {
+        crate::bench::identity::check_resume(&ctx.out, META_JSON, &id)?;
         resumed_trials(&runs_path, &iters_path)?
     } else {
         BTreeSet::new()
@@ -147,7 +149,7 @@ pub fn run(ctx: &Context, opts: &GraspOptions) -> Result<()> {
             Appender::create(&iters_path)?,
         )
     };
-    write_meta(ctx, opts, total_jobs)?;
+    write_meta(ctx, opts, total_jobs, &id)?;
     announce(ctx, opts, pending.len(), done.len());
 
     let clock = Instant::now();
@@ -350,9 +352,41 @@ impl Workers<'_> {
     }
 }
 
-pub(crate) fn write_meta(ctx: &Context, opts: &GraspOptions, total_jobs: usize) -> Result<()> {
+/// What decides the grasp rows (see [`crate::bench::identity`]): the seed,
+/// the strategy parameters, the scene files, and every object file given by path.
+pub(crate) fn identity(
+    ctx: &Context,
+    opts: &GraspOptions,
+) -> Result<serde_json::Map<String, serde_json::Value>> {
+    use crate::bench::identity::{content_hash, file_hash, tree_hash, OBJECT_PREFIX};
+    let mut id = serde_json::Map::new();
+    id.insert("seed".into(), ctx.seed.into());
+    id.insert(
+        "strategy_params".into(),
+        content_hash(format!("{:?}", opts.params).as_bytes()).into(),
+    );
+    id.insert("mjcf".into(), tree_hash(&ctx.mjcf)?.into());
+    for o in opts.objects.iter().filter(|o| looks_like_path(o)) {
+        let xml = Path::new(o);
+        let both = format!(
+            "{}{}",
+            file_hash(xml)?,
+            file_hash(&xml.with_extension("grasp.toml"))?
+        );
+        id.insert(format!("{OBJECT_PREFIX}{}", object_name(o)), both.into());
+    }
+    Ok(id)
+}
+
+pub(crate) fn write_meta(
+    ctx: &Context,
+    opts: &GraspOptions,
+    total_jobs: usize,
+    id: &serde_json::Map<String, serde_json::Value>,
+) -> Result<()> {
     let meta = serde_json::json!({
         "suite": "grasp",
+        "identity": id,
         "meta": ctx.meta,
         "objects": opts.objects.iter().map(|o| object_name(o)).collect::<Vec<_>>(),
         "object_args": opts.objects,

@@ -118,6 +118,7 @@ pub const NODES_CSV: &str = "push_nodes.csv";
 /// `spamplan merge` for the push suite: shard outputs → one results set in the
 /// order a single run writes (configuration, trial; nodes by plan and node).
 pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<bool> {
+    crate::bench::identity::check_merge(dirs, "push_meta.json")?;
     let Some((mut runs, mut nodes)) =
         read_shards::<PushRunRow, PushNodeRow>(dirs, RUNS_CSV, NODES_CSV)?
     else {

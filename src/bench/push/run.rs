@@ -114,7 +114,9 @@ pub fn run(ctx: &Context, opts: &PushOptions) -> Result<()> {
     let pool = Context::pool(ctx.threads)?;
     let runs_path = ctx.out.join(RUNS_CSV);
     let nodes_path = ctx.out.join(NODES_CSV);
+    let id = identity(ctx, opts)?;
     let done = if opts.resume {
+        crate::bench::identity::check_resume(&ctx.out, "push_meta.json", &id)?;
         resumed_trials(&runs_path, &nodes_path)?
     } else {
         BTreeSet::new()
@@ -123,6 +125,7 @@ pub fn run(ctx: &Context, opts: &PushOptions) -> Result<()> {
     let baseline = SpeedBaseline::measure(ctx, opts);
     let mut meta = serde_json::json!({
         "suite": "push",
+        "identity": id,
         "meta": ctx.meta,
         "robot": opts.robot.name(),
         "trials_per_config": opts.size.trials,
@@ -175,6 +178,24 @@ pub fn run(ctx: &Context, opts: &PushOptions) -> Result<()> {
         eprintln!("push  wrote OMPL benchmark log {}", path.display());
     }
     Ok(())
+}
+
+/// What decides the push rows (see [`crate::bench::identity`]): seed,
+/// robot, perturbation, the re-plan cap and the scene files.
+fn identity(
+    ctx: &Context,
+    opts: &PushOptions,
+) -> Result<serde_json::Map<String, serde_json::Value>> {
+    let mut id = serde_json::Map::new();
+    id.insert("seed".into(), ctx.seed.into());
+    id.insert("robot".into(), opts.robot.name().into());
+    id.insert("perturb".into(), opts.perturb.into());
+    id.insert("max_iterations".into(), opts.size.max_iterations.into());
+    id.insert(
+        "mjcf".into(),
+        crate::bench::identity::tree_hash(&ctx.mjcf)?.into(),
+    );
+    Ok(id)
 }
 
 /// --resume: trials with a run row are done; node rows of unfinished trials
