@@ -46,7 +46,7 @@ use crate::grasp::execution::execute::{
 use crate::grasp::execution::lift::lift;
 use crate::grasp::execution::quality::grasp_quality;
 use crate::grasp::planning::planner::{
-    plan_reach_to_grasp_from, start_config, PlanResult, PlannerParams,
+    plan_reach_to_grasp_from, start_config, PlanResult, PlannerParams, ReachProblem,
 };
 use crate::grasp::planning::robot::GraspRobot;
 use crate::grasp::planning::space::PrmStatus;
@@ -274,16 +274,16 @@ impl<'a> Episode<'a> {
             ..params.planner
         };
         for attempt in 0..params.plan_attempts.max(1) {
-            let r = plan_reach_to_grasp_from(
-                &s.world,
-                &s.object,
-                &s.cloud,
+            let problem = ReachProblem {
+                world: &s.world,
+                object: &s.object,
+                cloud: &s.cloud,
                 hyps,
-                self.strategy.cost(),
-                &planner,
-                derive_seed(self.seed, &[index as u64, attempt as u64]),
-                &self.x,
-            );
+                kind: self.strategy.cost(),
+                start: &self.x,
+            };
+            let seed = derive_seed(self.seed, &[index as u64, attempt as u64]);
+            let r = plan_reach_to_grasp_from(&problem, &planner, seed);
             plan_time += r.stats.time;
             samples += r.stats.samples;
             last_status = r.status;

@@ -67,10 +67,10 @@ use nalgebra::{Isometry3, Unit, UnitQuaternion, Vector3};
 use crate::belief::hypotheses::Hypotheses;
 use crate::belief::observation::{ObservationModel, ObservationParams};
 use crate::geometry::CloudTree;
-use crate::grasp::planning::collision::CollisionParams;
+use crate::grasp::planning::collision::{CollisionParams, MujocoKinematics, MujocoValidity};
 use crate::grasp::planning::cost::{Cost, CostKind, CostParams};
 use crate::grasp::planning::ik::{solve_multi, IkOptions};
-use crate::grasp::planning::prm::{densify, plan_with_approaches, PrmParams};
+use crate::grasp::planning::prm::{densify, plan_with_approaches, Plan, PrmParams};
 use crate::grasp::planning::robot::{config, GraspRobot};
 use crate::grasp::planning::space::{PrmStatus, RobotFeatures, ValidityChecker};
 use crate::world::grasp_world::GraspWorld;
@@ -241,6 +241,25 @@ fn segment_free<V: ValidityChecker>(
         .all(|q| v.valid(q))
 }
 
+/// One reach-to-grasp query, in the spirit of OMPL's `ProblemDefinition`:
+/// the scene, what the planner believes about the object, where the robot
+/// starts and which cost the plan optimises.
+#[derive(Clone, Copy)]
+pub struct ReachProblem<'a> {
+    /// The robot and the table.
+    pub world: &'a GraspWorld,
+    /// The object and its target grasp.
+    pub object: &'a ObjectSpec,
+    /// The object model cloud in the object frame, with normals (for J).
+    pub cloud: &'a Arc<CloudTree>,
+    /// The planning hypotheses, `hyps.poses[0]` = p¹ (collision, goal).
+    pub hyps: &'a Hypotheses,
+    /// Plain (eq. 6.5) or information-gain (eq. 6.6) cost.
+    pub kind: CostKind,
+    /// The start configuration (21 planning joints).
+    pub start: &'a [f64],
+}
+
 /// Plans a reach-to-grasp trajectory for `object` in `world` (see the module
 /// doc). `cloud`: the object model cloud in the object frame, with normals
 /// (for J); `hyps`: the planning hypotheses, `hyps.poses[0]` = p¹ (collision,
@@ -256,64 +275,95 @@ pub fn plan_reach_to_grasp(
     seed: u64,
 ) -> PlanResult {
     let start = start_config(object);
-    plan_reach_to_grasp_from(world, object, cloud, hyps, kind, params, seed, &start)
+    let problem = ReachProblem {
+        world,
+        object,
+        cloud,
+        hyps,
+        kind,
+        start: &start,
+    };
+    plan_reach_to_grasp_from(&problem, params, seed)
 }
 
-/// [`plan_reach_to_grasp`] from the configuration `start` (21 planning
-/// joints) instead of x_root: the re-planning of §7.3.3, which continues from
-/// where the robot stopped (or from where it withdrew to). `start` must be
-/// valid for the hypotheses' p¹, else the status is `InvalidStart`.
-#[allow(clippy::too_many_arguments)]
-pub fn plan_reach_to_grasp_from(
-    world: &GraspWorld,
+/// The collision checkers and kinematics of one plan, all at p¹.
+struct Checkers {
+    ranges: Vec<(f64, f64)>,
+    /// At the safety radius ρ: roadmap nodes and edges, x_pre.
+    validity: MujocoValidity,
+    /// At ρ_term: the guarded approach lines and the closing.
+    terminal: MujocoValidity,
+    kin: MujocoKinematics,
+}
+
+impl Checkers {
+    fn new(
+        world: &GraspWorld,
+        cloud: &Arc<CloudTree>,
+        p1: &Isometry3<f64>,
+        params: &PlannerParams,
+    ) -> Option<Checkers> {
+        let robot = GraspRobot::new(world).ok()?;
+        let terminal_params = CollisionParams {
+            safety_radius: params.terminal_safety_radius,
+            ..params.collision
+        };
+        let (Ok(ranges), Ok(validity), Ok(terminal), Ok(kin)) = (
+            robot.ranges(),
+            robot.validity(cloud.clone(), p1, &params.collision),
+            robot.validity(cloud.clone(), p1, &terminal_params),
+            robot.kinematics(),
+        ) else {
+            return None;
+        };
+        Some(Checkers {
+            ranges,
+            validity,
+            terminal,
+            kin,
+        })
+    }
+
+    /// Validity checks of both checkers so far.
+    fn checks(&self) -> usize {
+        self.validity.checks() + self.terminal.checks()
+    }
+}
+
+/// The configurations at the grasp (see the module doc).
+struct GraspGoal {
+    /// The pose the goal is planned at.
+    p1: Isometry3<f64>,
+    /// x̂_goal.
+    goal: Vec<f64>,
+    /// x̂_goal's arm.
+    arm: [f64; NUM_ARM],
+    /// x_open.
+    open: Vec<f64>,
+    /// x_touch (= x_open if the hand cannot close at all).
+    touch: Vec<f64>,
+}
+
+/// x_open (x̂_goal's arm, the pre-grasp hand) and x_touch (the hand closed
+/// from there as far as every intermediate hand is free at ρ_term, scanning
+/// upward in `touch_steps` steps); `None` if x_open itself collides.
+fn open_and_touch(
     object: &ObjectSpec,
-    cloud: &Arc<CloudTree>,
-    hyps: &Hypotheses,
-    kind: CostKind,
-    params: &PlannerParams,
-    seed: u64,
-    start: &[f64],
-) -> PlanResult {
-    let t0 = Instant::now();
-    let Some(p1) = hyps.poses.first().copied() else {
-        return failed(PrmStatus::InvalidGoal, None, t0, 0);
-    };
-    let Ok(robot) = GraspRobot::new(world) else {
-        return failed(PrmStatus::InvalidStart, None, t0, 0);
-    };
-    let terminal_params = CollisionParams {
-        safety_radius: params.terminal_safety_radius,
-        ..params.collision
-    };
-    let (Ok(ranges), Ok(mut validity), Ok(mut terminal), Ok(mut kin)) = (
-        robot.ranges(),
-        robot.validity(cloud.clone(), &p1, &params.collision),
-        robot.validity(cloud.clone(), &p1, &terminal_params),
-        robot.kinematics(),
-    ) else {
-        return failed(PrmStatus::InvalidStart, None, t0, 0);
-    };
-    let res = params.prm.edge_resolution;
-    let start = start.to_vec();
-    let grasp = &object.grasp;
-    let hand_pre = grasp.pregrasp.joints.to_array();
-    let hand_grasp = grasp.grasp.joints.to_array();
-    // x̂_goal: IK of the grasp at p¹
-    let Some(goal) = goal_config(world, object, &p1, &params.ik) else {
-        return failed(PrmStatus::InvalidGoal, None, t0, validity.checks());
-    };
-    let arm_goal: [f64; NUM_ARM] = std::array::from_fn(|i| goal[i]);
-    // x_open: the grasp wrist with the pre-grasp hand; x_touch: the hand closed
-    // from there as far as every intermediate hand is free (scan upward)
+    arm_goal: &[f64; NUM_ARM],
+    terminal: &mut MujocoValidity,
+    touch_steps: usize,
+) -> Option<(Vec<f64>, Vec<f64>)> {
+    let hand_pre = object.grasp.pregrasp.joints.to_array();
+    let hand_grasp = object.grasp.grasp.joints.to_array();
     let at_t = |t: f64| {
         let hand: [f64; NUM_HAND] =
             std::array::from_fn(|i| hand_pre[i] + t * (hand_grasp[i] - hand_pre[i]));
-        config(&arm_goal, &hand)
+        config(arm_goal, &hand)
     };
-    let steps = params.touch_steps.max(1);
+    let steps = touch_steps.max(1);
     let open = at_t(0.0);
     if !terminal.valid(&open) {
-        return failed(PrmStatus::InvalidGoal, Some(goal), t0, terminal.checks());
+        return None;
     }
     let mut touch = open.clone();
     for s in 1..=steps {
@@ -323,29 +373,44 @@ pub fn plan_reach_to_grasp_from(
         }
         touch = q;
     }
-    if params.direct_from_start && segment_free(&mut terminal, &start, &open, &ranges, res) {
-        let mut traj = vec![start.clone(), open.clone()];
-        if touch != open {
-            traj.push(touch);
-        }
-        traj.push(goal.clone());
-        let path_length = path_length(&traj);
-        return PlanResult {
-            status: PrmStatus::Exact,
-            trajectory: traj,
-            closing_index: Some(1),
-            goal: Some(goal),
-            stats: PlanResultStats {
-                collision_checks: validity.checks() + terminal.checks(),
-                time: t0.elapsed().as_secs_f64(),
-                path_length,
-                ..Default::default()
-            },
-        };
+    Some((open, touch))
+}
+
+/// The plan without the roadmap: the straight guarded move `start` → x_open,
+/// then the closing (x_touch, x̂_goal).
+fn direct_plan(start: &[f64], at: GraspGoal, collision_checks: usize, t0: Instant) -> PlanResult {
+    let mut traj = vec![start.to_vec(), at.open.clone()];
+    if at.touch != at.open {
+        traj.push(at.touch);
     }
-    // x_pre candidates: the grasp file's approach start and its tilted
-    // alternatives, each IK seeded from the goal's arm, valid at ρ, with a
-    // free approach line at ρ_term
+    traj.push(at.goal.clone());
+    let path_length = path_length(&traj);
+    PlanResult {
+        status: PrmStatus::Exact,
+        trajectory: traj,
+        closing_index: Some(1),
+        goal: Some(at.goal),
+        stats: PlanResultStats {
+            collision_checks,
+            time: t0.elapsed().as_secs_f64(),
+            path_length,
+            ..Default::default()
+        },
+    }
+}
+
+/// The x_pre candidates as (approach index, configuration): the grasp file's
+/// approach start and its tilted alternatives, each IK seeded from the goal's
+/// arm, valid at ρ, with a free approach line into x_open at ρ_term.
+fn approach_starts(
+    problem: &ReachProblem,
+    params: &PlannerParams,
+    at: &GraspGoal,
+    chk: &mut Checkers,
+) -> Vec<(usize, Vec<f64>)> {
+    let grasp = &problem.object.grasp;
+    let hand_pre = grasp.pregrasp.joints.to_array();
+    let res = params.prm.edge_resolution;
     let mut pres: Vec<(usize, Vec<f64>)> = Vec::new();
     for (i, off) in approach_offsets(grasp.pregrasp.wrist_offset, params)
         .into_iter()
@@ -353,51 +418,43 @@ pub fn plan_reach_to_grasp_from(
     {
         let mut w = grasp.wrist_pose();
         w.translation.vector += off;
-        let q = arm_ik(world, &(p1 * w), &arm_goal, &params.ik)
+        let q = arm_ik(problem.world, &(at.p1 * w), &at.arm, &params.ik)
             .map(|a| config(&a, &hand_pre))
-            .filter(|q| validity.valid(q))
-            .filter(|q| segment_free(&mut terminal, q, &open, &ranges, res));
+            .filter(|q| chk.validity.valid(q))
+            .filter(|q| segment_free(&mut chk.terminal, q, &at.open, &chk.ranges, res));
         if let Some(q) = q {
             pres.push((i, q));
         }
     }
-    if pres.is_empty() {
-        // no free approach line: the grasp cannot be reached without touching first
-        return failed(
-            PrmStatus::InvalidGoal,
-            Some(goal),
-            t0,
-            validity.checks() + terminal.checks(),
-        );
-    }
+    pres
+}
 
-    let info = ObservationModel::new(cloud.clone(), params.observation)
+/// The cost of `problem.kind` with the weights of `params.cost`, with the
+/// hypotheses' information when the observation model can be built.
+fn plan_cost(problem: &ReachProblem, params: &PlannerParams, ranges: &[(f64, f64)]) -> Cost {
+    let info = ObservationModel::new(problem.cloud.clone(), params.observation)
         .ok()
-        .map(|obs| (hyps.clone(), obs));
-    let cost = Cost::new(
+        .map(|obs| (problem.hyps.clone(), obs));
+    Cost::new(
         CostParams {
-            kind,
+            kind: problem.kind,
             ..params.cost
         },
-        ranges.clone(),
+        ranges.to_vec(),
         info,
-    );
-    let prm = PrmParams { seed, ..params.prm };
-    let approaches: Vec<Vec<f64>> = pres.iter().map(|(_, q)| q.clone()).collect();
-    let p = plan_with_approaches(
-        &start,
-        &open,
-        &approaches,
-        &cost,
-        &mut validity,
-        &mut kin,
-        &prm,
-    );
+    )
+}
+
+/// The [`PlanResult`] of the PRM's plan `p` to x_open through the approaches
+/// `pres`: an exact plan is completed by the closing (x_touch, x̂_goal), an
+/// approximate one is kept as it is. Path length, information, checks and
+/// time are left to the caller.
+fn roadmap_result(p: Plan, pres: &[(usize, Vec<f64>)], at: GraspGoal) -> PlanResult {
     let mut out = PlanResult {
         status: p.status,
         trajectory: Vec::new(),
         closing_index: None,
-        goal: Some(goal.clone()),
+        goal: Some(at.goal.clone()),
         stats: PlanResultStats {
             samples: p.stats.samples,
             edges: p.stats.edges,
@@ -416,29 +473,98 @@ pub fn plan_reach_to_grasp_from(
                 .map(|(i, _)| *i);
             let mut traj = traj;
             out.closing_index = Some(traj.len() - 1);
-            if touch != open {
-                traj.push(touch);
+            if at.touch != at.open {
+                traj.push(at.touch);
             }
-            traj.push(goal);
+            traj.push(at.goal);
             out.trajectory = traj;
         }
         PrmStatus::Approximate => out.trajectory = p.trajectory,
         _ => {}
     }
+    out
+}
+
+/// Σ(1 − J) over `traj` densified at `resolution`.
+fn information(traj: &[Vec<f64>], cost: &Cost, chk: &mut Checkers, resolution: f64) -> f64 {
+    densify(traj, &chk.ranges, resolution)
+        .iter()
+        .filter_map(|q| chk.kin.features(q))
+        .map(|f| 1.0 - cost.information(&f))
+        .sum()
+}
+
+/// [`plan_reach_to_grasp`] for `problem`, from `problem.start` instead of
+/// x_root: the re-planning of §7.3.3, which continues from where the robot
+/// stopped (or from where it withdrew to). `problem.start` must be valid for
+/// the hypotheses' p¹, else the status is `InvalidStart`. `seed` drives the
+/// PRM. Never panics.
+pub fn plan_reach_to_grasp_from(
+    problem: &ReachProblem,
+    params: &PlannerParams,
+    seed: u64,
+) -> PlanResult {
+    let t0 = Instant::now();
+    let Some(p1) = problem.hyps.poses.first().copied() else {
+        return failed(PrmStatus::InvalidGoal, None, t0, 0);
+    };
+    let Some(mut chk) = Checkers::new(problem.world, problem.cloud, &p1, params) else {
+        return failed(PrmStatus::InvalidStart, None, t0, 0);
+    };
+    let res = params.prm.edge_resolution;
+    // x̂_goal: IK of the grasp at p¹
+    let Some(goal) = goal_config(problem.world, problem.object, &p1, &params.ik) else {
+        return failed(PrmStatus::InvalidGoal, None, t0, chk.validity.checks());
+    };
+    let arm: [f64; NUM_ARM] = std::array::from_fn(|i| goal[i]);
+    let touch_steps = params.touch_steps;
+    let Some((open, touch)) = open_and_touch(problem.object, &arm, &mut chk.terminal, touch_steps)
+    else {
+        return failed(
+            PrmStatus::InvalidGoal,
+            Some(goal),
+            t0,
+            chk.terminal.checks(),
+        );
+    };
+    let at = GraspGoal {
+        p1,
+        goal,
+        arm,
+        open,
+        touch,
+    };
+    if params.direct_from_start
+        && segment_free(&mut chk.terminal, problem.start, &at.open, &chk.ranges, res)
+    {
+        return direct_plan(problem.start, at, chk.checks(), t0);
+    }
+    let pres = approach_starts(problem, params, &at, &mut chk);
+    if pres.is_empty() {
+        // no free approach line: the grasp cannot be reached without touching first
+        return failed(PrmStatus::InvalidGoal, Some(at.goal), t0, chk.checks());
+    }
+    let cost = plan_cost(problem, params, &chk.ranges);
+    let prm = PrmParams { seed, ..params.prm };
+    let approaches: Vec<Vec<f64>> = pres.iter().map(|(_, q)| q.clone()).collect();
+    let p = plan_with_approaches(
+        problem.start,
+        &at.open,
+        &approaches,
+        &cost,
+        &mut chk.validity,
+        &mut chk.kin,
+        &prm,
+    );
+    let mut out = roadmap_result(p, &pres, at);
     out.stats.path_length = path_length(&out.trajectory);
     if cost.has_information() && !out.trajectory.is_empty() {
-        let mut info = |t: &[Vec<f64>]| -> f64 {
-            densify(t, &ranges, res)
-                .iter()
-                .filter_map(|q| kin.features(q))
-                .map(|f| 1.0 - cost.information(&f))
-                .sum()
-        };
-        out.stats.information = info(&out.trajectory);
+        out.stats.information = information(&out.trajectory, &cost, &mut chk, res);
         let planned = out.closing_index.map_or(out.trajectory.len(), |c| c + 1);
-        out.stats.information_planned = info(&out.trajectory[..planned]);
+        out.stats.information_planned =
+            information(&out.trajectory[..planned], &cost, &mut chk, res);
     }
-    out.stats.collision_checks = validity.checks() + terminal.checks();
+    out.stats.collision_checks = chk.checks();
     out.stats.time = t0.elapsed().as_secs_f64();
     out
 }
