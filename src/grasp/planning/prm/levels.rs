@@ -3,6 +3,10 @@
 
 use super::*;
 
+/// Level 1's approach edges: each kept approach start with the dense cost of
+/// its fixed edge into the goal.
+type ApproachEdges = Vec<(Vec<f64>, f64)>;
+
 impl<V: ValidityChecker, K: RobotFeatures> Planner<'_, V, K> {
     /// The three levels of the hierarchical PRM (§6.4.3): an arm roadmap
     /// (level 1), a full roadmap around its path (level 2), then shortcut
@@ -68,6 +72,42 @@ impl<V: ValidityChecker, K: RobotFeatures> Planner<'_, V, K> {
             self.params.n_arm
         };
         let closed = !approaches.is_empty();
+        let (mut rm, approach_edges) = self.fixed_nodes(start, goal, approaches)?;
+        let n_fixed = rm.nodes.len();
+        let approach_qs: Vec<Vec<f64>> = approach_edges.iter().map(|(q, _)| q.clone()).collect();
+        let ends = Ends {
+            start,
+            goal,
+            approaches: &approach_qs,
+        };
+        self.sample_arm_nodes(&mut rm, &ends, n_arm, rng);
+        self.stats.nodes += rm.nodes.len() - 2;
+        rm.adj = vec![Vec::new(); rm.nodes.len()];
+        fix_approach_edges(&mut rm, &approach_edges);
+        self.connect(&mut rm, n_arm, closed, 0);
+        let (path, exact) = self.search_growing(&mut rm, &ends, n_arm, closed, rng);
+        self.stats.arm_path_nodes = path.len();
+        if path.len() < 2 {
+            return Err(PrmStatus::NoPath);
+        }
+        Ok(Level1 {
+            rm,
+            path,
+            exact,
+            n_arm,
+            n_fixed,
+            approach_edges,
+        })
+    }
+    /// Level 1's fixed nodes: 0 = start, 1 = goal, 2.. = the approaches whose
+    /// densely priced edge into the goal is finite, with that cost.
+    fn fixed_nodes(
+        &mut self,
+        start: &[f64],
+        goal: &[f64],
+        approaches: &[Vec<f64>],
+    ) -> Result<(Roadmap, ApproachEdges), PrmStatus> {
+        let closed = !approaches.is_empty();
         let (Some(s), Some(g)) = (
             self.make_node(start.to_vec()),
             self.make_node(goal.to_vec()),
@@ -91,49 +131,32 @@ impl<V: ValidityChecker, K: RobotFeatures> Planner<'_, V, K> {
         if closed && approach_edges.is_empty() {
             return Err(PrmStatus::InvalidGoal);
         }
-        let n_fixed = rm.nodes.len();
-        let approach_qs: Vec<Vec<f64>> = approach_edges.iter().map(|(q, _)| q.clone()).collect();
-        let ends = Ends {
-            start,
-            goal,
-            approaches: &approach_qs,
-        };
-        self.sample_arm_nodes(&mut rm, &ends, n_arm, rng);
-        self.stats.nodes += rm.nodes.len() - 2;
-        rm.adj = vec![Vec::new(); rm.nodes.len()];
-        for (i, (_, w)) in approach_edges.iter().enumerate() {
-            let a = 2 + i;
-            rm.edge_ok.insert((1, a), true);
-            rm.fixed_cost.insert((1, a), *w);
-            rm.adj[1].push(a);
-            rm.adj[a].push(1);
-        }
-        self.connect(&mut rm, n_arm, closed, 0);
-        let (mut path, mut exact) = self.astar(&mut rm);
-        // unsolved: grow the roadmap by another batch and search again
+        Ok((rm, approach_edges))
+    }
+    /// A* on `rm`; while unsolved, grows the roadmap by another batch and
+    /// searches again, up to `expansions` times. The last search's path and
+    /// whether it is exact.
+    fn search_growing(
+        &mut self,
+        rm: &mut Roadmap,
+        ends: &Ends,
+        n_arm: usize,
+        closed: bool,
+        rng: &mut ChaCha8Rng,
+    ) -> (Vec<usize>, bool) {
+        let (mut path, mut exact) = self.astar(rm);
         for _ in 0..self.params.expansions {
             if exact {
                 break;
             }
             let from = rm.nodes.len();
-            self.sample_arm_nodes(&mut rm, &ends, n_arm, rng);
+            self.sample_arm_nodes(rm, ends, n_arm, rng);
             self.stats.nodes += rm.nodes.len() - from;
             rm.adj.resize(rm.nodes.len(), Vec::new());
-            self.connect(&mut rm, n_arm, closed, from);
-            (path, exact) = self.astar(&mut rm);
+            self.connect(rm, n_arm, closed, from);
+            (path, exact) = self.astar(rm);
         }
-        self.stats.arm_path_nodes = path.len();
-        if path.len() < 2 {
-            return Err(PrmStatus::NoPath);
-        }
-        Ok(Level1 {
-            rm,
-            path,
-            exact,
-            n_arm,
-            n_fixed,
-            approach_edges,
-        })
+        (path, exact)
     }
     /// Level 2: the full roadmap around the arm path `chosen` of `rm`: start
     /// = 0, goal = 1, every approach (so level 2 may still switch approach),
@@ -187,5 +210,17 @@ impl<V: ValidityChecker, K: RobotFeatures> Planner<'_, V, K> {
         self.connect(&mut full, dim, !approach_edges.is_empty(), 0);
         let (p2, exact2) = self.astar(&mut full);
         exact2.then_some((full, p2))
+    }
+}
+
+/// The fixed edges goal (1) ↔ approach (2 + i), valid, priced by the dense
+/// cost `approach_edges[i].1`.
+fn fix_approach_edges(rm: &mut Roadmap, approach_edges: &[(Vec<f64>, f64)]) {
+    for (i, (_, w)) in approach_edges.iter().enumerate() {
+        let a = 2 + i;
+        rm.edge_ok.insert((1, a), true);
+        rm.fixed_cost.insert((1, a), *w);
+        rm.adj[1].push(a);
+        rm.adj[a].push(1);
     }
 }
