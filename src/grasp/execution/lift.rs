@@ -32,7 +32,7 @@ use nalgebra::{Isometry3, Vector3};
 use crate::grasp::execution::execute::set_targets;
 use crate::grasp::planning::ik::{solve, IkOptions};
 use crate::mujoco::{Data, ObjKind};
-use crate::world::grasp_world::GraspWorld;
+use crate::world::grasp_world::{GraspWorld, RobotIds};
 use crate::world::joints::{FINGERS, NUM_ARM};
 
 /// Tunables of [`lift`].
@@ -188,40 +188,87 @@ fn run(world: &GraspWorld, data: &mut Data, p: &LiftParams, out: &mut LiftResult
     let dt = world.model.timestep();
     let fingers = finger_of_geom(world);
     let rb = world.robot()?;
-    let range = world.model.actuator_ctrlrange();
     data.forward()?;
     let obj_z0 = world.object_pose(data)?.translation.z;
     let hand_z0 = world.hand_base_pose(data)?.translation.z;
     // 1. squeeze: flexion targets + Δ, ramped
     let start = targets(world, data)?;
-    let mut squeezed = start.clone();
-    let touching = fingers_touching(world, data, &fingers);
+    let squeezed = squeezed_targets(world, rb, data, &start, &fingers, p.squeeze);
+    squeeze(world, data, &start, &squeezed, p.squeeze_time, dt)?;
+    // 2. lift: IK waypoints of the commanded wrist, interpolated at `speed`
+    lift_wrist(world, data, &squeezed, p, dt)?;
+    // 3. hold: object–wrist distance and grip every step
+    let grip_share = hold(world, data, &fingers, p, dt, out)?;
+    data.forward()?;
+    out.grip_share = grip_share;
+    out.fingers_at_end = fingers_touching(world, data, &fingers);
+    out.object_rise = world.object_pose(data)?.translation.z - obj_z0;
+    out.hand_rise = world.hand_base_pose(data)?.translation.z - hand_z0;
+    out.on_table = object_on_table(world, data);
+    judge(p, out);
+    Ok(())
+}
+
+/// The servo targets `start` with the flexion targets (`prox`, `mid`) of the
+/// fingers touching the object raised: the thumb's by `squeeze`, each of the
+/// n other touching fingers' by `squeeze`/n, clamped to the control range.
+fn squeezed_targets(
+    world: &GraspWorld,
+    rb: &RobotIds,
+    data: &Data,
+    start: &[f64],
+    fingers: &[Option<usize>],
+    squeeze: f64,
+) -> Vec<f64> {
+    let range = world.model.actuator_ctrlrange();
+    let mut squeezed = start.to_vec();
+    let touching = fingers_touching(world, data, fingers);
     let others = touching[1..].iter().filter(|&&t| t).count().max(1) as f64;
     for f in (0..5).filter(|&f| touching[f]) {
         // balanced pinch: the thumb gets Δ, the opposing fingers share it
-        let delta = if f == 0 {
-            p.squeeze
-        } else {
-            p.squeeze / others
-        };
+        let delta = if f == 0 { squeeze } else { squeeze / others };
         for j in [1, 2] {
             let i = NUM_ARM + 3 * f + j;
             let a = rb.hand_actuators[3 * f + j];
             squeezed[i] = (start[i] + delta).clamp(range[2 * a], range[2 * a + 1]);
         }
     }
-    let n_sq = ((p.squeeze_time / dt).round() as usize).max(1);
+    squeezed
+}
+
+/// Ramps the targets `start` → `squeezed` over `squeeze_time`, then holds
+/// them as long again.
+fn squeeze(
+    world: &GraspWorld,
+    data: &mut Data,
+    start: &[f64],
+    squeezed: &[f64],
+    squeeze_time: f64,
+    dt: f64,
+) -> Result<()> {
+    let n_sq = ((squeeze_time / dt).round() as usize).max(1);
     for k in 1..=2 * n_sq {
         let s = (k as f64 / n_sq as f64).min(1.0);
         let q: Vec<f64> = start
             .iter()
-            .zip(&squeezed)
+            .zip(squeezed)
             .map(|(a, b)| a + s * (b - a))
             .collect();
         set_targets(world, data, &q)?;
         data.step()?;
     }
-    // 2. lift: IK waypoints of the commanded wrist, interpolated at `speed`
+    Ok(())
+}
+
+/// Lifts the commanded wrist by `p.height` from the squeezed targets: arm IK
+/// waypoints interpolated per control step at `p.speed`, hand targets kept.
+fn lift_wrist(
+    world: &GraspWorld,
+    data: &mut Data,
+    squeezed: &[f64],
+    p: &LiftParams,
+    dt: f64,
+) -> Result<()> {
     let arm: [f64; NUM_ARM] = std::array::from_fn(|i| squeezed[i]);
     let hand: Vec<f64> = squeezed[NUM_ARM..].to_vec();
     let way = lift_waypoints(world, data, &arm, p.height, &p.ik)?;
@@ -240,7 +287,19 @@ fn run(world: &GraspWorld, data: &mut Data, p: &LiftParams, out: &mut LiftResult
             data.step()?;
         }
     }
-    // 3. hold: object–wrist distance and grip every step
+    Ok(())
+}
+
+/// Holds the targets for `p.hold_time`: the largest change of the
+/// object–wrist distance into `out.slip`; the share of steps with a grip.
+fn hold(
+    world: &GraspWorld,
+    data: &mut Data,
+    fingers: &[Option<usize>],
+    p: &LiftParams,
+    dt: f64,
+    out: &mut LiftResult,
+) -> Result<f64> {
     data.forward()?;
     let dist =
         |d: &Data| -> Result<f64> {
@@ -254,20 +313,24 @@ fn run(world: &GraspWorld, data: &mut Data, p: &LiftParams, out: &mut LiftResult
     for _ in 0..n_hold {
         data.step()?;
         out.slip = out.slip.max((dist(data)? - d0).abs());
-        if grip(&fingers_touching(world, data, &fingers)) {
+        if grip(&fingers_touching(world, data, fingers)) {
             gripped += 1;
         }
     }
-    data.forward()?;
-    out.grip_share = gripped as f64 / n_hold as f64;
-    out.fingers_at_end = fingers_touching(world, data, &fingers);
-    out.object_rise = world.object_pose(data)?.translation.z - obj_z0;
-    out.hand_rise = world.hand_base_pose(data)?.translation.z - hand_z0;
-    out.on_table = data.contacts().iter().any(|c| {
+    Ok(gripped as f64 / n_hold as f64)
+}
+
+/// Does the object touch the table now?
+fn object_on_table(world: &GraspWorld, data: &Data) -> bool {
+    data.contacts().iter().any(|c| {
         let (a, b) = (c.geom1, c.geom2);
         (a == world.table_geom && world.object_geoms.contains(&b))
             || (b == world.table_geom && world.object_geoms.contains(&a))
-    });
+    })
+}
+
+/// `out.success` and `out.note` from the measurements in `out`.
+fn judge(p: &LiftParams, out: &mut LiftResult) {
     let mut why = Vec::new();
     if out.object_rise < p.min_rise {
         why.push(format!(
@@ -286,5 +349,4 @@ fn run(world: &GraspWorld, data: &mut Data, p: &LiftParams, out: &mut LiftResult
     }
     out.success = why.is_empty();
     out.note = why.join("; ");
-    Ok(())
 }
