@@ -375,74 +375,134 @@ fn run(
     } else {
         None
     };
-    let mut log = ContactLog::new();
-    // a Cell, so the step count is readable while `tick` holds its borrow
-    let step = std::cell::Cell::new(0usize);
-    // One control step: targets → mj_step → glue → log → monitor.
-    let mut tick = |data: &mut Data, q: &[f64], progress: f64, ask: bool| -> Result<Verdict> {
-        set_targets(world, data, q)?;
+    let mut stepper = Stepper {
+        world,
+        glue,
+        log: ContactLog::new(),
+        monitor,
+        step: 0,
+        t0,
+    };
+    // the motion; whatever ends it (a MuJoCo error too), the counts below are kept
+    let motion = motion(&mut stepper, data, traj, params, dt, out);
+    out.steps = stepper.step;
+    out.time = data.time() - t0;
+    out.contacts = stepper.log.seen;
+    motion
+}
+
+/// One control step at a time: targets → mj_step → glue → log → monitor.
+struct Stepper<'a> {
+    world: &'a GraspWorld,
+    glue: Option<Glue>,
+    log: ContactLog,
+    monitor: &'a mut dyn Monitor,
+    /// Control steps taken so far.
+    step: usize,
+    /// Simulated time at the start of the execution (s).
+    t0: f64,
+}
+
+impl Stepper<'_> {
+    /// One control step towards the targets `q`; the monitor is asked only
+    /// if `ask` (else the verdict is `Continue`).
+    fn tick(&mut self, data: &mut Data, q: &[f64], progress: f64, ask: bool) -> Result<Verdict> {
+        set_targets(self.world, data, q)?;
         data.step()?;
-        if let Some(g) = &glue {
+        if let Some(g) = &self.glue {
             g.hold(data)?;
         }
-        step.set(step.get() + 1);
-        let time = data.time() - t0;
-        log.record(world, data, step.get(), time, progress)?;
+        self.step += 1;
+        let time = data.time() - self.t0;
+        self.log
+            .record(self.world, data, self.step, time, progress)?;
         if !ask {
             return Ok(Verdict::Continue);
         }
         let info = StepInfo {
             data,
-            torques: world.hand_torques(data)?,
-            step: step.get(),
+            torques: self.world.hand_torques(data)?,
+            step: self.step,
             time,
             progress,
         };
-        Ok(monitor.observe(&info))
-    };
-    // the motion; whatever ends it (a MuJoCo error too), the counts below are kept
-    let motion = (|| -> Result<()> {
-        let last = (traj.len() - 1) as f64;
-        let mut verdict = Verdict::Continue;
-        'segments: for (i, w) in traj.windows(2).enumerate() {
-            let n = segment_steps(&w[0], &w[1], params, dt);
-            for k in 1..=n {
-                let s = k as f64 / n as f64;
-                let q: Vec<f64> = w[0]
-                    .iter()
-                    .zip(&w[1])
-                    .map(|(a, b)| a + s * (b - a))
-                    .collect();
-                out.progress = i as f64 + s;
-                verdict = tick(data, &q, out.progress, true)?;
-                if verdict == Verdict::Stop {
-                    break 'segments;
-                }
+        Ok(self.monitor.observe(&info))
+    }
+}
+
+/// The motion: the trajectory, then settling at its end unless stopped; a
+/// stop brakes.
+fn motion(
+    st: &mut Stepper,
+    data: &mut Data,
+    traj: &[Vec<f64>],
+    params: &ExecParams,
+    dt: f64,
+    out: &mut Execution,
+) -> Result<()> {
+    let mut verdict = follow(st, data, traj, params, dt, out)?;
+    if verdict == Verdict::Continue {
+        verdict = settle(st, data, traj, params.settle_time, dt, out)?;
+    }
+    if verdict == Verdict::Stop {
+        out.status = ExecStatus::Stopped;
+        out.stop_step = Some(st.step);
+        // brake: hold the measured angles (servos stop the arm where it is)
+        let hold = measured_q(st.world, data)?;
+        for _ in 0..(params.stop_time / dt).round() as usize {
+            st.tick(data, &hold, out.progress, false)?;
+        }
+    }
+    Ok(())
+}
+
+/// Follows the straight segments of `traj` at the speed limits, one target
+/// per control step, until the monitor stops it; the last verdict.
+fn follow(
+    st: &mut Stepper,
+    data: &mut Data,
+    traj: &[Vec<f64>],
+    params: &ExecParams,
+    dt: f64,
+    out: &mut Execution,
+) -> Result<Verdict> {
+    let mut verdict = Verdict::Continue;
+    'segments: for (i, w) in traj.windows(2).enumerate() {
+        let n = segment_steps(&w[0], &w[1], params, dt);
+        for k in 1..=n {
+            let s = k as f64 / n as f64;
+            let q: Vec<f64> = w[0]
+                .iter()
+                .zip(&w[1])
+                .map(|(a, b)| a + s * (b - a))
+                .collect();
+            out.progress = i as f64 + s;
+            verdict = st.tick(data, &q, out.progress, true)?;
+            if verdict == Verdict::Stop {
+                break 'segments;
             }
         }
-        if verdict == Verdict::Continue {
-            out.progress = last;
-            let goal = traj[traj.len() - 1].clone();
-            for _ in 0..(params.settle_time / dt).round() as usize {
-                if tick(data, &goal, last, true)? == Verdict::Stop {
-                    verdict = Verdict::Stop;
-                    break;
-                }
-            }
+    }
+    Ok(verdict)
+}
+
+/// Holds the end of `traj` for `settle_time` unless the monitor stops it;
+/// the verdict.
+fn settle(
+    st: &mut Stepper,
+    data: &mut Data,
+    traj: &[Vec<f64>],
+    settle_time: f64,
+    dt: f64,
+    out: &mut Execution,
+) -> Result<Verdict> {
+    let last = (traj.len() - 1) as f64;
+    out.progress = last;
+    let goal = traj[traj.len() - 1].clone();
+    for _ in 0..(settle_time / dt).round() as usize {
+        if st.tick(data, &goal, last, true)? == Verdict::Stop {
+            return Ok(Verdict::Stop);
         }
-        if verdict == Verdict::Stop {
-            out.status = ExecStatus::Stopped;
-            out.stop_step = Some(step.get());
-            // brake: hold the measured angles (servos stop the arm where it is)
-            let hold = measured_q(world, data)?;
-            for _ in 0..(params.stop_time / dt).round() as usize {
-                tick(data, &hold, out.progress, false)?;
-            }
-        }
-        Ok(())
-    })();
-    out.steps = step.get();
-    out.time = data.time() - t0;
-    out.contacts = log.seen;
-    motion
+    }
+    Ok(Verdict::Continue)
 }
