@@ -170,7 +170,24 @@ fn clusters(
     modes: &[(Isometry3<f64>, f64)],
     params: &EstimateParams,
 ) -> Vec<Cluster> {
-    // Agglomerate: each group keeps its densest mode as centre.
+    let groups = agglomerate(modes, params);
+    let members = nearest_members(belief, &groups, params);
+    let q_inv = particle_precision(belief);
+    let total = belief.len() as f64;
+    let mut out: Vec<(f64, Cluster)> = groups
+        .into_iter()
+        .zip(members)
+        .filter(|(_, m)| !m.is_empty())
+        .map(|(centre, members)| ranked_cluster(belief, centre, members, &q_inv, total))
+        .collect();
+    out.sort_by(|a, b| b.0.total_cmp(&a.0));
+    out.into_iter().map(|(_, c)| c).collect()
+}
+
+/// The centres of the agglomerated modes: while two groups are within the
+/// merge thresholds, the closest two merge; each group keeps its densest
+/// mode as centre.
+fn agglomerate(modes: &[(Isometry3<f64>, f64)], params: &EstimateParams) -> Vec<Isometry3<f64>> {
     let mut groups: Vec<Isometry3<f64>> = modes.iter().map(|m| m.0).collect();
     loop {
         let mut best: Option<(usize, usize, f64)> = None;
@@ -186,7 +203,15 @@ fn clusters(
         // i < j and modes are densest first, so group i keeps its centre.
         groups.remove(j);
     }
-    // Assign particles to the nearest centre.
+    groups
+}
+
+/// The particles (indices) nearest to each centre of `groups`.
+fn nearest_members(
+    belief: &Belief,
+    groups: &[Isometry3<f64>],
+    params: &EstimateParams,
+) -> Vec<Vec<usize>> {
     let mut members = vec![Vec::new(); groups.len()];
     for (k, p) in belief.particles.iter().enumerate() {
         let c = (0..groups.len())
@@ -197,7 +222,12 @@ fn clusters(
             .expect("at least one mode");
         members[c].push(k);
     }
-    // Particle covariance Q (6×6) about the weighted mean.
+    members
+}
+
+/// Q⁻¹: the inverse of the particle covariance Q (6×6) about the weighted
+/// mean, plus the ridge (identity if Q is singular all the same).
+fn particle_precision(belief: &Belief) -> Matrix6<f64> {
     let best = belief.best().expect("non-empty belief").pose;
     let mean = weighted_mean(
         belief.particles.iter().map(|p| (p.pose, p.weight)),
@@ -211,40 +241,40 @@ fn clusters(
     }
     let ridge = Vector6::new(1e-6, 1e-6, 1e-6, 3e-4, 3e-4, 3e-4);
     q += Matrix6::from_diagonal(&ridge);
-    let q_inv = q.try_inverse().unwrap_or_else(Matrix6::identity);
-    let total = belief.len() as f64;
-    let mut out: Vec<(f64, Cluster)> = groups
-        .into_iter()
-        .zip(members)
-        .filter(|(_, m)| !m.is_empty())
-        .map(|(centre, members)| {
-            let score: f64 = belief
-                .particles
-                .iter()
-                .map(|p| {
-                    let d = delta(&centre, &p.pose);
-                    p.weight * (-0.5 * (d.transpose() * q_inv * d)[(0, 0)]).exp()
-                })
-                .sum();
-            let mean = weighted_mean(
-                members
-                    .iter()
-                    .map(|&k| (belief.particles[k].pose, belief.particles[k].weight)),
-                &centre.rotation,
-            )
-            .unwrap_or(centre);
-            let rank = members.len() as f64 / total * score;
-            (
-                rank,
-                Cluster {
-                    centre,
-                    mean,
-                    members,
-                    score,
-                },
-            )
+    q.try_inverse().unwrap_or_else(Matrix6::identity)
+}
+
+/// The cluster of `members` around `centre` with its rank |C|/`total` · s_C.
+fn ranked_cluster(
+    belief: &Belief,
+    centre: Isometry3<f64>,
+    members: Vec<usize>,
+    q_inv: &Matrix6<f64>,
+    total: f64,
+) -> (f64, Cluster) {
+    let score: f64 = belief
+        .particles
+        .iter()
+        .map(|p| {
+            let d = delta(&centre, &p.pose);
+            p.weight * (-0.5 * (d.transpose() * q_inv * d)[(0, 0)]).exp()
         })
-        .collect();
-    out.sort_by(|a, b| b.0.total_cmp(&a.0));
-    out.into_iter().map(|(_, c)| c).collect()
+        .sum();
+    let mean = weighted_mean(
+        members
+            .iter()
+            .map(|&k| (belief.particles[k].pose, belief.particles[k].weight)),
+        &centre.rotation,
+    )
+    .unwrap_or(centre);
+    let rank = members.len() as f64 / total * score;
+    (
+        rank,
+        Cluster {
+            centre,
+            mean,
+            members,
+            score,
+        },
+    )
 }
