@@ -359,40 +359,10 @@ pub fn observe(
     params: &PerceptionParams,
     estimator: Estimator,
 ) -> Result<Perception> {
-    let n = params.layout.len();
-    ensure!(
-        (1..=n).contains(&views),
-        "views must be in 1..={n}, got {views}"
-    );
     let seed = placed.seed;
-    let mut rng = stream(seed, 1);
-    let mut which = sample(&mut rng, n, views).into_vec();
-    which.sort_unstable();
-    let (captured, ray_ms) = placed.capture(model, params, &which, &mut rng)?;
-    let t = Instant::now();
-    let query = merge_views(&captured, &params.cloud);
-    let cloud_ms = t.elapsed().as_secs_f64() * 1e3;
-    ensure!(
-        query.len() >= 2,
-        "{}: views {which:?} saw {} point(s) of the object",
-        model.name,
-        query.len()
-    );
-    let t = Instant::now();
-    // what the robot receives: the query through the trial's calibration error
-    let mut cal_rng = crate::seed::derive_rng(seed, &[crate::seed::stream::CALIBRATION]);
-    let error = params
-        .calibration
-        .sample(&(placed.truth * model.centre), &mut cal_rng);
-    let believed = query.transformed(&error);
-    // A seed of its own for the belief: ModelTable uses streams 0..=K of it.
-    let fitted = model
-        .table
-        .belief_with(&believed, seed ^ 0x9E37_79B9_7F4A_7C15, &params.fitting);
-    let belief = params
-        .calibration
-        .spread(&fitted, &model.centre, &mut cal_rng);
-    let belief_ms = t.elapsed().as_secs_f64() * 1e3;
+    let sight = look(placed, model, views, params)?;
+    let query = &sight.query;
+    let (believed, belief, belief_ms) = believe(placed, model, query, params);
     let t = Instant::now();
     let est = estimate(&belief, estimator, &params.estimate).with_context(|| {
         format!(
@@ -410,11 +380,11 @@ pub fn observe(
         model: model.clone(),
         seed,
         truth,
-        views: which,
-        view_points: captured.iter().map(|v| v.points.len()).collect(),
+        views: sight.which,
+        view_points: sight.views.iter().map(|v| v.points.len()).collect(),
         error: crate::perception::estimate::pose_error(&est.pose, &truth),
         error_sym: symmetric_pose_error(&est.pose, &truth, symmetry.as_ref()),
-        coverage: coverage(model.cloud(), &query, &truth, params.cloud.coverage_radius),
+        coverage: coverage(model.cloud(), query, &truth, params.cloud.coverage_radius),
         spread: belief.spread(&est.pose),
         spread_angle_sym_deg: symmetric_mean_angle(&belief, &est.pose, symmetry.as_ref()),
         symmetry,
@@ -425,13 +395,88 @@ pub fn observe(
         world,
         timings: Timings {
             settle_ms: placed.settle_ms,
-            ray_ms,
-            cloud_ms,
+            ray_ms: sight.ray_ms,
+            cloud_ms: sight.cloud_ms,
             belief_ms,
             estimate_ms,
             ..Timings::default()
         },
     })
+}
+
+/// What the query views of step 3 saw.
+struct Sight {
+    /// View indices into the layout (sorted).
+    which: Vec<usize>,
+    views: Vec<View>,
+    /// The merged query cloud (world frame, no calibration error).
+    query: Cloud,
+    /// Ray casting, one entry per view (ms).
+    ray_ms: Vec<f64>,
+    /// Merging the views (ms).
+    cloud_ms: f64,
+}
+
+/// Step 3: `views` random views of the layout (stream 1 of the placement's
+/// seed: the view indices, then the depth noise), merged into the query.
+fn look(
+    placed: &Placed,
+    model: &ObjectModel,
+    views: usize,
+    params: &PerceptionParams,
+) -> Result<Sight> {
+    let n = params.layout.len();
+    ensure!(
+        (1..=n).contains(&views),
+        "views must be in 1..={n}, got {views}"
+    );
+    let mut rng = stream(placed.seed, 1);
+    let mut which = sample(&mut rng, n, views).into_vec();
+    which.sort_unstable();
+    let (captured, ray_ms) = placed.capture(model, params, &which, &mut rng)?;
+    let t = Instant::now();
+    let query = merge_views(&captured, &params.cloud);
+    let cloud_ms = t.elapsed().as_secs_f64() * 1e3;
+    ensure!(
+        query.len() >= 2,
+        "{}: views {which:?} saw {} point(s) of the object",
+        model.name,
+        query.len()
+    );
+    Ok(Sight {
+        which,
+        views: captured,
+        query,
+        ray_ms,
+        cloud_ms,
+    })
+}
+
+/// Step 4's belief: the query as the robot receives it (through the trial's
+/// calibration error) and the belief fitted to it, spread by the calibration;
+/// with the wall time (ms).
+fn believe(
+    placed: &Placed,
+    model: &ObjectModel,
+    query: &Cloud,
+    params: &PerceptionParams,
+) -> (Cloud, Belief, f64) {
+    let seed = placed.seed;
+    let t = Instant::now();
+    let mut cal_rng = crate::seed::derive_rng(seed, &[crate::seed::stream::CALIBRATION]);
+    let error = params
+        .calibration
+        .sample(&(placed.truth * model.centre), &mut cal_rng);
+    let believed = query.transformed(&error);
+    // A seed of its own for the belief: ModelTable uses streams 0..=K of it.
+    let fitted = model
+        .table
+        .belief_with(&believed, seed ^ 0x9E37_79B9_7F4A_7C15, &params.fitting);
+    let belief = params
+        .calibration
+        .spread(&fitted, &model.centre, &mut cal_rng);
+    let belief_ms = t.elapsed().as_secs_f64() * 1e3;
+    (believed, belief, belief_ms)
 }
 
 impl Perception {
