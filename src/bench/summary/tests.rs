@@ -77,13 +77,13 @@ fn update(strategy: Strategy, better: bool) -> GraspIterationRow {
     }
 }
 
-#[test]
-fn claims_are_judged_from_the_rows() {
+/// Three conditions × 4 trials (IR3ne 4/4 in 1-2 iterations, MYCROFT 3/4 in
+/// 2, ELEMENTARY 1/4) and a trial whose perception failed.
+fn sample_runs() -> Vec<GraspRunRow> {
     use Strategy::*;
     let mut runs = Vec::new();
     for (o, views) in [("jug", 1), ("jug", 3), ("stapler", 1)] {
         for t in 0..4 {
-            // IR3ne 4/4 in 1-2 iterations, MYCROFT 3/4 in 2, ELEMENTARY 1/4
             runs.push(row(o, views, t, Elementary, t == 0, 1));
             runs.push(row(o, views, t, Mycroft, t > 0, 2));
             runs.push(row(o, views, t, Ir3ne, true, 1 + t % 2));
@@ -97,23 +97,37 @@ fn claims_are_judged_from_the_rows() {
         r.status = "perception_error: the query views saw no point of the object".into();
         runs.push(r);
     }
-    let iters = vec![
-        update(Mycroft, true),
-        update(Mycroft, true),
-        update(Ir3ne, false),
-    ];
-    let order = Order {
+    runs
+}
+
+/// Two MYCROFT updates that reduce the error, one IR3ne update that does not.
+fn sample_updates() -> Vec<GraspIterationRow> {
+    vec![
+        update(Strategy::Mycroft, true),
+        update(Strategy::Mycroft, true),
+        update(Strategy::Ir3ne, false),
+    ]
+}
+
+fn sample_order() -> Order {
+    Order {
         objects: vec!["jug".into(), "stapler".into()],
         views: vec![1, 3],
         pose_errors: vec![0.0],
-    };
-    let md = render(&runs, &iters, &[], &order, "");
-    let claim = |n: &str| {
-        md.lines()
-            .find(|l| l.starts_with(&format!("{n}. ")))
-            .unwrap_or_else(|| panic!("claim {n} missing:\n{md}"))
-            .to_string()
-    };
+    }
+}
+
+/// The line of claim `n` in `md`.
+fn claim(md: &str, n: &str) -> String {
+    md.lines()
+        .find(|l| l.starts_with(&format!("{n}. ")))
+        .unwrap_or_else(|| panic!("claim {n} missing:\n{md}"))
+        .to_string()
+}
+
+/// The verdicts on the claims of the [`sample_runs`] summary.
+fn assert_claims(md: &str) {
+    let claim = |n: &str| claim(md, n);
     // success: MYCROFT wins 9 scenarios, ELEMENTARY 3: McNemar 2·P(X ≤ 3 | 12) = 0.146
     assert!(
         claim("1").contains("discordant 9 vs 3")
@@ -147,7 +161,10 @@ fn claims_are_judged_from_the_rows() {
         claim("4")
     );
     assert!(md.contains("1 trial(s) had no usable perception"), "{md}");
-    // Table 6.1: trial 0 of every condition first, at most 12 trials
+}
+
+/// Table 6.1: trial 0 of every condition first, at most 12 trials.
+fn assert_table_6_1(md: &str) {
     let table: Vec<&str> = md
         .lines()
         .skip_while(|l| !l.starts_with("### Table 6.1"))
@@ -159,6 +176,15 @@ fn claims_are_judged_from_the_rows() {
         "{table:?}"
     );
     assert!(table[12].starts_with("| total |"), "{table:?}");
+}
+
+#[test]
+fn claims_are_judged_from_the_rows() {
+    let runs = sample_runs();
+    let order = sample_order();
+    let md = render(&runs, &sample_updates(), &[], &order, "");
+    assert_claims(&md);
+    assert_table_6_1(&md);
 
     // a run where the ordering fails says so
     let flipped: Vec<GraspRunRow> = runs
