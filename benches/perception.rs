@@ -68,12 +68,15 @@ fn perception(c: &mut Criterion) {
         b.iter(|| ModelTable::build(s.model.clone(), &s.params.fitting, 3))
     });
     let table = ModelTable::build(s.model.clone(), &s.params.fitting, 3);
+    let scene = QueryScene {
+        data: &s.data,
+        camera: &cam,
+        layout: &s.params.layout,
+        object_geoms: &s.geoms,
+        object_position: &target,
+    };
     let (query, _) = query_cloud(
-        &s.data,
-        &cam,
-        &s.params.layout,
-        &s.geoms,
-        &target,
+        &scene,
         3,
         &s.params.cloud,
         &mut ChaCha8Rng::seed_from_u64(4),

@@ -63,16 +63,14 @@ fn main() -> anyhow::Result<()> {
             );
             data.set_free_joint_pose(joint, &truth)?;
             data.forward()?;
-            let (query, views) = query_cloud(
-                &data,
-                &cam,
-                &params.layout,
-                &geoms,
-                &Point3::from(truth.translation.vector),
-                k,
-                &params.cloud,
-                &mut r,
-            );
+            let scene = QueryScene {
+                data: &data,
+                camera: &cam,
+                layout: &params.layout,
+                object_geoms: &geoms,
+                object_position: &Point3::from(truth.translation.vector),
+            };
+            let (query, views) = query_cloud(&scene, k, &params.cloud, &mut r);
             let cov = coverage(&table.model, &query, &truth, params.cloud.coverage_radius);
             let t = Instant::now();
             let belief = table.belief(&query, seed);

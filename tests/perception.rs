@@ -387,16 +387,14 @@ fn same_seed_gives_the_same_belief_on_one_and_two_threads() {
     let truth = trial_pose(&s, 30.0);
     s.place(&truth);
     let cam = DepthCamera::new(params.camera.clone());
-    let (query, _) = query_cloud(
-        &s.data,
-        &cam,
-        &params.layout,
-        &s.geoms,
-        &Point3::from(truth.translation.vector),
-        3,
-        &params.cloud,
-        &mut ChaCha8Rng::seed_from_u64(9),
-    );
+    let scene = QueryScene {
+        data: &s.data,
+        camera: &cam,
+        layout: &params.layout,
+        object_geoms: &s.geoms,
+        object_position: &Point3::from(truth.translation.vector),
+    };
+    let (query, _) = query_cloud(&scene, 3, &params.cloud, &mut ChaCha8Rng::seed_from_u64(9));
     let run = |threads| {
         rayon::ThreadPoolBuilder::new()
             .num_threads(threads)

@@ -30,7 +30,7 @@ use crate::perception::pipeline::{camera_for, geoms_centre};
 use crate::perception::truth::symmetry_axis;
 use crate::perception::{
     coverage, estimate, model_cloud, query_cloud, subtree_geoms, Cloud, DepthCamera, Estimator,
-    ModelTable, PerceptionParams, PoseError, ViewLayout,
+    ModelTable, PerceptionParams, PoseError, QueryScene, ViewLayout,
 };
 use crate::seed::{derive_rng, stream};
 use crate::world::grasp_world::GraspWorld;
@@ -212,9 +212,14 @@ impl Scenario {
         let cam = camera_for(&base.world, &p)?;
         let geoms = subtree_geoms(&data, base.world.object_body);
         let at = truth * geoms_centre(&base.world);
-        let (query, _) = query_cloud(
-            &data, &cam, &p.layout, &geoms, &at, views, &p.cloud, &mut rng,
-        );
+        let scene = QueryScene {
+            data: &data,
+            camera: &cam,
+            layout: &p.layout,
+            object_geoms: &geoms,
+            object_position: &at,
+        };
+        let (query, _) = query_cloud(&scene, views, &p.cloud, &mut rng);
         if query.is_empty() {
             bail!("the query views saw no point of the object");
         }

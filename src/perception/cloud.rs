@@ -275,26 +275,39 @@ pub fn model_cloud(
         .voxel_downsample(params.voxel)
 }
 
-/// A query (§7.4.2): `k` distinct views drawn at random from `layout` around the
-/// object at its true pose, merged and downsampled, world frame. Returns the
-/// cloud and the chosen view indices (sorted).
-#[allow(clippy::too_many_arguments)]
+/// What a query looks at: the scene state, the camera, its view layout, the
+/// object's geoms and the point the views aim at.
+#[derive(Clone, Copy)]
+pub struct QueryScene<'a> {
+    /// The scene with the object at its true pose.
+    pub data: &'a Data,
+    pub camera: &'a DepthCamera,
+    pub layout: &'a ViewLayout,
+    /// The geoms the camera sees (the object's).
+    pub object_geoms: &'a [usize],
+    /// The point the views aim at (world).
+    pub object_position: &'a Point3<f64>,
+}
+
+/// A query (§7.4.2): `k` distinct views drawn at random from `scene.layout`
+/// around the object at its true pose, merged and downsampled, world frame.
+/// Returns the cloud and the chosen view indices (sorted).
 pub fn query_cloud(
-    data: &Data,
-    camera: &DepthCamera,
-    layout: &ViewLayout,
-    object_geoms: &[usize],
-    object_position: &Point3<f64>,
+    scene: &QueryScene,
     k: usize,
     params: &CloudParams,
     rng: &mut impl Rng,
 ) -> (Cloud, Vec<usize>) {
-    let poses = layout.camera_poses(object_position);
+    let poses = scene.layout.camera_poses(scene.object_position);
     let mut chosen = sample(rng, poses.len(), k.min(poses.len())).into_vec();
     chosen.sort_unstable();
     let views: Vec<View> = chosen
         .iter()
-        .map(|&i| camera.capture(data, &poses[i], object_geoms, rng))
+        .map(|&i| {
+            scene
+                .camera
+                .capture(scene.data, &poses[i], scene.object_geoms, rng)
+        })
         .collect();
     (merge_views(&views, params), chosen)
 }

@@ -54,7 +54,9 @@ pub mod ply;
 pub mod truth;
 
 pub use camera::{body_geoms, look_at, subtree_geoms, DepthCamera, View};
-pub use cloud::{coverage, merge_views, model_cloud, pca_normals, query_cloud, Cloud, PointIndex};
+pub use cloud::{
+    coverage, merge_views, model_cloud, pca_normals, query_cloud, Cloud, PointIndex, QueryScene,
+};
 pub use estimate::{estimate, pose_error, Cluster, Estimate, Estimator, PoseError};
 pub use fitting::{pair_feature, pair_frame, ModelTable};
 pub use params::{
