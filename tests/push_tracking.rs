@@ -4,7 +4,7 @@
 use std::path::Path;
 
 use spamplan::push::rrt::settled_state;
-use spamplan::push::simulate::{simulate_push, StopRule};
+use spamplan::push::simulate::{simulate_push, AimedPush, StopRule};
 use spamplan::push::tracking::{relative_push, track, PlannedPush};
 use spamplan::push::trial::{parse_pose, Robot, Setup};
 use spamplan::push::{sample_random_actions, PushParams};
@@ -62,7 +62,12 @@ fn tracking_takes_the_plans_push_at_its_node_and_corrects_elsewhere() {
         .find_map(|p| {
             let out = w
                 .with_data(|d| {
-                    simulate_push(w, pusher, d, &sa, p, &a, StopRule::After(12), &params)
+                    let aimed = AimedPush {
+                        push: p,
+                        x_rand: &a,
+                        stop: StopRule::After(12),
+                    };
+                    simulate_push(w, pusher, d, &sa, &aimed, &params)
                 })
                 .unwrap();
             out.is_candidate().then(|| (p.clone(), out))
@@ -91,16 +96,12 @@ fn tracking_takes_the_plans_push_at_its_node_and_corrects_elsewhere() {
     // The prediction is what the model does with that push from there.
     let replay = w
         .with_data(|d| {
-            simulate_push(
-                w,
-                pusher,
-                d,
-                &sb,
-                &off.push,
-                &node.pose,
-                StopRule::After(off.checkpoints),
-                &params,
-            )
+            let aimed = AimedPush {
+                push: &off.push,
+                x_rand: &node.pose,
+                stop: StopRule::After(off.checkpoints),
+            };
+            simulate_push(w, pusher, d, &sb, &aimed, &params)
         })
         .unwrap();
     assert!((replay.pose.translation.vector - off.predicted.translation.vector).norm() < 1e-9);

@@ -42,7 +42,7 @@ use crate::push::pusher::Pusher;
 use crate::push::rrt::{
     build_rrt_from_state, settle_at, NodeRecord, PathStep, Plan, PlanError, RrtProblem, Settled,
 };
-use crate::push::simulate::{simulate_push, SimStatus, StopRule};
+use crate::push::simulate::{simulate_push, AimedPush, SimStatus, StopRule};
 use crate::push::tracking::{track, PlannedPush};
 use crate::push::world::PushWorld;
 use crate::seed::{derive_seed, stream};
@@ -401,14 +401,17 @@ impl Execution {
         self.planning_steps += choice.sim_steps;
         self.planning_step_time += choice.step_time.as_secs_f64();
         self.reselected += (!choice.planned) as usize;
+        let aimed = AimedPush {
+            push: &choice.push,
+            x_rand: &choice.predicted,
+            stop: StopRule::After(choice.checkpoints),
+        };
         let out = simulate_push(
             trial.real,
             trial.pusher,
             &mut self.data,
             &self.state,
-            &choice.push,
-            &choice.predicted,
-            StopRule::After(choice.checkpoints),
+            &aimed,
             trial.push_params,
         );
         self.execution_steps += out.steps;

@@ -147,31 +147,34 @@ pub fn simulate_action(
     x_rand: &Isometry3<f64>,
     params: &PushParams,
 ) -> SimOutcome {
-    simulate_push(
-        world,
-        pusher,
-        data,
-        start,
+    let aimed = AimedPush {
         push,
         x_rand,
-        StopRule::FirstRise,
-        params,
-    )
+        stop: StopRule::FirstRise,
+    };
+    simulate_push(world, pusher, data, start, &aimed, params)
+}
+
+/// A push u as [`simulate_push`] runs it: the x_rand it aims at (ρ is
+/// measured to it) and when it ends.
+#[derive(Debug, Clone, Copy)]
+pub struct AimedPush<'a> {
+    pub push: &'a Push,
+    pub x_rand: &'a Isometry3<f64>,
+    pub stop: StopRule,
 }
 
 /// The push of [`simulate_action`] with an explicit stopping rule; with
 /// [`StopRule::After`] it executes a planned push exactly as far as planned.
-#[allow(clippy::too_many_arguments)]
 pub fn simulate_push(
     world: &PushWorld,
     pusher: &dyn Pusher,
     data: &mut Data,
     start: &State,
-    push: &Push,
-    x_rand: &Isometry3<f64>,
-    stop: StopRule,
+    aimed: &AimedPush,
     params: &PushParams,
 ) -> SimOutcome {
+    let AimedPush { push, x_rand, stop } = *aimed;
     let sim = PushSim {
         world,
         pusher,

@@ -31,7 +31,7 @@ use crate::push::actions::{free_faces, line_push, Push};
 use crate::push::local::sample_and_select;
 use crate::push::params::PushParams;
 use crate::push::pusher::Pusher;
-use crate::push::simulate::{simulate_push, SimOutcome, StopRule};
+use crate::push::simulate::{simulate_push, AimedPush, SimOutcome, StopRule};
 use crate::push::world::{PushWorld, SurfacePoint};
 
 /// ρ below which a predicted pose is the planned node itself (≈ 1 µm).
@@ -187,8 +187,12 @@ fn own_candidates(
         std::iter::once((plan.push.clone(), true)).chain(carried.map(|p| (p, false)))
     {
         let o = world.with_data(|d| {
-            let rule = StopRule::After(plan.checkpoints);
-            simulate_push(world, pusher, d, state, &push, target, rule, params)
+            let aimed = AimedPush {
+                push: &push,
+                x_rand: target,
+                stop: StopRule::After(plan.checkpoints),
+            };
+            simulate_push(world, pusher, d, state, &aimed, params)
         })?;
         out.push((push, as_planned, o));
     }
