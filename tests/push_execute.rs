@@ -3,7 +3,7 @@
 use std::path::Path;
 
 use spamplan::push::execute::{
-    perturbed_world, plan_and_execute, ExecParams, ExecReport, Perturbation,
+    perturbed_world, plan_and_execute, ExecParams, ExecReport, ExecTrial, Perturbation,
 };
 use spamplan::push::trial::{parse_pose, Robot, Setup};
 use spamplan::push::{PushParams, PushWorld, RrtParams};
@@ -36,19 +36,18 @@ fn trial(
         max_replans: replans,
         ..ExecParams::default()
     };
-    plan_and_execute(
-        &s.world,
+    let trial = ExecTrial {
+        world: &s.world,
         real,
-        s.pusher.as_ref(),
-        &start,
-        &goal,
-        &PushParams::default(),
-        &rrt,
-        &exec,
-        5,
-        &mut |_, _| {},
-    )
-    .unwrap()
+        pusher: s.pusher.as_ref(),
+        start: &start,
+        goal: &goal,
+        push_params: &PushParams::default(),
+        rrt_params: &rrt,
+        exec: &exec,
+        seed: 5,
+    };
+    plan_and_execute(&trial, &mut |_, _| {}).unwrap()
 }
 
 /// Every executed push of a plan's path was the plan's own and landed on its

@@ -190,32 +190,24 @@ impl ExecReport {
     }
 }
 
-/// Plans from `start` to `goal` in `world`, executes in `real`, and re-plans
-/// from the observed pose when the world disagrees with the prediction.
-/// `on_node(plan_index, record)` sees every new RRT node.
-#[allow(clippy::too_many_arguments)]
+/// Plans from `trial.start` to `trial.goal` in `trial.world`, executes in
+/// `trial.real`, and re-plans from the observed pose when the world disagrees
+/// with the prediction. `on_node(plan_index, record)` sees every new RRT node.
 pub fn plan_and_execute(
-    world: &PushWorld,
-    real: &PushWorld,
-    pusher: &dyn Pusher,
-    start: &Isometry3<f64>,
-    goal: &Isometry3<f64>,
-    push_params: &PushParams,
-    rrt_params: &RrtParams,
-    exec: &ExecParams,
-    seed: u64,
+    trial: &ExecTrial,
     on_node: &mut dyn FnMut(usize, &NodeRecord),
 ) -> Result<ExecReport, PlanError> {
-    let trial = ExecTrial {
+    let ExecTrial {
         world,
         real,
         pusher,
+        start,
         goal,
         push_params,
         rrt_params,
         exec,
-        seed,
-    };
+        ..
+    } = *trial;
     let metric = world.metric();
     let settled = settle_at(real, pusher, start, push_params)?;
     let start_pose = settled.pose;
@@ -230,7 +222,7 @@ pub fn plan_and_execute(
             break ExecStatus::ReplanLimit;
         }
         let k = plans.len();
-        let plan = run.replan(&trial, k, on_node)?;
+        let plan = run.replan(trial, k, on_node)?;
         let solved = plan.status.exact();
         let has_pushes = plan.path.len() > 1;
         plans.push(plan);
@@ -238,7 +230,7 @@ pub fn plan_and_execute(
             continue; // nothing to execute: try again with the next seed
         }
         for (target, planned) in targets(&plans[k].path, goal) {
-            match run.reach(&trial, k, &target, planned)? {
+            match run.reach(trial, k, &target, planned)? {
                 Next::Target => {}
                 Next::Replan => continue 'trial,
                 Next::End(status) => break 'trial status,
@@ -261,16 +253,23 @@ pub fn plan_and_execute(
     })
 }
 
-/// What one [`plan_and_execute`] trial plans in, executes in and aims at.
-struct ExecTrial<'a> {
-    world: &'a PushWorld,
-    real: &'a PushWorld,
-    pusher: &'a dyn Pusher,
-    goal: &'a Isometry3<f64>,
-    push_params: &'a PushParams,
-    rrt_params: &'a RrtParams,
-    exec: &'a ExecParams,
-    seed: u64,
+/// What one [`plan_and_execute`] trial plans in, executes in, starts from and
+/// aims at, with its tunables.
+#[derive(Clone, Copy)]
+pub struct ExecTrial<'a> {
+    /// The world the planner's model simulates.
+    pub world: &'a PushWorld,
+    /// The world the pushes are executed in.
+    pub real: &'a PushWorld,
+    pub pusher: &'a dyn Pusher,
+    /// The object's pose to settle at before the first plan.
+    pub start: &'a Isometry3<f64>,
+    pub goal: &'a Isometry3<f64>,
+    pub push_params: &'a PushParams,
+    pub rrt_params: &'a RrtParams,
+    pub exec: &'a ExecParams,
+    /// Seeds the plans (plan k uses a seed derived from it).
+    pub seed: u64,
 }
 
 /// What comes after executing towards a target.

@@ -28,7 +28,7 @@ pub mod workspace;
 pub mod world;
 
 pub use actions::{sample_random_actions, Push};
-pub use execute::{plan_and_execute, ExecParams, ExecReport, ExecStatus, Perturbation};
+pub use execute::{plan_and_execute, ExecParams, ExecReport, ExecStatus, ExecTrial, Perturbation};
 pub use katana::Katana;
 pub use local::{local_push_planner, select_action, LocalPlan, PushStep};
 pub use params::{PushParams, RrtParams, SettleParams};

@@ -11,7 +11,7 @@ use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 use crate::mujoco::Model;
 
 use crate::push::execute::{
-    perturbed_world, plan_and_execute, ExecParams, ExecReport, Perturbation,
+    perturbed_world, plan_and_execute, ExecParams, ExecReport, ExecTrial, Perturbation,
 };
 use crate::push::params::{PushParams, RrtParams};
 use crate::push::pusher::Pusher;
@@ -179,16 +179,16 @@ pub fn run_trial(
     on_node: &mut dyn FnMut(usize, &NodeRecord),
 ) -> Result<ExecReport, PlanError> {
     let real = perturbed_world(&setup.world, &spec.perturbation)?;
-    plan_and_execute(
-        &setup.world,
-        &real,
-        setup.pusher.as_ref(),
-        &spec.task.start,
-        &spec.task.goal,
-        &spec.config.push,
-        &spec.rrt,
-        &spec.exec,
-        spec.seed,
-        on_node,
-    )
+    let trial = ExecTrial {
+        world: &setup.world,
+        real: &real,
+        pusher: setup.pusher.as_ref(),
+        start: &spec.task.start,
+        goal: &spec.task.goal,
+        push_params: &spec.config.push,
+        rrt_params: &spec.rrt,
+        exec: &spec.exec,
+        seed: spec.seed,
+    };
+    plan_and_execute(&trial, on_node)
 }
