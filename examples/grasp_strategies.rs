@@ -5,8 +5,9 @@
 use std::path::Path;
 
 use anyhow::Result;
-use spamplan::grasp::episode::{fmt_error, run_strategy};
+use spamplan::grasp::episode::run_strategy;
 use spamplan::grasp::scenario::{ObjectModel, Scenario};
+use spamplan::grasp::scoring::fmt_error;
 use spamplan::grasp::strategy::{Strategy, StrategyParams};
 
 fn main() -> Result<()> {

@@ -8,9 +8,9 @@ use std::path::PathBuf;
 use anyhow::{bail, Context as _, Result};
 
 use crate::cli::GraspArgs;
-use crate::grasp::episode::fmt_error;
 use crate::grasp::planning::planner::goal_config;
 use crate::grasp::scenario::{ObjectModel, Scenario};
+use crate::grasp::scoring::fmt_error;
 use crate::grasp::strategy::{Iteration, ReplanFrom, Strategy, StrategyOutcome, StrategyParams};
 use crate::grasp::trial::{run_trial, GraspTrial};
 use crate::perception::calibration::Calibration;

@@ -137,6 +137,31 @@ pub fn testspeed(scene: &Path, steps: usize, threads: usize) -> Option<f64> {
     Some(per_thread * threads as f64)
 }
 
+/// Best of `repeats` timed runs (ours, mujoco-testspeed's if installed) and
+/// the warnings raised over all of them.
+fn best_of(
+    model: &Arc<Model>,
+    file: &Path,
+    threads: usize,
+    steps: usize,
+    repeats: usize,
+    seed: u64,
+) -> Result<(f64, Option<f64>, usize)> {
+    let mut best = 0.0f64;
+    let mut best_ref: Option<f64> = None;
+    let mut warnings = 0;
+    for _ in 0..repeats {
+        let m = measure(model, threads, steps, seed)
+            .with_context(|| format!("stepping {}", file.display()))?;
+        best = best.max(m.steps_per_s);
+        warnings += m.warnings;
+        if let Some(r) = testspeed(file, steps, threads) {
+            best_ref = Some(best_ref.map_or(r, |b: f64| b.max(r)));
+        }
+    }
+    Ok((best, best_ref, warnings))
+}
+
 pub fn run(ctx: &Context) -> Result<()> {
     let scene_files = scenes::world_scenes(&ctx.mjcf)?;
     anyhow::ensure!(
@@ -155,18 +180,7 @@ pub fn run(ctx: &Context) -> Result<()> {
         let name = scenes::scene_name(&ctx.mjcf, file);
         let model = Arc::new(Model::from_file(file)?);
         for &t in &thread_counts {
-            let mut best = 0.0f64;
-            let mut best_ref: Option<f64> = None;
-            let mut warnings = 0;
-            for _ in 0..repeats {
-                let m = measure(&model, t, steps, ctx.seed)
-                    .with_context(|| format!("stepping {}", file.display()))?;
-                best = best.max(m.steps_per_s);
-                warnings += m.warnings;
-                if let Some(r) = testspeed(file, steps, t) {
-                    best_ref = Some(best_ref.map_or(r, |b: f64| b.max(r)));
-                }
-            }
+            let (best, best_ref, warnings) = best_of(&model, file, t, steps, repeats, ctx.seed)?;
             let row = PhysicsRow {
                 scene: name.clone(),
                 threads: t,
@@ -234,17 +248,13 @@ pub fn replot(dir: &Path) -> Result<bool> {
     Ok(true)
 }
 
-/// Grouped bars: per scene, ours and mujoco-testspeed's steps/s at each thread count.
-pub fn physics_chart(path: &Path, rows: &[PhysicsRow]) -> Result<()> {
-    ensure_font()?;
-    let mut scenes: Vec<&str> = rows.iter().map(|r| r.scene.as_str()).collect();
-    scenes.dedup();
-    let mut threads: Vec<usize> = rows.iter().map(|r| r.threads).collect();
-    threads.sort_unstable();
-    threads.dedup();
-    // Series: (label, threads, ours?)
+/// One bar series of [`physics_chart`]: label, thread count, ours (or mujoco-testspeed's).
+type Series = (String, usize, bool);
+
+/// The chart's series: ours at every thread count, and mujoco-testspeed's where measured.
+fn chart_series(rows: &[PhysicsRow], threads: &[usize]) -> Vec<Series> {
     let mut series = Vec::new();
-    for &t in &threads {
+    for &t in threads {
         series.push((format!("spamplan, {t} thread(s)"), t, true));
         if rows
             .iter()
@@ -253,6 +263,31 @@ pub fn physics_chart(path: &Path, rows: &[PhysicsRow]) -> Result<()> {
             series.push((format!("mujoco-testspeed, {t} thread(s)"), t, false));
         }
     }
+    series
+}
+
+/// The log-scale y range over every measured speed.
+fn y_range(rows: &[PhysicsRow]) -> (f64, f64) {
+    let vals = || {
+        rows.iter()
+            .flat_map(|r| [r.steps_per_s, r.testspeed_steps_per_s])
+            .flatten()
+            .filter(|v| *v > 0.0)
+    };
+    let ymax = vals().fold(1.0f64, f64::max) * 2.0;
+    let ymin = (vals().fold(f64::INFINITY, f64::min) / 2.0).clamp(1.0, ymax / 10.0);
+    (ymin, ymax)
+}
+
+/// Grouped bars: per scene, ours and mujoco-testspeed's steps/s at each thread count.
+pub fn physics_chart(path: &Path, rows: &[PhysicsRow]) -> Result<()> {
+    ensure_font()?;
+    let mut scenes: Vec<&str> = rows.iter().map(|r| r.scene.as_str()).collect();
+    scenes.dedup();
+    let mut threads: Vec<usize> = rows.iter().map(|r| r.threads).collect();
+    threads.sort_unstable();
+    threads.dedup();
+    let series = chart_series(rows, &threads);
     let value = |scene: &str, t: usize, ours: bool| -> Option<f64> {
         let r = rows.iter().find(|r| r.scene == scene && r.threads == t)?;
         if ours {
@@ -262,14 +297,7 @@ pub fn physics_chart(path: &Path, rows: &[PhysicsRow]) -> Result<()> {
         }
     };
     // Log scale: the scenes' speeds differ by orders of magnitude.
-    let vals = || {
-        rows.iter()
-            .flat_map(|r| [r.steps_per_s, r.testspeed_steps_per_s])
-            .flatten()
-            .filter(|v| *v > 0.0)
-    };
-    let ymax = vals().fold(1.0f64, f64::max) * 2.0;
-    let ymin = (vals().fold(f64::INFINITY, f64::min) / 2.0).clamp(1.0, ymax / 10.0);
+    let (ymin, ymax) = y_range(rows);
 
     let root = BitMapBackend::new(path, (1000, 560)).into_drawing_area();
     root.fill(&WHITE)?;

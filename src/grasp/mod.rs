@@ -14,5 +14,6 @@ pub mod episode;
 pub mod execution;
 pub mod planning;
 pub mod scenario;
+pub mod scoring;
 pub mod strategy;
 pub mod trial;

@@ -36,6 +36,7 @@ pub mod cost;
 pub mod ik;
 pub mod planner;
 pub mod prm;
+pub mod problem;
 pub mod robot;
 pub mod shapes;
 pub mod space;

@@ -65,7 +65,7 @@ use std::time::Instant;
 use nalgebra::{Isometry3, Unit, UnitQuaternion, Vector3};
 
 use crate::belief::hypotheses::Hypotheses;
-use crate::belief::observation::{ObservationModel, ObservationParams};
+use crate::belief::observation::ObservationModel;
 use crate::geometry::CloudTree;
 use crate::grasp::planning::collision::{CollisionParams, MujocoKinematics, MujocoValidity};
 use crate::grasp::planning::cost::{Cost, CostKind, CostParams};
@@ -77,114 +77,9 @@ use crate::world::grasp_world::GraspWorld;
 use crate::world::joints::{ARM_HOME, ARM_READY, NUM_ARM, NUM_HAND};
 use crate::world::object::ObjectSpec;
 
-/// Every tunable of one reach-to-grasp plan.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct PlannerParams {
-    /// The cost's weights; `kind` is overridden by the `kind` argument.
-    pub cost: CostParams,
-    /// PRM sizes (defaults: n_arm = 6, 600 + 400 samples, the thesis's ~1,000,
-    /// the 600 grown by up to 3 more batches while unsolved); `seed` is
-    /// overridden by the `seed` argument.
-    pub prm: PrmParams,
-    pub collision: CollisionParams,
-    pub observation: ObservationParams,
-    pub ik: IkOptions,
-    /// Steps of the search for x_touch along pre-grasp → grasp hand joints.
-    pub touch_steps: usize,
-    /// ρ_term (m) of the guarded approach x_pre → x_touch (see module doc).
-    /// Default −2 mm: a point may enter a link's circumscribed prism by 2 mm,
-    /// less than the prism's own overshoot of a fingertip capsule (flat caps:
-    /// up to (√2 − 1)·9 mm ≈ 3.7 mm) and about the depth noise (σ = 2 mm).
-    pub terminal_safety_radius: f64,
-    /// Alternative approaches offered to the PRM besides the grasp file's:
-    /// the pre-grasp offset (object frame) tilted by `approach_tilt` about
-    /// `approach_azimuths` axes evenly spread around it, wrist orientation
-    /// kept. 0 = the grasp file's approach only (the planner before issue 5's
-    /// IG fix). See the module doc.
-    pub approach_azimuths: usize,
-    /// Tilt (rad) of the alternative pre-grasp offsets: ring r = 1..=R of
-    /// `approach_rings` is tilted by r·`approach_tilt`.
-    pub approach_tilt: f64,
-    /// Rings of tilted approaches (R above); 0 = the grasp file's only.
-    pub approach_rings: usize,
-    /// Re-planning after a contact (§7.3.3: "re-plan from the same
-    /// configuration, while maintaining contact"): if the straight guarded
-    /// move start → x_open is free at ρ_term, the plan is that move (then the
-    /// closing) instead of a new approach through the roadmap.
-    pub direct_from_start: bool,
-}
-
-impl Default for PlannerParams {
-    fn default() -> Self {
-        PlannerParams {
-            cost: CostParams::default(),
-            prm: PrmParams {
-                n_arm: NUM_ARM,
-                goal_bias: 0.2,
-                start_bias: 0.05,
-                // with a fixed 600 arm samples ~1 in 10 true-pose queries
-                // was left disconnected (4 of 40: 4 objects × seeds 0..10,
-                // planner seed = seed, examples/grasp_truth_lift); growing
-                // the roadmap by one more batch solved each of them
-                expansions: 3,
-                ..PrmParams::default()
-            },
-            collision: CollisionParams::default(),
-            observation: ObservationParams::default(),
-            ik: IkOptions::default(),
-            touch_steps: 20,
-            terminal_safety_radius: -0.002,
-            approach_azimuths: 6,
-            approach_tilt: 30f64.to_radians(),
-            approach_rings: 1,
-            direct_from_start: false,
-        }
-    }
-}
-
-/// What one plan cost and produced.
-#[derive(Debug, Clone, Default, PartialEq)]
-pub struct PlanResultStats {
-    /// Configurations sampled by the PRM (both levels).
-    pub samples: usize,
-    /// Candidate roadmap edges.
-    pub edges: usize,
-    /// Validity checks (MuJoCo table + cloud), including goal preparation.
-    pub collision_checks: usize,
-    /// Wall-clock time of the whole call (s), IK included.
-    pub time: f64,
-    /// Σ‖Δq‖ over the trajectory (rad).
-    pub path_length: f64,
-    /// Σ(1 − J) over the densified trajectory (0 with one hypothesis).
-    pub information: f64,
-    /// Σ(1 − J) over the part the planner chooses, x_root → x_open (the PRM
-    /// path and the chosen approach); the rest (closing the hand at the goal)
-    /// is the same for every plan of the query.
-    pub information_planned: f64,
-    /// Which approach the plan uses: 0 = the grasp file's, 1.. = the tilted
-    /// alternatives (see [`PlannerParams::approach_azimuths`]).
-    pub approach: Option<usize>,
-    /// Approaches offered to the PRM (IK found, valid, free approach line).
-    pub approaches: usize,
-}
-
-/// The outcome of [`plan_reach_to_grasp`].
-#[derive(Debug, Clone, PartialEq)]
-pub struct PlanResult {
-    /// Exact, Approximate, NoPath, InvalidGoal (IK failed or the grasp wrist
-    /// pose collides), InvalidStart.
-    pub status: PrmStatus,
-    /// Waypoints (21 values each, [`crate::grasp::planning::robot::PLANNING_JOINTS`] order);
-    /// straight joint-space segments between them. Empty unless Exact or
-    /// Approximate.
-    pub trajectory: Vec<Vec<f64>>,
-    /// Index of x_open in `trajectory`: the hand-closing part (arm still,
-    /// finger contact allowed) follows it.
-    pub closing_index: Option<usize>,
-    /// x̂_goal (if IK succeeded).
-    pub goal: Option<Vec<f64>>,
-    pub stats: PlanResultStats,
-}
+pub use crate::grasp::planning::problem::{
+    PlanResult, PlanResultStats, PlannerParams, ReachProblem,
+};
 
 /// x_root: arm at home, hand at the pre-grasp opening.
 pub fn start_config(object: &ObjectSpec) -> Vec<f64> {
@@ -239,25 +134,6 @@ fn segment_free<V: ValidityChecker>(
     densify(&[a.to_vec(), b.to_vec()], ranges, resolution)
         .iter()
         .all(|q| v.valid(q))
-}
-
-/// One reach-to-grasp query, in the spirit of OMPL's `ProblemDefinition`:
-/// the scene, what the planner believes about the object, where the robot
-/// starts and which cost the plan optimises.
-#[derive(Clone, Copy)]
-pub struct ReachProblem<'a> {
-    /// The robot and the table.
-    pub world: &'a GraspWorld,
-    /// The object and its target grasp.
-    pub object: &'a ObjectSpec,
-    /// The object model cloud in the object frame, with normals (for J).
-    pub cloud: &'a Arc<CloudTree>,
-    /// The planning hypotheses, `hyps.poses[0]` = p¹ (collision, goal).
-    pub hyps: &'a Hypotheses,
-    /// Plain (eq. 6.5) or information-gain (eq. 6.6) cost.
-    pub kind: CostKind,
-    /// The start configuration (21 planning joints).
-    pub start: &'a [f64],
 }
 
 /// Plans a reach-to-grasp trajectory for `object` in `world` (see the module
