@@ -89,6 +89,12 @@ fn a_nan_in_a_grasp_file_is_refused_at_load() {
     );
 }
 
+/// The one error line of `spamplan scene FILE` on MJCF text `xml` written to `dir/FILE`.
+fn scene_error(dir: &Path, file: &str, xml: &str) -> String {
+    std::fs::write(dir.join(file), xml).unwrap();
+    one_error_line(&spamplan(dir).args(["scene", file]).output().unwrap())
+}
+
 #[test]
 fn a_nan_mass_and_a_diverging_timestep_are_refused_at_load() {
     let dir = tempfile::tempdir().unwrap();
@@ -97,41 +103,26 @@ fn a_nan_mass_and_a_diverging_timestep_are_refused_at_load() {
             "<mujoco>{opt}\n<worldbody><geom type=\"plane\" size=\"1 1 0.1\"/>\n<body pos=\"0 0 0.2\"><freejoint/>\n<geom type=\"box\" size=\"0.05 0.05 0.05\" {attrs}/></body></worldbody></mujoco>"
         )
     };
-    let nan = dir.path().join("nan.xml");
-    std::fs::write(&nan, body("mass=\"nan\"", "")).unwrap();
-    let err = one_error_line(
-        &spamplan(dir.path())
-            .args(["scene", "nan.xml"])
-            .output()
-            .unwrap(),
-    );
+    let err = scene_error(dir.path(), "nan.xml", &body("mass=\"nan\"", ""));
     assert!(
         err.contains("nan.xml") && err.contains("mass=\"nan\"") && err.contains("line 4"),
         "{err}"
     );
-    let fast = dir.path().join("fast.xml");
-    std::fs::write(&fast, body("", "<option timestep=\"5\"/>")).unwrap();
-    let err = one_error_line(
-        &spamplan(dir.path())
-            .args(["scene", "fast.xml"])
-            .output()
-            .unwrap(),
+    let err = scene_error(
+        dir.path(),
+        "fast.xml",
+        &body("", "<option timestep=\"5\"/>"),
     );
     assert!(
         err.contains("timestep=\"5\"") && err.contains("(0, 0.05] s"),
         "{err}"
     );
-    let err = one_error_line(
-        &spamplan(dir.path())
-            .args([
-                "scene",
-                &format!("{}/push/finger_polyflap.xml", mjcf()),
-                "--seconds",
-                "1e300",
-            ])
-            .output()
-            .unwrap(),
-    );
+    let scene = format!("{}/push/finger_polyflap.xml", mjcf());
+    let out = spamplan(dir.path())
+        .args(["scene", &scene, "--seconds", "1e300"])
+        .output()
+        .unwrap();
+    let err = one_error_line(&out);
     assert!(err.contains("--seconds 1e300"), "{err}");
 }
 
