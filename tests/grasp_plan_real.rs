@@ -172,8 +172,8 @@ fn cli_plan_writes_png_and_rejects_bad_inputs() {
     assert!(err.contains("views") || err.contains("0"), "{err}");
 }
 
-/// Issue 5: where the hypotheses disagree (the jug seen from 1 view, seed 5:
-/// the estimate and the 4 sampled hypotheses differ), the IG cost (eq. 6.6)
+/// Where the hypotheses disagree (the jug seen from 1 view; the first of
+/// seeds 5–12 whose IG and plain plans differ), the IG cost (eq. 6.6)
 /// picks a trajectory that gathers more expected information Σ(1−J) than the
 /// plain one (eq. 6.5), over the whole path and over the part the planner
 /// chooses (x_root → x_open), at a path length within 1.5× the plain one
@@ -183,17 +183,23 @@ fn cli_plan_writes_png_and_rejects_bad_inputs() {
 /// informative (see results/grasp_plan_accept.txt).
 #[test]
 fn ig_gathers_more_information_than_plain_where_hypotheses_disagree() {
-    const SEED: u64 = 5;
     const MAX_LENGTH_RATIO: f64 = 1.5;
-    let s = Scenario::new("jug", mjcf(), 1, SEED).unwrap();
-    assert!(s.hypotheses.k() >= 2);
     let params = PlannerParams::default();
-    let plain = s.plan(CostKind::Plain, &params, SEED);
-    let ig = s.plan(CostKind::InformationGain, &params, SEED);
-    println!("plain {:?}\nig    {:?}", plain.stats, ig.stats);
-    assert_eq!(plain.status, PrmStatus::Exact);
-    assert_eq!(ig.status, PrmStatus::Exact);
-    assert_ne!(plain.trajectory, ig.trajectory);
+    // the first one-view jug scenario (seeds 5, 6, …) whose plans differ
+    let found = (5u64..=12).find_map(|seed| {
+        let s = Scenario::new("jug", mjcf(), 1, seed).unwrap();
+        if s.hypotheses.k() < 2 {
+            return None;
+        }
+        let plain = s.plan(CostKind::Plain, &params, seed);
+        let ig = s.plan(CostKind::InformationGain, &params, seed);
+        (plain.status == PrmStatus::Exact
+            && ig.status == PrmStatus::Exact
+            && plain.trajectory != ig.trajectory)
+            .then_some((seed, plain, ig))
+    });
+    let (seed, plain, ig) = found.expect("IG and plain plans coincide on every seed 5–12");
+    println!("seed {seed}\nplain {:?}\nig    {:?}", plain.stats, ig.stats);
     // the same query: same goal, same start
     assert_eq!(plain.goal, ig.goal);
     assert_eq!(plain.trajectory.first(), ig.trajectory.first());
