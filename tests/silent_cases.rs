@@ -79,7 +79,7 @@ fn a_nan_in_a_grasp_file_is_refused_at_load() {
     let bad = grasp.replace(line, "wrist_pos = [nan, -0.0305, 0.25]");
     std::fs::write(dir.path().join("nanstapler.grasp.toml"), bad).unwrap();
     let out = spamplan(dir.path())
-        .args(["grasp", xml.to_str().unwrap(), "--views", "0"])
+        .args(["grasp", "--object", xml.to_str().unwrap(), "--views", "0"])
         .output()
         .unwrap();
     let err = one_error_line(&out);

@@ -15,7 +15,7 @@ pub const MAX_SECONDS: f64 = 86_400.0;
 pub fn scene(a: SceneArgs) -> Result<()> {
     anyhow::ensure!(
         a.seconds.is_finite() && a.seconds > 0.0 && a.seconds <= MAX_SECONDS,
-        "--seconds {} must be a positive number of seconds up to {MAX_SECONDS}",
+        "--seconds {:?} must be a positive number of seconds up to {MAX_SECONDS}",
         a.seconds
     );
     let model = Arc::new(Model::from_file(&a.file)?);

@@ -34,7 +34,14 @@
 //! // Query: 3 random views of the object wherever it is now (world frame).
 //! data.forward()?;
 //! let at = Point3::from(data.free_joint_pose(joint)?.translation.vector);
-//! let (query, _views) = query_cloud(&data, &cam, &p.layout, &geoms, &at, 3, &p.cloud, &mut rng);
+//! let scene = QueryScene {
+//!     data: &data,
+//!     camera: &cam,
+//!     layout: &p.layout,
+//!     object_geoms: &geoms,
+//!     object_position: &at,
+//! };
+//! let (query, _views) = query_cloud(&scene, 3, &p.cloud, &mut rng);
 //! let belief = table.belief(&query, 7);
 //! let est = estimate(&belief, Estimator::MeanShiftClustering, &p.estimate).unwrap();
 //! let weighted: Vec<_> = belief.particles.iter().map(|p| (p.pose, p.weight)).collect();
