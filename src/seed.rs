@@ -54,3 +54,11 @@ pub mod stream {
     /// Grasp scenario: the trial's calibration error, then the belief's spread by its distribution.
     pub const CALIBRATION: u64 = 0xca1b;
 }
+
+/// FNV-1a (64 bit) of `bytes`: a stable hash for names in seeds and for file
+/// contents in a run's identity.
+pub fn fnv1a(bytes: &[u8]) -> u64 {
+    bytes.iter().fold(0xcbf2_9ce4_8422_2325, |h, &b| {
+        (h ^ b as u64).wrapping_mul(0x0100_0000_01b3)
+    })
+}

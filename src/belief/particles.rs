@@ -1,6 +1,6 @@
 //! The belief over the object pose: weighted particles (§6.3.2, §7.3.1).
 
-use nalgebra::{Isometry3, Vector3};
+use nalgebra::{Isometry3, Matrix3, Vector3};
 
 use crate::geometry::se3::{rotation_angle, weighted_mean};
 
@@ -71,6 +71,34 @@ impl Belief {
         v.sort_by(|a, b| b.weight.total_cmp(&a.weight));
         v.truncate(n);
         v
+    }
+
+    /// Weighted mean and covariance of `f(particle)` (e.g. the position);
+    /// None when the weights do not sum to a positive finite number.
+    pub fn moments(
+        &self,
+        f: impl Fn(&Particle) -> Vector3<f64>,
+    ) -> Option<(Vector3<f64>, Matrix3<f64>)> {
+        let w: f64 = self.particles.iter().map(|p| p.weight).sum();
+        if w <= 0.0 || !w.is_finite() {
+            return None;
+        }
+        let mean: Vector3<f64> = self
+            .particles
+            .iter()
+            .map(|p| f(p) * p.weight)
+            .sum::<Vector3<f64>>()
+            / w;
+        let cov = self
+            .particles
+            .iter()
+            .map(|p| {
+                let e = f(p) - mean;
+                e * e.transpose() * p.weight
+            })
+            .sum::<Matrix3<f64>>()
+            / w;
+        Some((mean, cov))
     }
 
     /// Spread around `reference` (e.g. the estimate): weighted position std about

@@ -398,36 +398,18 @@ pub fn regularised_kernel(belief: &Belief, params: &UpdateParams) -> Kernel {
     let n = belief.len().max(1) as f64;
     let d = 6.0;
     let h = (4.0 / (n * (d + 2.0))).powf(1.0 / (d + 4.0));
-    let w: f64 = belief.particles.iter().map(|p| p.weight).sum();
-    if w <= 0.0 || !w.is_finite() {
-        return floor;
-    }
     let rv = |p: &Particle| (best.rotation.inverse() * p.pose.rotation).scaled_axis();
-    let moments = |f: &dyn Fn(&Particle) -> Vector3<f64>| {
-        let mean: Vector3<f64> = belief
-            .particles
-            .iter()
-            .map(|p| f(p) * p.weight)
-            .sum::<Vector3<f64>>()
-            / w;
-        let cov = belief
-            .particles
-            .iter()
-            .map(|p| {
-                let e = f(p) - mean;
-                e * e.transpose() * p.weight
-            })
-            .sum::<Matrix3<f64>>()
-            / w;
-        (mean, cov)
-    };
     let factor = |c: Matrix3<f64>, sigma_floor: f64| {
         let m = c * (h * h) + Matrix3::identity() * (sigma_floor * sigma_floor);
         m.cholesky()
             .map_or(Matrix3::identity() * sigma_floor, |l| l.l())
     };
-    let (mean_pos, cov_pos) = moments(&|p| p.pose.translation.vector);
-    let (mean_rot, cov_rot) = moments(&rv);
+    let (Some((mean_pos, cov_pos)), Some((mean_rot, cov_rot))) = (
+        belief.moments(|p| p.pose.translation.vector),
+        belief.moments(rv),
+    ) else {
+        return floor;
+    };
     Kernel {
         pos: factor(cov_pos, params.jitter_pos),
         rot: factor(cov_rot, params.jitter_rot),

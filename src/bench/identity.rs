@@ -17,10 +17,7 @@ pub const OBJECT_PREFIX: &str = "object:";
 
 /// FNV-1a (64 bit) of `bytes`, as 16 hex digits.
 pub fn content_hash(bytes: &[u8]) -> String {
-    let h = bytes.iter().fold(0xcbf2_9ce4_8422_2325u64, |h, &b| {
-        (h ^ b as u64).wrapping_mul(0x0100_0000_01b3)
-    });
-    format!("{h:016x}")
+    format!("{:016x}", crate::seed::fnv1a(bytes))
 }
 
 /// [`content_hash`] of a file's content.

@@ -301,25 +301,12 @@ pub fn truth_in_belief(belief: &Belief, truth: &Isometry3<f64>) -> bool {
     {
         return true;
     }
-    let w: f64 = belief.particles.iter().map(|p| p.weight).sum();
-    if belief.particles.len() < 4 || w <= 0.0 {
+    if belief.particles.len() < 4 {
         return false;
     }
-    let mean = belief
-        .particles
-        .iter()
-        .map(|p| p.pose.translation.vector * p.weight)
-        .sum::<Vector3<f64>>()
-        / w;
-    let cov = belief
-        .particles
-        .iter()
-        .map(|p| {
-            let d = p.pose.translation.vector - mean;
-            d * d.transpose() * p.weight
-        })
-        .sum::<nalgebra::Matrix3<f64>>()
-        / w;
+    let Some((mean, cov)) = belief.moments(|p| p.pose.translation.vector) else {
+        return false;
+    };
     cov.try_inverse()
         .is_some_and(|inv| ((x - mean).transpose() * inv * (x - mean))[0] <= 7.815)
 }

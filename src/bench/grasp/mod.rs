@@ -132,9 +132,7 @@ type Key = (String, usize, i64, usize);
 /// FNV-1a: a stable hash of an object name for seed derivation (seeds must
 /// not change when objects are added, removed or reordered).
 fn name_hash(s: &str) -> u64 {
-    s.bytes().fold(0xcbf2_9ce4_8422_2325, |h, b| {
-        (h ^ b as u64).wrapping_mul(0x0100_0000_01b3)
-    })
+    crate::seed::fnv1a(s.as_bytes())
 }
 
 /// Seed of trial `trial` of `object` with `views` views.
