@@ -33,7 +33,7 @@ use spamplan::belief::{Belief, Particle};
 use spamplan::geometry::CloudTree;
 use spamplan::grasp::execution::contact::{classify_detection, ContactDetector, DetectorParams};
 use spamplan::perception::{
-    estimate, model_cloud, pose_error, DepthCamera, Estimator, PerceptionParams,
+    estimate, model_cloud, DepthCamera, Estimator, PerceptionParams, PoseError,
 };
 use spamplan::world::{GraspWorld, ObjectSpec};
 
@@ -142,9 +142,9 @@ fn main() -> Result<()> {
             }
             path.push(tips);
         }
-        let e0 = pose_error(&est0, &truth);
+        let e0 = PoseError::between(&est0, &truth);
         let Some((x, tips)) = hit else {
-            println!("trial {trial}: no detection (first ground-truth contact {gt_first:?}), error {:.1} mm", e0.linear * 1e3);
+            println!("trial {trial}: no detection (first ground-truth contact {gt_first:?}), error {:.1} mm", e0.trans * 1e3);
             continue;
         };
         // stop: hold the current configuration
@@ -163,23 +163,23 @@ fn main() -> Result<()> {
         let est1 = estimate(&belief, Estimator::MeanShiftClustering, &pp.estimate)
             .unwrap()
             .pose;
-        let e1 = pose_error(&est1, &truth);
+        let e1 = PoseError::between(&est1, &truth);
         println!(
             "trial {trial}: detection at {} ({:?}), ground truth from {:?}; {:?}; error {:.1} → {:.1} mm, {:.1} → {:.1} deg; ESS {:.1}, recovered {}",
             x.step,
             x.joint_names(),
             gt_first.map(|g| (g.0, g.1.fingers, g.1.palm)),
             touched,
-            e0.linear * 1e3,
-            e1.linear * 1e3,
-            e0.angle_deg,
-            e1.angle_deg,
+            e0.trans * 1e3,
+            e1.trans * 1e3,
+            e0.rot_deg,
+            e1.rot_deg,
             r.ess,
             r.recovered
         );
         if !r.skipped {
-            before += e0.linear;
-            after += e1.linear;
+            before += e0.trans;
+            after += e1.trans;
             updated += 1;
         }
     }

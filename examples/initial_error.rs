@@ -53,9 +53,9 @@ fn main() -> anyhow::Result<()> {
                 Some((
                     t,
                     cal_cm,
-                    s.error(&fit0, &s.truth).linear * 100.0,
-                    s.error(&moved, &s.truth).linear * 100.0,
-                    s.error(&e0, &s.truth).linear * 100.0,
+                    s.error(&fit0, &s.truth).trans * 100.0,
+                    s.error(&moved, &s.truth).trans * 100.0,
+                    s.error(&e0, &s.truth).trans * 100.0,
                     s.truth_in_belief,
                 ))
             })

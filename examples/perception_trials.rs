@@ -77,18 +77,21 @@ fn main() -> anyhow::Result<()> {
             let ms = t.elapsed().as_secs_f64() * 1e3;
             let e1 = estimate(&belief, Estimator::MeanShift, &params.estimate).unwrap();
             let e2 = estimate(&belief, Estimator::MeanShiftClustering, &params.estimate).unwrap();
-            let (a, b) = (pose_error(&e1.pose, &truth), pose_error(&e2.pose, &truth));
+            let (a, b) = (
+                PoseError::between(&e1.pose, &truth),
+                PoseError::between(&e2.pose, &truth),
+            );
             let sp = belief.spread(&e2.pose);
             let v: Vec<String> = views.iter().map(|v| v.to_string()).collect();
             println!(
                 "{seed},{k},{},{:.3},{:.1},{:.2},{:.5},{:.1},{:.2},{:.5},{:.1},{:.1},{ms:.0}",
                 v.join(" "),
                 cov,
-                a.linear * 1e3,
-                a.angle_deg,
+                a.trans * 1e3,
+                a.rot_deg,
                 a.quaternion,
-                b.linear * 1e3,
-                b.angle_deg,
+                b.trans * 1e3,
+                b.rot_deg,
                 b.quaternion,
                 sp.position_std * 1e3,
                 sp.mean_angle_deg

@@ -53,8 +53,8 @@ fn main() -> anyhow::Result<()> {
                 p.status,
                 p.nodes.len(),
                 p.pushes(),
-                p.goal_error.trans,
-                p.goal_error.rot_deg
+                p.goal_error.pose.trans,
+                p.goal_error.pose.rot_deg
             );
         }
         for e in &r.executed {
@@ -64,10 +64,10 @@ fn main() -> anyhow::Result<()> {
                 "    plan {} push{}: deviation {:.3} m / {:5.1}° (predicted {:.3} m / {:5.1}°)  observed z {:.3}",
                 e.plan,
                 if e.reselected { " (re-selected)" } else { "" },
-                d.trans,
-                d.rot_deg,
-                m.trans,
-                m.rot_deg,
+                d.pose.trans,
+                d.pose.rot_deg,
+                m.pose.trans,
+                m.pose.rot_deg,
                 e.observed.translation.z
             );
         }
@@ -77,8 +77,8 @@ fn main() -> anyhow::Result<()> {
             r.status.name(),
             r.replans,
             r.reselected,
-            r.final_error.trans,
-            r.final_error.rot_deg,
+            r.final_error.pose.trans,
+            r.final_error.pose.rot_deg,
             r.final_pose.translation.vector.as_slice(),
             r.planning_time
         );

@@ -36,6 +36,6 @@ fn main() {
     for seed in 1..=6u64 {
         let p = build_rrt(&world, &finger, &start, &goal, &params, &rrt, seed).unwrap();
         println!("seed {seed}: {:?} nodes {} iters {} pushes {} err {:.3} m {:.1} deg, {:.1} s, {} steps ({:.0} steps/s), cand {}",
-            p.status, p.nodes.len(), p.iterations, p.pushes(), p.goal_error.trans, p.goal_error.rot_deg, p.elapsed, p.sim_steps, p.sim_steps as f64 / p.elapsed, p.candidates);
+            p.status, p.nodes.len(), p.iterations, p.pushes(), p.goal_error.pose.trans, p.goal_error.pose.rot_deg, p.elapsed, p.sim_steps, p.sim_steps as f64 / p.elapsed, p.candidates);
     }
 }

@@ -74,7 +74,7 @@ fn every_particle_rests_on_the_table_after_a_contact_update() {
     for seed in [11u64, 12, 13] {
         let s = Scenario::perceive_with(&m, Some(1), &Calibration { pose_error_cm: 6.0 }, seed)
             .unwrap();
-        let out = run_strategy(&s, Strategy::Mycroft, &params, seed);
+        let out = run_strategy(&s, Strategy::MYCROFT, &params, seed);
         for it in out.iterations.iter().filter(|i| i.updated) {
             let snap = it.snapshot.as_ref().expect("kept beliefs");
             updates += 1;

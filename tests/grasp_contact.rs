@@ -22,7 +22,7 @@ use spamplan::belief::update::{
 use spamplan::belief::{Belief, Particle};
 use spamplan::geometry::CloudTree;
 use spamplan::grasp::execution::contact::{classify_detection, DetectorParams};
-use spamplan::perception::{estimate, pose_error, EstimateParams, Estimator};
+use spamplan::perception::{estimate, EstimateParams, Estimator, PoseError};
 use spamplan::world::{GraspWorld, ObjectSpec};
 
 const OBJECTS: [&str; 4] = ["jug", "coke_bottle", "stapler", "spray_bottle"];
@@ -374,7 +374,7 @@ fn contact_predicted_only_by_the_truth_fixes_a_two_mode_estimate() {
     ps.extend(cloud_of(40, truth, 0.004, 1.0, &mut rng));
     let mut b = Belief::new(ps);
     let ep = EstimateParams::default();
-    let e0 = pose_error(
+    let e0 = PoseError::between(
         &estimate(&b, Estimator::MeanShiftClustering, &ep)
             .unwrap()
             .pose,
@@ -387,7 +387,7 @@ fn contact_predicted_only_by_the_truth_fixes_a_two_mode_estimate() {
         &UpdateParams::default(),
         &mut rng,
     );
-    let e1 = pose_error(
+    let e1 = PoseError::between(
         &estimate(&b, Estimator::MeanShiftClustering, &ep)
             .unwrap()
             .pose,
@@ -395,13 +395,13 @@ fn contact_predicted_only_by_the_truth_fixes_a_two_mode_estimate() {
     );
     eprintln!(
         "two modes: error {:.1} mm → {:.1} mm, ESS {:.1}, {r:?}",
-        e0.linear * 1e3,
-        e1.linear * 1e3,
+        e0.trans * 1e3,
+        e1.trans * 1e3,
         r.ess
     );
     assert!(!r.recovered);
-    assert!(e0.linear > 0.06, "estimate must start on the wrong mode");
-    assert!(e1.linear < 0.01 && e1.linear < e0.linear / 5.0);
+    assert!(e0.trans > 0.06, "estimate must start on the wrong mode");
+    assert!(e1.trans < 0.01 && e1.trans < e0.trans / 5.0);
     assert!(r.ess < 60.0);
 }
 

@@ -41,12 +41,12 @@ fn with_the_true_pose_every_strategy_grasps_and_lifts() {
                 o.lift.as_ref().map(|l| &l.note)
             );
             assert_eq!(o.status, RunStatus::Success, "{name} {st}");
-            assert!(o.initial_error.linear < 1e-9);
+            assert!(o.initial_error.trans < 1e-9);
             // the guarded approach may graze the true object (the planner's
             // cloud model allows 2 mm, ρ_term); a re-planning strategy then
             // stops, updates and goes on from there
             let end = o.iterations.last().unwrap().end;
-            if st == Strategy::Elementary {
+            if st == Strategy::ELEMENTARY {
                 assert_eq!(end, IterationEnd::OpenLoop);
             } else {
                 assert_eq!(end, IterationEnd::GraspReached, "{name} {st}");
@@ -94,22 +94,22 @@ fn replanning_strategies_update_on_contact_and_elementary_does_not() {
     let mut replanned = 0;
     for (k, seed) in [11u64, 12, 13].into_iter().enumerate() {
         let s = offset_scenario(&m, seed, 1.0 + 2.0 * k as f64);
-        let e = run_strategy(&s, Strategy::Elementary, &StrategyParams::default(), seed);
+        let e = run_strategy(&s, Strategy::ELEMENTARY, &StrategyParams::default(), seed);
         assert_eq!(e.iterations.len(), 1, "ELEMENTARY never re-plans");
         assert!(e.iterations.iter().all(|i| !i.updated));
-        for st in [Strategy::Mycroft, Strategy::Ir3ne] {
+        for st in [Strategy::MYCROFT, Strategy::IR3NE] {
             let o = run_strategy(&s, st, &StrategyParams::default(), seed);
             let ends: Vec<&str> = o.iterations.iter().map(|i| i.end.name()).collect();
             println!(
                 "seed {seed} {st}: {:?}, {ends:?}, error {:.1} → {:.1} mm",
                 o.status,
-                o.initial_error.linear * 1e3,
-                o.final_error.linear * 1e3
+                o.initial_error.trans * 1e3,
+                o.final_error.trans * 1e3
             );
-            assert!(o.initial_error.linear > 0.015);
+            assert!(o.initial_error.trans > 0.015);
             for it in o.iterations.iter().filter(|i| i.updated) {
                 contacts += 1;
-                if it.error_after.linear < it.error_before.linear {
+                if it.error_after.trans < it.error_before.trans {
                     improved += 1;
                 }
             }
@@ -142,14 +142,14 @@ fn a_run_depends_only_on_its_seed() {
     let m = ObjectModel::new("stapler", mjcf(), 1).unwrap();
     let s = offset_scenario(&m, 11, 1.0);
     let p = StrategyParams::default();
-    let a = run_strategy(&s, Strategy::Mycroft, &p, 5);
-    let b = run_strategy(&s, Strategy::Mycroft, &p, 5);
+    let a = run_strategy(&s, Strategy::MYCROFT, &p, 5);
+    let b = run_strategy(&s, Strategy::MYCROFT, &p, 5);
     let key = |o: &spamplan::grasp::strategy::StrategyOutcome| {
         (
             o.status,
             o.iterations
                 .iter()
-                .map(|i| (i.end, i.exec_steps, i.error_after.linear.to_bits()))
+                .map(|i| (i.end, i.exec_steps, i.error_after.trans.to_bits()))
                 .collect::<Vec<_>>(),
         )
     };
@@ -218,7 +218,7 @@ fn replan_from_safe_withdraws_to_the_start_and_current_goes_on_from_the_contact(
             max_iterations: 2,
             ..StrategyParams::default()
         };
-        run_strategy(&s, Strategy::Mycroft, &p, 11)
+        run_strategy(&s, Strategy::MYCROFT, &p, 11)
     };
     let (safe, current) = (run(ReplanFrom::Safe), run(ReplanFrom::Current));
     for o in [&safe, &current] {

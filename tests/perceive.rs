@@ -67,8 +67,8 @@ fn seven_views_recover_the_pose_within_1_cm_and_5_degrees() {
         Estimator::MeanShiftClustering,
     )
     .unwrap();
-    assert!(p.error.linear < 0.01, "linear {} m", p.error.linear);
-    assert!(p.error.angle_deg < 5.0, "rotation {}°", p.error.angle_deg);
+    assert!(p.error.trans < 0.01, "linear {} m", p.error.trans);
+    assert!(p.error.rot_deg < 5.0, "rotation {}°", p.error.rot_deg);
     assert!(p.coverage > 0.5, "coverage {}", p.coverage);
     // The settled state restores to the same object pose.
     let d = p.new_data().unwrap();
@@ -123,7 +123,7 @@ fn the_coke_bottle_is_symmetric_and_the_jug_is_not() {
     let p = params(30);
     let coke = perceive(&spec("coke_bottle"), 1, 5, &p, Estimator::MeanShift).unwrap();
     assert!(coke.symmetry.is_some());
-    assert!(coke.error_sym.angle_deg <= coke.error.angle_deg + 1e-9);
+    assert!(coke.error_sym.rot_deg <= coke.error.rot_deg + 1e-9);
     assert!(coke.handle_hidden().is_none());
     let jug = perceive(&spec("jug"), 1, 5, &p, Estimator::MeanShift).unwrap();
     assert!(jug.symmetry.is_none());
@@ -254,8 +254,8 @@ fn symmetric_error_ignores_spin_and_yaw_modes_find_two_peaks() {
     let axis = Vector3::z_axis();
     let raw = symmetric_pose_error(&est, &truth, None);
     let sym = symmetric_pose_error(&est, &truth, Some(&axis));
-    assert!(raw.angle_deg > 89.0, "{raw:?}");
-    assert!((sym.angle_deg - 3.0).abs() < 1e-6, "{sym:?}");
+    assert!(raw.rot_deg > 89.0, "{raw:?}");
+    assert!((sym.rot_deg - 3.0).abs() < 1e-6, "{sym:?}");
     assert!((sym.quaternion - (1.0 - 1.5f64.to_radians().cos())).abs() < 1e-12);
     // 60 % of the weight at the true yaw, 40 % at +180°: two modes, 40 % off.
     let particle = |deg: f64, weight: f64| Particle {

@@ -322,22 +322,22 @@ fn seven_views_recover_the_pose_of_a_non_symmetric_object() {
         let (belief, truth, _) = jug_belief(&[0, 1, 2, 3, 4, 5, 6], yaw, seed);
         for est in [Estimator::MeanShift, Estimator::MeanShiftClustering] {
             let e = estimate(&belief, est, &params).expect("non-empty belief");
-            let err = pose_error(&e.pose, &truth);
+            let err = PoseError::between(&e.pose, &truth);
             let spread = belief.spread(&e.pose);
             eprintln!(
                 "yaw {yaw}° {est:?}: {:.1} mm, {:.2}° (quat dist {:.5}); spread {:.1} mm, {:.1}°; {} particles",
-                err.linear * 1e3, err.angle_deg, err.quaternion,
+                err.trans * 1e3, err.rot_deg, err.quaternion,
                 spread.position_std * 1e3, spread.mean_angle_deg, belief.len()
             );
             assert!(
-                err.linear < 0.01,
+                err.trans < 0.01,
                 "{est:?}: linear error {:.1} mm",
-                err.linear * 1e3
+                err.trans * 1e3
             );
             assert!(
-                err.angle_deg < 5.0,
+                err.rot_deg < 5.0,
                 "{est:?}: rotation error {:.2}°",
-                err.angle_deg
+                err.rot_deg
             );
         }
     }
@@ -355,7 +355,7 @@ fn a_view_hiding_the_handle_gives_a_wider_belief_than_seven_views() {
             .unwrap()
             .pose,
     );
-    let e_hid = pose_error(
+    let e_hid = PoseError::between(
         &estimate(&hidden, Estimator::MeanShiftClustering, &params)
             .unwrap()
             .pose,
@@ -364,7 +364,7 @@ fn a_view_hiding_the_handle_gives_a_wider_belief_than_seven_views() {
     eprintln!(
         "spread 7 views: {:.1} mm {:.1}°; handle hidden: {:.1} mm {:.1}° (clustered estimate off by {:.1}°)",
         s_all.position_std * 1e3, s_all.mean_angle_deg,
-        s_hid.position_std * 1e3, s_hid.mean_angle_deg, e_hid.angle_deg
+        s_hid.position_std * 1e3, s_hid.mean_angle_deg, e_hid.rot_deg
     );
     assert!(
         s_hid.mean_angle_deg > 2.0 * s_all.mean_angle_deg + 5.0,
@@ -542,10 +542,10 @@ fn pair_features_are_invariant_and_pair_frames_recover_rigid_motions() {
             continue;
         };
         let est = fq * fm.inverse();
-        let e = pose_error(&est, &t);
+        let e = PoseError::between(&est, &t);
         // acos near 1 limits the angle's precision to ~1e-6 rad.
         assert!(
-            e.linear < 1e-9 && e.angle_deg < 1e-4,
+            e.trans < 1e-9 && e.rot_deg < 1e-4,
             "pair frames off by {e:?}"
         );
         checked += 1;
@@ -561,13 +561,13 @@ fn quaternion_distance_and_angle_agree_with_the_thesis_scale() {
     let mut rng = ChaCha8Rng::seed_from_u64(22);
     for _ in 0..200 {
         let (a, b) = (random_iso(&mut rng), random_iso(&mut rng));
-        let e = pose_error(&a, &b);
-        let d = 1.0 - (e.angle_deg.to_radians() / 2.0).cos();
+        let e = PoseError::between(&a, &b);
+        let d = 1.0 - (e.rot_deg.to_radians() / 2.0).cos();
         assert!((e.quaternion - d).abs() < 1e-9, "1 − |q·q'| = 1 − cos(θ/2)");
         assert!((0.0..=1.0).contains(&e.quaternion));
-        assert!(pose_error(&a, &a).quaternion < 1e-12);
+        assert!(PoseError::between(&a, &a).quaternion < 1e-12);
     }
     let half_turn = Isometry3::rotation(Vector3::z() * PI);
-    let e = pose_error(&half_turn, &Isometry3::identity());
-    assert!((e.quaternion - 1.0).abs() < 1e-12 && (e.angle_deg - 180.0).abs() < 1e-9);
+    let e = PoseError::between(&half_turn, &Isometry3::identity());
+    assert!((e.quaternion - 1.0).abs() < 1e-12 && (e.rot_deg - 180.0).abs() < 1e-9);
 }

@@ -231,8 +231,8 @@ fn rrt_with_the_slide_finger_reaches_a_modest_goal() {
         plan.nodes.len(),
         plan.iterations,
         plan.pushes(),
-        plan.goal_error.trans,
-        plan.goal_error.rot_deg,
+        plan.goal_error.pose.trans,
+        plan.goal_error.pose.rot_deg,
         plan.elapsed,
         plan.sim_steps
     );

@@ -147,8 +147,8 @@ fn a_short_katana_run_on_the_thesis_task_makes_progress_and_stays_in_reach() {
         plan.nodes.len(),
         plan.pushes(),
         plan.goal_error.rho,
-        plan.goal_error.trans * 100.0,
-        plan.goal_error.rot_deg,
+        plan.goal_error.pose.trans * 100.0,
+        plan.goal_error.pose.rot_deg,
         plan.elapsed,
         plan.sim_steps
     );
@@ -165,9 +165,9 @@ fn a_short_katana_run_on_the_thesis_task_makes_progress_and_stays_in_reach() {
     // The records' errors are those of the nodes.
     for r in &plan.records {
         let n = &plan.nodes[r.node];
-        assert!((r.error.trans - trans_distance(&n.pose, &task.goal)).abs() < 1e-12);
+        assert!((r.error.pose.trans - trans_distance(&n.pose, &task.goal)).abs() < 1e-12);
         let deg = rot_angle(&n.pose.rotation, &task.goal.rotation).to_degrees();
-        assert!((r.error.rot_deg - deg).abs() < 1e-9);
+        assert!((r.error.pose.rot_deg - deg).abs() < 1e-9);
     }
 }
 

@@ -20,7 +20,7 @@ pub fn run(a: PlanArgs) -> Result<()> {
         CostKind::Plain
     };
     let est = s.hypotheses.estimate();
-    let e = crate::perception::pose_error(est, &s.truth);
+    let e = crate::geometry::PoseError::between(est, &s.truth);
     println!(
         "object    {} at ({:.3}, {:.3}, {:.3}); estimate error {:?}",
         s.object.name, s.truth.translation.x, s.truth.translation.y, s.truth.translation.z, e

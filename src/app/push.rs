@@ -35,8 +35,8 @@ pub fn run(a: PushArgs) -> Result<()> {
         setup.robot.name(),
         spec.config.label,
         a.seed,
-        e0.trans,
-        e0.rot_deg,
+        e0.pose.trans,
+        e0.pose.rot_deg,
         a.perturb * 100.0
     );
     let tty = std::io::stderr().is_terminal();
@@ -117,8 +117,8 @@ fn progress_line(tty: bool) -> impl FnMut(usize, &NodeRecord) {
             "plan {plan}  nodes {:>4}  best ρ {:.4}  this node {:.3} m / {:.1}°  elapsed {:.1} s",
             r.node + 1,
             best,
-            r.error.trans,
-            r.error.rot_deg,
+            r.error.pose.trans,
+            r.error.pose.rot_deg,
             clock.elapsed().as_secs_f64()
         );
         if tty {

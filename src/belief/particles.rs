@@ -2,7 +2,8 @@
 
 use nalgebra::{Isometry3, Matrix3, Vector3};
 
-use crate::geometry::se3::{rotation_angle, weighted_mean};
+use crate::geometry::rot_angle_dot;
+use crate::geometry::se3::weighted_mean;
 
 /// One pose hypothesis: object → world, with its importance weight.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -112,7 +113,7 @@ impl Belief {
         let (mut var, mut ang, mut sw) = (0.0, 0.0, 0.0);
         for p in &self.particles {
             var += p.weight * (p.pose.translation.vector - mean).norm_squared();
-            ang += p.weight * rotation_angle(&p.pose.rotation, &reference.rotation);
+            ang += p.weight * rot_angle_dot(&p.pose.rotation, &reference.rotation);
             sw += p.weight;
         }
         if sw <= 0.0 {

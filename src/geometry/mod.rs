@@ -7,4 +7,7 @@ pub mod sampling;
 pub mod se3;
 
 pub use cloud_tree::CloudTree;
-pub use pose::{rot_angle, rot_distance, trans_distance, PoseError, PoseMetric, Satisfied};
+pub use pose::{
+    quaternion_distance, rot_angle, rot_angle_dot, rot_distance, trans_distance, GoalError,
+    PoseError, PoseMetric, Satisfied,
+};

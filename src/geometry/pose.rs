@@ -30,6 +30,21 @@ pub fn rot_angle(a: &UnitQuaternion<f64>, b: &UnitQuaternion<f64>) -> f64 {
     (2.0 * half).clamp(0.0, PI)
 }
 
+/// The angle of [`rot_angle`] from the quaternions' dot product,
+/// `2·acos(min(|a·b|, 1))`: one dot product instead of a quaternion product,
+/// at the price of precision below ~1e-4 rad (acos is flat near 1). The
+/// belief's statistics and the estimator's kernels use it; their particles,
+/// and so every grasp trial of a seed, depend on it bit for bit.
+pub fn rot_angle_dot(a: &UnitQuaternion<f64>, b: &UnitQuaternion<f64>) -> f64 {
+    2.0 * a.coords.dot(&b.coords).abs().min(1.0).acos()
+}
+
+/// The thesis's quaternion distance (Fig. 7.8 caption): `1 − |⟨q, q'⟩|`, 0 for
+/// equal rotations and 1 for rotations 180° apart (sign-invariant, q ≡ −q).
+pub fn quaternion_distance(a: &UnitQuaternion<f64>, b: &UnitQuaternion<f64>) -> f64 {
+    1.0 - a.coords.dot(&b.coords).abs().min(1.0)
+}
+
 /// Eq. (5.2): `(2/π)·min(acos(q·q'), acos(−q·q'))` = θ/π ∈ [0, 1].
 pub fn rot_distance(a: &UnitQuaternion<f64>, b: &UnitQuaternion<f64>) -> f64 {
     (rot_angle(a, b) / PI).clamp(0.0, 1.0)
@@ -64,27 +79,49 @@ impl PoseMetric {
         (0.5 * rot + 0.5 * trans).clamp(0.0, 1.0)
     }
 
-    /// All error terms between `a` and `b`.
-    pub fn error(&self, a: &Isometry3<f64>, b: &Isometry3<f64>) -> PoseError {
-        let theta = rot_angle(&a.rotation, &b.rotation);
-        PoseError {
-            trans: trans_distance(a, b),
-            rot: (theta / PI).clamp(0.0, 1.0),
-            rot_deg: theta.to_degrees(),
+    /// The pose error between `a` and `b` together with ρ(a, b).
+    pub fn error(&self, a: &Isometry3<f64>, b: &Isometry3<f64>) -> GoalError {
+        GoalError {
+            pose: PoseError::between(a, b),
             rho: self.rho(a, b),
         }
     }
 }
 
-/// The errors the thesis records at every new RRT node (§5.4.3).
+/// How far a pose is from a reference: the errors the thesis reports for pose
+/// estimates (Table 6.1, Fig. 7.8) and at every new RRT node (§5.4.3).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PoseError {
     /// Translational error (m), eq. (5.3).
     pub trans: f64,
-    /// Rotational error normalised as eq. (5.2): θ/π ∈ [0, 1].
-    pub rot: f64,
-    /// The same rotational error in degrees, θ ∈ [0°, 180°].
+    /// Angle of the relative rotation, θ ∈ [0°, 180°] ([`rot_angle`]).
     pub rot_deg: f64,
+    /// The thesis's quaternion distance `1 − |⟨q, q'⟩|` ∈ [0, 1] (Fig. 7.8 caption).
+    pub quaternion: f64,
+}
+
+impl PoseError {
+    /// The error of `a` with respect to `b`.
+    pub fn between(a: &Isometry3<f64>, b: &Isometry3<f64>) -> PoseError {
+        let theta = rot_angle(&a.rotation, &b.rotation);
+        PoseError {
+            trans: trans_distance(a, b),
+            rot_deg: theta.to_degrees(),
+            quaternion: quaternion_distance(&a.rotation, &b.rotation),
+        }
+    }
+
+    /// The rotational error normalised as eq. (5.2): θ/π ∈ [0, 1].
+    pub fn rot(&self) -> f64 {
+        (self.rot_deg / 180.0).clamp(0.0, 1.0)
+    }
+}
+
+/// A pose error and the combined cost ρ of eq. (5.4) for one workspace: what
+/// the push planner records for every node and for the final pose.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GoalError {
+    pub pose: PoseError,
     /// Combined cost ρ, eq. (5.4).
     pub rho: f64,
 }

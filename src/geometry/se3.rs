@@ -1,18 +1,9 @@
-//! SE(3) helpers shared by fitting and estimation: rotation distances, weighted
+//! SE(3) helpers shared by fitting and estimation: weighted
 //! means and Gaussian-kernel mean-shift over poses.
 
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 
-/// Rotation angle between two orientations (rad, in [0, π]).
-pub fn rotation_angle(a: &UnitQuaternion<f64>, b: &UnitQuaternion<f64>) -> f64 {
-    2.0 * a.coords.dot(&b.coords).abs().min(1.0).acos()
-}
-
-/// The thesis's quaternion distance (Fig. 7.8 caption): `1 − |⟨q, q'⟩|`, 0 for
-/// equal rotations and 1 for rotations 180° apart (sign-invariant, q ≡ −q).
-pub fn quaternion_distance(a: &UnitQuaternion<f64>, b: &UnitQuaternion<f64>) -> f64 {
-    1.0 - a.coords.dot(&b.coords).abs().min(1.0)
-}
+use super::pose::rot_angle_dot;
 
 /// Weighted mean pose: arithmetic mean of positions; rotations averaged as
 /// quaternions after flipping each into the hemisphere of `reference`, then
@@ -53,7 +44,7 @@ pub struct PoseKernel {
 impl PoseKernel {
     pub fn eval(&self, a: &Isometry3<f64>, b: &Isometry3<f64>) -> f64 {
         let dt2 = (a.translation.vector - b.translation.vector).norm_squared();
-        let th = rotation_angle(&a.rotation, &b.rotation);
+        let th = rot_angle_dot(&a.rotation, &b.rotation);
         (-dt2 / (2.0 * self.h_pos * self.h_pos) - th * th / (2.0 * self.h_rot * self.h_rot)).exp()
     }
 
@@ -78,7 +69,7 @@ impl PoseKernel {
                 break;
             };
             let moved = (next.translation.vector - x.translation.vector).norm();
-            let turned = rotation_angle(&next.rotation, &x.rotation);
+            let turned = rot_angle_dot(&next.rotation, &x.rotation);
             x = next;
             if moved < 1e-4 && turned < 0.1f64.to_radians() {
                 break;

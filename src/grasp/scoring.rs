@@ -35,5 +35,5 @@ pub fn grasp_error(s: &Scenario, est: &Isometry3<f64>, truth: &Isometry3<f64>) -
 
 /// Pose error helper for reports: "12.3 mm / 4.5°".
 pub fn fmt_error(e: &PoseError) -> String {
-    format!("{:.1} mm / {:.1}°", e.linear * 1e3, e.angle_deg)
+    format!("{:.1} mm / {:.1}°", e.trans * 1e3, e.rot_deg)
 }

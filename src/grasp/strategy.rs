@@ -29,46 +29,71 @@ use crate::grasp::planning::planner::PlannerParams;
 use crate::grasp::planning::space::PrmStatus;
 use crate::perception::PoseError;
 
-/// A grasping strategy of §7.4.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
-pub enum Strategy {
-    Elementary,
-    Mycroft,
-    Ir3ne,
+/// A grasping strategy of §7.4: a named combination of the A* cost it plans
+/// with and its re-planning rule. Where re-planning starts is a run-wide
+/// setting, [`StrategyParams::replan_from`]. A new strategy is a new value,
+/// e.g. `Strategy::new("ig_openloop", "IG open loop", CostKind::InformationGain, false)`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub struct Strategy {
+    name: &'static str,
+    label: &'static str,
+    cost: CostKind,
+    replans: bool,
 }
 
 impl Strategy {
-    pub const ALL: [Strategy; 3] = [Strategy::Elementary, Strategy::Mycroft, Strategy::Ir3ne];
+    /// One open-loop attempt with the plain cost (§7.4).
+    pub const ELEMENTARY: Strategy =
+        Strategy::new("elementary", "ELEMENTARY", CostKind::Plain, false);
+    /// Plain cost; stops at an unexpected contact, updates the belief, re-plans.
+    pub const MYCROFT: Strategy = Strategy::new("mycroft", "MYCROFT", CostKind::Plain, true);
+    /// Information-gain cost; stops, updates the belief and re-plans.
+    pub const IR3NE: Strategy = Strategy::new("ir3ne", "IR3ne", CostKind::InformationGain, true);
+    /// The thesis's three, in its order.
+    pub const ALL: [Strategy; 3] = [Strategy::ELEMENTARY, Strategy::MYCROFT, Strategy::IR3NE];
+
+    /// A strategy named `name` (command line, CSVs) and `label` (charts).
+    pub const fn new(
+        name: &'static str,
+        label: &'static str,
+        cost: CostKind,
+        replans: bool,
+    ) -> Strategy {
+        Strategy {
+            name,
+            label,
+            cost,
+            replans,
+        }
+    }
 
     /// The name used on the command line and in the CSVs.
     pub fn name(self) -> &'static str {
-        match self {
-            Strategy::Elementary => "elementary",
-            Strategy::Mycroft => "mycroft",
-            Strategy::Ir3ne => "ir3ne",
-        }
+        self.name
     }
 
     /// The thesis's spelling (charts, reports).
     pub fn label(self) -> &'static str {
-        match self {
-            Strategy::Elementary => "ELEMENTARY",
-            Strategy::Mycroft => "MYCROFT",
-            Strategy::Ir3ne => "IR3ne",
-        }
+        self.label
     }
 
     /// The A* cost it plans with.
     pub fn cost(self) -> CostKind {
-        match self {
-            Strategy::Ir3ne => CostKind::InformationGain,
-            _ => CostKind::Plain,
-        }
+        self.cost
     }
 
     /// Does it stop and re-plan on unexpected contacts?
     pub fn replans(self) -> bool {
-        self != Strategy::Elementary
+        self.replans
+    }
+
+    /// Position in [`Strategy::ALL`] (reports list strategies in that order);
+    /// other strategies come after them.
+    fn rank(self) -> usize {
+        Strategy::ALL
+            .iter()
+            .position(|s| *s == self)
+            .unwrap_or(Strategy::ALL.len())
     }
 
     /// Parses a comma-separated list or `all`.
@@ -87,6 +112,18 @@ impl Strategy {
     }
 }
 
+impl PartialOrd for Strategy {
+    fn partial_cmp(&self, other: &Strategy) -> Option<std::cmp::Ordering> {
+        Some(self.cmp(other))
+    }
+}
+
+impl Ord for Strategy {
+    fn cmp(&self, other: &Strategy) -> std::cmp::Ordering {
+        (self.rank(), self.name).cmp(&(other.rank(), other.name))
+    }
+}
+
 impl fmt::Display for Strategy {
     fn fmt(&self, f: &mut fmt::Formatter) -> fmt::Result {
         f.write_str(self.name())
@@ -96,14 +133,13 @@ impl fmt::Display for Strategy {
 impl FromStr for Strategy {
     type Err = String;
     fn from_str(s: &str) -> Result<Strategy, String> {
-        match s.trim().to_ascii_lowercase().as_str() {
-            "elementary" => Ok(Strategy::Elementary),
-            "mycroft" => Ok(Strategy::Mycroft),
-            "ir3ne" => Ok(Strategy::Ir3ne),
-            other => Err(format!(
-                "unknown strategy '{other}' (expected elementary, mycroft, ir3ne or all)"
-            )),
-        }
+        let name = s.trim().to_ascii_lowercase();
+        Strategy::ALL
+            .into_iter()
+            .find(|st| st.name == name)
+            .ok_or_else(|| {
+                format!("unknown strategy '{name}' (expected elementary, mycroft, ir3ne or all)")
+            })
     }
 }
 

@@ -4,7 +4,8 @@
 use nalgebra::{Isometry3, Matrix6, Vector6};
 
 use crate::belief::particles::Belief;
-use crate::geometry::se3::{quaternion_distance, rotation_angle, weighted_mean, PoseKernel};
+use crate::geometry::rot_angle_dot;
+use crate::geometry::se3::{weighted_mean, PoseKernel};
 use crate::perception::params::EstimateParams;
 
 /// Which estimator to use.
@@ -38,26 +39,6 @@ pub struct Estimate {
     pub clusters: Vec<Cluster>,
 }
 
-/// Pose error against ground truth.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct PoseError {
-    /// ‖t − t_true‖ (m).
-    pub linear: f64,
-    /// The thesis's quaternion distance 1 − |⟨q, q_true⟩| ∈ [0, 1] (Fig. 7.8).
-    pub quaternion: f64,
-    /// Rotation angle between the two (degrees).
-    pub angle_deg: f64,
-}
-
-/// Error of `estimate` w.r.t. `truth` (both object → world).
-pub fn pose_error(estimate: &Isometry3<f64>, truth: &Isometry3<f64>) -> PoseError {
-    PoseError {
-        linear: (estimate.translation.vector - truth.translation.vector).norm(),
-        quaternion: quaternion_distance(&estimate.rotation, &truth.rotation),
-        angle_deg: rotation_angle(&estimate.rotation, &truth.rotation).to_degrees(),
-    }
-}
-
 /// 6-D difference of `p` from `c`: (position offset m, rotation vector of
 /// c⁻¹·p rad).
 fn delta(c: &Isometry3<f64>, p: &Isometry3<f64>) -> Vector6<f64> {
@@ -69,7 +50,7 @@ fn delta(c: &Isometry3<f64>, p: &Isometry3<f64>) -> Vector6<f64> {
 /// Normalised distance between two poses for merging: max(Δt / merge_pos, θ / merge_rot).
 fn merge_dist(a: &Isometry3<f64>, b: &Isometry3<f64>, p: &EstimateParams) -> f64 {
     let dt = (a.translation.vector - b.translation.vector).norm() / p.merge_pos;
-    let dr = rotation_angle(&a.rotation, &b.rotation) / p.merge_rot_deg.to_radians();
+    let dr = rot_angle_dot(&a.rotation, &b.rotation) / p.merge_rot_deg.to_radians();
     dt.max(dr)
 }
 

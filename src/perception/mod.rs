@@ -60,11 +60,12 @@ pub mod pipeline;
 pub mod ply;
 pub mod truth;
 
+pub use crate::geometry::PoseError;
 pub use camera::{body_geoms, look_at, subtree_geoms, DepthCamera, View};
 pub use cloud::{
     coverage, merge_views, model_cloud, pca_normals, query_cloud, Cloud, PointIndex, QueryScene,
 };
-pub use estimate::{estimate, pose_error, Cluster, Estimate, Estimator, PoseError};
+pub use estimate::{estimate, Cluster, Estimate, Estimator};
 pub use fitting::{pair_feature, pair_frame, ModelTable};
 pub use params::{
     CameraParams, CloudParams, EstimateParams, FittingParams, PerceptionParams, ViewLayout,

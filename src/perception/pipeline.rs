@@ -27,10 +27,11 @@ use rand_chacha::rand_core::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
 use crate::belief::particles::{Belief, Spread};
+use crate::geometry::PoseError;
 use crate::mujoco::{Data, ObjKind, State};
 use crate::perception::camera::{DepthCamera, View};
 use crate::perception::cloud::{coverage, merge_views, Cloud};
-use crate::perception::estimate::{estimate, Estimate, Estimator, PoseError};
+use crate::perception::estimate::{estimate, Estimate, Estimator};
 use crate::perception::fitting::ModelTable;
 use crate::perception::params::{PerceptionParams, ViewLayout};
 use crate::perception::truth::{
@@ -382,7 +383,7 @@ pub fn observe(
         truth,
         views: sight.which,
         view_points: sight.views.iter().map(|v| v.points.len()).collect(),
-        error: crate::perception::estimate::pose_error(&est.pose, &truth),
+        error: crate::geometry::PoseError::between(&est.pose, &truth),
         error_sym: symmetric_pose_error(&est.pose, &truth, symmetry.as_ref()),
         coverage: coverage(model.cloud(), query, &truth, params.cloud.coverage_radius),
         spread: belief.spread(&est.pose),

@@ -10,10 +10,10 @@
 use nalgebra::{Isometry3, Point3, Unit, UnitQuaternion, Vector3};
 
 use crate::belief::particles::Belief;
-use crate::geometry::se3::rotation_angle;
+use crate::geometry::rot_angle_dot;
+use crate::geometry::PoseError;
 use crate::mujoco::{quat_from_mj, Model};
 use crate::perception::cloud::Cloud;
-use crate::perception::estimate::PoseError;
 
 // MuJoCo 2.2.2 `mjtGeom` values.
 const GEOM_SPHERE: i32 = 2;
@@ -85,18 +85,18 @@ pub fn symmetry_axis(model: &Model, geoms: &[usize]) -> Option<Unit<Vector3<f64>
 /// spins about the axis, which equals the angle between the axis as the two
 /// poses place it: min_φ ∠(R_t⁻¹ R_e R_axis(φ)) = ∠(a, R_t⁻¹ R_e a). The
 /// quaternion distance is then 1 − cos(θ/2) of that angle (the thesis's
-/// measure, Fig. 7.8). Without an axis this is [`crate::perception::pose_error`].
+/// measure, Fig. 7.8). Without an axis this is [`crate::geometry::PoseError::between`].
 pub fn symmetric_pose_error(
     estimate: &Isometry3<f64>,
     truth: &Isometry3<f64>,
     axis: Option<&Unit<Vector3<f64>>>,
 ) -> PoseError {
-    let mut e = crate::perception::estimate::pose_error(estimate, truth);
+    let mut e = PoseError::between(estimate, truth);
     if let Some(a) = axis {
         let ae = estimate.rotation * a.into_inner();
         let at = truth.rotation * a.into_inner();
         let theta = ae.dot(&at).clamp(-1.0, 1.0).acos();
-        e.angle_deg = theta.to_degrees();
+        e.rot_deg = theta.to_degrees();
         e.quaternion = 1.0 - (0.5 * theta).cos();
     }
     e
@@ -122,7 +122,7 @@ pub fn symmetric_mean_angle(
                     let (x, y) = (p.pose.rotation * a.into_inner(), reference.rotation * **a);
                     x.dot(&y).clamp(-1.0, 1.0).acos()
                 }
-                None => rotation_angle(&p.pose.rotation, &reference.rotation),
+                None => rot_angle_dot(&p.pose.rotation, &reference.rotation),
             };
             p.weight * ang
         })

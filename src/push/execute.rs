@@ -33,7 +33,7 @@ use std::time::Instant;
 
 use nalgebra::Isometry3;
 
-use crate::geometry::{PoseError, Satisfied};
+use crate::geometry::{GoalError, Satisfied};
 use crate::mujoco::{Data, MjError, MjResult, Model, State};
 
 use crate::planner_status::PlannerStatus;
@@ -169,7 +169,7 @@ pub struct ExecReport {
     pub executed: Vec<ExecutedPush>,
     pub start: Isometry3<f64>,
     pub final_pose: Isometry3<f64>,
-    pub final_error: PoseError,
+    pub final_error: GoalError,
     pub replans: usize,
     /// Executed pushes the tracker re-selected instead of the plan's own.
     pub reselected: usize,

@@ -32,7 +32,7 @@ use std::time::{Duration, Instant};
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 use rand::Rng;
 
-use crate::geometry::{PoseError, PoseMetric};
+use crate::geometry::{GoalError, PoseMetric};
 use crate::mujoco::{Data, MjError, State};
 
 use crate::planner_status::PlannerStatus;
@@ -76,8 +76,16 @@ pub enum PlanError {
     InvalidGoal(String),
     #[error("invalid start pose: {0}")]
     InvalidStart(String),
+    /// The engine's message is part of this one (not a `source`), so a
+    /// one-line report of either form names it exactly once.
     #[error("MuJoCo failed while planning: {0}")]
-    Engine(#[from] MjError),
+    Engine(MjError),
+}
+
+impl From<MjError> for PlanError {
+    fn from(e: MjError) -> PlanError {
+        PlanError::Engine(e)
+    }
 }
 
 /// A vertex of T with the edge that reached it.
@@ -100,7 +108,7 @@ pub struct NodeRecord {
     /// Number of nodes on the path root → this node (root = 1).
     pub depth: usize,
     /// Errors to the goal: translational (m), rotational (θ/π and degrees), combined ρ.
-    pub error: PoseError,
+    pub error: GoalError,
     /// Wall time since planning started (s).
     pub elapsed: f64,
     /// MuJoCo steps simulated so far (cumulative).
@@ -130,7 +138,7 @@ pub struct Plan {
     /// Index of the node the path leads to.
     pub best_node: usize,
     /// Its error to the goal.
-    pub goal_error: PoseError,
+    pub goal_error: GoalError,
     pub iterations: usize,
     /// Candidate pushes simulated.
     pub candidates: usize,
@@ -423,7 +431,7 @@ impl Growth {
         near: usize,
         pi: Vec<PushStep>,
         k: usize,
-        error_to_goal: impl Fn(&Isometry3<f64>) -> PoseError,
+        error_to_goal: impl Fn(&Isometry3<f64>) -> GoalError,
         on_node: &mut dyn FnMut(&NodeRecord),
     ) {
         let last = pi.last().expect("π is not empty");
@@ -447,7 +455,7 @@ impl Growth {
     }
 
     /// The plan along the path to `best_node`.
-    fn into_plan(self, status: RrtStatus, best_node: usize, goal_error: PoseError) -> Plan {
+    fn into_plan(self, status: RrtStatus, best_node: usize, goal_error: GoalError) -> Plan {
         let path = solution_path(&self.nodes, best_node);
         Plan {
             status,

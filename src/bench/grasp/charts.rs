@@ -56,7 +56,7 @@ pub(crate) fn figure_panels(rows: &[&GraspRunRow], order: &Order) -> Vec<Panel> 
 }
 
 /// The strategies that re-plan, whose iterations and final errors are drawn.
-const REPLANNING: [Strategy; 2] = [Strategy::Mycroft, Strategy::Ir3ne];
+const REPLANNING: [Strategy; 2] = [Strategy::MYCROFT, Strategy::IR3NE];
 
 /// The rows of each view condition with their mean coverage, by coverage.
 struct Conditions<'a>(Vec<(f64, Vec<&'a GraspRunRow>)>);

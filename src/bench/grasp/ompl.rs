@@ -2,6 +2,7 @@
 //! strategy).
 
 use super::*;
+use crate::grasp::planning::cost::CostKind;
 
 /// The runs as one OMPL benchmark experiment with one planner section per
 /// strategy; each run is one trial (object and view condition are per-run
@@ -128,9 +129,9 @@ fn strategy_planner(
         common: vec![
             (
                 "cost".into(),
-                match st {
-                    Strategy::Ir3ne => "information_gain".into(),
-                    _ => "plain".into(),
+                match st.cost() {
+                    CostKind::InformationGain => "information_gain".into(),
+                    CostKind::Plain => "plain".into(),
                 },
             ),
             ("replans".into(), st.replans().to_string()),

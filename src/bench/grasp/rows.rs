@@ -107,7 +107,7 @@ pub struct GraspIterationRow {
 }
 /// (linear m, quaternion distance, degrees).
 pub(crate) fn pe(e: &crate::perception::PoseError) -> (f64, f64, f64) {
-    (e.linear, e.quaternion, e.angle_deg)
+    (e.trans, e.quaternion, e.rot_deg)
 }
 pub(crate) fn fingers_text(f: &[bool; 5]) -> String {
     let on: Vec<&str> = (0..5)

@@ -46,9 +46,9 @@ pub fn table_6_1_rows(runs: &[GraspRunRow]) -> Vec<Table61Row> {
         .filter_map(|k| {
             let m = &by[k];
             let (e, my, ir) = (
-                m.get(Strategy::Elementary.name())?,
-                m.get(Strategy::Mycroft.name())?,
-                m.get(Strategy::Ir3ne.name())?,
+                m.get(Strategy::ELEMENTARY.name())?,
+                m.get(Strategy::MYCROFT.name())?,
+                m.get(Strategy::IR3NE.name())?,
             );
             Some(Table61Row {
                 object: e.object.clone(),

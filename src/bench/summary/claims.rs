@@ -105,8 +105,8 @@ pub(crate) fn claims(
 /// Claim 1: success(IR3ne) ≥ success(MYCROFT) > success(ELEMENTARY).
 fn success_claim(s: &mut String, all: &[&GraspRunRow], objects: &[String]) {
     let success = |r: &GraspRunRow| r.success;
-    let (me, p1, d1) = binary_line(all, (Strategy::Mycroft, Strategy::Elementary), success);
-    let (im, p2, d2) = binary_line(all, (Strategy::Ir3ne, Strategy::Mycroft), success);
+    let (me, p1, d1) = binary_line(all, (Strategy::MYCROFT, Strategy::ELEMENTARY), success);
+    let (im, p2, d2) = binary_line(all, (Strategy::IR3NE, Strategy::MYCROFT), success);
     let _ = writeln!(
         s,
         "1. **success(MYCROFT) > success(ELEMENTARY)** — {}: {me}",
@@ -119,15 +119,15 @@ fn success_claim(s: &mut String, all: &[&GraspRunRow], objects: &[String]) {
     );
     for o in objects {
         let rows: Vec<&GraspRunRow> = all.iter().copied().filter(|r| &r.object == o).collect();
-        let (me, ..) = binary_line(&rows, (Strategy::Mycroft, Strategy::Elementary), success);
-        let (im, ..) = binary_line(&rows, (Strategy::Ir3ne, Strategy::Mycroft), success);
+        let (me, ..) = binary_line(&rows, (Strategy::MYCROFT, Strategy::ELEMENTARY), success);
+        let (im, ..) = binary_line(&rows, (Strategy::IR3NE, Strategy::MYCROFT), success);
         let _ = writeln!(s, "  - {o}: {me}; {im}");
     }
 }
 
 /// The iteration counts of IR3ne and MYCROFT on the scenarios both ran.
 fn paired_iterations(rows: &[&GraspRunRow]) -> (Vec<f64>, Vec<f64>) {
-    pairs(&ran(rows), Strategy::Ir3ne, Strategy::Mycroft)
+    pairs(&ran(rows), Strategy::IR3NE, Strategy::MYCROFT)
         .iter()
         .map(|(i, m)| (i.iterations as f64, m.iterations as f64))
         .unzip()
@@ -177,9 +177,9 @@ fn iteration_claim(s: &mut String, all: &[&GraspRunRow], objects: &[String]) {
 /// Claim 3: first-attempt success of IR3ne ≈ 2× ELEMENTARY's (Zito et al. 2019).
 fn first_attempt_claim(s: &mut String, all: &[&GraspRunRow], objects: &[String]) {
     let first = |r: &GraspRunRow| r.first_attempt_success;
-    let (text, p, d) = binary_line(all, (Strategy::Ir3ne, Strategy::Elementary), first);
-    let fe = first_attempts(&of(all, Strategy::Elementary));
-    let fi = first_attempts(&of(all, Strategy::Ir3ne));
+    let (text, p, d) = binary_line(all, (Strategy::IR3NE, Strategy::ELEMENTARY), first);
+    let fe = first_attempts(&of(all, Strategy::ELEMENTARY));
+    let fi = first_attempts(&of(all, Strategy::IR3NE));
     let ratio = if fe == 0 {
         "–".to_string()
     } else {
@@ -192,7 +192,7 @@ fn first_attempt_claim(s: &mut String, all: &[&GraspRunRow], objects: &[String])
     );
     for o in objects {
         let rows: Vec<&GraspRunRow> = all.iter().copied().filter(|r| &r.object == o).collect();
-        let (t, ..) = binary_line(&rows, (Strategy::Ir3ne, Strategy::Elementary), first);
+        let (t, ..) = binary_line(&rows, (Strategy::IR3NE, Strategy::ELEMENTARY), first);
         let _ = writeln!(s, "  - {o}: {t}");
     }
 }
@@ -225,7 +225,7 @@ fn update_claim(s: &mut String, iters: &[GraspIterationRow]) {
         p_text(t.p_value),
         pct(rot, ne)
     );
-    for st in [Strategy::Mycroft, Strategy::Ir3ne] {
+    for st in [Strategy::MYCROFT, Strategy::IR3NE] {
         let ev: Vec<_> = events.iter().filter(|r| r.strategy == st.name()).collect();
         let l = ev
             .iter()

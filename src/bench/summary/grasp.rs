@@ -207,9 +207,9 @@ fn table_6_1_row(
     let mark = |r: Option<&&GraspRunRow>| r.is_some_and(|r| r.success);
     let get = |st: Strategy| rows.iter().find(|r| r.strategy == st.name());
     let (e, m, ir) = (
-        get(Strategy::Elementary),
-        get(Strategy::Mycroft),
-        get(Strategy::Ir3ne),
+        get(Strategy::ELEMENTARY),
+        get(Strategy::MYCROFT),
+        get(Strategy::IR3NE),
     );
     let any = rows[0];
     let init = match (any.initial_error_linear_m, any.initial_error_deg) {

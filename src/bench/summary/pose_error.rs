@@ -63,7 +63,7 @@ pub(crate) fn pose_error_overview(s: &mut String, runs: &[GraspRunRow], conditio
     );
     let _ = writeln!(s, "|---|---|---|---|---|");
     for &pe in conditions {
-        for st in [Strategy::Mycroft, Strategy::Ir3ne] {
+        for st in [Strategy::MYCROFT, Strategy::IR3NE] {
             let (b, c, n) = discordant(runs, pe, st);
             let (d, lo, hi) = paired_proportion_diff_ci95(n, b, c);
             let _ = writeln!(
@@ -87,7 +87,7 @@ fn discordant(runs: &[GraspRunRow], pe: f64, st: Strategy) -> (usize, usize, usi
         .iter()
         .filter(|r| pe_key(r.pose_error_cm) == pe_key(pe))
         .collect();
-    let p = pairs(&at, st, Strategy::Elementary);
+    let p = pairs(&at, st, Strategy::ELEMENTARY);
     let b = p.iter().filter(|(x, e)| x.success && !e.success).count();
     let c = p.iter().filter(|(x, e)| !x.success && e.success).count();
     (b, c, p.len())

@@ -80,13 +80,12 @@ fn update(strategy: Strategy, better: bool) -> GraspIterationRow {
 /// Three conditions × 4 trials (IR3ne 4/4 in 1-2 iterations, MYCROFT 3/4 in
 /// 2, ELEMENTARY 1/4) and a trial whose perception failed.
 fn sample_runs() -> Vec<GraspRunRow> {
-    use Strategy::*;
     let mut runs = Vec::new();
     for (o, views) in [("jug", 1), ("jug", 3), ("stapler", 1)] {
         for t in 0..4 {
-            runs.push(row(o, views, t, Elementary, t == 0, 1));
-            runs.push(row(o, views, t, Mycroft, t > 0, 2));
-            runs.push(row(o, views, t, Ir3ne, true, 1 + t % 2));
+            runs.push(row(o, views, t, Strategy::ELEMENTARY, t == 0, 1));
+            runs.push(row(o, views, t, Strategy::MYCROFT, t > 0, 2));
+            runs.push(row(o, views, t, Strategy::IR3NE, true, 1 + t % 2));
         }
     }
     // a trial whose perception failed: counted as a failure, left out of means
@@ -103,9 +102,9 @@ fn sample_runs() -> Vec<GraspRunRow> {
 /// Two MYCROFT updates that reduce the error, one IR3ne update that does not.
 fn sample_updates() -> Vec<GraspIterationRow> {
     vec![
-        update(Strategy::Mycroft, true),
-        update(Strategy::Mycroft, true),
-        update(Strategy::Ir3ne, false),
+        update(Strategy::MYCROFT, true),
+        update(Strategy::MYCROFT, true),
+        update(Strategy::IR3NE, false),
     ]
 }
 

@@ -40,7 +40,7 @@ use crate::belief::observation::{information_factor, ObservationModel};
 use crate::grasp::planning::space::Features;
 
 /// Plain (MYCROFT, eq. 6.5) or information-gain (IR3ne, eq. 6.6) cost.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
 pub enum CostKind {
     #[default]
     Plain,
