@@ -54,10 +54,10 @@ pub struct PlanArgs {
     #[arg(long, default_value = "jug")]
     pub object: String,
     /// Random query views merged into the query cloud (thesis: 1, 3, 5 or 7).
-    #[arg(long, default_value_t = 3, value_parser = clap::value_parser!(u32).range(1..=7))]
+    #[arg(long, default_value_t = 3, value_parser = clap::value_parser!(u32).range(1..=7), allow_hyphen_values = true)]
     pub views: u32,
     /// Seed of the placement, perception and planner.
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = 1, allow_hyphen_values = true)]
     pub seed: u64,
     /// Use the information-gain cost (IR3ne, eq. 6.6) instead of the plain one (eq. 6.5).
     #[arg(long)]
@@ -76,19 +76,19 @@ pub struct GraspArgs {
     #[arg(long, default_value = "jug")]
     pub object: String,
     /// Random query views merged into the query cloud (1-7); 0 = the true pose is known (one correct particle).
-    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(0..=7))]
+    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(0..=7), allow_hyphen_values = true)]
     pub views: u32,
     /// Camera-to-robot calibration error: median translational pose error in cm (0-20; 0 = exact).
-    #[arg(long, default_value_t = 0.0, value_parser = pose_error_cm)]
+    #[arg(long, default_value_t = 0.0, value_parser = pose_error_cm, allow_hyphen_values = true)]
     pub pose_error: f64,
     /// elementary, mycroft, ir3ne, a comma-separated list, or all.
     #[arg(long, default_value = "all")]
     pub strategy: String,
     /// Seed of the placement, perception, belief updates and planner.
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = 1, allow_hyphen_values = true)]
     pub seed: u64,
     /// Iterations (plan + execution) before a trial counts as a failure.
-    #[arg(long, default_value_t = 10, value_parser = clap::value_parser!(u32).range(1..))]
+    #[arg(long, default_value_t = 10, value_parser = clap::value_parser!(u32).range(1..), allow_hyphen_values = true)]
     pub max_iterations: u32,
     /// Where re-planning starts after a contact: current (Ch. 7, MYCROFT/IR3ne) or safe (Ch. 6, ReGrasp: withdraw to the start first).
     #[arg(long, default_value = "current")]
@@ -119,19 +119,19 @@ pub struct PerceiveArgs {
     #[arg(long)]
     pub object: String,
     /// Random views merged into the query (of the 7-view layout).
-    #[arg(long, default_value_t = 3, value_parser = clap::value_parser!(u32).range(1..=7))]
+    #[arg(long, default_value_t = 3, value_parser = clap::value_parser!(u32).range(1..=7), allow_hyphen_values = true)]
     pub views: u32,
     /// Camera-to-robot calibration error: median translational pose error in cm (0-20; 0 = exact).
-    #[arg(long, default_value_t = 0.0, value_parser = pose_error_cm)]
+    #[arg(long, default_value_t = 0.0, value_parser = pose_error_cm, allow_hyphen_values = true)]
     pub pose_error: f64,
     /// Seed of the trial (placement, views, depth noise, belief).
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = 1, allow_hyphen_values = true)]
     pub seed: u64,
     /// Pose estimator.
     #[arg(long, value_enum, default_value_t = EstimatorName::Cluster)]
     pub estimator: EstimatorName,
     /// Particles in the belief.
-    #[arg(long, default_value_t = 500, value_parser = clap::value_parser!(u32).range(1..=1_000_000))]
+    #[arg(long, default_value_t = 500, value_parser = clap::value_parser!(u32).range(1..=1_000_000), allow_hyphen_values = true)]
     pub particles: u32,
     /// Also write model/query/aligned/top-particle PLY files into this directory.
     #[arg(long)]
@@ -153,10 +153,10 @@ pub enum RobotName {
 #[derive(Debug, clap::Args)]
 pub struct PushArgs {
     /// N: random pushes tried per local-planner iteration (thesis: 4, 8, 12).
-    #[arg(long, default_value_t = 8, value_parser = clap::value_parser!(u32).range(1..=256))]
+    #[arg(long, default_value_t = 8, value_parser = clap::value_parser!(u32).range(1..=256), allow_hyphen_values = true)]
     pub n: u32,
     /// Seed of the trial (task, planner and execution).
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = 1, allow_hyphen_values = true)]
     pub seed: u64,
     /// Start pose "x,y,yaw_deg[,a|b|v]" (m, m, degrees; resting on flange a, b or the V); random from the seed if absent.
     #[arg(long, allow_hyphen_values = true)]
@@ -177,13 +177,13 @@ pub struct PushArgs {
     #[arg(long, value_enum, default_value_t = RobotName::Katana)]
     pub robot: RobotName,
     /// ζ1: node limit of the RRT (thesis: 2000).
-    #[arg(long, default_value_t = 2000, value_parser = clap::value_parser!(u32).range(2..))]
+    #[arg(long, default_value_t = 2000, value_parser = clap::value_parser!(u32).range(2..), allow_hyphen_values = true)]
     pub max_nodes: u32,
     /// Cap on RRT iterations per plan.
-    #[arg(long, default_value_t = 1000, value_parser = clap::value_parser!(u32).range(1..))]
+    #[arg(long, default_value_t = 1000, value_parser = clap::value_parser!(u32).range(1..), allow_hyphen_values = true)]
     pub max_iterations: u32,
     /// Worker threads for the candidate pushes (default: all cores).
-    #[arg(long, value_parser = clap::value_parser!(u32).range(1..=1024))]
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..=1024), allow_hyphen_values = true)]
     pub threads: Option<u32>,
     /// Directory for push_trial_nodes.csv and push_trial.png.
     #[arg(long, default_value = "results")]
@@ -207,7 +207,7 @@ pub struct SceneArgs {
     /// The MJCF file to load.
     pub file: PathBuf,
     /// Simulated seconds to step.
-    #[arg(long, default_value_t = 1.0, value_parser = positive_f64)]
+    #[arg(long, default_value_t = 1.0, value_parser = positive_f64, allow_hyphen_values = true)]
     pub seconds: f64,
 }
 
@@ -233,10 +233,10 @@ pub struct BenchArgs {
     #[arg(long, default_value = "results")]
     pub out: PathBuf,
     /// Worker threads for the parallel runs (default: all cores).
-    #[arg(long, value_parser = clap::value_parser!(u32).range(1..=1024))]
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..=1024), allow_hyphen_values = true)]
     pub threads: Option<u32>,
     /// Seed of every random source in the run.
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = 1, allow_hyphen_values = true)]
     pub seed: u64,
     /// Directory holding the MJCF scenes.
     #[arg(long, default_value = "mjcf")]
@@ -248,16 +248,16 @@ pub struct BenchArgs {
     #[arg(long)]
     pub full: bool,
     /// Trials per push configuration and per grasp object × view condition (defaults: push 2, grasp 2; --quick 1, 1; --full 10, 30).
-    #[arg(long, value_parser = clap::value_parser!(u32).range(1..))]
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..), allow_hyphen_values = true)]
     pub trials: Option<u32>,
     /// Grasp suite: comma-separated objects, names under mjcf/objects or paths to NAME.xml (default jug,coke_bottle,stapler,spray_bottle).
     #[arg(long, value_parser = object_list)]
     pub objects: Option<ObjectList>,
     /// Grasp suite: comma-separated view conditions, random query views per trial, each 1-7 (default 1,3,5,7).
-    #[arg(long, value_parser = view_list)]
+    #[arg(long, value_parser = view_list, allow_hyphen_values = true)]
     pub views: Option<ViewList>,
     /// Grasp suite: comma-separated calibration conditions, median camera-to-robot pose error in cm, each 0-20 (default 0,6).
-    #[arg(long, value_parser = pose_error_list)]
+    #[arg(long, value_parser = pose_error_list, allow_hyphen_values = true)]
     pub pose_error: Option<PoseErrorList>,
     /// Push suite: comma-separated configurations out of N=4,N=8,N=12,nRRT (default all four); seeds do not depend on the selection.
     #[arg(long, value_parser = config_list)]
@@ -278,7 +278,7 @@ pub struct BenchArgs {
     #[arg(long)]
     pub ompl_log: Option<PathBuf>,
     /// Stop with an error after this many grasp trials are written (tests `--resume`).
-    #[arg(long, hide = true, value_parser = clap::value_parser!(u32).range(1..))]
+    #[arg(long, hide = true, value_parser = clap::value_parser!(u32).range(1..), allow_hyphen_values = true)]
     pub stop_after_trials: Option<u32>,
 }
 

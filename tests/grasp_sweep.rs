@@ -315,6 +315,52 @@ fn grasp_sweep_is_reproducible_shardable_and_resumable() {
     assert_eq!(runs(&killed), runs(&single), "resumed = uninterrupted");
     assert_eq!(iterations(&killed), iterations(&single));
 
+    // Ctrl-C (SIGINT) once the first trial's rows are written: the run stops
+    // with its reason, leaves whole rows, and resumes to the uninterrupted run.
+    let stopped = tmp.path().join("sigint");
+    std::fs::create_dir_all(&stopped).unwrap();
+    let mut child = std::process::Command::new(assert_cmd::cargo::cargo_bin("spamplan"))
+        .current_dir(tmp.path())
+        .args(bench_args(&stopped))
+        .args(["--threads", "1"])
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let runs_csv = stopped.join("grasp_runs.csv");
+    let rows_written =
+        || std::fs::read_to_string(&runs_csv).map_or(0, |t| t.lines().count().saturating_sub(1));
+    while rows_written() < 3 {
+        assert!(
+            child.try_wait().unwrap().is_none(),
+            "the run ended before Ctrl-C"
+        );
+        std::thread::sleep(std::time::Duration::from_millis(50));
+    }
+    let kill = std::process::Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(kill.success());
+    let o = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(130), "{err}");
+    assert!(
+        err.trim_end()
+            .lines()
+            .last()
+            .is_some_and(|l| l.starts_with("error: bench interrupted (Ctrl-C)")),
+        "{err}"
+    );
+    let text = std::fs::read_to_string(&runs_csv).unwrap();
+    assert!(text.ends_with('\n'), "whole rows only");
+    bench(&stopped, &["--resume", "--threads", "2"]);
+    assert_eq!(
+        runs(&stopped),
+        runs(&single),
+        "resumed after Ctrl-C = uninterrupted"
+    );
+    assert_eq!(iterations(&stopped), iterations(&single));
+
     // `plot` redraws every grasp chart and summary.md from the two CSVs alone.
     let bare = tmp.path().join("bare");
     std::fs::create_dir_all(&bare).unwrap();

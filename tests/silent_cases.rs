@@ -154,3 +154,54 @@ fn an_unwritable_ompl_log_is_refused_before_the_first_trial() {
         t0.elapsed()
     );
 }
+
+/// A copy of the shipped scenes whose `file` has gravity 1e300 m/s²: it
+/// compiles, and the first step puts NaN into qacc.
+fn diverging_scenes(dir: &Path, file: &str) -> std::path::PathBuf {
+    let root = dir.join("mjcf");
+    for sub in ["push", "grasp", "objects"] {
+        std::fs::create_dir_all(root.join(sub)).unwrap();
+        for e in std::fs::read_dir(Path::new(&mjcf()).join(sub)).unwrap() {
+            let p = e.unwrap().path();
+            std::fs::copy(&p, root.join(sub).join(p.file_name().unwrap())).unwrap();
+        }
+    }
+    let path = root.join(file);
+    let xml = std::fs::read_to_string(&path).unwrap();
+    assert!(xml.contains("<option "), "{file} has an <option>");
+    std::fs::write(
+        &path,
+        xml.replacen("<option ", "<option gravity=\"0 0 -1e300\" ", 1),
+    )
+    .unwrap();
+    root
+}
+
+#[test]
+fn push_and_grasp_name_a_divergence_as_such() {
+    let dir = tempfile::tempdir().unwrap();
+    let push = diverging_scenes(dir.path(), "push/katana_polyflap.xml");
+    let out = dir.path().join("out");
+    let o = spamplan(dir.path())
+        .args(["push", "--mjcf", push.to_str().unwrap(), "--out"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    let err = one_error_line(&o);
+    assert!(
+        err.contains("the simulation diverged") && err.contains("qacc"),
+        "{err}"
+    );
+    assert!(
+        !err.contains("start"),
+        "not blamed on the start pose: {err}"
+    );
+
+    let dir = tempfile::tempdir().unwrap();
+    let grasp = diverging_scenes(dir.path(), "grasp/robot.xml");
+    let out = dir.path().join("out");
+    let o = grasp_run(&out, "1", &["--mjcf", grasp.to_str().unwrap()]);
+    let err = one_error_line(&o);
+    assert!(err.contains("the simulation diverged"), "{err}");
+    assert!(!out.join("grasp_runs.csv").exists());
+}

@@ -11,6 +11,7 @@ use crate::world::scenes;
 
 pub fn run(a: BenchArgs) -> Result<()> {
     let ctx = context(&a)?;
+    bench::interrupt::install("bench");
     bench::run(&ctx, suite(a.suite))
 }
 
@@ -43,7 +44,7 @@ pub fn context(a: &BenchArgs) -> Result<bench::Context> {
     let grasp = grasp_options(a, shard);
     for suite in ["push", "grasp"] {
         if let Some(p) = ompl_log(a, suite) {
-            probe_writable(&p).with_context(|| format!("--ompl-log {}", p.display()))?;
+            super::probe_writable(&p).with_context(|| format!("--ompl-log {}", p.display()))?;
         }
     }
     Ok(bench::Context {
@@ -64,22 +65,6 @@ pub fn context(a: &BenchArgs) -> Result<bench::Context> {
         },
         grasp,
     })
-}
-
-/// Fails unless `path` can be written, before anything runs: its
-/// directory must exist, and the file is opened for appending (created and
-/// removed again when it did not exist), so nothing already there is lost.
-pub fn probe_writable(path: &std::path::Path) -> Result<()> {
-    let existed = path.exists();
-    std::fs::OpenOptions::new()
-        .append(true)
-        .create(true)
-        .open(path)
-        .with_context(|| format!("cannot write {}", path.display()))?;
-    if !existed {
-        let _ = std::fs::remove_file(path);
-    }
-    Ok(())
 }
 
 /// One OMPL log per suite: FILE for a single suite; FILE_push.EXT and

@@ -8,7 +8,7 @@ pub mod plan;
 pub mod push;
 pub mod scene;
 
-use anyhow::Result;
+use anyhow::{Context, Result};
 
 use crate::cli::{Cli, Command, RobotName};
 use crate::push::trial::Robot;
@@ -32,4 +32,20 @@ pub fn robot(r: RobotName) -> Robot {
         RobotName::Katana => Robot::Katana,
         RobotName::Finger => Robot::Finger,
     }
+}
+
+/// Fails unless `path` can be written, before anything runs: its
+/// directory must exist, and the file is opened for appending (created and
+/// removed again when it did not exist), so nothing already there is lost.
+pub fn probe_writable(path: &std::path::Path) -> Result<()> {
+    let existed = path.exists();
+    std::fs::OpenOptions::new()
+        .append(true)
+        .create(true)
+        .open(path)
+        .with_context(|| format!("cannot write {}", path.display()))?;
+    if !existed {
+        let _ = std::fs::remove_file(path);
+    }
+    Ok(())
 }

@@ -38,10 +38,17 @@ pub fn run(a: PerceiveArgs) -> Result<()> {
     params.fitting.particles = a.particles as usize;
     params.calibration.pose_error_cm = a.pose_error;
     let est = estimator(a.estimator);
-    let p = perceive(&object, a.views as usize, a.seed, &params, est)?;
-    report(&p, &params);
     std::fs::create_dir_all(&a.out)
         .with_context(|| format!("cannot create {}", a.out.display()))?;
+    super::probe_writable(&a.out.join("perceive.png"))?;
+    if let Some(dir) = &a.ply {
+        std::fs::create_dir_all(dir)
+            .with_context(|| format!("--ply {}: cannot create the directory", dir.display()))?;
+        super::probe_writable(&dir.join("model.ply"))
+            .with_context(|| format!("--ply {}", dir.display()))?;
+    }
+    let p = perceive(&object, a.views as usize, a.seed, &params, est)?;
+    report(&p, &params);
     let png = a.out.join("perceive.png");
     let e = &p.error_sym;
     draw_perception(
@@ -52,8 +59,8 @@ pub fn run(a: PerceiveArgs) -> Result<()> {
             a.views,
             p.views,
             a.seed,
-            e.linear * 1e3,
-            e.angle_deg,
+            e.trans * 1e3,
+            e.rot_deg,
             p.coverage * 100.0
         ),
         &p,
@@ -113,14 +120,14 @@ fn report(p: &Perception, params: &PerceptionParams) {
     println!(
         "estimate     {}: error {:.1} mm, {:.2}° (quaternion distance {:.5})",
         estimator_name(p.estimator),
-        e.linear * 1e3,
-        e.angle_deg,
+        e.trans * 1e3,
+        e.rot_deg,
         e.quaternion
     );
     if p.symmetry.is_some() {
         println!(
             "             rotationally symmetric about z: {:.2}° modulo yaw (quaternion distance {:.5})",
-            p.error_sym.angle_deg, p.error_sym.quaternion
+            p.error_sym.rot_deg, p.error_sym.quaternion
         );
     }
     let modes: Vec<String> = if p.symmetry.is_some() {

@@ -7,6 +7,7 @@
 pub mod charts;
 pub mod grasp;
 pub mod identity;
+pub mod interrupt;
 pub mod meta;
 pub mod ompl_log;
 pub mod paired;

@@ -90,7 +90,9 @@ impl Appender {
         ))
     }
 
+    /// Writes and flushes one row, never cut by Ctrl-C ([`super::interrupt`]).
     pub fn push<T: Serialize>(&mut self, row: &T) -> Result<()> {
+        let _whole = super::interrupt::row_guard();
         self.0.serialize(row)?;
         self.0.flush()?;
         Ok(())

@@ -22,8 +22,9 @@ pub enum MjError {
     #[error("MuJoCo error in {call}: {message}")]
     Engine { call: &'static str, message: String },
 
-    /// MuJoCo raised a warning while simulating (the rollout is not trustworthy).
-    #[error("MuJoCo warning '{warning}' at sim time {time:.4} s (info {info}) in {call}")]
+    /// MuJoCo raised a warning while simulating (the rollout is not
+    /// trustworthy); a bad number in qpos/qvel/qacc means it diverged.
+    #[error("{}MuJoCo warning '{warning}' at sim time {time:.4} s (info {info}) in {call}", if warning.starts_with("bad number") { "the simulation diverged: " } else { "" })]
     Warning {
         call: &'static str,
         warning: &'static str,

@@ -229,6 +229,11 @@ impl ObjectSpec {
             .and_then(|s| s.to_str())
             .context("object file has no name")?
             .to_string();
+        let mjcf = std::fs::read_to_string(&xml)
+            .with_context(|| format!("object file {} cannot be read", xml.display()))?;
+        if let Some(bad) = crate::mujoco::mjcf_numbers::first_bad_number(&mjcf) {
+            bail!("object file {}: {bad}", xml.display());
+        }
         let grasp_file = xml.with_file_name(format!("{name}.grasp.toml"));
         let text = std::fs::read_to_string(&grasp_file)
             .with_context(|| format!("grasp file {} cannot be read", grasp_file.display()))?;
