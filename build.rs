@@ -13,6 +13,9 @@ fn main() {
     println!("cargo:rerun-if-env-changed=MUJOCO_INCLUDE");
     println!("cargo:rerun-if-env-changed=MUJOCO_LIB");
     println!("cargo:rerun-if-changed=build.rs");
+    // the shipped scenes are compiled in (src/world/scenes.rs)
+    println!("cargo:rerun-if-changed=mjcf");
+    bake_git_commit();
 
     let include_root = env::var_os("MUJOCO_INCLUDE")
         .map(PathBuf::from)
@@ -87,4 +90,33 @@ fn fail(msg: &str) -> ! {
     eprintln!("error: spamplan build: {msg}");
     println!("cargo:warning=spamplan build: {msg}");
     std::process::exit(1);
+}
+
+/// `SPAMPLAN_GIT_COMMIT`: the commit the binary is built from ("unknown"
+/// outside a git checkout), recorded in every results meta. Rebuilt when HEAD
+/// moves.
+fn bake_git_commit() {
+    let git = std::path::Path::new(".git");
+    if git.is_dir() {
+        println!("cargo:rerun-if-changed=.git/HEAD");
+        if let Ok(head) = std::fs::read_to_string(git.join("HEAD")) {
+            if let Some(r) = head.strip_prefix("ref: ") {
+                if git.join(r.trim()).exists() {
+                    println!("cargo:rerun-if-changed=.git/{}", r.trim());
+                }
+            }
+        }
+        if git.join("packed-refs").exists() {
+            println!("cargo:rerun-if-changed=.git/packed-refs");
+        }
+    }
+    let commit = std::process::Command::new("git")
+        .args(["rev-parse", "--short=12", "HEAD"])
+        .output()
+        .ok()
+        .filter(|o| o.status.success())
+        .map(|o| String::from_utf8_lossy(&o.stdout).trim().to_string())
+        .filter(|c| !c.is_empty())
+        .unwrap_or_else(|| "unknown".into());
+    println!("cargo:rustc-env=SPAMPLAN_GIT_COMMIT={commit}");
 }

@@ -27,9 +27,12 @@ impl RunMeta {
     }
 }
 
-/// Short commit of the source tree, with "-dirty" if it has uncommitted changes;
-/// "unknown" outside a git checkout.
+/// The commit the binary was built from (baked in by `build.rs`), with
+/// "-dirty" when the checkout it was built in still exists, is at that
+/// commit and has uncommitted changes outside `results/`, and with
+/// " (checkout now at C)" when that checkout has moved on since the build.
 pub fn git_commit() -> String {
+    let built = env!("SPAMPLAN_GIT_COMMIT").to_string();
     let dir = env!("CARGO_MANIFEST_DIR");
     let run = |args: &[&str]| {
         Command::new("git")
@@ -40,8 +43,12 @@ pub fn git_commit() -> String {
             .filter(|o| o.status.success())
             .map(|o| String::from_utf8_lossy(&o.stdout).trim().to_string())
     };
+    if built == "unknown" || !std::path::Path::new(dir).is_dir() {
+        return built;
+    }
     match run(&["rev-parse", "--short=12", "HEAD"]) {
-        Some(c) if !c.is_empty() => {
+        Some(now) if now != built && !now.is_empty() => format!("{built} (checkout now at {now})"),
+        Some(_) => {
             let dirty = run(&[
                 "status",
                 "--porcelain",
@@ -52,12 +59,12 @@ pub fn git_commit() -> String {
             ])
             .is_some_and(|s| !s.is_empty());
             if dirty {
-                format!("{c}-dirty")
+                format!("{built}-dirty")
             } else {
-                c
+                built
             }
         }
-        _ => "unknown".into(),
+        None => built,
     }
 }
 

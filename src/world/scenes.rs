@@ -6,19 +6,79 @@
 
 use std::path::{Path, PathBuf};
 
-use anyhow::{bail, Context, Result};
+use anyhow::{bail, ensure, Context, Result};
 
-/// Locates the `mjcf/` directory: `dir` itself if it exists, else the one
-/// shipped with the crate (so `cargo run` works from any directory).
+/// The shipped `mjcf/` tree, compiled into the binary so an installed
+/// `spamplan` needs no checkout (`cargo install --path .`).
+static SHIPPED: include_dir::Dir<'static> = include_dir::include_dir!("$CARGO_MANIFEST_DIR/mjcf");
+
+/// Locates the `mjcf/` directory: `dir` itself if it exists; otherwise, for
+/// the default relative `mjcf`, the shipped tree ([`shipped_mjcf`]), so the
+/// binary works from any directory and after the checkout is gone.
 pub fn mjcf_dir(dir: &Path) -> Result<PathBuf> {
     if dir.is_dir() {
         return Ok(dir.to_path_buf());
     }
-    let shipped = Path::new(env!("CARGO_MANIFEST_DIR")).join(dir);
-    if dir.is_relative() && shipped.is_dir() {
-        return Ok(shipped);
+    if dir == Path::new("mjcf") {
+        return shipped_mjcf();
     }
     bail!("MJCF directory {} not found", dir.display())
+}
+
+/// The shipped MJCF tree on disk (MuJoCo reads files and their includes):
+/// written once per content version under the system's temporary directory
+/// as `spamplan-mjcf-HASH`, HASH the FNV-1a of every path and byte, so
+/// binaries of different versions never share a tree. Written to a private
+/// directory first and renamed into place, so a concurrent run never sees
+/// half a tree.
+pub fn shipped_mjcf() -> Result<PathBuf> {
+    let mut files = Vec::new();
+    collect(&SHIPPED, &mut files);
+    files.sort_by_key(|f| f.path());
+    let mut bytes = Vec::new();
+    for f in &files {
+        bytes.extend_from_slice(f.path().to_string_lossy().as_bytes());
+        bytes.push(0);
+        bytes.extend_from_slice(f.contents());
+    }
+    let hash = crate::seed::fnv1a(&bytes);
+    let root = std::env::temp_dir().join(format!("spamplan-mjcf-{hash:016x}"));
+    if root.is_dir() {
+        return Ok(root);
+    }
+    let staging = std::env::temp_dir().join(format!(
+        "spamplan-mjcf-{hash:016x}.{}.partial",
+        std::process::id()
+    ));
+    let write = || -> std::io::Result<()> {
+        for f in &files {
+            let path = staging.join(f.path());
+            if let Some(parent) = path.parent() {
+                std::fs::create_dir_all(parent)?;
+            }
+            std::fs::write(path, f.contents())?;
+        }
+        Ok(())
+    };
+    write()
+        .with_context(|| format!("cannot unpack the shipped MJCF into {}", staging.display()))?;
+    if std::fs::rename(&staging, &root).is_err() {
+        // another run won the race; its tree is the same
+        let _ = std::fs::remove_dir_all(&staging);
+    }
+    ensure!(
+        root.is_dir(),
+        "cannot unpack the shipped MJCF into {}",
+        root.display()
+    );
+    Ok(root)
+}
+
+fn collect<'a>(dir: &'a include_dir::Dir<'a>, out: &mut Vec<&'a include_dir::File<'a>>) {
+    out.extend(dir.files());
+    for d in dir.dirs() {
+        collect(d, out);
+    }
 }
 
 /// All world scenes under `root`, sorted by path.

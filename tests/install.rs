@@ -1,0 +1,126 @@
+//! An installed `spamplan` needs no checkout: the shipped MJCF scenes and
+//! objects are compiled in, and `--mjcf DIR` still overrides them.
+
+mod common;
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+/// Runs `bin` in `cwd` (no `mjcf/` there) with `args`; its stderr on failure.
+fn run(bin: &Path, cwd: &Path, args: &[&str]) -> String {
+    let o = Command::new(bin)
+        .current_dir(cwd)
+        .args(args)
+        .output()
+        .unwrap();
+    assert!(
+        o.status.success(),
+        "{bin:?} {args:?} failed:\n{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    String::from_utf8_lossy(&o.stdout).to_string() + &String::from_utf8_lossy(&o.stderr)
+}
+
+/// The physics suite over every shipped scene and a true-pose grasp trial of
+/// the shipped stapler, from a directory without `mjcf/`.
+fn works_without_a_checkout(bin: &Path) {
+    let cwd = tempfile::tempdir().unwrap();
+    assert!(!cwd.path().join("mjcf").exists());
+    run(
+        bin,
+        cwd.path(),
+        &["bench", "--suite", "physics", "--quick", "--out", "out"],
+    );
+    let csv = std::fs::read_to_string(cwd.path().join("out/physics.csv")).unwrap();
+    for scene in ["push/katana_polyflap,", "push/finger_polyflap,", "grasp/robot,"] {
+        assert!(csv.contains(scene), "physics.csv lacks {scene}:\n{csv}");
+    }
+    let log = run(
+        bin,
+        cwd.path(),
+        &[
+            "grasp",
+            "--object",
+            "stapler",
+            "--views",
+            "0",
+            "--strategy",
+            "elementary",
+            "--out",
+            "out",
+        ],
+    );
+    assert!(log.contains("ELEMENTARY"), "{log}");
+    // --mjcf still overrides the shipped tree
+    let o = Command::new(bin)
+        .current_dir(cwd.path())
+        .args([
+            "bench",
+            "--suite",
+            "physics",
+            "--quick",
+            "--mjcf",
+            "no_such_dir",
+            "--out",
+            "o2",
+        ])
+        .output()
+        .unwrap();
+    assert!(String::from_utf8_lossy(&o.stderr).contains("MJCF directory no_such_dir not found"));
+}
+
+#[test]
+fn the_binary_runs_from_anywhere_on_its_shipped_scenes() {
+    let bin_dir = tempfile::tempdir().unwrap();
+    let bin = bin_dir.path().join("spamplan");
+    std::fs::copy(assert_cmd::cargo::cargo_bin("spamplan"), &bin).unwrap();
+    works_without_a_checkout(&bin);
+}
+
+/// Copies the crate's sources (not `target/` or `results/`) to `to`.
+fn copy_sources(from: &Path, to: &Path) {
+    for entry in [
+        "Cargo.toml",
+        "Cargo.lock",
+        "build.rs",
+        "src",
+        "mjcf",
+        "benches",
+        "examples",
+        "tests",
+    ] {
+        let status = Command::new("cp")
+            .args([
+                "-r",
+                from.join(entry).to_str().unwrap(),
+                to.to_str().unwrap(),
+            ])
+            .status()
+            .unwrap();
+        assert!(status.success(), "copying {entry}");
+    }
+}
+
+#[test]
+#[ignore = "slow (a debug build of the crate): run with --include-ignored, as CI does"]
+fn cargo_install_gives_a_binary_that_outlives_its_checkout() {
+    let tmp = tempfile::tempdir().unwrap();
+    let src = tmp.path().join("checkout");
+    std::fs::create_dir_all(&src).unwrap();
+    copy_sources(Path::new(env!("CARGO_MANIFEST_DIR")), &src);
+    let root = tmp.path().join("root");
+    // its own target directory under target/, kept between runs
+    let target = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("target/install-test");
+    let status = Command::new(env!("CARGO"))
+        .args(["install", "--debug", "--locked", "--offline", "--path"])
+        .arg(&src)
+        .arg("--root")
+        .arg(&root)
+        .arg("--target-dir")
+        .arg(&target)
+        .status()
+        .unwrap();
+    assert!(status.success(), "cargo install failed");
+    std::fs::remove_dir_all(&src).unwrap();
+    works_without_a_checkout(&root.join("bin/spamplan"));
+}
