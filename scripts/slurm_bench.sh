@@ -12,7 +12,8 @@
 #
 # Environment: SUITE (push, grasp, physics or all; default push), SEED
 # (default 1), EXTRA (more bench flags, e.g. "--full", "--objects jug,stapler",
-# "--views 1,7"), OUT (default shards). The array size is taken from SLURM.
+# "--views 1,7"), OUT (default shards), SPAMPLAN (a built spamplan binary to
+# run instead of `cargo run --release --`). The array size is taken from SLURM.
 # Every task must get the same SEED and EXTRA: the shards split one sweep.
 # merge also rewrites summary.md and meta.json in the merged directory.
 #SBATCH --job-name=spamplan
@@ -30,6 +31,7 @@ I=$SLURM_ARRAY_TASK_ID
 
 mkdir -p "$OUT/shard_$I"
 # --resume makes a re-queued task continue where it stopped.
-cargo run --release -- bench --suite "$SUITE" --seed "$SEED" \
+if [ -n "${SPAMPLAN:-}" ]; then run=("$SPAMPLAN"); else run=(cargo run --release --); fi
+"${run[@]}" bench --suite "$SUITE" --seed "$SEED" \
   --threads "${SLURM_CPUS_PER_TASK:-2}" --shard "$I/$N" --resume \
   --out "$OUT/shard_$I" ${EXTRA:-}

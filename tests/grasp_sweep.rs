@@ -360,6 +360,14 @@ fn grasp_sweep_is_reproducible_shardable_and_resumable() {
         "resumed after Ctrl-C = uninterrupted"
     );
     assert_eq!(iterations(&stopped), iterations(&single));
+    let meta: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(stopped.join("grasp_meta.json")).unwrap())
+            .unwrap();
+    assert_eq!(
+        meta["held"]["trials"], 2,
+        "the meta lists what the CSVs hold"
+    );
+    assert_eq!(meta["held"]["pose_errors"], serde_json::json!([0.0, 6.0]));
 
     // `plot` redraws every grasp chart and summary.md from the two CSVs alone.
     let bare = tmp.path().join("bare");

@@ -32,7 +32,11 @@ fn works_without_a_checkout(bin: &Path) {
         &["bench", "--suite", "physics", "--quick", "--out", "out"],
     );
     let csv = std::fs::read_to_string(cwd.path().join("out/physics.csv")).unwrap();
-    for scene in ["push/katana_polyflap,", "push/finger_polyflap,", "grasp/robot,"] {
+    for scene in [
+        "push/katana_polyflap,",
+        "push/finger_polyflap,",
+        "grasp/robot,",
+    ] {
         assert!(csv.contains(scene), "physics.csv lacks {scene}:\n{csv}");
     }
     let log = run(

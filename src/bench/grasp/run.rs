@@ -149,7 +149,7 @@ pub fn run(ctx: &Context, opts: &GraspOptions) -> Result<()> {
             Appender::create(&iters_path)?,
         )
     };
-    write_meta(ctx, opts, total_jobs, &id)?;
+    write_meta(ctx, opts, total_jobs, &id, None)?;
     announce(ctx, opts, pending.len(), done.len());
 
     let clock = Instant::now();
@@ -166,6 +166,8 @@ pub fn run(ctx: &Context, opts: &GraspOptions) -> Result<()> {
     order.sort(&mut runs, &mut iters);
     crate::bench::record::write_csv(&iters_path, &iters)?;
     crate::bench::record::write_csv(&runs_path, &runs)?;
+    // A resumed run may hold more than this request: the meta says what.
+    write_meta(ctx, opts, total_jobs, &id, Some(&runs))?;
     charts(&ctx.out, &runs, &order)?;
     summary_lines(&runs);
     if let Some(path) = &opts.ompl_log {
@@ -383,8 +385,9 @@ pub(crate) fn write_meta(
     opts: &GraspOptions,
     total_jobs: usize,
     id: &serde_json::Map<String, serde_json::Value>,
+    rows: Option<&[GraspRunRow]>,
 ) -> Result<()> {
-    let meta = serde_json::json!({
+    let mut meta = serde_json::json!({
         "suite": "grasp",
         "identity": id,
         "meta": ctx.meta,
@@ -404,6 +407,9 @@ pub(crate) fn write_meta(
         "shard": format!("{}/{}", opts.shard.index, opts.shard.count),
         "seeds": "trial: derive_seed(seed, [30, fnv1a(object), views, trial]); object model: derive_seed(seed, [31, fnv1a(object)])",
     });
+    if let Some(rows) = rows {
+        meta["held"] = held(rows);
+    }
     std::fs::write(
         ctx.out.join(META_JSON),
         serde_json::to_string_pretty(&meta)?,
@@ -411,6 +417,40 @@ pub(crate) fn write_meta(
     .with_context(|| format!("cannot write {}", ctx.out.join(META_JSON).display()))?;
     Ok(())
 }
+/// What the CSVs hold, whatever the request: objects (first-seen order),
+/// view and pose-error conditions, and trials (one per object × views × pose
+/// error × trial index).
+fn held(rows: &[GraspRunRow]) -> serde_json::Value {
+    let mut objects: Vec<&str> = Vec::new();
+    for r in rows {
+        if !objects.contains(&r.object.as_str()) {
+            objects.push(&r.object);
+        }
+    }
+    let views: BTreeSet<usize> = rows.iter().map(|r| r.views).collect();
+    let mut pose_errors: Vec<f64> = rows.iter().map(|r| r.pose_error_cm).collect();
+    pose_errors.sort_by(f64::total_cmp);
+    pose_errors.dedup();
+    let trials: BTreeSet<(&str, usize, u64, usize)> = rows
+        .iter()
+        .map(|r| {
+            (
+                r.object.as_str(),
+                r.views,
+                r.pose_error_cm.to_bits(),
+                r.trial,
+            )
+        })
+        .collect();
+    serde_json::json!({
+        "objects": objects,
+        "views": views,
+        "pose_errors": pose_errors,
+        "trials": trials.len(),
+        "rows": rows.len(),
+    })
+}
+
 pub(crate) fn summary_lines(runs: &[GraspRunRow]) {
     for st in STRATEGIES {
         let rs: Vec<&GraspRunRow> = runs.iter().filter(|r| r.strategy == st.name()).collect();
