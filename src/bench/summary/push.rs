@@ -68,8 +68,107 @@ pub(crate) fn push_section(s: &mut String, push: &[PushRunRow]) {
             verdict(executed == rrt.len())
         );
     }
+    replan_budget(s, push, &configs);
     paired_push(s, push);
+    friedman_push(s, push, &configs);
     let _ = writeln!(s, "Charts: `push_fig5_1.png`, `push_fig5_2.png`.\n");
+}
+
+/// Re-plan budgets of the executed-success table, per configuration.
+pub const REPLAN_BUDGETS: [usize; 5] = [0, 1, 2, 5, 10];
+
+/// Planned success (the first plan reached the goal in the planner's own
+/// physics, the thesis's measure) and executed success within a re-plan
+/// budget: a trial that reached the goal after r re-plans is a success for
+/// every budget ≥ r. Capping re-plans at b only stops a trial earlier, and the
+/// physics is deterministic, so the table is exact from one run with the
+/// largest cap.
+fn replan_budget(s: &mut String, push: &[PushRunRow], configs: &[&str]) {
+    let _ = writeln!(
+        s,
+        "Executed success by re-plan budget (a trial counts within budget b when it reached the goal after at most b re-plans; 95 % Wilson intervals):\n"
+    );
+    let mut head =
+        "| configuration | planned success (first plan, planner's physics) |".to_string();
+    let mut rule = "|---|---|".to_string();
+    for b in REPLAN_BUDGETS {
+        head += &format!(" within {b} re-plan{} |", if b == 1 { "" } else { "s" });
+        rule += "---|";
+    }
+    let _ = writeln!(s, "{head}\n{rule}");
+    for c in configs {
+        let rs: Vec<&PushRunRow> = push.iter().filter(|r| r.config == *c).collect();
+        let n = rs.len();
+        let planned = rs.iter().filter(|r| r.planned_success).count();
+        let mut line = format!("| {c} | {} {} |", pct(planned, n), wilson_text(planned, n));
+        for b in REPLAN_BUDGETS {
+            let ok = rs.iter().filter(|r| r.success && r.replans <= b).count();
+            line += &format!(" {} {} |", pct(ok, n), wilson_text(ok, n));
+        }
+        let _ = writeln!(s, "{line}");
+    }
+    let perturbs: BTreeSet<u64> = push.iter().map(|r| r.perturb.to_bits()).collect();
+    let note = if perturbs.len() == 1 && push.first().is_some_and(|r| r.perturb == 0.0) {
+        "This run executes in the planner's own physics (`--perturb 0`), the thesis's condition."
+    } else {
+        "This run executes in a perturbed world; the thesis's condition is `--perturb 0` (e.g. `results/push_full_p0`)."
+    };
+    let _ = writeln!(s, "\n{note}\n");
+}
+
+/// Friedman test across every configuration on the tasks all of them ran
+/// (blocks = tasks), on the RRT nodes and the planning time.
+fn friedman_push(s: &mut String, push: &[PushRunRow], configs: &[&str]) {
+    use crate::bench::paired::friedman;
+    if configs.len() < 3 {
+        return;
+    }
+    let tasks: BTreeSet<usize> = push
+        .iter()
+        .map(|r| r.trial)
+        .filter(|t| {
+            configs
+                .iter()
+                .all(|c| push.iter().any(|r| r.config == *c && r.trial == *t))
+        })
+        .collect();
+    if tasks.len() < 2 {
+        return;
+    }
+    let value = |c: &str, t: usize, f: fn(&PushRunRow) -> f64| {
+        push.iter()
+            .find(|r| r.config == c && r.trial == t)
+            .map_or(f64::NAN, f)
+    };
+    let _ = writeln!(
+        s,
+        "Friedman test across {} on the {} tasks all of them ran (H0: no configuration differs):\n",
+        configs.join(", "),
+        tasks.len()
+    );
+    for (what, f) in [
+        (
+            "nodes",
+            (|r: &PushRunRow| r.nodes as f64) as fn(&PushRunRow) -> f64,
+        ),
+        ("planning time (s)", |r: &PushRunRow| r.planning_time_s),
+    ] {
+        let blocks: Vec<Vec<f64>> = tasks
+            .iter()
+            .map(|&t| configs.iter().map(|c| value(c, t, f)).collect())
+            .collect();
+        let (chi2, df, p) = friedman(&blocks);
+        let _ = writeln!(
+            s,
+            "- {what}: χ² = {chi2:.2}, df = {df}, p = {p:.3} — {}",
+            if p < crate::bench::summary::claims::ALPHA {
+                "the configurations differ (p < 0.05)"
+            } else {
+                "no detectable difference"
+            }
+        );
+    }
+    let _ = writeln!(s);
 }
 
 /// Paired comparisons of configurations on the same tasks (trial i of every

@@ -200,3 +200,71 @@ fn claims_are_judged_from_the_rows() {
     );
     assert!(md.contains("**not tested**"), "{md}");
 }
+
+/// A push row of `config` on task `trial`, from a recorded row's template.
+fn push_row(config: &str, trial: usize, success: bool, replans: usize, nodes: usize) -> PushRunRow {
+    const TEMPLATE: &str = "config,trial,seed,robot,success,planned_success,status,first_plan,nodes,iterations,planned_pushes,pushes,replans,reselected,final_trans_err_m,final_rot_err_deg,final_rho,start_trans_err_m,start_rot_err_deg,planning_time_s,sim_steps,steps_per_s,perturb,exec_sim_steps,threads,mj_step_share,stepping_steps_per_s\n\
+N=4,0,1,katana,true,true,reached,Solved,194,207,36,26,1,22,0.04,6.1,0.048,0.29,102.0,75.8,1666565,21980.5,0.1,16484,2,0.81,27014.1\n";
+    let mut r: PushRunRow = csv::Reader::from_reader(TEMPLATE.as_bytes())
+        .deserialize()
+        .next()
+        .unwrap()
+        .unwrap();
+    r.config = config.into();
+    r.trial = trial;
+    r.success = success;
+    r.replans = replans;
+    r.nodes = nodes;
+    r.planning_time_s = nodes as f64 / 10.0;
+    r
+}
+
+#[test]
+fn push_success_is_reported_by_re_plan_budget_and_configurations_by_friedman() {
+    // four tasks; N=8 always needs 2 re-plans, N=4 none, N=12 fails task 3
+    let mut rows = Vec::new();
+    for t in 0..4 {
+        rows.push(push_row("N=4", t, true, 0, 100 + t));
+        rows.push(push_row("N=8", t, true, 2, 200 + t));
+        rows.push(push_row("N=12", t, t != 3, 1, 300 + t));
+    }
+    let mut s = String::new();
+    super::push::push_section(&mut s, &rows);
+    let line = |c: &str| {
+        s.lines()
+            .find(|l| {
+                l.starts_with(&format!("| {c} |"))
+                    && l.split('|').nth(2).is_some_and(|cell| cell.contains('/'))
+            })
+            .unwrap_or_else(|| panic!("no budget row for {c}:\n{s}"))
+            .to_string()
+    };
+    // columns: planned, ≤0, ≤1, ≤2, ≤5, ≤10
+    let n8 = line("N=8");
+    let cells: Vec<&str> = n8.split('|').map(str::trim).collect();
+    assert!(
+        cells[3].starts_with("0/4") && cells[4].starts_with("0/4"),
+        "{n8}"
+    );
+    assert!(
+        cells[5].starts_with("4/4") && cells[7].starts_with("4/4"),
+        "{n8}"
+    );
+    let n12: Vec<String> = line("N=12")
+        .split('|')
+        .map(|c| c.trim().to_string())
+        .collect();
+    assert!(
+        n12[3].starts_with("0/4") && n12[4].starts_with("3/4"),
+        "{n12:?}"
+    );
+    // nodes rank N=4 < N=8 < N=12 on every task: Friedman χ² = n(k−1) = 8, df 2
+    let f = s
+        .lines()
+        .find(|l| l.starts_with("- nodes: χ²"))
+        .unwrap_or_else(|| panic!("no Friedman line:\n{s}"));
+    assert!(
+        f.contains("χ² = 8.00, df = 2, p = 0.018") && f.contains("differ"),
+        "{f}"
+    );
+}
