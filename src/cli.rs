@@ -182,6 +182,13 @@ pub struct PushArgs {
     /// Cap on RRT iterations per plan.
     #[arg(long, default_value_t = 1000, value_parser = clap::value_parser!(u32).range(1..), allow_hyphen_values = true)]
     pub max_iterations: u32,
+    /// Cap on the RRT nodes of all plans of the trial together (status node_limit when hit).
+    #[arg(long, value_parser = clap::value_parser!(u32).range(2..), allow_hyphen_values = true)]
+    pub max_total_nodes: Option<u32>,
+    /// Wall-time budget of the whole trial in seconds, planning and executing
+    /// (status time_limit when hit; results then depend on the machine's speed).
+    #[arg(long, value_parser = seconds_budget, allow_hyphen_values = true)]
+    pub time_limit: Option<f64>,
     /// Worker threads for the candidate pushes (default: all cores).
     #[arg(long, value_parser = clap::value_parser!(u32).range(1..=1024), allow_hyphen_values = true)]
     pub threads: Option<u32>,
@@ -329,6 +336,14 @@ pub struct PoseErrorList(pub Vec<f64>);
 
 /// Largest accepted pose error (cm): beyond it the object leaves the views.
 pub const MAX_POSE_ERROR_CM: f64 = 20.0;
+
+/// A positive number of seconds up to a day.
+fn seconds_budget(s: &str) -> Result<f64, String> {
+    match s.trim().parse::<f64>() {
+        Ok(v) if v > 0.0 && v <= 86_400.0 => Ok(v),
+        _ => Err(format!("'{s}' must be a number of seconds in (0, 86400]")),
+    }
+}
 
 fn pose_error_cm(s: &str) -> Result<f64, String> {
     let v: f64 = s

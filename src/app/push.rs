@@ -7,14 +7,14 @@ use std::time::Instant;
 
 use anyhow::{Context as _, Result};
 
-use crate::bench::push::{rows, PushRunRow};
+use crate::bench::push::{rows, PushNodeRow, PushRunRow};
 use crate::bench::record::write_csv;
 use crate::bench::Context;
 use crate::cli::PushArgs;
 use crate::world::scenes;
 
 use crate::plot::push_trial::{draw_solution, Frame};
-use crate::push::execute::{ExecParams, ExecReport, Perturbation};
+use crate::push::execute::{ExecParams, ExecReport, ExecStatus, Perturbation};
 use crate::push::rrt::validate_pose;
 use crate::push::trial::{parse_pose, run_trial, Config, Setup, Task, TrialSpec};
 use crate::push::{NodeRecord, RrtParams};
@@ -39,14 +39,64 @@ pub fn run(a: PushArgs) -> Result<()> {
         e0.pose.rot_deg,
         a.perturb * 100.0
     );
+    std::fs::create_dir_all(&a.out)
+        .with_context(|| format!("cannot create {}", a.out.display()))?;
+    let csv = a.out.join("push_trial_nodes.csv");
+    let png = a.out.join("push_trial.png");
+    super::probe_writable(&png)?;
+    // Nodes are appended as the planner adds them, so an interrupted trial
+    // leaves them on disk; the file is rewritten complete when the trial ends.
+    let mut stream = crate::bench::sweep::Appender::create(&csv)?;
+    let so_far = std::sync::Arc::new(std::sync::Mutex::new(SoFar::default()));
+    let shared = so_far.clone();
+    let csv_name = csv.display().to_string();
+    crate::bench::interrupt::install_with("push", move || {
+        let s = shared.lock().unwrap_or_else(|e| e.into_inner());
+        format!(
+            "{} node(s) over {} plan(s) in {:.1} s, best ρ {:.4} ({:.3} m / {:.1}° from the goal); the nodes so far are in {csv_name}",
+            s.nodes, s.plans, s.clock.elapsed().as_secs_f64(), s.best.0, s.best.1, s.best.2
+        )
+    });
     let tty = std::io::stderr().is_terminal();
-    let mut on_node = progress_line(tty);
+    let mut progress = progress_line(tty);
+    let mut failed_write = None;
+    let mut on_node = |plan: usize, r: &NodeRecord| {
+        progress(plan, r);
+        let mut s = so_far.lock().unwrap_or_else(|e| e.into_inner());
+        s.nodes += 1;
+        s.plans = s.plans.max(plan + 1);
+        if r.error.rho < s.best.0 {
+            s.best = (r.error.rho, r.error.pose.trans, r.error.pose.rot_deg);
+        }
+        let row = node_row(&spec, plan, r);
+        if let Err(e) = stream.push(&row) {
+            failed_write.get_or_insert(e);
+        }
+    };
     let report = pool.install(|| run_trial(&setup, &spec, &mut on_node))?;
+    if let Some(e) = failed_write {
+        return Err(e.context(format!("writing {}", csv.display())));
+    }
     if tty {
         eprintln!();
     }
     let (run, nodes) = rows(&spec, &setup, &report, threads);
     print_summary(&run, &report);
+    if report.status == ExecStatus::LostObject {
+        let p = report.final_pose.translation.vector;
+        println!(
+            "lost at         ({:.3}, {:.3}, {:.3}) m: {}",
+            p.x,
+            p.y,
+            p.z,
+            match setup.world.reach.outside(&p) {
+                o if o.is_empty() =>
+                    "inside the reach, but the object fell or left the pusher's envelope"
+                        .to_string(),
+                o => format!("outside the reach: {o}"),
+            }
+        );
+    }
     let scene = mjcf.join(setup.robot.scene());
     if let Some(t) = crate::bench::push::best_testspeed(&scene, threads, 20_000, 1) {
         println!(
@@ -56,14 +106,50 @@ pub fn run(a: PushArgs) -> Result<()> {
         );
     }
 
-    std::fs::create_dir_all(&a.out)
-        .with_context(|| format!("cannot create {}", a.out.display()))?;
-    let csv = a.out.join("push_trial_nodes.csv");
     write_csv(&csv, &nodes)?;
-    let png = a.out.join("push_trial.png");
     draw_trial(&png, &spec, &setup, &report, &run)?;
     println!("wrote           {} and {}", csv.display(), png.display());
     Ok(())
+}
+
+/// What the trial has built so far, for the Ctrl-C report.
+struct SoFar {
+    nodes: usize,
+    plans: usize,
+    /// (ρ, m, degrees) of the node nearest the goal.
+    best: (f64, f64, f64),
+    clock: Instant,
+}
+
+impl Default for SoFar {
+    fn default() -> SoFar {
+        SoFar {
+            nodes: 0,
+            plans: 0,
+            best: (f64::INFINITY, f64::NAN, f64::NAN),
+            clock: Instant::now(),
+        }
+    }
+}
+
+/// A `push_trial_nodes.csv` row of a node as it is added (`on_path` is known
+/// only when the plan ends).
+fn node_row(spec: &TrialSpec, plan: usize, r: &NodeRecord) -> PushNodeRow {
+    PushNodeRow {
+        config: spec.config.label.clone(),
+        trial: spec.trial,
+        seed: spec.seed,
+        plan,
+        node: r.node,
+        iteration: r.iteration,
+        depth: r.depth,
+        on_path: false,
+        trans_err_m: r.error.pose.trans,
+        rot_err_deg: r.error.pose.rot_deg,
+        rho: r.error.rho,
+        elapsed_s: r.elapsed,
+        sim_steps: r.sim_steps,
+    }
 }
 
 /// The trial the arguments ask for: the task (a random or the thesis's one,
@@ -102,7 +188,11 @@ fn trial_spec(a: &PushArgs, setup: &Setup) -> Result<TrialSpec> {
             max_iterations: Some(a.max_iterations as usize),
             ..RrtParams::default()
         },
-        exec: ExecParams::default(),
+        exec: ExecParams {
+            max_total_nodes: a.max_total_nodes.map(|n| n as usize),
+            time_limit: a.time_limit.map(std::time::Duration::from_secs_f64),
+            ..ExecParams::default()
+        },
     })
 }
 
@@ -148,6 +238,9 @@ fn print_summary(run: &PushRunRow, report: &ExecReport) {
         run.pushes, run.planned_pushes, run.reselected
     );
     println!("re-plans        {}", run.replans);
+    for (i, why) in report.replan_reasons.iter().enumerate() {
+        println!("  re-plan {:>2}    {why}", i + 1);
+    }
     println!("planning time   {:.2} s", run.planning_time_s);
     println!(
         "simulated       {} steps, {:.0} steps/s while planning",

@@ -21,15 +21,22 @@ pub fn row_guard() -> MutexGuard<'static, ()> {
     ROWS.lock().unwrap_or_else(|e| e.into_inner())
 }
 
-/// Installs the SIGINT handler (once per process). `what` names the run in
-/// the message, e.g. "bench".
+/// Installs the SIGINT handler of a sweep (once per process). `what` names
+/// the run in the message, e.g. "bench".
 pub fn install(what: &'static str) {
+    install_with(what, || {
+        "the rows written so far are complete; run it again with --resume to continue".into()
+    });
+}
+
+/// Installs a SIGINT handler (once per process) that prints
+/// `error: WHAT interrupted (Ctrl-C): REPORT` with `report()` computed at
+/// the interruption, and exits with [`EXIT_INTERRUPTED`].
+pub fn install_with(what: &'static str, report: impl Fn() -> String + Send + 'static) {
     INSTALL.call_once(|| {
         let installed = ctrlc::set_handler(move || {
             let _rows = row_guard();
-            eprintln!(
-                "error: {what} interrupted (Ctrl-C): the rows written so far are complete; run it again with --resume to continue"
-            );
+            eprintln!("\nerror: {what} interrupted (Ctrl-C): {}", report());
             std::process::exit(EXIT_INTERRUPTED);
         });
         if let Err(e) = installed {

@@ -104,6 +104,15 @@ pub struct ExecParams {
     /// 2: one correction and one more try cost 2 × (N + 2) simulated pushes, a
     /// few RRT iterations' worth, against hundreds for a re-plan.
     pub corrections: usize,
+    /// A cap on the RRT nodes of all plans of the trial together (`None`: each
+    /// plan is capped by ζ1 and `max_iterations` alone). Each re-plan may add
+    /// at most what is left; the trial ends `node_limit` when nothing is.
+    pub max_total_nodes: Option<usize>,
+    /// A wall-time budget for the whole trial, planning and executing
+    /// (`None`: unbounded). Each plan gets what is left as its `max_time`;
+    /// the trial ends `time_limit` when nothing is. Results then depend on the
+    /// machine's speed.
+    pub time_limit: Option<std::time::Duration>,
 }
 
 impl Default for ExecParams {
@@ -115,6 +124,39 @@ impl Default for ExecParams {
             },
             max_replans: 10,
             corrections: 2,
+            max_total_nodes: None,
+            time_limit: None,
+        }
+    }
+}
+
+/// Why execution stopped following a plan and planned again.
+#[derive(Debug, Clone, PartialEq)]
+pub enum ReplanReason {
+    /// The plan had no push to execute.
+    NothingToExecute,
+    /// After the plan's push and every correction the object is still this
+    /// far from the node it was pushed towards (m, degrees).
+    MissedNode { trans: f64, rot_deg: f64 },
+    /// The planner's model finds no push that brings the object nearer to the node.
+    NoPushNearer,
+    /// The best push the model finds would, by its own prediction, miss the node.
+    PredictedMiss,
+}
+
+impl std::fmt::Display for ReplanReason {
+    fn fmt(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+        match self {
+            ReplanReason::NothingToExecute => f.write_str("the plan had no push to execute"),
+            ReplanReason::MissedNode { trans, rot_deg } => write!(
+                f,
+                "the object ended {:.1} cm / {rot_deg:.1}° from the node after every correction",
+                trans * 100.0
+            ),
+            ReplanReason::NoPushNearer => f.write_str("the model found no push nearer to the node"),
+            ReplanReason::PredictedMiss => {
+                f.write_str("the model predicted the best push would miss the node")
+            }
         }
     }
 }
@@ -130,6 +172,10 @@ pub enum ExecStatus {
     LostObject,
     /// MuJoCo failed in the real world.
     Engine(MjError),
+    /// [`ExecParams::max_total_nodes`] RRT nodes were built over all plans.
+    NodeLimit,
+    /// [`ExecParams::time_limit`] passed.
+    TimeLimit,
 }
 
 impl ExecStatus {
@@ -139,6 +185,8 @@ impl ExecStatus {
             ExecStatus::ReplanLimit => "replan_limit",
             ExecStatus::LostObject => "lost_object",
             ExecStatus::Engine(_) => "engine_error",
+            ExecStatus::NodeLimit => "node_limit",
+            ExecStatus::TimeLimit => "time_limit",
         }
     }
 }
@@ -171,6 +219,8 @@ pub struct ExecReport {
     pub final_pose: Isometry3<f64>,
     pub final_error: GoalError,
     pub replans: usize,
+    /// Why each re-plan happened, in order.
+    pub replan_reasons: Vec<ReplanReason>,
     /// Executed pushes the tracker re-selected instead of the plan's own.
     pub reselected: usize,
     /// Planning wall time over all plans (s).
@@ -209,6 +259,7 @@ pub fn plan_and_execute(
         ..
     } = *trial;
     let metric = world.metric();
+    let clock = Instant::now();
     let settled = settle_at(real, pusher, start, push_params)?;
     let start_pose = settled.pose;
     let mut run = Execution::new(settled, Data::new(real.model.clone())?);
@@ -221,18 +272,40 @@ pub fn plan_and_execute(
         if plans.len() > exec.max_replans {
             break ExecStatus::ReplanLimit;
         }
+        let built: usize = plans.iter().map(|p| p.nodes.len()).sum();
+        let left = exec.max_total_nodes.map(|cap| cap.saturating_sub(built));
+        if left.is_some_and(|l| l < 2) {
+            break ExecStatus::NodeLimit;
+        }
+        let time_left = exec.time_limit.map(|t| t.saturating_sub(clock.elapsed()));
+        if time_left.is_some_and(|t| t.is_zero()) {
+            break ExecStatus::TimeLimit;
+        }
         let k = plans.len();
-        let plan = run.replan(trial, k, on_node)?;
+        let plan = run.replan(
+            trial,
+            k,
+            Budget {
+                nodes: left,
+                time: time_left,
+            },
+            on_node,
+        )?;
         let solved = plan.status.exact();
         let has_pushes = plan.path.len() > 1;
         plans.push(plan);
         if !has_pushes && !solved {
-            continue; // nothing to execute: try again with the next seed
+            // nothing to execute: try again with the next seed
+            run.replan_reasons.push(ReplanReason::NothingToExecute);
+            continue;
         }
         for (target, planned) in targets(&plans[k].path, goal) {
             match run.reach(trial, k, &target, planned)? {
                 Next::Target => {}
-                Next::Replan => continue 'trial,
+                Next::Replan(why) => {
+                    run.replan_reasons.push(why);
+                    continue 'trial;
+                }
                 Next::End(status) => break 'trial status,
             }
         }
@@ -240,6 +313,12 @@ pub fn plan_and_execute(
     Ok(ExecReport {
         status,
         replans: plans.len().saturating_sub(1),
+        // a trial ended by a cap may have left its last plan without re-planning
+        replan_reasons: run
+            .replan_reasons
+            .drain(..)
+            .take(plans.len().saturating_sub(1))
+            .collect(),
         reselected: run.reselected,
         plans,
         executed: run.executed,
@@ -272,12 +351,19 @@ pub struct ExecTrial<'a> {
     pub seed: u64,
 }
 
+/// What is left of a trial's budget for its next plan (`None`: no cap).
+#[derive(Clone, Copy)]
+struct Budget {
+    nodes: Option<usize>,
+    time: Option<std::time::Duration>,
+}
+
 /// What comes after executing towards a target.
 enum Next {
     /// On track: the next target.
     Target,
     /// The world disagrees with the plan: re-plan from the observed state.
-    Replan,
+    Replan(ReplanReason),
     /// The trial is over.
     End(ExecStatus),
 }
@@ -293,6 +379,7 @@ struct Execution {
     planning_time: f64,
     planning_step_time: f64,
     reselected: usize,
+    replan_reasons: Vec<ReplanReason>,
 }
 
 impl Execution {
@@ -308,22 +395,43 @@ impl Execution {
             planning_time: 0.0,
             planning_step_time: 0.0,
             reselected: 0,
+            replan_reasons: Vec::new(),
         }
     }
 
-    /// Plan `k` from the observed state (a fresh, seed-derived RRT per re-plan).
+    /// Plan `k` from the observed state (a fresh, seed-derived RRT per
+    /// re-plan), within what is left of the trial's budget.
     fn replan(
         &mut self,
         trial: &ExecTrial,
         k: usize,
+        left: Budget,
         on_node: &mut dyn FnMut(usize, &NodeRecord),
     ) -> Result<Plan, PlanError> {
+        let base = trial.rrt_params;
+        let capped;
+        let params = if left.nodes.is_some_and(|n| n < base.zeta1)
+            || left
+                .time
+                .is_some_and(|t| base.max_time.map_or(true, |m| t < m))
+        {
+            capped = RrtParams {
+                zeta1: left.nodes.map_or(base.zeta1, |n| n.min(base.zeta1)),
+                max_time: left.time.map_or(base.max_time, |t| {
+                    Some(base.max_time.map_or(t, |m| m.min(t)))
+                }),
+                ..base.clone()
+            };
+            &capped
+        } else {
+            base
+        };
         let problem = RrtProblem {
             world: trial.world,
             pusher: trial.pusher,
             goal: trial.goal,
             push_params: trial.push_params,
-            params: trial.rrt_params,
+            params,
             seed: derive_seed(trial.seed, &[stream::EXEC_TRACK, k as u64]),
         };
         // The root is the world's observed state itself (the object at rest
@@ -357,7 +465,12 @@ impl Execution {
             }
             attempt += 1;
             if attempt > trial.exec.corrections {
-                return Ok(Next::Replan); // the world still disagrees: re-plan from here
+                // the world still disagrees: re-plan from here
+                let e = crate::geometry::PoseError::between(&self.observed, target);
+                return Ok(Next::Replan(ReplanReason::MissedNode {
+                    trans: e.trans,
+                    rot_deg: e.rot_deg,
+                }));
             }
         }
     }
@@ -389,13 +502,13 @@ impl Execution {
         )?;
         self.planning_time += t0.elapsed().as_secs_f64();
         let Some(choice) = choice else {
-            return Ok(Some(Next::Replan)); // the model sees no way nearer: re-plan
+            return Ok(Some(Next::Replan(ReplanReason::NoPushNearer)));
         };
         // A node the model itself says will be missed is re-planned
         // from here rather than pushed towards (towards the goal, any
         // predicted gain is worth a push).
         if planned.is_some() && !trial.exec.deviation.test(&choice.predicted, target) {
-            return Ok(Some(Next::Replan));
+            return Ok(Some(Next::Replan(ReplanReason::PredictedMiss)));
         }
         self.planning_steps += choice.sim_steps;
         self.planning_step_time += choice.step_time.as_secs_f64();

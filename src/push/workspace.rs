@@ -151,6 +151,56 @@ impl Workspace {
         self.region.contains(p) && self.sector.map_or(true, |s| s.contains(p))
     }
 
+    /// How `p` lies outside the workspace, bound by bound ("" inside), e.g.
+    /// "4.2 cm beyond the outer radius 0.450 m; 1.3 cm below z = 0.000 m".
+    pub fn outside(&self, p: &Vector3<f64>) -> String {
+        let mut out = Vec::new();
+        if let Some(s) = self.sector {
+            let d = p.xy() - s.centre;
+            let r = d.norm();
+            if r > s.r_max {
+                out.push(format!(
+                    "{:.1} cm beyond the outer radius {:.3} m",
+                    (r - s.r_max) * 100.0,
+                    s.r_max
+                ));
+            }
+            if r < s.r_min {
+                out.push(format!(
+                    "{:.1} cm inside the inner radius {:.3} m",
+                    (s.r_min - r) * 100.0,
+                    s.r_min
+                ));
+            }
+            let az = d.y.atan2(d.x).abs();
+            if az > s.half_angle {
+                out.push(format!(
+                    "{:.1}° past the sector's edge at ±{:.1}°",
+                    (az - s.half_angle).to_degrees(),
+                    s.half_angle.to_degrees()
+                ));
+            }
+        }
+        let (lo, hi) = (self.region.min, self.region.max);
+        for (i, axis) in ["x", "y", "z"].iter().enumerate() {
+            if p[i] < lo[i] {
+                out.push(format!(
+                    "{:.1} cm below {axis} = {:.3} m",
+                    (lo[i] - p[i]) * 100.0,
+                    lo[i]
+                ));
+            }
+            if p[i] > hi[i] {
+                out.push(format!(
+                    "{:.1} cm above {axis} = {:.3} m",
+                    (p[i] - hi[i]) * 100.0,
+                    hi[i]
+                ));
+            }
+        }
+        out.join("; ")
+    }
+
     /// `L` (m): maximum pairwise translational distance of the workspace.
     pub fn l(&self) -> f64 {
         match self.sector {

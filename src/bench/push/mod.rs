@@ -20,7 +20,7 @@ use crate::bench::charts::{band_panels, mean_band, BandSeries, Panel};
 use crate::bench::ompl_log::{OmplExperiment, OmplPlanner, OmplType};
 use crate::bench::sweep::{read_rows, read_shards, Appender, Shard};
 use crate::bench::Context;
-use crate::push::execute::{ExecParams, ExecReport, Perturbation};
+use crate::push::execute::{ExecParams, ExecReport, Perturbation, ReplanReason};
 use crate::push::rrt::path_to;
 use crate::push::trial::{run_trial, Config, Robot, Setup, Task, TrialSpec};
 use crate::push::RrtParams;

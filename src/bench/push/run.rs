@@ -319,16 +319,45 @@ fn run_one(
     threads: usize,
 ) -> (PushRunRow, Vec<PushNodeRow>) {
     let result = pool.install(|| run_trial(setup, spec, &mut |_, _| {}));
-    let (run, nodes) = match result {
-        Ok(report) => rows(spec, setup, &report, threads),
-        Err(e) => (error_row(spec, setup, &e.to_string(), threads), Vec::new()),
+    let (run, nodes, why) = match result {
+        Ok(report) => {
+            let (run, nodes) = rows(spec, setup, &report, threads);
+            (run, nodes, replan_tally(&report.replan_reasons))
+        }
+        Err(e) => (
+            error_row(spec, setup, &e.to_string(), threads),
+            Vec::new(),
+            String::new(),
+        ),
     };
     eprintln!(
-        "push  {:<5} trial {:>2}  {:<12} nodes {:>4}  pushes {:>2} ({} re-selected)  re-plans {}  error {:.3} m / {:.1}°  {:.1} s",
+        "push  {:<5} trial {:>2}  {:<12} nodes {:>4}  pushes {:>2} ({} re-selected)  re-plans {}{why}  error {:.3} m / {:.1}°  {:.1} s",
         run.config, run.trial, run.status, run.nodes, run.pushes, run.reselected, run.replans,
         run.final_trans_err_m, run.final_rot_err_deg, run.planning_time_s
     );
     (run, nodes)
+}
+
+/// " (missed node ×2, predicted miss ×1)": why the trial re-planned, for the log.
+fn replan_tally(reasons: &[ReplanReason]) -> String {
+    let mut counts: Vec<(&str, usize)> = Vec::new();
+    for r in reasons {
+        let kind = match r {
+            ReplanReason::NothingToExecute => "nothing to execute",
+            ReplanReason::MissedNode { .. } => "missed node",
+            ReplanReason::NoPushNearer => "no push nearer",
+            ReplanReason::PredictedMiss => "predicted miss",
+        };
+        match counts.iter_mut().find(|(k, _)| *k == kind) {
+            Some(c) => c.1 += 1,
+            None => counts.push((kind, 1)),
+        }
+    }
+    if counts.is_empty() {
+        return String::new();
+    }
+    let parts: Vec<String> = counts.iter().map(|(k, n)| format!("{k} ×{n}")).collect();
+    format!(" ({})", parts.join(", "))
 }
 
 pub(crate) fn summary_line(runs: &[PushRunRow]) {
