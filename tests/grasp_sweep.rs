@@ -319,37 +319,14 @@ fn grasp_sweep_is_reproducible_shardable_and_resumable() {
     // with its reason, leaves whole rows, and resumes to the uninterrupted run.
     let stopped = tmp.path().join("sigint");
     std::fs::create_dir_all(&stopped).unwrap();
-    let mut child = std::process::Command::new(assert_cmd::cargo::cargo_bin("spamplan"))
-        .current_dir(tmp.path())
-        .args(bench_args(&stopped))
-        .args(["--threads", "1"])
-        .stderr(std::process::Stdio::piped())
-        .spawn()
-        .unwrap();
     let runs_csv = stopped.join("grasp_runs.csv");
-    let rows_written =
-        || std::fs::read_to_string(&runs_csv).map_or(0, |t| t.lines().count().saturating_sub(1));
-    while rows_written() < 3 {
-        assert!(
-            child.try_wait().unwrap().is_none(),
-            "the run ended before Ctrl-C"
-        );
-        std::thread::sleep(std::time::Duration::from_millis(50));
-    }
-    let kill = std::process::Command::new("kill")
-        .args(["-INT", &child.id().to_string()])
-        .status()
-        .unwrap();
-    assert!(kill.success());
-    let o = child.wait_with_output().unwrap();
-    let err = String::from_utf8_lossy(&o.stderr);
-    assert_eq!(o.status.code(), Some(130), "{err}");
+    let mut args = bench_args(&stopped);
+    args.extend(["--threads".to_string(), "1".to_string()]);
+    let args: Vec<&str> = args.iter().map(String::as_str).collect();
+    let (_, last) = common::interrupted_after_rows(tmp.path(), &args, &runs_csv, 3);
     assert!(
-        err.trim_end()
-            .lines()
-            .last()
-            .is_some_and(|l| l.starts_with("error: bench interrupted (Ctrl-C)")),
-        "{err}"
+        last.starts_with("error: bench interrupted (Ctrl-C)"),
+        "{last}"
     );
     let text = std::fs::read_to_string(&runs_csv).unwrap();
     assert!(text.ends_with('\n'), "whole rows only");

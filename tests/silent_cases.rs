@@ -210,35 +210,18 @@ fn push_and_grasp_name_a_divergence_as_such() {
 fn ctrl_c_during_push_reports_the_trial_so_far_and_keeps_its_nodes() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("out");
-    let mut child = std::process::Command::new(assert_cmd::cargo::cargo_bin("spamplan"))
-        .current_dir(dir.path())
-        .args(["push", "--threads", "1", "--out"])
-        .arg(&out)
-        .stderr(std::process::Stdio::piped())
-        .spawn()
-        .unwrap();
     let csv = out.join("push_trial_nodes.csv");
-    let rows = || std::fs::read_to_string(&csv).map_or(0, |t| t.lines().count().saturating_sub(1));
-    while rows() < 3 {
-        assert!(
-            child.try_wait().unwrap().is_none(),
-            "the trial ended before Ctrl-C"
-        );
-        std::thread::sleep(std::time::Duration::from_millis(50));
-    }
-    let kill = std::process::Command::new("kill")
-        .args(["-INT", &child.id().to_string()])
-        .status()
-        .unwrap();
-    assert!(kill.success());
-    let o = child.wait_with_output().unwrap();
-    let err = String::from_utf8_lossy(&o.stderr);
-    assert_eq!(o.status.code(), Some(130), "{err}");
-    let last = err.trim_end().lines().last().unwrap_or("");
+    let out_s = out.to_str().unwrap();
+    let (_, last) = common::interrupted_after_rows(
+        dir.path(),
+        &["push", "--threads", "1", "--out", out_s],
+        &csv,
+        3,
+    );
     assert!(
         last.starts_with("error: push interrupted (Ctrl-C): ")
             && last.contains("node(s) over 1 plan(s)"),
-        "{err}"
+        "{last}"
     );
     let text = std::fs::read_to_string(&csv).unwrap();
     assert!(text.ends_with('\n') && text.lines().count() >= 4, "{text}");

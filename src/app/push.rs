@@ -7,8 +7,11 @@ use std::time::Instant;
 
 use anyhow::{Context as _, Result};
 
+use std::sync::{Arc, Mutex};
+
 use crate::bench::push::{rows, PushNodeRow, PushRunRow};
 use crate::bench::record::write_csv;
+use crate::bench::sweep::Appender;
 use crate::bench::Context;
 use crate::cli::PushArgs;
 use crate::world::scenes;
@@ -46,37 +49,15 @@ pub fn run(a: PushArgs) -> Result<()> {
     super::probe_writable(&png)?;
     // Nodes are appended as the planner adds them, so an interrupted trial
     // leaves them on disk; the file is rewritten complete when the trial ends.
-    let mut stream = crate::bench::sweep::Appender::create(&csv)?;
-    let so_far = std::sync::Arc::new(std::sync::Mutex::new(SoFar::default()));
-    let shared = so_far.clone();
-    let csv_name = csv.display().to_string();
-    crate::bench::interrupt::install_with("push", move || {
-        let s = shared.lock().unwrap_or_else(|e| e.into_inner());
-        format!(
-            "{} node(s) over {} plan(s) in {:.1} s, best ρ {:.4} ({:.3} m / {:.1}° from the goal); the nodes so far are in {csv_name}",
-            s.nodes, s.plans, s.clock.elapsed().as_secs_f64(), s.best.0, s.best.1, s.best.2
-        )
-    });
+    let mut stream = NodeStream::open(&csv, &spec)?;
     let tty = std::io::stderr().is_terminal();
     let mut progress = progress_line(tty);
-    let mut failed_write = None;
     let mut on_node = |plan: usize, r: &NodeRecord| {
         progress(plan, r);
-        let mut s = so_far.lock().unwrap_or_else(|e| e.into_inner());
-        s.nodes += 1;
-        s.plans = s.plans.max(plan + 1);
-        if r.error.rho < s.best.0 {
-            s.best = (r.error.rho, r.error.pose.trans, r.error.pose.rot_deg);
-        }
-        let row = node_row(&spec, plan, r);
-        if let Err(e) = stream.push(&row) {
-            failed_write.get_or_insert(e);
-        }
+        stream.add(plan, r);
     };
     let report = pool.install(|| run_trial(&setup, &spec, &mut on_node))?;
-    if let Some(e) = failed_write {
-        return Err(e.context(format!("writing {}", csv.display())));
-    }
+    stream.finish()?;
     if tty {
         eprintln!();
     }
@@ -121,34 +102,89 @@ struct SoFar {
     clock: Instant,
 }
 
-impl Default for SoFar {
-    fn default() -> SoFar {
-        SoFar {
+/// The trial's nodes as the planner adds them: appended to
+/// `push_trial_nodes.csv` (with `on_path` false: it is known only when the
+/// plan ends) and tallied for the report Ctrl-C prints.
+struct NodeStream {
+    csv: Appender,
+    path: String,
+    row: PushNodeRow,
+    so_far: Arc<Mutex<SoFar>>,
+    failed: Option<anyhow::Error>,
+}
+
+impl NodeStream {
+    /// Creates `csv` and installs the Ctrl-C report.
+    fn open(csv: &Path, spec: &TrialSpec) -> Result<NodeStream> {
+        let so_far = Arc::new(Mutex::new(SoFar {
             nodes: 0,
             plans: 0,
             best: (f64::INFINITY, f64::NAN, f64::NAN),
             clock: Instant::now(),
+        }));
+        let (shared, path) = (so_far.clone(), csv.display().to_string());
+        let name = path.clone();
+        crate::bench::interrupt::install_with("push", move || {
+            let s = shared.lock().unwrap_or_else(|e| e.into_inner());
+            format!(
+                "{} node(s) over {} plan(s) in {:.1} s, best ρ {:.4} ({:.3} m / {:.1}° from the goal); the nodes so far are in {name}",
+                s.nodes, s.plans, s.clock.elapsed().as_secs_f64(), s.best.0, s.best.1, s.best.2
+            )
+        });
+        let row = PushNodeRow {
+            config: spec.config.label.clone(),
+            trial: spec.trial,
+            seed: spec.seed,
+            plan: 0,
+            node: 0,
+            iteration: 0,
+            depth: 0,
+            on_path: false,
+            trans_err_m: 0.0,
+            rot_err_deg: 0.0,
+            rho: 0.0,
+            elapsed_s: 0.0,
+            sim_steps: 0,
+        };
+        Ok(NodeStream {
+            csv: Appender::create(csv)?,
+            path,
+            row,
+            so_far,
+            failed: None,
+        })
+    }
+
+    fn add(&mut self, plan: usize, r: &NodeRecord) {
+        let mut s = self.so_far.lock().unwrap_or_else(|e| e.into_inner());
+        s.nodes += 1;
+        s.plans = s.plans.max(plan + 1);
+        if r.error.rho < s.best.0 {
+            s.best = (r.error.rho, r.error.pose.trans, r.error.pose.rot_deg);
+        }
+        let row = PushNodeRow {
+            plan,
+            node: r.node,
+            iteration: r.iteration,
+            depth: r.depth,
+            trans_err_m: r.error.pose.trans,
+            rot_err_deg: r.error.pose.rot_deg,
+            rho: r.error.rho,
+            elapsed_s: r.elapsed,
+            sim_steps: r.sim_steps,
+            ..self.row.clone()
+        };
+        if let Err(e) = self.csv.push(&row) {
+            self.failed.get_or_insert(e);
         }
     }
-}
 
-/// A `push_trial_nodes.csv` row of a node as it is added (`on_path` is known
-/// only when the plan ends).
-fn node_row(spec: &TrialSpec, plan: usize, r: &NodeRecord) -> PushNodeRow {
-    PushNodeRow {
-        config: spec.config.label.clone(),
-        trial: spec.trial,
-        seed: spec.seed,
-        plan,
-        node: r.node,
-        iteration: r.iteration,
-        depth: r.depth,
-        on_path: false,
-        trans_err_m: r.error.pose.trans,
-        rot_err_deg: r.error.pose.rot_deg,
-        rho: r.error.rho,
-        elapsed_s: r.elapsed,
-        sim_steps: r.sim_steps,
+    /// The first write error, if any.
+    fn finish(self) -> Result<()> {
+        match self.failed {
+            Some(e) => Err(e.context(format!("writing {}", self.path))),
+            None => Ok(()),
+        }
     }
 }
 

@@ -115,6 +115,23 @@ pub struct ExecParams {
     pub time_limit: Option<std::time::Duration>,
 }
 
+impl ExecParams {
+    /// What the trial's caps leave for its next plan after `plans`, started
+    /// at `clock`, or the status that ends the trial when nothing is left.
+    fn left(&self, plans: &[Plan], clock: Instant) -> Result<Budget, ExecStatus> {
+        let built: usize = plans.iter().map(|p| p.nodes.len()).sum();
+        let nodes = self.max_total_nodes.map(|cap| cap.saturating_sub(built));
+        if nodes.is_some_and(|l| l < 2) {
+            return Err(ExecStatus::NodeLimit);
+        }
+        let time = self.time_limit.map(|t| t.saturating_sub(clock.elapsed()));
+        if time.is_some_and(|t| t.is_zero()) {
+            return Err(ExecStatus::TimeLimit);
+        }
+        Ok(Budget { nodes, time })
+    }
+}
+
 impl Default for ExecParams {
     fn default() -> Self {
         ExecParams {
@@ -272,25 +289,12 @@ pub fn plan_and_execute(
         if plans.len() > exec.max_replans {
             break ExecStatus::ReplanLimit;
         }
-        let built: usize = plans.iter().map(|p| p.nodes.len()).sum();
-        let left = exec.max_total_nodes.map(|cap| cap.saturating_sub(built));
-        if left.is_some_and(|l| l < 2) {
-            break ExecStatus::NodeLimit;
-        }
-        let time_left = exec.time_limit.map(|t| t.saturating_sub(clock.elapsed()));
-        if time_left.is_some_and(|t| t.is_zero()) {
-            break ExecStatus::TimeLimit;
-        }
+        let left = match exec.left(&plans, clock) {
+            Ok(left) => left,
+            Err(status) => break status,
+        };
         let k = plans.len();
-        let plan = run.replan(
-            trial,
-            k,
-            Budget {
-                nodes: left,
-                time: time_left,
-            },
-            on_node,
-        )?;
+        let plan = run.replan(trial, k, left, on_node)?;
         let solved = plan.status.exact();
         let has_pushes = plan.path.len() > 1;
         plans.push(plan);

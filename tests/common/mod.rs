@@ -39,3 +39,39 @@ pub fn stdout_of(out: &Output) -> String {
     );
     String::from_utf8_lossy(&out.stdout).to_string()
 }
+
+/// Runs `spamplan ARGS` in `cwd`, sends it Ctrl-C (SIGINT) once `csv` holds
+/// `rows` data rows, and returns its output after asserting it exited with
+/// 130; its last stderr line is returned with it.
+pub fn interrupted_after_rows(
+    cwd: &Path,
+    args: &[&str],
+    csv: &Path,
+    rows: usize,
+) -> (Output, String) {
+    let mut child = std::process::Command::new(assert_cmd::cargo::cargo_bin("spamplan"))
+        .current_dir(cwd)
+        .args(args)
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let written =
+        || std::fs::read_to_string(csv).map_or(0, |t| t.lines().count().saturating_sub(1));
+    while written() < rows {
+        assert!(
+            child.try_wait().unwrap().is_none(),
+            "the run ended before Ctrl-C"
+        );
+        std::thread::sleep(std::time::Duration::from_millis(50));
+    }
+    let kill = std::process::Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(kill.success());
+    let o = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&o.stderr).to_string();
+    assert_eq!(o.status.code(), Some(130), "{err}");
+    let last = err.trim_end().lines().last().unwrap_or("").to_string();
+    (o, last)
+}
