@@ -1,8 +1,10 @@
 //! Compares two results directories CSV by CSV, timing columns left out:
-//! `cargo run --release --example csv_equal -- DIR_A DIR_B`. Prints one line
-//! per file (rows compared, or the first differing row and column) and exits
-//! non-zero when any non-timing cell differs. Used to show that a refactor
-//! left every result unchanged for the same seeds.
+//! `cargo run --release --example csv_equal -- DIR_A DIR_B [--tolerance REL]`.
+//! Prints one line per file (rows compared, or the first differing row and
+//! column) and exits non-zero when any non-timing cell differs. With
+//! `--tolerance REL`, numbers within REL relative difference count as equal,
+//! and the columns where they differed at all are listed. Used to show that a
+//! refactor left every result unchanged for the same seeds.
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -59,7 +61,7 @@ fn table(path: &Path, skip: &[&str]) -> Result<(Vec<String>, Vec<Vec<String>>)> 
 }
 
 /// Compares one file of both directories; None when it is in neither.
-fn compare(a: &Path, b: &Path, file: &str, skip: &[&str]) -> Result<Option<bool>> {
+fn compare(a: &Path, b: &Path, file: &str, skip: &[&str], tol: f64) -> Result<Option<bool>> {
     let (pa, pb) = (a.join(file), b.join(file));
     if !pa.exists() && !pb.exists() {
         return Ok(None);
@@ -74,8 +76,18 @@ fn compare(a: &Path, b: &Path, file: &str, skip: &[&str]) -> Result<Option<bool>
         println!("{file}: {} vs {} rows", ra.len(), rb.len());
         return Ok(Some(false));
     }
+    let close = |u: &str, v: &str| match (u.parse::<f64>(), v.parse::<f64>()) {
+        (Ok(p), Ok(q)) => (p - q).abs() <= tol * p.abs().max(q.abs()),
+        _ => false,
+    };
+    let mut near: Vec<&str> = Vec::new();
     for (k, (x, y)) in ra.iter().zip(&rb).enumerate() {
-        if let Some(c) = (0..x.len()).find(|&c| x[c] != y[c]) {
+        for c in (0..x.len()).filter(|&c| x[c] != y[c] && close(&x[c], &y[c])) {
+            if !near.contains(&ha[c].as_str()) {
+                near.push(&ha[c]);
+            }
+        }
+        if let Some(c) = (0..x.len()).find(|&c| x[c] != y[c] && !close(&x[c], &y[c])) {
             println!(
                 "{file}: row {} differs in {}: {} vs {}",
                 k + 1,
@@ -87,19 +99,43 @@ fn compare(a: &Path, b: &Path, file: &str, skip: &[&str]) -> Result<Option<bool>
         }
     }
     println!(
-        "{file}: {} rows × {} non-timing columns identical",
+        "{file}: {} rows × {} non-timing columns identical{}",
         ra.len(),
-        ha.len()
+        ha.len(),
+        if near.is_empty() {
+            String::new()
+        } else {
+            format!(" (within {tol:e} relative in {})", near.join(", "))
+        }
     );
     Ok(Some(true))
 }
 
 fn main() -> Result<ExitCode> {
-    let dirs: Vec<PathBuf> = std::env::args().skip(1).map(PathBuf::from).collect();
-    anyhow::ensure!(dirs.len() == 2, "usage: csv_equal DIR_A DIR_B");
+    let mut args: Vec<String> = std::env::args().skip(1).collect();
+    let mut tol = 0.0;
+    if let Some(i) = args.iter().position(|a| a == "--tolerance") {
+        anyhow::ensure!(
+            i + 1 < args.len(),
+            "--tolerance needs a relative difference"
+        );
+        tol = args[i + 1]
+            .parse()
+            .ok()
+            .filter(|t: &f64| t.is_finite() && *t >= 0.0)
+            .with_context(|| {
+                format!("--tolerance {}: not a relative difference ≥ 0", args[i + 1])
+            })?;
+        args.drain(i..=i + 1);
+    }
+    let dirs: Vec<PathBuf> = args.into_iter().map(PathBuf::from).collect();
+    anyhow::ensure!(
+        dirs.len() == 2,
+        "usage: csv_equal DIR_A DIR_B [--tolerance REL]"
+    );
     let mut same = true;
     for (file, skip) in FILES {
-        if let Some(eq) = compare(&dirs[0], &dirs[1], file, skip)? {
+        if let Some(eq) = compare(&dirs[0], &dirs[1], file, skip, tol)? {
             same &= eq;
         }
     }

@@ -73,6 +73,35 @@ fn header(dir: &Path) -> String {
     parts.join("; ").replace('"', "")
 }
 
+/// How many runs MuJoCo's warnings ended (a diverged or unstable
+/// simulation is a status, never a measurement): grasp runs `unstable`, push
+/// trials `engine_error`. Both count as failures in every table below.
+fn simulation_health(s: &mut String, runs: &[GraspRunRow], push: &[PushRunRow]) {
+    let unstable = runs.iter().filter(|r| r.status == "unstable").count();
+    let engine = push
+        .iter()
+        .filter(|r| r.status.starts_with("engine_error") || r.status.contains("MuJoCo"))
+        .count();
+    let mut parts = Vec::new();
+    if !runs.is_empty() {
+        parts.push(format!(
+            "{unstable} of {} grasp run(s) ended `unstable`",
+            runs.len()
+        ));
+    }
+    if !push.is_empty() {
+        parts.push(format!(
+            "{engine} of {} push trial(s) ended in a MuJoCo error or warning",
+            push.len()
+        ));
+    }
+    let _ = writeln!(
+        s,
+        "Simulation warnings: {} (a MuJoCo warning ends a run with that status; such runs count as failures).\n",
+        parts.join("; ")
+    );
+}
+
 fn pct(k: usize, n: usize) -> String {
     if n == 0 {
         "–".into()
@@ -158,6 +187,7 @@ pub fn render(
         s,
         "Regenerated from the CSVs in this directory (`spamplan plot DIR` redraws it). {header}\n"
     );
+    simulation_health(&mut s, runs, push);
     let conditions = conditions(&runs.iter().collect::<Vec<_>>(), order);
     if conditions.len() > 1 {
         pose_error_overview(&mut s, runs, &conditions);
