@@ -53,8 +53,9 @@ pub struct PlanArgs {
     /// Object name under mjcf/objects (jug, coke_bottle, stapler, spray_bottle) or a path to NAME.xml.
     #[arg(long, default_value = "jug")]
     pub object: String,
-    /// Random query views merged into the query cloud (thesis: 1, 3, 5 or 7).
-    #[arg(long, default_value_t = 3, value_parser = clap::value_parser!(u32).range(1..=7), allow_hyphen_values = true)]
+    /// Random query views merged into the query cloud (thesis: 1, 3, 5 or 7);
+    /// 0 = the true pose (perfect perception), as in `grasp`.
+    #[arg(long, default_value_t = 3, value_parser = clap::value_parser!(u32).range(0..=7), allow_hyphen_values = true)]
     pub views: u32,
     /// Seed of the placement, perception and planner.
     #[arg(long, default_value_t = 1, allow_hyphen_values = true)]

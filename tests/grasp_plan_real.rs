@@ -165,11 +165,25 @@ fn cli_plan_writes_png_and_rejects_bad_inputs() {
     let err = one_error_line(&out);
     assert!(err.contains("teapot") && err.contains("jug"), "{err}");
     let out = spamplan(dir.path())
-        .args(["plan", "--views", "0", "--mjcf", m])
+        .args(["plan", "--views", "8", "--mjcf", m])
         .output()
         .unwrap();
     let err = one_error_line(&out);
-    assert!(err.contains("views") || err.contains("0"), "{err}");
+    assert!(err.contains("--views") && err.contains("'8'"), "{err}");
+    // --views 0 plans at the true pose, as `grasp --views 0` does
+    let out = spamplan(dir.path())
+        .args([
+            "plan", "--object", "stapler", "--views", "0", "--mjcf", m, "--out", "res",
+        ])
+        .output()
+        .unwrap();
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(text.contains("estimate error 0.0 mm / 0.0°"), "{text}");
 }
 
 /// Where the hypotheses disagree (the jug seen from 1 view; the first of

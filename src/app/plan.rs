@@ -13,7 +13,10 @@ use crate::grasp::scenario::Scenario;
 use crate::plot::plan::draw_plan;
 
 pub fn run(a: PlanArgs) -> Result<()> {
-    let s = Scenario::new(&a.object, &a.mjcf, a.views as usize, a.seed)?;
+    let s = match a.views {
+        0 => Scenario::truth_only(&a.object, &a.mjcf, a.seed)?,
+        v => Scenario::new(&a.object, &a.mjcf, v as usize, a.seed)?,
+    };
     let kind = if a.ig {
         CostKind::InformationGain
     } else {
@@ -22,8 +25,12 @@ pub fn run(a: PlanArgs) -> Result<()> {
     let est = s.hypotheses.estimate();
     let e = crate::geometry::PoseError::between(est, &s.truth);
     println!(
-        "object    {} at ({:.3}, {:.3}, {:.3}); estimate error {:?}",
-        s.object.name, s.truth.translation.x, s.truth.translation.y, s.truth.translation.z, e
+        "object    {} at ({:.3}, {:.3}, {:.3}); estimate error {}",
+        s.object.name,
+        s.truth.translation.x,
+        s.truth.translation.y,
+        s.truth.translation.z,
+        crate::grasp::scoring::fmt_error(&e)
     );
     let r = s.plan(kind, &PlannerParams::default(), a.seed);
     let st = &r.stats;
