@@ -334,3 +334,31 @@ fn torque_sensors_read_the_hand_actuator_forces() {
     assert!(t[4] > 0.0 && (t[4] - f).abs() < 1e-9);
     let _ = Arc::clone(&w.model);
 }
+
+/// The discrete symmetries the grasp suite takes errors modulo: none for the
+/// shipped objects with a handle, hinge or nozzle, so their errors are the
+/// plain ones; the coke bottle is a solid of revolution (its spin is handled
+/// by the axis) and its z turns are symmetries too.
+#[test]
+fn discrete_symmetries_of_the_shipped_objects() {
+    use spamplan::grasp::scenario::ObjectModel;
+    let mjcf = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("mjcf");
+    for (object, any) in [
+        ("jug", false),
+        ("stapler", false),
+        ("spray_bottle", false),
+        ("coke_bottle", true),
+    ] {
+        let m = ObjectModel::new(object, &mjcf, 1).unwrap();
+        assert_eq!(!m.turns.is_empty(), any, "{object}: {:?}", m.turns);
+        if any {
+            // every turn keeps the bottle upright: a spin about its axis
+            for s in &m.turns {
+                assert!(
+                    (s.rotation * nalgebra::Vector3::z()).z > 1.0 - 1e-9,
+                    "{object}: {s:?}"
+                );
+            }
+        }
+    }
+}

@@ -27,6 +27,7 @@ use crate::grasp::planning::cost::CostKind;
 use crate::grasp::planning::planner::{plan_reach_to_grasp, PlanResult, PlannerParams};
 use crate::perception::calibration::Calibration;
 use crate::perception::pipeline::{camera_for, geoms_centre};
+use crate::perception::symmetry::{discrete_symmetries, pose_error_modulo};
 use crate::perception::truth::symmetry_axis;
 use crate::perception::{
     coverage, estimate, model_cloud, query_cloud, subtree_geoms, Cloud, DepthCamera, Estimator,
@@ -55,6 +56,9 @@ pub struct ObjectModel {
     /// Symmetry axis (object frame) if the object is a solid of revolution:
     /// its yaw is unobservable and rotational errors are taken modulo it.
     pub symmetry: Option<Unit<Vector3<f64>>>,
+    /// The geometry's discrete symmetries (object frame, identity left out):
+    /// errors are taken modulo them too ([`crate::perception::symmetry`]).
+    pub turns: Vec<Isometry3<f64>>,
     /// The robot world with this object (placed at the origin).
     pub world: GraspWorld,
     /// The model cloud's rest height on the table (the belief's table constraint).
@@ -88,6 +92,7 @@ impl ObjectModel {
         let world =
             GraspWorld::compose(&mjcf.join("grasp/robot.xml"), &spec, &Isometry3::identity())?;
         let symmetry = symmetry_axis(&world.model, &world.object_geoms);
+        let turns = discrete_symmetries(&world.model, &world.object_geoms);
         // the object at rest in the middle of the placement region
         let mut d = world.new_data()?;
         let (rx, ry) = (world.region.x, world.region.y);
@@ -99,14 +104,16 @@ impl ObjectModel {
             cloud,
             table,
             symmetry,
+            turns,
             world,
             rest,
         })
     }
 
-    /// Pose error of `estimate` against `truth`, modulo the symmetry axis.
+    /// Pose error of `estimate` against `truth`, modulo the symmetry axis and
+    /// the discrete symmetries.
     pub fn error(&self, estimate: &Isometry3<f64>, truth: &Isometry3<f64>) -> PoseError {
-        crate::perception::truth::symmetric_pose_error(estimate, truth, self.symmetry.as_ref())
+        pose_error_modulo(estimate, truth, self.symmetry.as_ref(), &self.turns)
     }
 }
 
@@ -131,6 +138,8 @@ pub struct Scenario {
     pub views: usize,
     pub coverage: f64,
     pub symmetry: Option<Unit<Vector3<f64>>>,
+    /// The object's discrete symmetries ([`ObjectModel::turns`]).
+    pub turns: Vec<Isometry3<f64>>,
     /// The calibration condition and its draw `E` (believed = E · true).
     pub calibration: Calibration,
     pub calibration_error: Isometry3<f64>,
@@ -197,6 +206,7 @@ impl Scenario {
             views: 0,
             coverage: 1.0,
             symmetry: m.symmetry,
+            turns: m.turns.clone(),
             rest: m.rest.clone(),
             calibration: Calibration::exact(),
             calibration_error: Isometry3::identity(),
@@ -260,9 +270,10 @@ impl Scenario {
         )
     }
 
-    /// Pose error of `estimate` against `truth`, modulo the symmetry axis.
+    /// Pose error of `estimate` against `truth`, modulo the symmetry axis and
+    /// the discrete symmetries.
     pub fn error(&self, estimate: &Isometry3<f64>, truth: &Isometry3<f64>) -> PoseError {
-        crate::perception::truth::symmetric_pose_error(estimate, truth, self.symmetry.as_ref())
+        pose_error_modulo(estimate, truth, self.symmetry.as_ref(), &self.turns)
     }
 }
 

@@ -58,6 +58,7 @@ pub mod fitting;
 pub mod params;
 pub mod pipeline;
 pub mod ply;
+pub mod symmetry;
 pub mod truth;
 
 pub use crate::geometry::PoseError;

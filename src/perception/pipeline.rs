@@ -34,9 +34,7 @@ use crate::perception::cloud::{coverage, merge_views, Cloud};
 use crate::perception::estimate::{estimate, Estimate, Estimator};
 use crate::perception::fitting::ModelTable;
 use crate::perception::params::{PerceptionParams, ViewLayout};
-use crate::perception::truth::{
-    points_on_part, symmetric_mean_angle, symmetric_pose_error, symmetry_axis, yaw_modes,
-};
+use crate::perception::truth::{points_on_part, symmetric_mean_angle, symmetry_axis, yaw_modes};
 use crate::world::scenes::default_robot_scene;
 use crate::world::{GraspWorld, ObjectSpec};
 
@@ -384,7 +382,12 @@ pub fn observe(
         views: sight.which,
         view_points: sight.views.iter().map(|v| v.points.len()).collect(),
         error: crate::geometry::PoseError::between(&est.pose, &truth),
-        error_sym: symmetric_pose_error(&est.pose, &truth, symmetry.as_ref()),
+        error_sym: crate::perception::symmetry::pose_error_modulo(
+            &est.pose,
+            &truth,
+            symmetry.as_ref(),
+            &crate::perception::symmetry::discrete_symmetries(&world.model, &world.object_geoms),
+        ),
         coverage: coverage(model.cloud(), query, &truth, params.cloud.coverage_radius),
         spread: belief.spread(&est.pose),
         spread_angle_sym_deg: symmetric_mean_angle(&belief, &est.pose, symmetry.as_ref()),
