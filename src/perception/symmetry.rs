@@ -9,14 +9,9 @@ use nalgebra::{Isometry3, Matrix3, Rotation3, Translation3, Unit, UnitQuaternion
 
 use crate::geometry::PoseError;
 use crate::mujoco::{quat_from_mj, Model};
-use crate::perception::truth::symmetric_pose_error;
-
-// MuJoCo 2.2.2 `mjtGeom` values.
-const GEOM_SPHERE: i32 = 2;
-const GEOM_CAPSULE: i32 = 3;
-const GEOM_ELLIPSOID: i32 = 4;
-const GEOM_CYLINDER: i32 = 5;
-const GEOM_BOX: i32 = 6;
+use crate::perception::truth::{
+    symmetric_pose_error, GEOM_BOX, GEOM_CAPSULE, GEOM_CYLINDER, GEOM_ELLIPSOID, GEOM_SPHERE,
+};
 
 /// Position (m) and size (m) agreement for two geoms to be the same.
 const TOL: f64 = 1e-6;

@@ -16,11 +16,11 @@ use crate::mujoco::{quat_from_mj, Model};
 use crate::perception::cloud::Cloud;
 
 // MuJoCo 2.2.2 `mjtGeom` values.
-const GEOM_SPHERE: i32 = 2;
-const GEOM_CAPSULE: i32 = 3;
-const GEOM_ELLIPSOID: i32 = 4;
-const GEOM_CYLINDER: i32 = 5;
-const GEOM_BOX: i32 = 6;
+pub(crate) const GEOM_SPHERE: i32 = 2;
+pub(crate) const GEOM_CAPSULE: i32 = 3;
+pub(crate) const GEOM_ELLIPSOID: i32 = 4;
+pub(crate) const GEOM_CYLINDER: i32 = 5;
+pub(crate) const GEOM_BOX: i32 = 6;
 
 /// Off-axis offset (m) and axis misalignment (1 − cos) still counted as "on the axis".
 const AXIS_TOL_POS: f64 = 1e-5;
