@@ -214,3 +214,19 @@ fn push_trial_writes_nodes_and_picture() {
     let png = std::fs::read(dir.path().join("push_trial.png")).unwrap();
     assert_eq!(&png[..4], b"\x89PNG");
 }
+
+#[test]
+fn a_closed_pipe_ends_the_output_quietly() {
+    // `spamplan scene FILE | head -0`: the reader is gone before the first line
+    let (reader, writer) = std::io::pipe().unwrap();
+    drop(reader);
+    let o = std::process::Command::new(assert_cmd::cargo::cargo_bin("spamplan"))
+        .args(["scene", &scene()])
+        .stdout(writer)
+        .stderr(std::process::Stdio::piped())
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(141), "{err}");
+    assert!(err.is_empty(), "no error or panic text: {err}");
+}
