@@ -130,14 +130,6 @@ fn mean(v: &[f64]) -> Option<f64> {
     (!v.is_empty()).then(|| v.iter().sum::<f64>() / v.len() as f64)
 }
 
-fn verdict(holds: bool) -> &'static str {
-    if holds {
-        "**holds**"
-    } else {
-        "**does not hold**"
-    }
-}
-
 /// Rows of strategy `st`.
 fn of<'a>(rows: &[&'a GraspRunRow], st: Strategy) -> Vec<&'a GraspRunRow> {
     rows.iter()

@@ -60,18 +60,41 @@ pub(crate) fn push_section(s: &mut String, push: &[PushRunRow]) {
                 1.0 + p
             )
         };
+        let n = rrt.len();
+        // H0: the executed success rate is at most 90 %; exact binomial tail P(X ≥ k).
+        let p_value = binomial_tail(executed, n, 0.9);
         let _ = writeln!(
             s,
-            "Thesis (§5.4.3): every planned and executed trial of N = 4, 8, 12 reaches the goal (30/30). This run ({world}): execution with re-planning reached it in {}, the first plan alone in {} — {}.\n",
-            pct(executed, rrt.len()),
-            pct(planned, rrt.len()),
-            verdict(executed == rrt.len())
+            "Thesis (§5.4.3): every planned and executed trial of N = 4, 8, 12 reaches the goal (30/30). This run ({world}): execution with re-planning reached it in {} {}, the first plan alone in {}. Exact binomial test of H0 \"the executed success rate is at most 90 %\": p = {p_value:.3} — {}.\n",
+            pct(executed, n),
+            wilson_text(executed, n),
+            pct(planned, n),
+            if p_value < crate::bench::summary::claims::ALPHA {
+                "supported (p < 0.05)"
+            } else {
+                "no detectable difference from 90 % at this size"
+            }
         );
     }
     replan_budget(s, push, &configs);
     paired_push(s, push);
     friedman_push(s, push, &configs);
     let _ = writeln!(s, "Charts: `push_fig5_1.png`, `push_fig5_2.png`.\n");
+}
+
+/// P(X ≥ k) for X ~ Binomial(n, p).
+fn binomial_tail(k: usize, n: usize, p: f64) -> f64 {
+    let mut coef = 1.0; // C(n, i)
+    let mut tail = 0.0;
+    for i in 0..=n {
+        if i > 0 {
+            coef *= (n - i + 1) as f64 / i as f64;
+        }
+        if i >= k {
+            tail += coef * p.powi(i as i32) * (1.0 - p).powi((n - i) as i32);
+        }
+    }
+    tail.min(1.0)
 }
 
 /// Re-plan budgets of the executed-success table, per configuration.

@@ -258,6 +258,11 @@ fn push_success_is_reported_by_re_plan_budget_and_configurations_by_friedman() {
         n12[3].starts_with("0/4") && n12[4].starts_with("3/4"),
         "{n12:?}"
     );
+    // 11/12 executed: P(X ≥ 11 | n = 12, 0.9) = 12·0.9¹¹·0.1 + 0.9¹² = 0.659
+    assert!(
+        s.contains("p = 0.659 — no detectable difference from 90 %"),
+        "{s}"
+    );
     // nodes rank N=4 < N=8 < N=12 on every task: Friedman χ² = n(k−1) = 8, df 2
     let f = s
         .lines()
