@@ -1,4 +1,4 @@
-//! Acceptance of the perception pipeline (issue 4, item 10) on the four grasp
+//! Acceptance of the perception pipeline on the four grasp
 //! objects in the robot world: prints markdown tables.
 //!
 //! `cargo run --release --example perception_accept [trials] [objects] [extra_jug_seeds]`
@@ -13,10 +13,12 @@ use std::collections::BTreeMap;
 
 use spamplan::perception::truth::{symmetric_pose_error, yaw_mass_off};
 use spamplan::perception::*;
-use spamplan::world::scenes::default_objects_dir;
+use spamplan::world::scenes::mjcf_dir;
 use spamplan::world::ObjectSpec;
 
 const KS: [usize; 4] = [1, 3, 5, 7];
+/// Seed of every object model (the model scan's depth noise, the pair table).
+const MODEL_SEED: u64 = 2016;
 /// Share of the weight a yaw mode needs to count (the belief proper; a
 /// uniform spread puts 8 % in each 30° window, so counting particles rather
 /// than weight would call pure noise multi-modal).
@@ -76,24 +78,25 @@ const HANDLE_STUDY_ELEVATION: f64 = 15.0;
 
 fn trial(
     placed: &Placed,
-    model: &std::sync::Arc<ObjectModel>,
+    model: &ObjectModel,
     k: usize,
     params: &PerceptionParams,
 ) -> anyhow::Result<Row> {
-    let p = observe(placed, model, k, params, Estimator::MeanShiftClustering)?;
+    let p = observe(placed, model, k, params)?;
+    let e = p.estimate(model, Estimator::MeanShiftClustering)?;
     let ms = estimate(&p.belief, Estimator::MeanShift, &params.estimate).expect("non-empty belief");
-    let ems = symmetric_pose_error(&ms.pose, &p.truth, p.symmetry.as_ref());
+    let ems = symmetric_pose_error(&ms.pose, &p.truth, model.symmetry.as_ref());
     Ok(Row {
         coverage: p.coverage,
-        coverage_2vox: coverage(model.cloud(), &p.query, &p.truth, 2.0 * params.cloud.voxel),
-        lin_mm: p.error.trans * 1e3,
-        rot_deg: p.error.rot_deg,
-        rot_sym_deg: p.error_sym.rot_deg,
+        coverage_2vox: coverage(&model.model, &p.query, &p.truth, 2.0 * params.cloud.voxel),
+        lin_mm: e.error.trans * 1e3,
+        rot_deg: e.error.rot_deg,
+        rot_sym_deg: e.error_sym.rot_deg,
         ms_lin_mm: ems.trans * 1e3,
         ms_rot_deg: ems.rot_deg,
-        spread_mm: p.spread.position_std * 1e3,
-        spread_deg: p.spread.mean_angle_deg,
-        spread_sym_deg: p.spread_angle_sym_deg,
+        spread_mm: e.spread.position_std * 1e3,
+        spread_deg: e.spread.mean_angle_deg,
+        spread_sym_deg: e.spread_angle_sym_deg,
         handle_hidden: p.handle_hidden(),
         modes: p.yaw_modes(true, MODE_SHARE).len(),
         yaw_off: yaw_mass_off(&p.belief, &p.truth, YAW_TOL),
@@ -105,7 +108,8 @@ fn trial(
 fn main() -> anyhow::Result<()> {
     let args: Vec<String> = std::env::args().collect();
     let trials: u64 = args.get(1).map_or(Ok(20), |s| s.parse())?;
-    let dir = default_objects_dir()?;
+    let mjcf = mjcf_dir("mjcf".as_ref())?;
+    let dir = mjcf.join("objects");
     let objects: Vec<String> = match args.get(2) {
         Some(s) => s.split(',').map(String::from).collect(),
         None => ObjectSpec::available(&dir)?,
@@ -117,9 +121,9 @@ fn main() -> anyhow::Result<()> {
     eprintln!("object,seed,k,coverage,lin_mm,rot_deg,rot_sym_deg,ms_rot_deg,spread_mm,spread_deg,handle_hidden,modes");
     for name in &objects {
         let spec = ObjectSpec::resolve(name, &dir)?;
-        let (model, _) = object_model(&spec, &params)?;
+        let model = ObjectModel::build(spec, &mjcf, params.clone(), MODEL_SEED)?;
         for seed in 0..trials {
-            let placed = place(&spec, seed)?;
+            let placed = place(&model, seed)?;
             if seed == 0 {
                 // Item 10a: settles, and every one of the 7 views sees it.
                 let all: Vec<usize> = (0..params.layout.len()).collect();
@@ -129,7 +133,7 @@ fn main() -> anyhow::Result<()> {
                 loads.push((
                     name.clone(),
                     model.views,
-                    model.cloud().len(),
+                    model.model.len(),
                     model.build_ms,
                     h,
                     tilt.to_degrees(),
@@ -164,11 +168,11 @@ fn main() -> anyhow::Result<()> {
     if objects.iter().any(|n| n == "jug") && extra_jug > 0 {
         let spec = ObjectSpec::resolve("jug", &dir)?;
         // The usual model (7 views at 40°); only the query cameras are lower.
-        let (model, _) = object_model(&spec, &params)?;
+        let model = ObjectModel::build(spec, &mjcf, params.clone(), MODEL_SEED)?;
         let mut low = params.clone();
         low.layout.elevation_deg = HANDLE_STUDY_ELEVATION;
         for seed in 1000..1000 + extra_jug {
-            let placed = place(&spec, seed)?;
+            let placed = place(&model, seed)?;
             let r = trial(&placed, &model, 1, &low)?;
             eprintln!(
                 "jug,{seed},1,{:.3},{:.1},{:.2},{:.2},{:.2},{:.1},{:.1},{:?},{}",

@@ -1,5 +1,5 @@
-//! The grasp-world perception pipeline (issue 4, items 8–11): the four
-//! objects in the robot world, `perceive`, and the `spamplan perceive` CLI.
+//! The grasp-world perception pipeline: the four objects in the robot world,
+//! `perceive`, and the `spamplan perceive` CLI.
 //! Particle counts are cut where the claim does not need 500, to keep the
 //! file well under 90 s on 2 cores.
 
@@ -25,19 +25,24 @@ fn params(particles: usize) -> PerceptionParams {
     p
 }
 
+/// The object model of `name` with `p`, from seed 1.
+fn model(name: &str, p: PerceptionParams) -> ObjectModel {
+    ObjectModel::build(spec(name), Path::new("mjcf"), p, 1).unwrap()
+}
+
 #[test]
 fn each_object_settles_and_every_one_of_the_7_views_sees_it() {
     let p = PerceptionParams::default();
     for name in ["jug", "coke_bottle", "stapler", "spray_bottle"] {
         let s = spec(name);
-        let (model, _) = object_model(&s, &p).unwrap();
+        let model = model(name, p.clone());
         assert_eq!(model.views, s.grasp.model_views as usize, "{name}");
         assert!(
-            model.cloud().len() > 300,
+            model.model.len() > 300,
             "{name}: model {}",
-            model.cloud().len()
+            model.model.len()
         );
-        let placed = place(&s, 3).unwrap();
+        let placed = place(&model, 3).unwrap();
         let (h, tilt) = placed.world.object_height_tilt(&placed.data).unwrap();
         assert!(
             h.abs() < 0.005 && tilt < 0.05,
@@ -59,16 +64,11 @@ fn each_object_settles_and_every_one_of_the_7_views_sees_it() {
 
 #[test]
 fn seven_views_recover_the_pose_within_1_cm_and_5_degrees() {
-    let p = perceive(
-        &spec("stapler"),
-        7,
-        4,
-        &params(200),
-        Estimator::MeanShiftClustering,
-    )
-    .unwrap();
-    assert!(p.error.trans < 0.01, "linear {} m", p.error.trans);
-    assert!(p.error.rot_deg < 5.0, "rotation {}°", p.error.rot_deg);
+    let m = model("stapler", params(200));
+    let p = perceive(&m, 7, 4).unwrap();
+    let e = p.estimate(&m, Estimator::MeanShiftClustering).unwrap();
+    assert!(e.error.trans < 0.01, "linear {} m", e.error.trans);
+    assert!(e.error.rot_deg < 5.0, "rotation {}°", e.error.rot_deg);
     assert!(p.coverage > 0.5, "coverage {}", p.coverage);
     // The settled state restores to the same object pose.
     let d = p.new_data().unwrap();
@@ -78,20 +78,19 @@ fn seven_views_recover_the_pose_within_1_cm_and_5_degrees() {
 
 /// Item 10's "1 view: belief spread larger than with 7 views", as a mean over
 /// five fixed seeds: per seed one of the two spread components can go the
-/// other way (e.g. seed 2: 10.7° with 1 view vs 29.6° with 7, when a few heavy
-/// wrong-yaw particles sit in the 7-view belief).
+/// other way, when a few heavy wrong-yaw particles sit in the 7-view belief.
 #[test]
 fn one_view_of_the_jug_spreads_the_belief_more_than_seven() {
-    let s = spec("jug");
     let p = PerceptionParams::default();
-    let (model, _) = object_model(&s, &p).unwrap();
+    let model = model("jug", p.clone());
     let (mut one, mut seven) = ([0.0; 2], [0.0; 2]);
     for seed in 0..5 {
-        let placed = place(&s, seed).unwrap();
+        let placed = place(&model, seed).unwrap();
         for (k, acc) in [(1, &mut one), (7, &mut seven)] {
-            let o = observe(&placed, &model, k, &p, Estimator::MeanShiftClustering).unwrap();
-            acc[0] += o.spread.position_std / 5.0;
-            acc[1] += o.spread.mean_angle_deg / 5.0;
+            let o = observe(&placed, &model, k, &p).unwrap();
+            let e = o.estimate(&model, Estimator::MeanShiftClustering).unwrap();
+            acc[0] += e.spread.position_std / 5.0;
+            acc[1] += e.spread.mean_angle_deg / 5.0;
         }
     }
     assert!(
@@ -102,33 +101,39 @@ fn one_view_of_the_jug_spreads_the_belief_more_than_seven() {
 
 #[test]
 fn results_depend_on_the_seed_not_on_the_thread_count() {
-    let s = spec("spray_bottle");
-    let p = params(60);
+    let m = model("spray_bottle", params(60));
     let run = |threads| {
         rayon::ThreadPoolBuilder::new()
             .num_threads(threads)
             .build()
             .unwrap()
-            .install(|| perceive(&s, 3, 9, &p, Estimator::MeanShift).unwrap())
+            .install(|| {
+                let p = perceive(&m, 3, 9).unwrap();
+                let e = p.estimate(&m, Estimator::MeanShift).unwrap();
+                (p, e.estimate)
+            })
     };
-    let (a, b) = (run(1), run(2));
+    let ((a, ea), (b, eb)) = (run(1), run(2));
     assert_eq!(a.truth, b.truth);
     assert_eq!(a.query, b.query);
     assert_eq!(a.belief, b.belief);
-    assert_eq!(a.estimate, b.estimate);
+    assert_eq!(ea, eb);
 }
 
 #[test]
 fn the_coke_bottle_is_symmetric_and_the_jug_is_not() {
-    let p = params(30);
-    let coke = perceive(&spec("coke_bottle"), 1, 5, &p, Estimator::MeanShift).unwrap();
+    let coke = model("coke_bottle", params(30));
+    let p = perceive(&coke, 1, 5).unwrap();
+    let e = p.estimate(&coke, Estimator::MeanShift).unwrap();
     assert!(coke.symmetry.is_some());
-    assert!(coke.error_sym.rot_deg <= coke.error.rot_deg + 1e-9);
-    assert!(coke.handle_hidden().is_none());
-    let jug = perceive(&spec("jug"), 1, 5, &p, Estimator::MeanShift).unwrap();
+    assert!(e.error_sym.rot_deg <= e.error.rot_deg + 1e-9);
+    assert!(p.handle_hidden().is_none());
+    let jug = model("jug", params(30));
+    let p = perceive(&jug, 1, 5).unwrap();
+    let e = p.estimate(&jug, Estimator::MeanShift).unwrap();
     assert!(jug.symmetry.is_none());
-    assert_eq!(jug.error_sym, jug.error);
-    assert!(jug.handle_hidden().is_some());
+    assert_eq!(e.error_sym, e.error);
+    assert!(p.handle_hidden().is_some());
 }
 
 /// A copy of the stapler (xml + grasp file) in `dir`, grasp text edited by `edit`.

@@ -5,11 +5,12 @@ use anyhow::{Context as _, Result};
 
 use crate::cli::{EstimatorName, PerceiveArgs};
 use crate::perception::estimate::Estimator;
+use crate::perception::model::ObjectModel;
 use crate::perception::params::PerceptionParams;
-use crate::perception::pipeline::{perceive, Perception};
+use crate::perception::pipeline::{perceive, Estimated, Perception};
 use crate::perception::ply::{write_fit, write_ply, PARTICLE_RGB};
 use crate::plot::perception::draw_perception;
-use crate::world::scenes::default_objects_dir;
+use crate::world::scenes::{default_objects_dir, mjcf_dir};
 use crate::world::ObjectSpec;
 
 /// Top particles exported to PLY.
@@ -47,10 +48,13 @@ pub fn run(a: PerceiveArgs) -> Result<()> {
         super::probe_writable(&dir.join("model.ply"))
             .with_context(|| format!("--ply {}", dir.display()))?;
     }
-    let p = perceive(&object, a.views as usize, a.seed, &params, est)?;
-    report(&p, &params);
+    // the model from the trial's seed, as `spamplan grasp` builds it
+    let model = ObjectModel::build(object, &mjcf_dir("mjcf".as_ref())?, params, a.seed)?;
+    let p = perceive(&model, a.views as usize, a.seed)?;
+    let e = p.estimate(&model, est)?;
+    report(&model, &p, &e);
     let png = a.out.join("perceive.png");
-    let e = &p.error_sym;
+    let object = &model.spec;
     draw_perception(
         &png,
         &format!(
@@ -59,18 +63,20 @@ pub fn run(a: PerceiveArgs) -> Result<()> {
             a.views,
             p.views,
             a.seed,
-            e.trans * 1e3,
-            e.rot_deg,
+            e.error_sym.trans * 1e3,
+            e.error_sym.rot_deg,
             p.coverage * 100.0
         ),
+        &model.model,
         &p,
+        &e.estimate.pose,
     )?;
     println!("wrote        {}", png.display());
     if let Some(dir) = &a.ply {
-        let model = p.model.cloud();
+        let model = &model.model;
         write_fit(dir, model, &p.query, &p.truth, &p.belief, PLY_TOP)
             .with_context(|| format!("writing PLY files into {}", dir.display()))?;
-        let aligned = model.transformed(&p.estimate.pose);
+        let aligned = model.transformed(&e.estimate.pose);
         write_ply(
             dir.join("model_at_estimate.ply"),
             &[(&aligned, PARTICLE_RGB)],
@@ -84,17 +90,16 @@ pub fn run(a: PerceiveArgs) -> Result<()> {
     Ok(())
 }
 
-fn report(p: &Perception, params: &PerceptionParams) {
-    let m = &p.model;
+fn report(m: &ObjectModel, p: &Perception, e: &Estimated) {
+    let params = &m.params;
     let t = &p.timings;
     let (_, _, yaw) = p.truth.rotation.euler_angles();
     println!(
-        "object       {} (model: {} views, {} points, {} pairs{})",
-        m.name,
+        "object       {} (model: {} views, {} points, {} pairs)",
+        m.name(),
         m.views,
-        m.cloud().len(),
+        m.model.len(),
         m.table.pairs,
-        if t.model_cached { ", cached" } else { "" }
     );
     println!(
         "truth        x {:.3} y {:.3} z {:.3} m, yaw {:.1}° (settled, seed {})",
@@ -116,21 +121,20 @@ fn report(p: &Perception, params: &PerceptionParams) {
         p.coverage * 100.0,
         params.cloud.coverage_radius * 1e3
     );
-    let e = &p.error;
     println!(
         "estimate     {}: error {:.1} mm, {:.2}° (quaternion distance {:.5})",
-        estimator_name(p.estimator),
-        e.trans * 1e3,
-        e.rot_deg,
-        e.quaternion
+        estimator_name(e.estimator),
+        e.error.trans * 1e3,
+        e.error.rot_deg,
+        e.error.quaternion
     );
-    if p.symmetry.is_some() {
+    if m.symmetry.is_some() || !m.turns.is_empty() {
         println!(
-            "             rotationally symmetric about z: {:.2}° modulo yaw (quaternion distance {:.5})",
-            p.error_sym.rot_deg, p.error_sym.quaternion
+            "             modulo the object's symmetries: {:.2}° (quaternion distance {:.5})",
+            e.error_sym.rot_deg, e.error_sym.quaternion
         );
     }
-    let modes: Vec<String> = if p.symmetry.is_some() {
+    let modes: Vec<String> = if m.symmetry.is_some() {
         vec!["n/a (yaw unobservable)".into()]
     } else {
         p.yaw_modes(true, MODE_SHARE)
@@ -141,8 +145,8 @@ fn report(p: &Perception, params: &PerceptionParams) {
     println!(
         "belief       {} particles; spread {:.1} mm, {:.1}° about the estimate; yaw modes vs truth: {}",
         p.belief.len(),
-        p.spread.position_std * 1e3,
-        p.spread.mean_angle_deg,
+        e.spread.position_std * 1e3,
+        e.spread.mean_angle_deg,
         modes.join(", ")
     );
     if let Some(hidden) = p.handle_hidden() {
@@ -154,12 +158,12 @@ fn report(p: &Perception, params: &PerceptionParams) {
     }
     println!(
         "timing       model {:.0} ms, settle {:.0} ms, ray casting {:.1} ms/view ({} views), cloud {:.0} ms, belief {:.0} ms, estimate {:.0} ms",
-        t.model_ms,
+        m.build_ms,
         t.settle_ms,
         p.ray_ms_per_view(),
         t.ray_ms.len(),
         t.cloud_ms,
         t.belief_ms,
-        t.estimate_ms
+        e.estimate_ms
     );
 }

@@ -50,7 +50,7 @@ use crate::grasp::planning::planner::{
 };
 use crate::grasp::planning::robot::GraspRobot;
 use crate::grasp::planning::space::PrmStatus;
-use crate::grasp::scenario::{hypotheses_of, Scenario};
+use crate::grasp::scenario::Scenario;
 use crate::grasp::scoring::grasp_error;
 use crate::grasp::strategy::{
     BeliefSnapshot, Iteration, IterationEnd, ReplanFrom, RunStatus, Strategy, StrategyOutcome,
@@ -147,7 +147,7 @@ impl<'a> Episode<'a> {
     ) -> Result<Self, Box<StrategyOutcome>> {
         let rng = ChaCha8Rng::seed_from_u64(derive_seed(seed, &[stream::GRASP_EPISODE]));
         let belief = s.belief.clone();
-        let initial_estimate = estimate_of(&belief, &mut rng.clone());
+        let initial_estimate = estimate_of(s, &belief, &mut rng.clone());
         let mut out = StrategyOutcome {
             strategy,
             replan_from: params.replan_from,
@@ -207,7 +207,7 @@ impl<'a> Episode<'a> {
     /// belief and back off for the next plan.
     fn iterate(&mut self, index: usize, observer: &mut dyn FnMut(&Iteration)) -> Next {
         let ti = Instant::now();
-        let Ok(hyps) = hypotheses_of(&self.belief, &mut self.rng) else {
+        let Ok(hyps) = self.s.hypotheses(&self.belief, &mut self.rng) else {
             self.out.status = RunStatus::NoPlan;
             return Next::Stop;
         };
@@ -438,7 +438,7 @@ impl<'a> Episode<'a> {
         it.updated = !report.skipped;
         it.recovered = report.recovered;
         it.ess = report.ess;
-        let est_after = estimate_of(&self.belief, &mut self.rng.clone());
+        let est_after = estimate_of(s, &self.belief, &mut self.rng.clone());
         let truth_now = s.world.object_pose(&self.data).unwrap_or(s.truth);
         it.error_after = s.error(&est_after, &truth_now);
         self.score = (est_after, truth_now);
@@ -568,9 +568,9 @@ impl<'a> Episode<'a> {
     }
 }
 
-/// The weighted estimate of a belief (mean-shift + clustering, §7.3.1).
-fn estimate_of(belief: &Belief, rng: &mut ChaCha8Rng) -> Isometry3<f64> {
-    hypotheses_of(belief, rng)
+/// The weighted estimate of a belief (the scenario's estimator).
+fn estimate_of(s: &Scenario, belief: &Belief, rng: &mut ChaCha8Rng) -> Isometry3<f64> {
+    s.hypotheses(belief, rng)
         .map(|h| h.poses[0])
         .unwrap_or_else(|_| Isometry3::identity())
 }

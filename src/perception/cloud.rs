@@ -298,18 +298,33 @@ pub fn query_cloud(
     params: &CloudParams,
     rng: &mut impl Rng,
 ) -> (Cloud, Vec<usize>) {
+    let (chosen, views, _) = query_views(scene, k, rng);
+    (merge_views(&views, params), chosen)
+}
+
+/// The views of [`query_cloud`] before merging: the chosen view indices
+/// (sorted), the views, and each view's ray-casting wall time (ms).
+pub fn query_views(
+    scene: &QueryScene,
+    k: usize,
+    rng: &mut impl Rng,
+) -> (Vec<usize>, Vec<View>, Vec<f64>) {
     let poses = scene.layout.camera_poses(scene.object_position);
     let mut chosen = sample(rng, poses.len(), k.min(poses.len())).into_vec();
     chosen.sort_unstable();
+    let mut ms = Vec::with_capacity(chosen.len());
     let views: Vec<View> = chosen
         .iter()
         .map(|&i| {
-            scene
+            let t = std::time::Instant::now();
+            let v = scene
                 .camera
-                .capture(scene.data, &poses[i], scene.object_geoms, rng)
+                .capture(scene.data, &poses[i], scene.object_geoms, rng);
+            ms.push(t.elapsed().as_secs_f64() * 1e3);
+            v
         })
         .collect();
-    (merge_views(&views, params), chosen)
+    (chosen, views, ms)
 }
 
 /// Model coverage (§7.4.2), in [0, 1]: the share of model points (object frame)

@@ -8,7 +8,8 @@
 //! * [`estimate`] — mean-shift (§6.3.2) and mean-shift + clustering (§7.3.1).
 //! * [`ply`] — ASCII PLY export.
 //! * [`params`] — every tunable with its default.
-//! * [`pipeline`] — one grasp-world trial end to end: [`perceive`].
+//! * [`model`] — the object model, built once per object: [`ObjectModel`].
+//! * [`pipeline`] — one grasp-world trial end to end: [`place`], [`observe`], [`perceive`].
 //! * [`truth`] — ground-truth analyses (symmetry, part visibility, yaw modes).
 //!
 //! ```no_run
@@ -55,6 +56,7 @@ pub mod camera;
 pub mod cloud;
 pub mod estimate;
 pub mod fitting;
+pub mod model;
 pub mod params;
 pub mod pipeline;
 pub mod ply;
@@ -64,14 +66,14 @@ pub mod truth;
 pub use crate::geometry::PoseError;
 pub use camera::{body_geoms, look_at, subtree_geoms, DepthCamera, View};
 pub use cloud::{
-    coverage, merge_views, model_cloud, pca_normals, query_cloud, Cloud, PointIndex, QueryScene,
+    coverage, merge_views, model_cloud, pca_normals, query_cloud, query_views, Cloud, PointIndex,
+    QueryScene,
 };
 pub use estimate::{estimate, Cluster, Estimate, Estimator};
 pub use fitting::{pair_feature, pair_frame, ModelTable};
+pub use model::{model_layout, ObjectModel};
 pub use params::{
     CameraParams, CloudParams, EstimateParams, FittingParams, PerceptionParams, ViewLayout,
 };
-pub use pipeline::{
-    object_model, observe, perceive, place, ObjectModel, Perception, Placed, Timings,
-};
+pub use pipeline::{observe, perceive, place, Estimated, Perception, Placed, Timings};
 pub use ply::{ply_string, posed_top_particles, write_fit, write_ply};

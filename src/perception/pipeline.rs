@@ -1,83 +1,46 @@
-//! The perception pipeline of one grasp trial (§6.2, §6.3.2, §7.3.1, §7.4.2):
+//! The perception pipeline of one grasp trial (§6.2, §6.3.2, §7.3.1, §7.4.2),
+//! on an [`ObjectModel`] built once per object:
 //!
-//! 1. the object's model cloud: `model_views` views (7; 5 for the coke bottle)
-//!    of the object alone at its canonical pose, object frame — built once per
-//!    object and parameters and cached for the process ([`object_model`]);
-//! 2. the robot world (`mjcf/grasp/robot.xml`) with the object dropped at a
-//!    random stable pose from the seed; the settled pose is the ground truth
-//!    ([`place`]);
-//! 3. a query of `k` random views of the 7-view layout (§7.4.2: 1, 3, 5 or 7
-//!    of the 7 single views), robot geoms transparent to the camera;
-//! 4. the belief (K particles, §6.3.2), one estimate (mean-shift §6.3.2 or
-//!    mean-shift + clustering §7.3.1), its errors against the ground truth,
-//!    model coverage and belief spread ([`observe`]).
+//! 1. [`place`]: the object dropped in the robot world at a random stable pose;
+//!    the settled pose is the ground truth;
+//! 2. [`observe`]: `k` random views of the layout (§7.4.2: 1, 3, 5 or 7 of the
+//!    7 single views), robot geoms transparent to the camera, aimed at the
+//!    object's centre; merged into the query cloud; passed through the trial's
+//!    camera-to-robot calibration error; fitted by the surflet-pair belief
+//!    (§6.3.2), spread by the calibration's distribution and put at rest on
+//!    the table;
+//! 3. [`Perception::estimate`]: one estimate (mean-shift §6.3.2 or mean-shift
+//!    + clustering §7.3.1) and its errors against the ground truth.
 //!
-//! Every random draw comes from ChaCha8 streams of the trial seed (placement,
-//! views and noise, belief), and the belief is thread-count independent, so a
-//! [`Perception`] depends only on the seed and the parameters.
+//! The grasp bench, `spamplan grasp`, `spamplan perceive` and the examples all
+//! run these steps. Every random draw comes from streams of the trial seed
+//! (placement and views: `seed ^ SCENARIO_VIEWS`; calibration: its own derived
+//! stream; fitting: `seed + SCENARIO_FITTING`), and the belief is thread-count
+//! independent, so a [`Perception`] depends only on the seed and the parameters.
 
-use std::collections::HashMap;
-use std::sync::{Arc, Mutex, OnceLock};
 use std::time::Instant;
 
-use anyhow::{bail, ensure, Context as _, Result};
-use nalgebra::{Isometry3, Point3, Unit, Vector3};
-use rand::seq::index::sample;
-use rand_chacha::rand_core::SeedableRng;
+use anyhow::{bail, Result};
+use nalgebra::{Isometry3, Point3, Vector3};
+use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
 use crate::belief::particles::{Belief, Spread};
 use crate::geometry::PoseError;
 use crate::mujoco::{Data, ObjKind, State};
-use crate::perception::camera::{DepthCamera, View};
-use crate::perception::cloud::{coverage, merge_views, Cloud};
+use crate::perception::calibration::Calibration;
+use crate::perception::camera::{subtree_geoms, DepthCamera, View};
+use crate::perception::cloud::{coverage, merge_views, query_views, Cloud, QueryScene};
 use crate::perception::estimate::{estimate, Estimate, Estimator};
-use crate::perception::fitting::ModelTable;
-use crate::perception::params::{PerceptionParams, ViewLayout};
-use crate::perception::truth::{points_on_part, symmetric_mean_angle, symmetry_axis, yaw_modes};
-use crate::world::scenes::default_robot_scene;
-use crate::world::{GraspWorld, ObjectSpec};
-
-/// Seed of the model scan's depth noise and of the pair table (fixed, so the
-/// model is the same in every trial and the cache is sound).
-const MODEL_SEED: u64 = 2016;
+use crate::perception::model::ObjectModel;
+use crate::perception::params::PerceptionParams;
+use crate::perception::truth::{points_on_part, symmetric_mean_angle, yaw_modes};
+use crate::seed::{derive_rng, stream};
+use crate::world::GraspWorld;
 
 /// Query points within this distance (m) of a part's geoms count as seeing the
 /// part: 2 voxels, about 5 σ of the depth noise.
 pub const PART_RADIUS: f64 = 0.01;
-
-/// The object model (§7.4.2): merged views at the canonical pose and the
-/// surflet-pair table built over them.
-pub struct ObjectModel {
-    /// Object name (file stem).
-    pub name: String,
-    /// Views merged into the model (the grasp file's `model_views`).
-    pub views: usize,
-    /// The table; `table.model` is the model cloud (object frame).
-    pub table: ModelTable,
-    /// Where the cameras look, object frame (m): the centre of the geoms'
-    /// bounding box, so tall objects are centred in the image.
-    pub centre: Point3<f64>,
-    /// Time to scan the model and build the table (ms).
-    pub build_ms: f64,
-}
-
-impl ObjectModel {
-    /// The model cloud (object frame).
-    pub fn cloud(&self) -> &Cloud {
-        &self.table.model
-    }
-}
-
-/// The model's view layout for `views` views: `views − 1` around + 1 from above
-/// (7 → the default 6 + 1; 5 → [`ViewLayout::five_views`]); 1 → from above only.
-pub fn model_layout(base: &ViewLayout, views: usize) -> ViewLayout {
-    ViewLayout {
-        n_around: views.saturating_sub(1),
-        top: views >= 1,
-        ..base.clone()
-    }
-}
 
 /// Geom groups the camera sees in `world`: all but the robot's (so a parked or
 /// home-posed arm never occludes), unless `params.camera.geom_groups` is set.
@@ -122,130 +85,40 @@ pub fn geoms_centre(world: &GraspWorld) -> Point3<f64> {
     Point3::from((lo + hi) / 2.0)
 }
 
-/// Key of the model cache: the object file and every parameter the model
-/// depends on (camera, model layout, cloud processing, table bins).
-fn model_key(object: &ObjectSpec, p: &PerceptionParams) -> String {
-    let f = &p.fitting;
-    format!(
-        "{}|{:?}|{:?}|{:?}|{} {} {} {} {}",
-        object.xml.display(),
-        p.camera,
-        p.layout,
-        p.cloud,
-        f.model_pairs,
-        f.min_pair_dist,
-        f.max_pair_dist,
-        f.dist_bin,
-        f.angle_bin_deg
-    )
-}
-
-type Cache<T> = OnceLock<Mutex<HashMap<String, Arc<T>>>>;
-static MODELS: Cache<ObjectModel> = OnceLock::new();
-static WORLDS: Cache<GraspWorld> = OnceLock::new();
-
-/// Gets or builds `key` in `cache`. The lock is held while building so two
-/// threads never build the same entry twice.
-fn cached<T>(
-    cache: &'static Cache<T>,
-    key: String,
-    build: impl FnOnce() -> Result<T>,
-) -> Result<(Arc<T>, bool)> {
-    let mut map = cache
-        .get_or_init(Default::default)
-        .lock()
-        .unwrap_or_else(|e| e.into_inner());
-    if let Some(v) = map.get(&key) {
-        return Ok((v.clone(), true));
-    }
-    let v = Arc::new(build()?);
-    map.insert(key, v.clone());
-    Ok((v, false))
-}
-
-/// The object's model (§7.4.2), built on first use and cached per object file
-/// and parameters. Returns it and whether it came from the cache.
-pub fn object_model(
-    object: &ObjectSpec,
-    params: &PerceptionParams,
-) -> Result<(Arc<ObjectModel>, bool)> {
-    cached(&MODELS, model_key(object, params), || {
-        let t = Instant::now();
-        let world = GraspWorld::object_only(object)?;
-        let data = world.new_data()?;
-        let canonical = world.object_pose(&data)?;
-        let centre = geoms_centre(&world);
-        let cam = camera_for(&world, params)?;
-        let layout = model_layout(&params.layout, object.grasp.model_views as usize);
-        let mut rng = ChaCha8Rng::seed_from_u64(MODEL_SEED);
-        let views = cam.capture_layout(
-            &data,
-            &layout,
-            &(canonical * centre),
-            &world.object_geoms,
-            &mut rng,
-        );
-        let cloud = merge_views(&views, &params.cloud).transformed(&canonical.inverse());
-        // Re-voxelise in the object frame so the grid is the object's, not the world's.
-        let cloud = cloud.voxel_downsample(params.cloud.voxel);
-        ensure!(
-            !cloud.is_empty(),
-            "object {}: the model scan saw no point of the object",
-            object.name
-        );
-        let table = ModelTable::build(cloud, &params.fitting, MODEL_SEED);
-        Ok(ObjectModel {
-            name: object.name.clone(),
-            views: layout.len(),
-            table,
-            centre,
-            build_ms: t.elapsed().as_secs_f64() * 1e3,
-        })
-    })
-}
-
-/// The robot world with `object`, compiled once per object file and cached.
-pub fn robot_world(object: &ObjectSpec) -> Result<Arc<GraspWorld>> {
-    let key = object.xml.display().to_string();
-    Ok(cached(&WORLDS, key, || {
-        GraspWorld::compose(&default_robot_scene()?, object, &Isometry3::identity())
-    })?
-    .0)
-}
-
-/// ChaCha8 on `stream` of `seed`: independent sub-sequences of one trial seed.
-fn stream(seed: u64, stream: u64) -> ChaCha8Rng {
-    let mut r = ChaCha8Rng::seed_from_u64(seed);
-    r.set_stream(stream);
-    r
-}
-
-/// The object dropped in the robot world and settled (§7.4.2: a new pose in
-/// the dexterous workspace per trial). Robot at home.
+/// Step 1: the object dropped in the robot world and settled (§7.4.2: a new
+/// pose in the dexterous workspace per trial). Robot at home.
 pub struct Placed {
-    pub world: Arc<GraspWorld>,
+    /// The robot world, its initial pose the ground truth.
+    pub world: GraspWorld,
     pub data: Data,
     /// Settled object pose, object → world: the ground truth.
     pub truth: Isometry3<f64>,
     pub seed: u64,
+    /// The trial's placement-and-views stream after the placement.
+    rng: ChaCha8Rng,
     /// Simulated settling time (wall ms).
     pub settle_ms: f64,
 }
 
-/// Drops `object` at a random position and yaw of the placement region (from
-/// stream 0 of `seed`) and simulates until it rests.
-pub fn place(object: &ObjectSpec, seed: u64) -> Result<Placed> {
-    let world = robot_world(object)?;
-    let mut data = world.new_data()?;
+/// Drops `model`'s object at a random position and yaw of the placement
+/// region (from `seed ^ SCENARIO_VIEWS`) and simulates until it rests.
+pub fn place(model: &ObjectModel, seed: u64) -> Result<Placed> {
     let t = Instant::now();
-    let truth = world
-        .place_random(&mut data, &mut stream(seed, 0))
-        .with_context(|| format!("placing {} (seed {seed})", object.name))?;
+    let mut rng = ChaCha8Rng::seed_from_u64(seed ^ stream::SCENARIO_VIEWS);
+    let world = model.world.clone();
+    let mut data = world.new_data()?;
+    let truth = world.place_random(&mut data, &mut rng)?;
+    let world = GraspWorld {
+        initial_pose: truth,
+        ..world
+    };
+    data.forward()?;
     Ok(Placed {
         world,
         data,
         truth,
         seed,
+        rng,
         settle_ms: t.elapsed().as_secs_f64() * 1e3,
     })
 }
@@ -266,9 +139,9 @@ impl Placed {
         let mut views = Vec::with_capacity(which.len());
         let mut ms = Vec::with_capacity(which.len());
         for &i in which {
-            let pose = poses
-                .get(i)
-                .with_context(|| format!("view {i} is not in the {}-view layout", poses.len()))?;
+            let Some(pose) = poses.get(i) else {
+                bail!("view {i} is not in the {}-view layout", poses.len());
+            };
             let t = Instant::now();
             views.push(cam.capture(&self.data, pose, &self.world.object_geoms, rng));
             ms.push(t.elapsed().as_secs_f64() * 1e3);
@@ -281,9 +154,6 @@ impl Placed {
 /// with the machine's load, the results do not.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct Timings {
-    /// Building the model (0 and `model_cached` if it came from the cache).
-    pub model_ms: f64,
-    pub model_cached: bool,
     /// Dropping and settling the object.
     pub settle_ms: f64,
     /// Ray casting, one entry per query view.
@@ -292,198 +162,163 @@ pub struct Timings {
     pub cloud_ms: f64,
     /// Building the belief (all particles).
     pub belief_ms: f64,
-    /// The estimator.
-    pub estimate_ms: f64,
 }
 
-/// Everything one perception trial produced.
+/// What step 2 produced: the query as the robot received it and its belief.
 pub struct Perception {
     /// The robot world and its settled state (robot at home, object at rest at
     /// `truth`), for a planner to continue from ([`Perception::new_data`]).
-    pub world: Arc<GraspWorld>,
+    pub world: GraspWorld,
     pub state: State,
-    pub model: Arc<ObjectModel>,
     pub seed: u64,
     /// Ground truth, object → world (the settled pose).
     pub truth: Isometry3<f64>,
-    /// Query view indices into the 7-view layout (sorted) and their raw point counts.
+    /// Query view indices into the layout (sorted) and their raw point counts.
     pub views: Vec<usize>,
     pub view_points: Vec<usize>,
     /// The query cloud as the robot received it (world frame, through the calibration error).
     pub query: Cloud,
+    /// The belief: fitted to `query`, spread by the calibration's
+    /// distribution, every particle at rest on the table.
     pub belief: Belief,
+    /// The calibration condition and its draw `E` (believed = E · true).
+    pub calibration: Calibration,
+    pub calibration_error: Isometry3<f64>,
+    /// Model coverage ∈ [0, 1] (§7.4.2) at `params.cloud.coverage_radius`.
+    pub coverage: f64,
+    /// The trial's placement-and-views stream after the views (the planning
+    /// hypotheses draw from it).
+    pub rng: ChaCha8Rng,
+    pub timings: Timings,
+}
+
+/// Step 2 on a placed object: `views` random views of `params.layout` (the
+/// placement's stream: the view indices, then the depth noise), merged; the
+/// calibration error of `params.calibration` (one draw for all views); the
+/// belief of `params.fitting`, spread and put at rest on the table.
+pub fn observe(
+    placed: &Placed,
+    model: &ObjectModel,
+    views: usize,
+    params: &PerceptionParams,
+) -> Result<Perception> {
+    let n = params.layout.len();
+    if views == 0 {
+        bail!("--views must be at least 1");
+    }
+    if views > n {
+        bail!("--views must be in 1..={n}, got {views}");
+    }
+    let seed = placed.seed;
+    let mut rng = placed.rng.clone();
+    let cam = camera_for(&placed.world, params)?;
+    let at = placed.truth * model.centre;
+    let geoms = subtree_geoms(&placed.data, placed.world.object_body);
+    let scene = QueryScene {
+        data: &placed.data,
+        camera: &cam,
+        layout: &params.layout,
+        object_geoms: &geoms,
+        object_position: &at,
+    };
+    let (which, captured, ray_ms) = query_views(&scene, views, &mut rng);
+    let t = Instant::now();
+    let query = merge_views(&captured, &params.cloud);
+    let cloud_ms = t.elapsed().as_secs_f64() * 1e3;
+    if query.is_empty() {
+        bail!("the query views saw no point of the object");
+    }
+    // what the robot receives: the query through the trial's calibration error
+    let t = Instant::now();
+    let mut cal_rng = derive_rng(seed, &[stream::CALIBRATION]);
+    let calibration = params.calibration;
+    let error = calibration.sample(&at, &mut cal_rng);
+    let believed = query.transformed(&error);
+    let fitted = model.table.belief_with(
+        &believed,
+        seed.wrapping_add(stream::SCENARIO_FITTING),
+        &params.fitting,
+    );
+    let belief = model
+        .rest
+        .project(&calibration.spread(&fitted, &model.centre, &mut cal_rng));
+    let belief_ms = t.elapsed().as_secs_f64() * 1e3;
+    Ok(Perception {
+        world: placed.world.clone(),
+        state: placed.data.save(),
+        seed,
+        truth: placed.truth,
+        views: which,
+        view_points: captured.iter().map(|v| v.points.len()).collect(),
+        coverage: coverage(
+            &model.model,
+            &query,
+            &placed.truth,
+            params.cloud.coverage_radius,
+        ),
+        query: believed,
+        belief,
+        calibration,
+        calibration_error: error,
+        rng,
+        timings: Timings {
+            settle_ms: placed.settle_ms,
+            ray_ms,
+            cloud_ms,
+            belief_ms,
+        },
+    })
+}
+
+/// Steps 1–2: [`place`] then [`observe`] with the model's parameters.
+pub fn perceive(model: &ObjectModel, views: usize, seed: u64) -> Result<Perception> {
+    observe(&place(model, seed)?, model, views, &model.params)
+}
+
+/// Step 3: one estimate of the belief and its errors against the ground truth.
+pub struct Estimated {
     pub estimator: Estimator,
     pub estimate: Estimate,
     /// Error of the estimate: linear (m), quaternion distance 1 − |⟨q, q_t⟩|
     /// (Fig. 7.8) and angle (degrees).
     pub error: PoseError,
-    /// The same modulo spins about `symmetry` (equal to `error` without one).
+    /// The same modulo the object's symmetries (equal to `error` without one).
     pub error_sym: PoseError,
-    /// Object-frame axis of rotational symmetry, if the object is a solid of
-    /// revolution (its yaw is then unobservable), see [`symmetry_axis`].
-    pub symmetry: Option<Unit<Vector3<f64>>>,
-    /// Model coverage ∈ [0, 1] (§7.4.2) at `params.cloud.coverage_radius`.
-    pub coverage: f64,
     /// Belief spread about the estimate.
     pub spread: Spread,
-    /// Weighted mean particle angle from the estimate modulo the symmetry (degrees).
+    /// Weighted mean particle angle from the estimate modulo the symmetry axis (degrees).
     pub spread_angle_sym_deg: f64,
-    pub timings: Timings,
-}
-
-/// The whole pipeline: model (cached), placement, `views` random views, belief
-/// of `params.fitting.particles` particles, `estimator`. `views` ∈ 1..=7 (the
-/// layout's size).
-pub fn perceive(
-    object: &ObjectSpec,
-    views: usize,
-    seed: u64,
-    params: &PerceptionParams,
-    estimator: Estimator,
-) -> Result<Perception> {
-    let (model, cached) = object_model(object, params)?;
-    let placed = place(object, seed)?;
-    let mut p = observe(&placed, &model, views, params, estimator)?;
-    p.timings.model_cached = cached;
-    p.timings.model_ms = if cached { 0.0 } else { model.build_ms };
-    Ok(p)
-}
-
-/// Steps 3–4 on an already placed object: `views` random views (stream 1 of
-/// the placement's seed), belief (seeded from it), estimate, errors.
-pub fn observe(
-    placed: &Placed,
-    model: &Arc<ObjectModel>,
-    views: usize,
-    params: &PerceptionParams,
-    estimator: Estimator,
-) -> Result<Perception> {
-    let seed = placed.seed;
-    let sight = look(placed, model, views, params)?;
-    let query = &sight.query;
-    let (believed, belief, belief_ms) = believe(placed, model, query, params);
-    let t = Instant::now();
-    let est = estimate(&belief, estimator, &params.estimate).with_context(|| {
-        format!(
-            "{}: no query surflet pair matched the model ({} query points)",
-            model.name,
-            query.len()
-        )
-    })?;
-    let estimate_ms = t.elapsed().as_secs_f64() * 1e3;
-    let world = placed.world.clone();
-    let symmetry = symmetry_axis(&world.model, &world.object_geoms);
-    let truth = placed.truth;
-    Ok(Perception {
-        state: placed.data.save(),
-        model: model.clone(),
-        seed,
-        truth,
-        views: sight.which,
-        view_points: sight.views.iter().map(|v| v.points.len()).collect(),
-        error: crate::geometry::PoseError::between(&est.pose, &truth),
-        error_sym: crate::perception::symmetry::pose_error_modulo(
-            &est.pose,
-            &truth,
-            symmetry.as_ref(),
-            &crate::perception::symmetry::discrete_symmetries(&world.model, &world.object_geoms),
-        ),
-        coverage: coverage(model.cloud(), query, &truth, params.cloud.coverage_radius),
-        spread: belief.spread(&est.pose),
-        spread_angle_sym_deg: symmetric_mean_angle(&belief, &est.pose, symmetry.as_ref()),
-        symmetry,
-        query: believed,
-        belief,
-        estimator,
-        estimate: est,
-        world,
-        timings: Timings {
-            settle_ms: placed.settle_ms,
-            ray_ms: sight.ray_ms,
-            cloud_ms: sight.cloud_ms,
-            belief_ms,
-            estimate_ms,
-            ..Timings::default()
-        },
-    })
-}
-
-/// What the query views of step 3 saw.
-struct Sight {
-    /// View indices into the layout (sorted).
-    which: Vec<usize>,
-    views: Vec<View>,
-    /// The merged query cloud (world frame, no calibration error).
-    query: Cloud,
-    /// Ray casting, one entry per view (ms).
-    ray_ms: Vec<f64>,
-    /// Merging the views (ms).
-    cloud_ms: f64,
-}
-
-/// Step 3: `views` random views of the layout (stream 1 of the placement's
-/// seed: the view indices, then the depth noise), merged into the query.
-fn look(
-    placed: &Placed,
-    model: &ObjectModel,
-    views: usize,
-    params: &PerceptionParams,
-) -> Result<Sight> {
-    let n = params.layout.len();
-    ensure!(
-        (1..=n).contains(&views),
-        "views must be in 1..={n}, got {views}"
-    );
-    let mut rng = stream(placed.seed, 1);
-    let mut which = sample(&mut rng, n, views).into_vec();
-    which.sort_unstable();
-    let (captured, ray_ms) = placed.capture(model, params, &which, &mut rng)?;
-    let t = Instant::now();
-    let query = merge_views(&captured, &params.cloud);
-    let cloud_ms = t.elapsed().as_secs_f64() * 1e3;
-    ensure!(
-        query.len() >= 2,
-        "{}: views {which:?} saw {} point(s) of the object",
-        model.name,
-        query.len()
-    );
-    Ok(Sight {
-        which,
-        views: captured,
-        query,
-        ray_ms,
-        cloud_ms,
-    })
-}
-
-/// Step 4's belief: the query as the robot receives it (through the trial's
-/// calibration error) and the belief fitted to it, spread by the calibration;
-/// with the wall time (ms).
-fn believe(
-    placed: &Placed,
-    model: &ObjectModel,
-    query: &Cloud,
-    params: &PerceptionParams,
-) -> (Cloud, Belief, f64) {
-    let seed = placed.seed;
-    let t = Instant::now();
-    let mut cal_rng = crate::seed::derive_rng(seed, &[crate::seed::stream::CALIBRATION]);
-    let error = params
-        .calibration
-        .sample(&(placed.truth * model.centre), &mut cal_rng);
-    let believed = query.transformed(&error);
-    // A seed of its own for the belief: ModelTable uses streams 0..=K of it.
-    let fitted = model
-        .table
-        .belief_with(&believed, seed ^ 0x9E37_79B9_7F4A_7C15, &params.fitting);
-    let belief = params
-        .calibration
-        .spread(&fitted, &model.centre, &mut cal_rng);
-    let belief_ms = t.elapsed().as_secs_f64() * 1e3;
-    (believed, belief, belief_ms)
+    /// Wall time of the estimator (ms).
+    pub estimate_ms: f64,
 }
 
 impl Perception {
+    /// Step 3 with `estimator` and `model.params.estimate`.
+    pub fn estimate(&self, model: &ObjectModel, estimator: Estimator) -> Result<Estimated> {
+        let t = Instant::now();
+        let Some(est) = estimate(&self.belief, estimator, &model.params.estimate) else {
+            bail!(
+                "{}: no query surflet pair matched the model ({} query points)",
+                model.name(),
+                self.query.len()
+            );
+        };
+        let estimate_ms = t.elapsed().as_secs_f64() * 1e3;
+        Ok(Estimated {
+            estimator,
+            error: PoseError::between(&est.pose, &self.truth),
+            error_sym: model.error(&est.pose, &self.truth),
+            spread: self.belief.spread(&est.pose),
+            spread_angle_sym_deg: symmetric_mean_angle(
+                &self.belief,
+                &est.pose,
+                model.symmetry.as_ref(),
+            ),
+            estimate: est,
+            estimate_ms,
+        })
+    }
+
     /// A fresh `Data` at the settled state (object at rest at `truth`, robot at home).
     pub fn new_data(&self) -> Result<Data> {
         let mut d = Data::new(self.world.model.clone())?;

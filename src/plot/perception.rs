@@ -6,9 +6,10 @@
 use std::path::Path;
 
 use anyhow::Result;
-use nalgebra::Point3;
+use nalgebra::{Isometry3, Point3};
 use plotters::prelude::*;
 
+use crate::perception::cloud::Cloud;
 use crate::perception::pipeline::Perception;
 use crate::plot::style::{ensure_font, PALETTE};
 
@@ -22,11 +23,18 @@ fn strided(points: &[Point3<f64>]) -> impl Iterator<Item = &Point3<f64>> {
     points.iter().step_by(step)
 }
 
-/// Writes the two-panel PNG of `p` to `path`, `title` on top.
-pub fn draw_perception(path: &Path, title: &str, p: &Perception) -> Result<()> {
+/// Writes the two-panel PNG of `p` to `path`, `title` on top: `model` (the
+/// model cloud, object frame) drawn at the truth and at `estimate`.
+pub fn draw_perception(
+    path: &Path,
+    title: &str,
+    model: &Cloud,
+    p: &Perception,
+    estimate: &Isometry3<f64>,
+) -> Result<()> {
     ensure_font()?;
-    let at_truth = p.model.cloud().transformed(&p.truth);
-    let at_est = p.model.cloud().transformed(&p.estimate.pose);
+    let at_truth = model.transformed(&p.truth);
+    let at_est = model.transformed(estimate);
     let particles: Vec<Point3<f64>> = p
         .belief
         .particles
