@@ -82,6 +82,9 @@ pub struct GraspArgs {
     /// Camera-to-robot calibration error: median translational pose error in cm (0-20; 0 = exact).
     #[arg(long, default_value_t = 0.0, value_parser = pose_error_cm, allow_hyphen_values = true)]
     pub pose_error: f64,
+    /// Pose estimator behind every estimate and hypothesis set.
+    #[arg(long, value_enum, default_value_t = EstimatorName::Cluster)]
+    pub estimator: EstimatorName,
     /// elementary, mycroft, ir3ne, a comma-separated list, or all.
     #[arg(long, default_value = "all")]
     pub strategy: String,
@@ -105,7 +108,7 @@ pub struct GraspArgs {
     pub mjcf: PathBuf,
 }
 
-/// Pose estimator of `spamplan perceive`.
+/// A pose estimator (`perceive`, `grasp`, `bench --suite grasp`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum EstimatorName {
     /// Mean-shift on the particles (§6.3.2).
@@ -267,6 +270,9 @@ pub struct BenchArgs {
     /// Grasp suite: comma-separated calibration conditions, median camera-to-robot pose error in cm, each 0-20 (default 0,6).
     #[arg(long, value_parser = pose_error_list, allow_hyphen_values = true)]
     pub pose_error: Option<PoseErrorList>,
+    /// Grasp suite: comma-separated pose estimators, meanshift (§6.3.2) and/or cluster (§7.3.1), each run on the same scenarios (default cluster).
+    #[arg(long, value_enum, value_delimiter = ',')]
+    pub estimator: Option<Vec<EstimatorName>>,
     /// Push suite: comma-separated configurations out of N=4,N=8,N=12,nRRT (default all four); seeds do not depend on the selection.
     #[arg(long, value_parser = config_list)]
     pub configs: Option<ConfigList>,

@@ -104,11 +104,26 @@ fn grasp_options(a: &BenchArgs, shard: sweep::Shard) -> grasp::GraspOptions {
             grasp_trials,
         )
     };
-    match &a.pose_error {
+    let grasp = match &a.pose_error {
         Some(p) => grasp::GraspOptions {
             pose_errors: p.0.clone(),
             ..grasp
         },
+        None => grasp,
+    };
+    match &a.estimator {
+        Some(e) => {
+            let mut estimators = Vec::new();
+            for x in e.iter().map(|&n| super::perceive::estimator(n)) {
+                if !estimators.contains(&x) {
+                    estimators.push(x);
+                }
+            }
+            grasp::GraspOptions {
+                estimators,
+                ..grasp
+            }
+        }
         None => grasp,
     }
 }

@@ -12,7 +12,7 @@ use crate::grasp::planning::planner::goal_config;
 use crate::grasp::scenario::{ObjectModel, Scenario};
 use crate::grasp::scoring::fmt_error;
 use crate::grasp::strategy::{Iteration, ReplanFrom, Strategy, StrategyOutcome, StrategyParams};
-use crate::grasp::trial::{run_trial, GraspTrial};
+use crate::grasp::trial::{run_trial, GraspTrial, TrialCondition};
 use crate::perception::calibration::Calibration;
 use crate::plot::belief::draw_update;
 
@@ -39,13 +39,16 @@ pub fn run(a: GraspArgs) -> Result<()> {
     let views = (a.views > 0).then_some(a.views as usize);
     check_reachable(&model, &params, a.seed)?;
     std::fs::create_dir_all(&a.out).with_context(|| format!("creating {}", a.out.display()))?;
-    let calibration = Calibration {
-        pose_error_cm: a.pose_error,
+    let condition = TrialCondition {
+        views,
+        calibration: Calibration {
+            pose_error_cm: a.pose_error,
+        },
+        estimator: super::perceive::estimator(a.estimator),
     };
     let (s, trial) = run_trial(
         &model,
-        views,
-        &calibration,
+        &condition,
         a.seed,
         &strategies,
         &params,

@@ -89,13 +89,13 @@ impl Scenario {
         Scenario::perceive_with(m, views, &Calibration::exact(), seed)
     }
 
-    /// [`Scenario::perceive`] through a camera whose calibration error is
-    /// drawn from `calibration` (one draw for all views of the trial, from its
-    /// own stream of `seed`), the belief spread by the error's distribution.
-    pub fn perceive_with(
+    /// [`Scenario::perceive_with`] with the estimator `estimator` behind every
+    /// estimate and hypothesis set of the trial (the belief does not depend on it).
+    pub fn perceive_by(
         m: &ObjectModel,
         views: Option<usize>,
         calibration: &Calibration,
+        estimator: Estimator,
         seed: u64,
     ) -> Result<Scenario> {
         let placed = place(m, seed)?;
@@ -118,7 +118,7 @@ impl Scenario {
             calibration: Calibration::exact(),
             calibration_error: Isometry3::identity(),
             truth_in_belief: true,
-            estimator: Estimator::MeanShiftClustering,
+            estimator,
             estimate_params: m.params.estimate,
         };
         let Some(views) = views else {
@@ -140,6 +140,18 @@ impl Scenario {
             calibration_error: seen.calibration_error,
             ..base
         })
+    }
+
+    /// [`Scenario::perceive`] through a camera whose calibration error is
+    /// drawn from `calibration` (one draw for all views of the trial, from its
+    /// own stream of `seed`), the belief spread by the error's distribution.
+    pub fn perceive_with(
+        m: &ObjectModel,
+        views: Option<usize>,
+        calibration: &Calibration,
+        seed: u64,
+    ) -> Result<Scenario> {
+        Scenario::perceive_by(m, views, calibration, Estimator::MeanShiftClustering, seed)
     }
 
     /// Plans with this scenario's hypotheses.

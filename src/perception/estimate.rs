@@ -18,6 +18,24 @@ pub enum Estimator {
     MeanShiftClustering,
 }
 
+impl Estimator {
+    /// Both, in CSV order.
+    pub const ALL: [Estimator; 2] = [Estimator::MeanShift, Estimator::MeanShiftClustering];
+
+    /// The CSV and command-line name: `meanshift` | `cluster`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Estimator::MeanShift => "meanshift",
+            Estimator::MeanShiftClustering => "cluster",
+        }
+    }
+
+    /// The estimator called `name` ([`Estimator::name`]).
+    pub fn from_name(name: &str) -> Option<Estimator> {
+        Estimator::ALL.into_iter().find(|e| e.name() == name)
+    }
+}
+
 /// A cluster of particles (§7.3.1).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Cluster {

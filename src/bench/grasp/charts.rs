@@ -207,10 +207,18 @@ pub fn chart_name(object: &str) -> String {
     format!("grasp_{object}.png")
 }
 /// One sheet per object (Figs. 7.9–7.12) and one with all objects pooled.
+/// With several estimators, the charts show the primary one
+/// ([`primary_estimator`]).
 pub fn charts(out: &Path, runs: &[GraspRunRow], order: &Order) -> Result<()> {
     if runs.is_empty() {
         return Ok(());
     }
+    let primary = primary_estimator(runs, order);
+    let runs: &[GraspRunRow] = &runs
+        .iter()
+        .filter(|r| primary.as_ref() == Some(&r.estimator))
+        .cloned()
+        .collect::<Vec<_>>();
     let trials_of = |rs: &[&GraspRunRow]| rs.iter().map(|r| r.key()).collect::<BTreeSet<_>>().len();
     for object in objects_in(runs, order) {
         let rows: Vec<&GraspRunRow> = runs.iter().filter(|r| r.object == object).collect();

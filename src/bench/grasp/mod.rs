@@ -32,8 +32,9 @@ use crate::bench::sweep::{read_rows, read_shards, Appender, Shard};
 use crate::bench::Context;
 use crate::grasp::scenario::ObjectModel;
 use crate::grasp::strategy::{Iteration, IterationEnd, Strategy, StrategyOutcome, StrategyParams};
-use crate::grasp::trial::{run_trial, GraspTrial};
+use crate::grasp::trial::{run_trial, GraspTrial, TrialCondition};
 use crate::perception::calibration::Calibration;
+use crate::perception::estimate::Estimator;
 use crate::seed::{derive_seed, stream};
 
 mod charts;
@@ -84,6 +85,9 @@ pub struct GraspOptions {
     pub views: Vec<usize>,
     /// Calibration conditions: median pose error (cm), [`DEFAULT_POSE_ERRORS`].
     pub pose_errors: Vec<f64>,
+    /// Pose estimators, each run on the same scenarios (default: mean-shift
+    /// + clustering, §7.3.1).
+    pub estimators: Vec<Estimator>,
     /// Trials per object and view condition.
     pub trials: usize,
     pub resume: bool,
@@ -101,6 +105,7 @@ impl GraspOptions {
             objects: objects.unwrap_or_else(|| DEFAULT_OBJECTS.map(String::from).to_vec()),
             views: views.unwrap_or_else(|| DEFAULT_VIEWS.to_vec()),
             pose_errors: DEFAULT_POSE_ERRORS.to_vec(),
+            estimators: vec![Estimator::MeanShiftClustering],
             trials,
             resume: false,
             shard: Shard::ALL,
@@ -122,12 +127,27 @@ pub(crate) struct Job {
     object: String,
     views: usize,
     pose_error_cm: f64,
+    estimator: Estimator,
     trial: usize,
     seed: u64,
 }
 
-/// A trial's identity in the CSVs.
-type Key = (String, usize, i64, usize);
+impl Job {
+    /// The trial's identity in the CSVs.
+    fn key(&self) -> Key {
+        (
+            self.object.clone(),
+            self.views,
+            pe_key(self.pose_error_cm),
+            self.estimator.name().to_string(),
+            self.trial,
+        )
+    }
+}
+
+/// A trial's identity in the CSVs: object, views, pose-error condition (see
+/// [`pe_key`]), estimator, trial.
+type Key = (String, usize, i64, String, usize);
 
 /// FNV-1a: a stable hash of an object name for seed derivation (seeds must
 /// not change when objects are added, removed or reordered).
@@ -216,15 +236,18 @@ fn all_jobs(seed: u64, opts: &GraspOptions) -> Vec<Job> {
         let name = object_name(o);
         for &v in &opts.views {
             for &pe in &opts.pose_errors {
-                for t in 0..opts.trials {
-                    jobs.push(Job {
-                        index: jobs.len(),
-                        object: name.clone(),
-                        views: v,
-                        pose_error_cm: pe,
-                        trial: t,
-                        seed: trial_seed(seed, &name, v, t),
-                    });
+                for &estimator in &opts.estimators {
+                    for t in 0..opts.trials {
+                        jobs.push(Job {
+                            index: jobs.len(),
+                            object: name.clone(),
+                            views: v,
+                            pose_error_cm: pe,
+                            estimator,
+                            trial: t,
+                            seed: trial_seed(seed, &name, v, t),
+                        });
+                    }
                 }
             }
         }
@@ -243,11 +266,9 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<bool> {
     };
     let (mut runs, mut iters, _) = complete_trials(runs, iters);
     let meta_dir = dirs.iter().find(|d| d.join(META_JSON).exists());
-    let order = meta_dir.and_then(|d| Order::of_dir(d)).unwrap_or(Order {
-        objects: Vec::new(),
-        views: Vec::new(),
-        pose_errors: Vec::new(),
-    });
+    let order = meta_dir
+        .and_then(|d| Order::of_dir(d))
+        .unwrap_or_else(Order::none);
     order.sort(&mut runs, &mut iters);
     std::fs::create_dir_all(out).with_context(|| format!("cannot create {}", out.display()))?;
     crate::bench::record::write_csv(&out.join(RUNS_CSV), &runs)?;
@@ -273,11 +294,7 @@ pub fn replot(dir: &Path) -> Result<bool> {
         return Ok(false);
     }
     let runs: Vec<GraspRunRow> = read_rows(&dir.join(RUNS_CSV))?;
-    let order = Order::of_dir(dir).unwrap_or(Order {
-        objects: Vec::new(),
-        views: Vec::new(),
-        pose_errors: Vec::new(),
-    });
+    let order = Order::of_dir(dir).unwrap_or_else(Order::none);
     charts(dir, &runs, &order)?;
     Ok(true)
 }

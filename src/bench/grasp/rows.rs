@@ -16,6 +16,9 @@ pub struct GraspRunRow {
     /// The calibration condition: median camera-to-robot pose error (cm).
     #[serde(default)]
     pub pose_error_cm: f64,
+    /// The pose estimator: meanshift (§6.3.2) | cluster (§7.3.1).
+    #[serde(default = "default_estimator")]
+    pub estimator: String,
     /// Share of the model surface the query covers (%); empty when perception failed.
     pub coverage_pct: Option<f64>,
     pub trial: usize,
@@ -67,6 +70,8 @@ pub struct GraspIterationRow {
     pub views: usize,
     #[serde(default)]
     pub pose_error_cm: f64,
+    #[serde(default = "default_estimator")]
+    pub estimator: String,
     pub trial: usize,
     pub seed: u64,
     pub strategy: String,
@@ -105,6 +110,11 @@ pub struct GraspIterationRow {
     pub plan_time_s: f64,
     pub time_s: f64,
 }
+/// The estimator of rows written before the estimator axis: mean-shift +
+/// clustering (§7.3.1).
+fn default_estimator() -> String {
+    Estimator::MeanShiftClustering.name().into()
+}
 /// (linear m, quaternion distance, degrees).
 pub(crate) fn pe(e: &crate::perception::PoseError) -> (f64, f64, f64) {
     (e.trans, e.quaternion, e.rot_deg)
@@ -126,6 +136,7 @@ pub(crate) fn iteration_row(job: &Job, st: Strategy, it: &Iteration) -> GraspIte
         object: job.object.clone(),
         views: job.views,
         pose_error_cm: job.pose_error_cm,
+        estimator: job.estimator.name().into(),
         trial: job.trial,
         seed: job.seed,
         strategy: st.name().into(),
@@ -164,6 +175,7 @@ pub(crate) fn run_row(job: &Job, trial: &GraspTrial, o: &StrategyOutcome) -> Gra
         object: job.object.clone(),
         views: job.views,
         pose_error_cm: job.pose_error_cm,
+        estimator: job.estimator.name().into(),
         coverage_pct: Some(trial.coverage * 100.0),
         trial: job.trial,
         seed: job.seed,
@@ -204,6 +216,7 @@ pub(crate) fn failed_rows(job: &Job, params: &StrategyParams, status: &str) -> V
             object: job.object.clone(),
             views: job.views,
             pose_error_cm: job.pose_error_cm,
+            estimator: job.estimator.name().into(),
             coverage_pct: None,
             trial: job.trial,
             seed: job.seed,
@@ -267,46 +280,56 @@ pub struct Order {
     pub objects: Vec<String>,
     pub views: Vec<usize>,
     pub pose_errors: Vec<f64>,
+    /// Estimator names ([`Estimator::name`]) as listed.
+    pub estimators: Vec<String>,
 }
+/// Where a trial sorts: (object rank, object, views rank, views, pose-error
+/// rank, pose error, estimator rank, estimator, trial).
+type SortKey = (
+    usize,
+    String,
+    usize,
+    usize,
+    usize,
+    i64,
+    usize,
+    String,
+    usize,
+);
 impl Order {
-    fn key(
-        &self,
-        object: &str,
-        views: usize,
-        pose_error_cm: f64,
-        trial: usize,
-    ) -> (usize, String, usize, usize, usize, i64, usize) {
-        let pe = pe_key(pose_error_cm);
+    /// No listed order: everything sorts by name or number.
+    pub fn none() -> Order {
+        Order {
+            objects: Vec::new(),
+            views: Vec::new(),
+            pose_errors: Vec::new(),
+            estimators: Vec::new(),
+        }
+    }
+
+    fn key(&self, k: Key) -> SortKey {
+        let (object, views, pe, estimator, trial) = k;
         let pe_rank = self
             .pose_errors
             .iter()
             .position(|&p| pe_key(p) == pe)
             .unwrap_or(usize::MAX);
         (
-            rank(&self.objects, &object.to_string()),
-            object.to_string(),
+            rank(&self.objects, &object),
+            object,
             rank(&self.views, &views),
             views,
             pe_rank,
             pe,
+            rank(&self.estimators, &estimator),
+            estimator,
             trial,
         )
     }
 
     pub fn sort(&self, runs: &mut [GraspRunRow], iters: &mut [GraspIterationRow]) {
-        runs.sort_by_cached_key(|r| {
-            (
-                self.key(&r.object, r.views, r.pose_error_cm, r.trial),
-                strategy_rank(&r.strategy),
-            )
-        });
-        iters.sort_by_cached_key(|r| {
-            (
-                self.key(&r.object, r.views, r.pose_error_cm, r.trial),
-                strategy_rank(&r.strategy),
-                r.iteration,
-            )
-        });
+        runs.sort_by_cached_key(|r| (self.key(r.key()), strategy_rank(&r.strategy)));
+        iters.sort_by_cached_key(|r| (self.key(r.key()), strategy_rank(&r.strategy), r.iteration));
     }
 
     /// The order recorded in a results directory's `grasp_meta.json`, if any.
@@ -320,6 +343,10 @@ impl Order {
                 .get("pose_errors")
                 .and_then(|p| serde_json::from_value(p.clone()).ok())
                 .unwrap_or_else(|| vec![0.0]),
+            estimators: v
+                .get("estimators")
+                .and_then(|p| serde_json::from_value(p.clone()).ok())
+                .unwrap_or_else(default_estimators),
         })
     }
 }
@@ -372,31 +399,64 @@ pub fn conditions(runs: &[&GraspRunRow], order: &Order) -> Vec<f64> {
     out
 }
 
+/// The estimator `summary.md` (outside its estimator section) and the charts describe: the first
+/// one `order` lists that `runs` hold, else the first one met.
+pub fn primary_estimator(runs: &[GraspRunRow], order: &Order) -> Option<String> {
+    order
+        .estimators
+        .iter()
+        .find(|e| runs.iter().any(|r| &r.estimator == *e))
+        .cloned()
+        .or_else(|| runs.first().map(|r| r.estimator.clone()))
+}
+
+/// Estimators `runs` hold: those of `order` first, then any other, as met.
+pub fn estimators_in(runs: &[GraspRunRow], order: &Order) -> Vec<String> {
+    let mut out: Vec<String> = Vec::new();
+    for e in order
+        .estimators
+        .iter()
+        .chain(runs.iter().map(|r| &r.estimator))
+    {
+        if runs.iter().any(|r| &r.estimator == e) && !out.contains(e) {
+            out.push(e.clone());
+        }
+    }
+    out
+}
+
 /// A pose-error condition as an exact key (in units of 10⁻⁴ cm).
 pub fn pe_key(cm: f64) -> i64 {
     (cm * 1e4).round() as i64
 }
 
 impl GraspRunRow {
-    /// The trial's identity: object, views, pose-error condition, trial.
+    /// The trial's identity: object, views, pose-error condition, estimator, trial.
     pub fn key(&self) -> Key {
         (
             self.object.clone(),
             self.views,
             pe_key(self.pose_error_cm),
+            self.estimator.clone(),
             self.trial,
         )
     }
 }
 
 impl GraspIterationRow {
-    /// The trial's identity: object, views, pose-error condition, trial.
+    /// The trial's identity: object, views, pose-error condition, estimator, trial.
     pub fn key(&self) -> Key {
         (
             self.object.clone(),
             self.views,
             pe_key(self.pose_error_cm),
+            self.estimator.clone(),
             self.trial,
         )
     }
+}
+
+/// The estimator list of a results directory written before the estimator axis.
+fn default_estimators() -> Vec<String> {
+    vec![default_estimator()]
 }

@@ -13,9 +13,12 @@ pub(crate) fn run_job(
     let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
         run_trial(
             model,
-            Some(job.views),
-            &Calibration {
-                pose_error_cm: job.pose_error_cm,
+            &TrialCondition {
+                views: Some(job.views),
+                calibration: Calibration {
+                    pose_error_cm: job.pose_error_cm,
+                },
+                estimator: job.estimator,
             },
             job.seed,
             &STRATEGIES,
@@ -81,8 +84,8 @@ pub(crate) fn progress_line(runs: &[GraspRunRow]) -> String {
         return String::new();
     };
     let head = format!(
-        "{} {} view(s) {} cm trial {}",
-        r0.object, r0.views, r0.pose_error_cm, r0.trial
+        "{} {} view(s) {} cm {} trial {}",
+        r0.object, r0.views, r0.pose_error_cm, r0.estimator, r0.trial
     );
     match r0.coverage_pct {
         None => format!("{head}: {}", r0.status),
@@ -121,6 +124,11 @@ pub fn run(ctx: &Context, opts: &GraspOptions) -> Result<()> {
         objects: opts.objects.iter().map(|o| object_name(o)).collect(),
         views: opts.views.clone(),
         pose_errors: opts.pose_errors.clone(),
+        estimators: opts
+            .estimators
+            .iter()
+            .map(|e| e.name().to_string())
+            .collect(),
     };
     let id = identity(ctx, opts)?;
     let done = if opts.resume {
@@ -134,7 +142,7 @@ pub fn run(ctx: &Context, opts: &GraspOptions) -> Result<()> {
     let pending: Vec<Job> = jobs
         .into_iter()
         .filter(|j| opts.shard.takes(j.index))
-        .filter(|j| !done.contains(&(j.object.clone(), j.views, pe_key(j.pose_error_cm), j.trial)))
+        .filter(|j| !done.contains(&j.key()))
         .collect();
     let models = build_models(ctx, opts, &pending)?;
 
@@ -395,6 +403,7 @@ pub(crate) fn write_meta(
         "object_args": opts.objects,
         "views": opts.views,
         "pose_errors": opts.pose_errors,
+        "estimators": opts.estimators.iter().map(|e| e.name()).collect::<Vec<_>>(),
         "calibration": "per trial, believed = E · true; t ~ N(0, σ²I), σ = m/1.5382 cm; rotation vector ~ N(0, σ_r²I) about the object centre, σ_r = 2°/cm · σ (perception::calibration)",
         "success_tolerance": {"linear_m": GRASP_TOLERANCE_M, "deg": GRASP_TOLERANCE_DEG},
         "trials_per_condition": opts.trials,
@@ -418,8 +427,8 @@ pub(crate) fn write_meta(
     Ok(())
 }
 /// What the CSVs hold, whatever the request: objects (first-seen order),
-/// view and pose-error conditions, and trials (one per object × views × pose
-/// error × trial index).
+/// view and pose-error conditions, estimators, and trials (one per object ×
+/// views × pose error × estimator × trial index).
 fn held(rows: &[GraspRunRow]) -> serde_json::Value {
     let mut objects: Vec<&str> = Vec::new();
     for r in rows {
@@ -431,21 +440,18 @@ fn held(rows: &[GraspRunRow]) -> serde_json::Value {
     let mut pose_errors: Vec<f64> = rows.iter().map(|r| r.pose_error_cm).collect();
     pose_errors.sort_by(f64::total_cmp);
     pose_errors.dedup();
-    let trials: BTreeSet<(&str, usize, u64, usize)> = rows
-        .iter()
-        .map(|r| {
-            (
-                r.object.as_str(),
-                r.views,
-                r.pose_error_cm.to_bits(),
-                r.trial,
-            )
-        })
-        .collect();
+    let mut estimators: Vec<&str> = Vec::new();
+    for r in rows {
+        if !estimators.contains(&r.estimator.as_str()) {
+            estimators.push(&r.estimator);
+        }
+    }
+    let trials: BTreeSet<Key> = rows.iter().map(|r| r.key()).collect();
     serde_json::json!({
         "objects": objects,
         "views": views,
         "pose_errors": pose_errors,
+        "estimators": estimators,
         "trials": trials.len(),
         "rows": rows.len(),
     })

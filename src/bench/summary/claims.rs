@@ -68,7 +68,7 @@ fn binary_line(
     (text, pv, d)
 }
 
-fn p_text(p: f64) -> String {
+pub(crate) fn p_text(p: f64) -> String {
     if p < 0.001 {
         "< 0.001".into()
     } else {

@@ -13,8 +13,9 @@ use std::path::Path;
 use anyhow::{Context as _, Result};
 
 use crate::bench::grasp::{
-    conditions, mean_coverage, objects_in, pe_key, views_in, GraspIterationRow, GraspRunRow, Order,
-    GRASP_TOLERANCE_DEG, GRASP_TOLERANCE_M, ITERATIONS_CSV, RUNS_CSV,
+    conditions, estimators_in, mean_coverage, objects_in, pe_key, primary_estimator, views_in,
+    GraspIterationRow, GraspRunRow, Order, GRASP_TOLERANCE_DEG, GRASP_TOLERANCE_M, ITERATIONS_CSV,
+    RUNS_CSV,
 };
 use crate::bench::push::{PushRunRow, RUNS_CSV as PUSH_RUNS_CSV};
 use crate::bench::stats::{mean_ci95, wilson95};
@@ -22,6 +23,7 @@ use crate::bench::sweep::read_rows;
 use crate::grasp::strategy::Strategy;
 
 mod claims;
+mod estimators;
 mod grasp;
 mod pose_error;
 mod push;
@@ -29,6 +31,7 @@ mod push;
 mod tests;
 
 use claims::*;
+use estimators::*;
 use grasp::*;
 use pose_error::*;
 use push::*;
@@ -43,11 +46,7 @@ pub fn write(dir: &Path) -> Result<()> {
     if grasp_runs.is_empty() && push_runs.is_empty() {
         return Ok(());
     }
-    let order = Order::of_dir(dir).unwrap_or(Order {
-        objects: Vec::new(),
-        views: Vec::new(),
-        pose_errors: Vec::new(),
-    });
+    let order = Order::of_dir(dir).unwrap_or_else(Order::none);
     let text = render(&grasp_runs, &grasp_iters, &push_runs, &order, &header(dir));
     let p = dir.join(SUMMARY_MD);
     std::fs::write(&p, text).with_context(|| format!("cannot write {}", p.display()))?;
@@ -180,6 +179,23 @@ pub fn render(
         "Regenerated from the CSVs in this directory (`spamplan plot DIR` redraws it). {header}\n"
     );
     simulation_health(&mut s, runs, push);
+    // several estimators: the sections below describe the primary one
+    let all_runs = runs;
+    let primary = primary_estimator(runs, order);
+    let of_primary = |e: &String| primary.as_ref().map_or(true, |p| p == e);
+    let runs: &[GraspRunRow] = &runs
+        .iter()
+        .filter(|r| of_primary(&r.estimator))
+        .cloned()
+        .collect::<Vec<_>>();
+    let iters: &[GraspIterationRow] = &iters
+        .iter()
+        .filter(|r| of_primary(&r.estimator))
+        .cloned()
+        .collect::<Vec<_>>();
+    if estimators_in(all_runs, order).len() > 1 {
+        estimator_section(&mut s, all_runs, order);
+    }
     let conditions = conditions(&runs.iter().collect::<Vec<_>>(), order);
     if conditions.len() > 1 {
         pose_error_overview(&mut s, runs, &conditions);

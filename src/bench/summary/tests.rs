@@ -14,6 +14,7 @@ fn row(
         object: object.into(),
         views,
         pose_error_cm: 0.0,
+        estimator: "cluster".into(),
         coverage_pct: Some(20.0 + 10.0 * views as f64),
         trial,
         seed: trial as u64,
@@ -48,6 +49,7 @@ fn update(strategy: Strategy, better: bool) -> GraspIterationRow {
         object: "jug".into(),
         views: 1,
         pose_error_cm: 0.0,
+        estimator: "cluster".into(),
         trial: 0,
         seed: 0,
         strategy: strategy.name().into(),
@@ -113,6 +115,7 @@ fn sample_order() -> Order {
         objects: vec!["jug".into(), "stapler".into()],
         views: vec![1, 3],
         pose_errors: vec![0.0],
+        estimators: vec!["cluster".into()],
     }
 }
 
