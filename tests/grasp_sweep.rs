@@ -384,6 +384,100 @@ fn grasp_sweep_is_reproducible_shardable_and_resumable() {
     assert!(merged.join("summary.md").exists() && merged.join("grasp_stapler.png").exists());
 }
 
+/// `bench --suite grasp` on the stapler, 1 view, exact calibration, one trial,
+/// both estimators, into `out`, with `extra` flags.
+fn estimators_run(out: &Path, extra: &[&str]) -> Output {
+    spamplan(out.parent().unwrap())
+        .args([
+            "bench",
+            "--suite",
+            "grasp",
+            "--objects",
+            OBJECT,
+            "--views",
+            "1",
+        ])
+        .args(["--pose-error", "0", "--trials", "1", "--seed", "5"])
+        .args([
+            "--estimator",
+            "meanshift,cluster",
+            "--threads",
+            "1",
+            "--out",
+        ])
+        .arg(out)
+        .args(extra)
+        .output()
+        .unwrap()
+}
+
+#[test]
+#[ignore = "slow (minutes): run with --include-ignored, as CI does"]
+fn the_estimator_axis_pairs_scenarios_and_survives_shards_and_resume() {
+    let tmp = tempfile::tempdir().unwrap();
+    // Shards 0/2 and 1/2, merged.
+    let shards: Vec<_> = (0..2).map(|i| tmp.path().join(format!("s{i}"))).collect();
+    for (i, d) in shards.iter().enumerate() {
+        let o = estimators_run(d, &["--shard", &format!("{i}/2")]);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    }
+    let merged = tmp.path().join("merged");
+    let o = spamplan(tmp.path())
+        .args([
+            "merge",
+            shards[0].to_str().unwrap(),
+            shards[1].to_str().unwrap(),
+        ])
+        .arg("--out")
+        .arg(&merged)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    // Stopped after the first trial (meanshift), then resumed.
+    let resumed = tmp.path().join("resumed");
+    let o = estimators_run(&resumed, &["--stop-after-trials", "1"]);
+    assert!(!o.status.success());
+    let o = estimators_run(&resumed, &["--resume"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert_eq!(runs(&merged), runs(&resumed), "merged shards = resumed run");
+    assert_eq!(iterations(&merged), iterations(&resumed));
+
+    // One scenario, two estimators: the same seed, coverage and truth, in
+    // the order listed; the estimate (and so the rest) may differ.
+    let (h, rows) = table(&resumed.join("grasp_runs.csv"), &RUN_TIMING);
+    assert_eq!(rows.len(), 6, "2 estimators × 3 strategies");
+    let est: Vec<&str> = rows
+        .iter()
+        .map(|r| r[col(&h, "estimator")].as_str())
+        .collect();
+    assert_eq!(
+        est,
+        [
+            "meanshift",
+            "meanshift",
+            "meanshift",
+            "cluster",
+            "cluster",
+            "cluster"
+        ]
+    );
+    for c in ["seed", "coverage_pct", "truth_in_belief", "strategy"] {
+        for i in 0..3 {
+            assert_eq!(rows[i][col(&h, c)], rows[i + 3][col(&h, c)], "{c}");
+        }
+    }
+    let md = std::fs::read_to_string(resumed.join("summary.md")).unwrap();
+    assert!(
+        md.contains("## Pose estimators (thesis Fig. 7.8)")
+            && md.contains("**meanshift vs cluster**"),
+        "{md}"
+    );
+    assert!(
+        md.contains("Wilcoxon p =") && md.contains("IR3ne success: meanshift"),
+        "{md}"
+    );
+}
+
 #[test]
 fn bad_grasp_arguments_are_one_line_errors() {
     let tmp = tempfile::tempdir().unwrap();
@@ -421,6 +515,9 @@ fn bad_grasp_arguments_are_one_line_errors() {
         vec!["bench", "--suite", "grasp", "--pose-error", "0,30"],
         vec!["bench", "--suite", "grasp", "--pose-error", "nan"],
         vec!["grasp", "--pose-error", "-1"],
+        vec!["bench", "--suite", "grasp", "--estimator", "median"],
+        vec!["bench", "--suite", "grasp", "--estimator", "cluster,"],
+        vec!["grasp", "--estimator", "cluster,meanshift"],
         vec!["bench", "--suite", "grasp", "--objects", "jug,,stapler"],
     ] {
         let o = spamplan(tmp.path()).args(&args).output().unwrap();

@@ -42,10 +42,12 @@ fn grasp_intro(s: &mut String, all: &[&GraspRunRow], objects: &[String], order: 
     let _ = writeln!(
         s,
         "{n_trials} trials: {} object(s) × {n_views} view condition(s) × {} trial(s); in each trial ELEMENTARY, MYCROFT and IR3ne run on the same perceived scenario. \
-         Success = the object is lifted and held. Rates carry 95 % Wilson intervals, means 95 % Student-t intervals. \
+         Success = the hand converged to the target grasp on the true object (wrist within {} cm / {}°) and the object was lifted and held. Rates carry 95 % Wilson intervals, means 95 % Student-t intervals. \
          {failed} trial(s) had no usable perception (status `perception_error`); they count as failures of every strategy and are left out of means.\n",
         objects.len(),
         if per.fract() == 0.0 { format!("{per:.0}") } else { format!("{per:.1} (mean)") },
+        GRASP_TOLERANCE_M * 100.0,
+        GRASP_TOLERANCE_DEG,
     );
 }
 
