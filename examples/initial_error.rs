@@ -9,7 +9,7 @@ use rayon::prelude::*;
 use spamplan::bench::grasp::{model_seed, trial_seed};
 use spamplan::grasp::scenario::{ObjectModel, Scenario};
 use spamplan::perception::calibration::Calibration;
-use spamplan::perception::pipeline::geoms_centre;
+use spamplan::perception::camera::geoms_centre;
 
 fn median(mut v: Vec<f64>) -> f64 {
     v.sort_by(f64::total_cmp);

@@ -17,8 +17,11 @@ use nalgebra::{Isometry3, Matrix3, Point3, Rotation3, Translation3, UnitQuaterni
 use rand::Rng;
 use rand_distr::{Distribution, Normal};
 
+use anyhow::{bail, Result};
+
 use crate::mujoco::Data;
-use crate::perception::params::{CameraParams, ViewLayout};
+use crate::perception::params::{CameraParams, PerceptionParams, ViewLayout};
+use crate::world::GraspWorld;
 
 /// One depth image turned into points: the object's visible surface.
 #[derive(Debug, Clone, PartialEq)]
@@ -194,4 +197,47 @@ pub fn body_geoms(data: &Data, body: usize) -> Vec<usize> {
         .filter(|(_, &b)| b as usize == body)
         .map(|(g, _)| g)
         .collect()
+}
+
+/// Geom groups the camera sees in `world`: all but the robot's (so a parked or
+/// home-posed arm never occludes), unless `params.camera.geom_groups` is set.
+pub fn camera_for(world: &GraspWorld, params: &PerceptionParams) -> Result<DepthCamera> {
+    let mut cam = params.camera.clone();
+    if cam.geom_groups.is_none() {
+        let group = world.model.geom_group();
+        let mut seen = [1u8; 6];
+        if let Some(rb) = &world.robot {
+            for &g in &rb.robot_geoms {
+                seen[group[g].clamp(0, 5) as usize] = 0;
+            }
+        }
+        if let Some(&g) = world
+            .object_geoms
+            .iter()
+            .find(|&&g| seen[group[g].clamp(0, 5) as usize] == 0)
+        {
+            bail!(
+                "object geom {g} shares geom group {} with the robot; the camera could not tell them apart",
+                group[g]
+            );
+        }
+        cam.geom_groups = Some(seen);
+    }
+    Ok(DepthCamera::new(cam))
+}
+
+/// Object-frame centre of the bounding box of `world`'s object geoms (m).
+pub fn geoms_centre(world: &GraspWorld) -> Point3<f64> {
+    let m = &world.model;
+    let (mut lo, mut hi) = (
+        Vector3::repeat(f64::INFINITY),
+        Vector3::repeat(-f64::INFINITY),
+    );
+    for &g in &world.object_geoms {
+        let p = Vector3::from_column_slice(&m.geom_pos()[3 * g..3 * g + 3]);
+        let r = Vector3::repeat(m.geom_rbound()[g]);
+        lo = lo.inf(&(p - r));
+        hi = hi.sup(&(p + r));
+    }
+    Point3::from((lo + hi) / 2.0)
 }

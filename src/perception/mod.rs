@@ -2,7 +2,8 @@
 //! model fitting → a particle belief ([`crate::belief`]) over the object pose →
 //! one estimate.
 //!
-//! * [`camera`] — depth camera by `mj_ray`, segmentation by geom id, view layout.
+//! * [`camera`] — depth camera by `mj_ray`, segmentation by geom id, view layout,
+//!   the grasp world's camera (robot geoms hidden) and where it looks.
 //! * [`cloud`] — oriented clouds, PCA normals, voxels, model/query clouds, coverage.
 //! * [`fitting`] — surflet-pair hash table and per-particle fitting (§6.3.2).
 //! * [`estimate`] — mean-shift (§6.3.2) and mean-shift + clustering (§7.3.1).

@@ -24,11 +24,10 @@ use rand_chacha::ChaCha8Rng;
 
 use crate::belief::table::TableRest;
 use crate::geometry::{CloudTree, PoseError};
-use crate::perception::camera::subtree_geoms;
+use crate::perception::camera::{camera_for, geoms_centre, subtree_geoms};
 use crate::perception::cloud::{model_cloud, Cloud};
 use crate::perception::fitting::ModelTable;
 use crate::perception::params::{PerceptionParams, ViewLayout};
-use crate::perception::pipeline::{camera_for, geoms_centre};
 use crate::perception::symmetry::{discrete_symmetries, pose_error_modulo};
 use crate::perception::truth::symmetry_axis;
 use crate::world::grasp_world::GraspWorld;

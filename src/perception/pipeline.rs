@@ -21,7 +21,7 @@
 use std::time::Instant;
 
 use anyhow::{bail, Result};
-use nalgebra::{Isometry3, Point3, Vector3};
+use nalgebra::Isometry3;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
@@ -29,7 +29,7 @@ use crate::belief::particles::{Belief, Spread};
 use crate::geometry::PoseError;
 use crate::mujoco::{Data, ObjKind, State};
 use crate::perception::calibration::Calibration;
-use crate::perception::camera::{subtree_geoms, DepthCamera, View};
+use crate::perception::camera::{camera_for, subtree_geoms, View};
 use crate::perception::cloud::{coverage, merge_views, query_views, Cloud, QueryScene};
 use crate::perception::estimate::{estimate, Estimate, Estimator};
 use crate::perception::model::ObjectModel;
@@ -41,49 +41,6 @@ use crate::world::GraspWorld;
 /// Query points within this distance (m) of a part's geoms count as seeing the
 /// part: 2 voxels, about 5 σ of the depth noise.
 pub const PART_RADIUS: f64 = 0.01;
-
-/// Geom groups the camera sees in `world`: all but the robot's (so a parked or
-/// home-posed arm never occludes), unless `params.camera.geom_groups` is set.
-pub fn camera_for(world: &GraspWorld, params: &PerceptionParams) -> Result<DepthCamera> {
-    let mut cam = params.camera.clone();
-    if cam.geom_groups.is_none() {
-        let group = world.model.geom_group();
-        let mut seen = [1u8; 6];
-        if let Some(rb) = &world.robot {
-            for &g in &rb.robot_geoms {
-                seen[group[g].clamp(0, 5) as usize] = 0;
-            }
-        }
-        if let Some(&g) = world
-            .object_geoms
-            .iter()
-            .find(|&&g| seen[group[g].clamp(0, 5) as usize] == 0)
-        {
-            bail!(
-                "object geom {g} shares geom group {} with the robot; the camera could not tell them apart",
-                group[g]
-            );
-        }
-        cam.geom_groups = Some(seen);
-    }
-    Ok(DepthCamera::new(cam))
-}
-
-/// Object-frame centre of the bounding box of `world`'s object geoms (m).
-pub fn geoms_centre(world: &GraspWorld) -> Point3<f64> {
-    let m = &world.model;
-    let (mut lo, mut hi) = (
-        Vector3::repeat(f64::INFINITY),
-        Vector3::repeat(-f64::INFINITY),
-    );
-    for &g in &world.object_geoms {
-        let p = Vector3::from_column_slice(&m.geom_pos()[3 * g..3 * g + 3]);
-        let r = Vector3::repeat(m.geom_rbound()[g]);
-        lo = lo.inf(&(p - r));
-        hi = hi.sup(&(p + r));
-    }
-    Point3::from((lo + hi) / 2.0)
-}
 
 /// Step 1: the object dropped in the robot world and settled (§7.4.2: a new
 /// pose in the dexterous workspace per trial). Robot at home.

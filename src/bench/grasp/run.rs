@@ -235,10 +235,12 @@ fn build_models(
 /// The log line of what the sweep is about to run.
 fn announce(ctx: &Context, opts: &GraspOptions, pending: usize, done: usize) {
     eprintln!(
-        "grasp {} trial(s) to run ({} object(s) × {} view condition(s) × {} trial(s){}{}) on {} thread(s)",
+        "grasp {} trial(s) to run ({} object(s) × {} view condition(s) × {} pose-error condition(s) × {} estimator(s) × {} trial(s){}{}) on {} thread(s)",
         pending,
         opts.objects.len(),
         opts.views.len(),
+        opts.pose_errors.len(),
+        opts.estimators.len(),
         opts.trials,
         if opts.shard.count > 1 {
             format!(", shard {}/{}", opts.shard.index, opts.shard.count)
