@@ -61,11 +61,16 @@ fn error_line(
         v[v.len() / 2]
     };
     let w = wilcoxon_signed_rank(&xa, &xb);
+    let unit = if unit.is_empty() {
+        String::new()
+    } else {
+        format!(" {unit}")
+    };
     let hl = hodges_lehmann_ci95(&xa, &xb).map_or("–".into(), |h| {
-        format!("{:+.4} [{:+.4}, {:+.4}] {unit}", h.estimate, h.low, h.high)
+        format!("{:+.4} [{:+.4}, {:+.4}]{unit}", h.estimate, h.low, h.high)
     });
     format!(
-        "median {:.4} vs {:.4} {unit} over {} trials; difference (Hodges–Lehmann) {hl}; Wilcoxon p = {}",
+        "median {:.4} vs {:.4}{unit} over {} trials; difference (Hodges–Lehmann) {hl}; Wilcoxon p = {}",
         med(&xa),
         med(&xb),
         xa.len(),

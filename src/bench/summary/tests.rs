@@ -204,6 +204,50 @@ fn claims_are_judged_from_the_rows() {
     assert!(md.contains("**not tested**"), "{md}");
 }
 
+#[test]
+fn a_second_estimator_gets_its_paired_section_and_leaves_the_rest_alone() {
+    let runs = sample_runs();
+    let order = Order {
+        estimators: vec!["cluster".into(), "meanshift".into()],
+        ..sample_order()
+    };
+    // the same scenarios by mean-shift: every MYCROFT run fails, errors 1 cm larger
+    let other: Vec<GraspRunRow> = runs
+        .iter()
+        .map(|r| GraspRunRow {
+            estimator: "meanshift".into(),
+            success: r.success && r.strategy != "mycroft",
+            initial_error_linear_m: r.initial_error_linear_m.map(|e| e + 0.01),
+            ..r.clone()
+        })
+        .collect();
+    let both: Vec<GraspRunRow> = runs.iter().chain(&other).cloned().collect();
+    let md = render(&both, &sample_updates(), &[], &order, "");
+    assert!(md.contains("**cluster vs meanshift**"), "{md}");
+    // 12 scenarios with perception: MYCROFT succeeded in 9 by cluster, 0 by mean-shift
+    assert!(
+        md.contains(
+            "MYCROFT success: cluster 9/12 (75 %), meanshift 0/12 (0 %); discordant 9 vs 0"
+        ),
+        "{md}"
+    );
+    assert!(md.contains("difference (Hodges–Lehmann) -1.0000"), "{md}");
+    // the claims and tables still describe cluster alone
+    assert_claims(&md);
+    assert_eq!(
+        md.split("## Pose estimators")
+            .nth(1)
+            .unwrap()
+            .split("## Grasping")
+            .nth(1)
+            .unwrap(),
+        render(&runs, &sample_updates(), &[], &order, "")
+            .split("## Grasping")
+            .nth(1)
+            .unwrap()
+    );
+}
+
 /// A push row of `config` on task `trial`, from a recorded row's template.
 fn push_row(config: &str, trial: usize, success: bool, replans: usize, nodes: usize) -> PushRunRow {
     const TEMPLATE: &str = "config,trial,seed,robot,success,planned_success,status,first_plan,nodes,iterations,planned_pushes,pushes,replans,reselected,final_trans_err_m,final_rot_err_deg,final_rho,start_trans_err_m,start_rot_err_deg,planning_time_s,sim_steps,steps_per_s,perturb,exec_sim_steps,threads,mj_step_share,stepping_steps_per_s\n\
