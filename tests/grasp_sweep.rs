@@ -387,17 +387,10 @@ fn grasp_sweep_is_reproducible_shardable_and_resumable() {
 /// `bench --suite grasp` on the stapler, 1 view, exact calibration, one trial,
 /// both estimators, into `out`, with `extra` flags.
 fn estimators_run(out: &Path, extra: &[&str]) -> Output {
+    let flags = format!("bench --suite grasp --objects {OBJECT} --views 1 --pose-error 0");
     spamplan(out.parent().unwrap())
-        .args([
-            "bench",
-            "--suite",
-            "grasp",
-            "--objects",
-            OBJECT,
-            "--views",
-            "1",
-        ])
-        .args(["--pose-error", "0", "--trials", "1", "--seed", "5"])
+        .args(flags.split(' '))
+        .args(["--trials", "1", "--seed", "5"])
         .args([
             "--estimator",
             "meanshift,cluster",
