@@ -30,6 +30,25 @@ pub enum Command {
     Grasp(GraspArgs),
     /// Perceive one object in the grasp world (thesis §6.3.2, §7.3.1, §7.4.2): random views → belief → estimate.
     Perceive(PerceiveArgs),
+    /// Tools for your own objects (an MJCF file and its NAME.grasp.toml).
+    #[command(subcommand)]
+    Object(ObjectCommand),
+}
+
+/// `spamplan object …`.
+#[derive(Debug, Subcommand)]
+pub enum ObjectCommand {
+    /// Validate an object and its grasp file and measure them in the grasp world: home-pose collisions and reachability over the placement region, link clearances and contacts at the target grasp, size against the hand.
+    Check(ObjectCheckArgs),
+}
+
+#[derive(Debug, clap::Args)]
+pub struct ObjectCheckArgs {
+    /// Object: a name in mjcf/objects or a path to NAME.xml with NAME.grasp.toml beside it.
+    pub object: String,
+    /// Directory holding the MJCF scenes.
+    #[arg(long, default_value = "mjcf")]
+    pub mjcf: PathBuf,
 }
 
 #[derive(Debug, clap::Args)]

@@ -106,12 +106,6 @@ fn shards_merge_and_resume_reproduce_the_single_run() {
         )));
     }
 
-    // Two threads: identical results.
-    let two = tmp.path().join("two");
-    bench(&two, &["--threads", "2"]);
-    assert_eq!(runs_without_timing(&two), runs);
-    assert_eq!(node_keys(&two), node_keys(&single));
-
     // A selection of configurations: the same rows as in the whole sweep.
     let some = tmp.path().join("some");
     bench(&some, &["--configs", "nRRT, N=8"]);
@@ -134,14 +128,15 @@ fn shards_merge_and_resume_reproduce_the_single_run() {
         .collect();
     assert_eq!(labels, ["N=4", "N=8", "nRRT"]);
 
-    // Shards + merge = the single run.
+    // Shards on two threads + merge = the single run on one thread: the
+    // rows depend neither on sharding nor on the thread count.
     let (s0, s1, merged) = (
         tmp.path().join("s0"),
         tmp.path().join("s1"),
         tmp.path().join("merged"),
     );
-    bench(&s0, &["--shard", "0/2"]);
-    bench(&s1, &["--shard", "1/2"]);
+    bench(&s0, &["--shard", "0/2", "--threads", "2"]);
+    bench(&s1, &["--shard", "1/2", "--threads", "2"]);
     assert_eq!(
         runs_without_timing(&s0).len() + runs_without_timing(&s1).len(),
         4

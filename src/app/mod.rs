@@ -3,6 +3,7 @@
 
 pub mod bench;
 pub mod grasp;
+pub mod object;
 pub mod perceive;
 pub mod plan;
 pub mod push;
@@ -23,6 +24,7 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Plan(a) => plan::run(a),
         Command::Grasp(a) => grasp::run(a),
         Command::Perceive(a) => perceive::run(a),
+        Command::Object(c) => object::run(c),
     }
 }
 

@@ -10,6 +10,8 @@
 //! * [`scenario`]: one placed object, its perception and the planning inputs.
 //! * [`episode`]: the plan → execute → sense → update loop (Alg. 5).
 //! * [`trial`]: every strategy on one scenario.
+//! * [`check`]: what `spamplan object check` measures of a new object.
+pub mod check;
 pub mod episode;
 pub mod execution;
 pub mod planning;

@@ -1,0 +1,201 @@
+//! Ablation of the contact observation model (§6.4.1): which λ / d_max the
+//! information-gain cost (planning) and the belief update (filtering) should
+//! use. IR3ne is the strategy that uses both, so it runs three times on each
+//! scenario:
+//!
+//! * `split` (the default): the cost with the planning model (λ = 10 /m,
+//!   d_max = 10 cm), the update with the execution model (λ = 200 /m,
+//!   d_max = 3 cm);
+//! * `update model for both`: the cost with the execution model too;
+//! * `planning model for both`: the update with the planning model too.
+//!
+//! The scenarios are the grasp bench's (`--seed 1`: the same trial and model
+//! seeds), so the `split` column repeats the bench's IR3ne rows. Success as
+//! the bench's: converged to the target grasp (2 cm / 10°) and lifted. Each
+//! variant is compared with `split` by exact McNemar on success and a sign
+//! test on iterations, on the same scenarios. Prints markdown.
+//!
+//! `cargo run --release --example sensor_ablation -- [TRIALS] [POSE_ERROR_CM] [VIEWS] [OBJECTS]`
+//! (defaults 10, 6, 1, jug,coke_bottle,stapler,spray_bottle).
+
+use std::path::Path;
+
+use anyhow::Result;
+use rayon::prelude::*;
+use spamplan::belief::observation::ObservationParams;
+use spamplan::belief::update::EXECUTION_OBSERVATION;
+use spamplan::bench::grasp::{model_seed, trial_seed, GRASP_TOLERANCE_DEG, GRASP_TOLERANCE_M};
+use spamplan::bench::paired::{mcnemar_exact, paired_proportion_diff_ci95, sign_test};
+use spamplan::grasp::episode::run_strategy;
+use spamplan::grasp::scenario::{ObjectModel, Scenario};
+use spamplan::grasp::strategy::{Strategy, StrategyOutcome, StrategyParams};
+use spamplan::perception::calibration::Calibration;
+
+/// One variant: its name and the strategy parameters it runs with.
+fn variants() -> Vec<(&'static str, StrategyParams)> {
+    let split = StrategyParams::default();
+    let planning = split.planner.observation;
+    let mut update_both = split;
+    update_both.planner.observation = EXECUTION_OBSERVATION;
+    let mut planning_both = split;
+    planning_both.observation = planning;
+    vec![
+        ("split", split),
+        ("update model for both", update_both),
+        ("planning model for both", planning_both),
+    ]
+}
+
+fn model_text(o: &ObservationParams) -> String {
+    format!("λ = {} /m, d_max = {} cm", o.lambda, o.d_max * 100.0)
+}
+
+/// What one IR3ne run measured.
+#[derive(Clone, Copy)]
+struct Run {
+    success: bool,
+    lifted: bool,
+    iterations: f64,
+    /// Contact updates, and how many brought the estimate closer.
+    updates: usize,
+    closer: usize,
+}
+
+fn run_of(o: &StrategyOutcome) -> Run {
+    let updated: Vec<_> = o.iterations.iter().filter(|i| i.updated).collect();
+    Run {
+        success: o.success
+            && o.grasp_error_linear <= GRASP_TOLERANCE_M
+            && o.grasp_error_deg <= GRASP_TOLERANCE_DEG,
+        lifted: o.success,
+        iterations: o.n_iterations() as f64,
+        updates: updated.len(),
+        closer: updated
+            .iter()
+            .filter(|i| i.error_after.trans < i.error_before.trans)
+            .count(),
+    }
+}
+
+fn main() -> Result<()> {
+    let a: Vec<String> = std::env::args().collect();
+    let trials: usize = a.get(1).map_or(Ok(10), |s| s.parse())?;
+    let cm: f64 = a.get(2).map_or(Ok(6.0), |s| s.parse())?;
+    let views: usize = a.get(3).map_or(Ok(1), |s| s.parse())?;
+    let objects: Vec<String> = a
+        .get(4)
+        .map_or("jug,coke_bottle,stapler,spray_bottle", |s| s.as_str())
+        .split(',')
+        .map(String::from)
+        .collect();
+    let mjcf = Path::new("mjcf");
+    let variants = variants();
+    let calibration = Calibration { pose_error_cm: cm };
+    // one row per scenario: the runs of every variant, None when perception failed
+    let mut rows: Vec<(String, Vec<Run>)> = Vec::new();
+    for name in &objects {
+        let m = ObjectModel::new(name, mjcf, model_seed(1, name))?;
+        let done: Vec<Option<Vec<Run>>> = (0..trials)
+            .into_par_iter()
+            .map(|t| {
+                let seed = trial_seed(1, name, views, t);
+                let s = Scenario::perceive_with(&m, Some(views), &calibration, seed).ok()?;
+                Some(
+                    variants
+                        .iter()
+                        .map(|(_, p)| run_of(&run_strategy(&s, Strategy::IR3NE, p, seed)))
+                        .collect(),
+                )
+            })
+            .collect();
+        for (t, r) in done.into_iter().enumerate() {
+            match r {
+                Some(r) => rows.push((name.clone(), r)),
+                None => eprintln!("{name} trial {t}: no perception"),
+            }
+        }
+        eprintln!("{name}: {trials} trials done");
+    }
+    report(&variants, &rows, trials, cm, views, &objects);
+    Ok(())
+}
+
+fn report(
+    variants: &[(&str, StrategyParams)],
+    rows: &[(String, Vec<Run>)],
+    trials: usize,
+    cm: f64,
+    views: usize,
+    objects: &[String],
+) {
+    let n = rows.len();
+    println!("# Contact observation model: IR3ne with three model pairs\n");
+    println!(
+        "`cargo run --release --example sensor_ablation -- {trials} {cm} {views} {}`: {n} scenarios ({} × {trials} trials, {views} view(s), {cm} cm calibration error; the grasp bench's `--seed 1` scenarios). Success = converged to the target grasp ({} cm / {}°) and lifted. Each variant against `split` on the same scenarios: exact McNemar on success (difference with its 95 % interval), sign test on iterations.\n",
+        objects.join(","),
+        objects.join(", "),
+        GRASP_TOLERANCE_M * 100.0,
+        GRASP_TOLERANCE_DEG
+    );
+    println!("| variant | IG cost model | update model | success | lifted | mean iterations | updates closer | vs split: success | vs split: iterations |");
+    println!("|---|---|---|---|---|---|---|---|---|");
+    for (k, (name, p)) in variants.iter().enumerate() {
+        let col: Vec<Run> = rows.iter().map(|(_, r)| r[k]).collect();
+        let base: Vec<Run> = rows.iter().map(|(_, r)| r[0]).collect();
+        let ok = col.iter().filter(|r| r.success).count();
+        let lifted = col.iter().filter(|r| r.lifted).count();
+        let its: Vec<f64> = col.iter().map(|r| r.iterations).collect();
+        let upd: usize = col.iter().map(|r| r.updates).sum();
+        let closer: usize = col.iter().map(|r| r.closer).sum();
+        let (vs_s, vs_i) = if k == 0 {
+            ("–".to_string(), "–".to_string())
+        } else {
+            let ab = (0..n)
+                .filter(|&i| col[i].success && !base[i].success)
+                .count();
+            let ba = (0..n)
+                .filter(|&i| !col[i].success && base[i].success)
+                .count();
+            let (d, lo, hi) = paired_proportion_diff_ci95(n, ab, ba);
+            let b_its: Vec<f64> = base.iter().map(|r| r.iterations).collect();
+            let st = sign_test(&its, &b_its);
+            (
+                format!(
+                    "discordant {ab} vs {ba}, {:+.0} pp [{:+.0}, {:+.0}], p = {:.3}",
+                    100.0 * d,
+                    100.0 * lo,
+                    100.0 * hi,
+                    mcnemar_exact(ab, ba)
+                ),
+                format!(
+                    "more {} / fewer {} / tied {}, p = {:.3}",
+                    st.n_pos, st.n_neg, st.n_zero, st.p_value
+                ),
+            )
+        };
+        println!(
+            "| {name} | {} | {} | {ok}/{n} | {lifted}/{n} | {:.2} | {closer}/{upd} | {vs_s} | {vs_i} |",
+            model_text(&p.planner.observation),
+            model_text(&p.observation),
+            its.iter().sum::<f64>() / n.max(1) as f64,
+        );
+    }
+    println!("\nPer object (success, split / update model for both / planning model for both):\n");
+    for o in objects {
+        let of: Vec<&Vec<Run>> = rows
+            .iter()
+            .filter(|(n, _)| n == o)
+            .map(|(_, r)| r)
+            .collect();
+        let counts: Vec<String> = (0..variants.len())
+            .map(|k| {
+                format!(
+                    "{}/{}",
+                    of.iter().filter(|r| r[k].success).count(),
+                    of.len()
+                )
+            })
+            .collect();
+        println!("- {o}: {}", counts.join(" · "));
+    }
+}
