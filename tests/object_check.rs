@@ -17,14 +17,21 @@ fn copy_stapler(dir: &Path, edit: impl Fn(String) -> String) -> PathBuf {
 }
 
 #[test]
-fn the_shipped_stapler_passes_with_its_measurements() {
+fn the_shipped_objects_pass_with_their_measurements() {
     let dir = tempfile::tempdir().unwrap();
-    let out = stdout_of(
-        &spamplan(dir.path())
-            .args(["object", "check", "stapler"])
-            .output()
-            .unwrap(),
-    );
+    let check = |o: &str| {
+        stdout_of(
+            &spamplan(dir.path())
+                .args(["object", "check", o])
+                .output()
+                .unwrap(),
+        )
+    };
+    for o in ["jug", "coke_bottle", "spray_bottle"] {
+        let out = check(o);
+        assert!(out.contains("verdict      no problem found"), "{o}:\n{out}");
+    }
+    let out = check("stapler");
     for key in [
         "files valid",
         "grasp reachable in 36/36, home pose free in 36/36",
