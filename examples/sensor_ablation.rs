@@ -7,7 +7,8 @@
 //!   d_max = 10 cm), the update with the execution model (λ = 200 /m,
 //!   d_max = 3 cm);
 //! * `update model for both`: the cost with the execution model too;
-//! * `planning model for both`: the update with the planning model too.
+//! * `planning model for both`: the update with the planning model too;
+//! * `MYCROFT`: the plain cost, for reference.
 //!
 //! The scenarios are the grasp bench's (`--seed 1`: the same trial and model
 //! seeds), so the `split` column repeats the bench's IR3ne rows. Success as
@@ -31,18 +32,21 @@ use spamplan::grasp::scenario::{ObjectModel, Scenario};
 use spamplan::grasp::strategy::{Strategy, StrategyOutcome, StrategyParams};
 use spamplan::perception::calibration::Calibration;
 
-/// One variant: its name and the strategy parameters it runs with.
-fn variants() -> Vec<(&'static str, StrategyParams)> {
-    let split = StrategyParams::default();
-    let planning = split.planner.observation;
+/// One variant: its name, strategy and parameters (built from the two
+/// models explicitly, so the variants do not move with the defaults).
+fn variants() -> Vec<(&'static str, Strategy, StrategyParams)> {
+    let mut split = StrategyParams::default();
+    split.planner.observation = ObservationParams::default();
+    split.observation = EXECUTION_OBSERVATION;
     let mut update_both = split;
     update_both.planner.observation = EXECUTION_OBSERVATION;
     let mut planning_both = split;
-    planning_both.observation = planning;
+    planning_both.observation = ObservationParams::default();
     vec![
-        ("split", split),
-        ("update model for both", update_both),
-        ("planning model for both", planning_both),
+        ("split", Strategy::IR3NE, split),
+        ("update model for both", Strategy::IR3NE, update_both),
+        ("planning model for both", Strategy::IR3NE, planning_both),
+        ("MYCROFT", Strategy::MYCROFT, split),
     ]
 }
 
@@ -103,7 +107,7 @@ fn main() -> Result<()> {
                 Some(
                     variants
                         .iter()
-                        .map(|(_, p)| run_of(&run_strategy(&s, Strategy::IR3NE, p, seed)))
+                        .map(|(_, st, p)| run_of(&run_strategy(&s, *st, p, seed)))
                         .collect(),
                 )
             })
@@ -121,7 +125,7 @@ fn main() -> Result<()> {
 }
 
 fn report(
-    variants: &[(&str, StrategyParams)],
+    variants: &[(&str, Strategy, StrategyParams)],
     rows: &[(String, Vec<Run>)],
     trials: usize,
     cm: f64,
@@ -129,7 +133,7 @@ fn report(
     objects: &[String],
 ) {
     let n = rows.len();
-    println!("# Contact observation model: IR3ne with three model pairs\n");
+    println!("# Contact observation model: IR3ne with three model pairs, MYCROFT beside them\n");
     println!(
         "`cargo run --release --example sensor_ablation -- {trials} {cm} {views} {}`: {n} scenarios ({} × {trials} trials, {views} view(s), {cm} cm calibration error; the grasp bench's `--seed 1` scenarios). Success = converged to the target grasp ({} cm / {}°) and lifted. Each variant against `split` on the same scenarios: exact McNemar on success (difference with its 95 % interval), sign test on iterations.\n",
         objects.join(","),
@@ -139,7 +143,7 @@ fn report(
     );
     println!("| variant | IG cost model | update model | success | lifted | mean iterations | updates closer | vs split: success | vs split: iterations |");
     println!("|---|---|---|---|---|---|---|---|---|");
-    for (k, (name, p)) in variants.iter().enumerate() {
+    for (k, (name, st, p)) in variants.iter().enumerate() {
         let col: Vec<Run> = rows.iter().map(|(_, r)| r[k]).collect();
         let base: Vec<Run> = rows.iter().map(|(_, r)| r[0]).collect();
         let ok = col.iter().filter(|r| r.success).count();
@@ -175,12 +179,38 @@ fn report(
         };
         println!(
             "| {name} | {} | {} | {ok}/{n} | {lifted}/{n} | {:.2} | {closer}/{upd} | {vs_s} | {vs_i} |",
-            model_text(&p.planner.observation),
+            if *st == Strategy::MYCROFT {
+                "– (plain cost)".to_string()
+            } else {
+                model_text(&p.planner.observation)
+            },
             model_text(&p.observation),
             its.iter().sum::<f64>() / n.max(1) as f64,
         );
     }
-    println!("\nPer object (success, split / update model for both / planning model for both):\n");
+    if let Some(mk) = variants.iter().position(|v| v.1 == Strategy::MYCROFT) {
+        println!("\nEach IR3ne variant against MYCROFT on the same scenarios (exact McNemar on success):\n");
+        for (k, (name, _, _)) in variants.iter().enumerate().filter(|&(k, _)| k != mk) {
+            let ab = rows
+                .iter()
+                .filter(|(_, r)| r[k].success && !r[mk].success)
+                .count();
+            let ba = rows
+                .iter()
+                .filter(|(_, r)| !r[k].success && r[mk].success)
+                .count();
+            let (d, lo, hi) = paired_proportion_diff_ci95(n, ab, ba);
+            println!(
+                "- {name}: discordant {ab} vs {ba}, {:+.0} pp [{:+.0}, {:+.0}], p = {:.3}",
+                100.0 * d,
+                100.0 * lo,
+                100.0 * hi,
+                mcnemar_exact(ab, ba)
+            );
+        }
+    }
+    let names: Vec<&str> = variants.iter().map(|v| v.0).collect();
+    println!("\nPer object (success, {}):\n", names.join(" / "));
     for o in objects {
         let of: Vec<&Vec<Run>> = rows
             .iter()
