@@ -22,7 +22,7 @@
 //! **Environment contacts.** A contact with the table or anything that is not
 //! the object skips the update (§6.4.4); the caller says what was touched
 //! ([`Touched`]): from MuJoCo's contact list in tests
-//! ([`crate::grasp::contact_record::HandGeoms::truth`]), from the detected finger's
+//! (`HandGeoms::truth` in `tests/common/contact_record.rs`), from the detected finger's
 //! height over the table in the real loop ([`crate::grasp::execution::contact::classify_detection`]).
 //!
 //! **Which observation parameters.** The planning model's defaults (λ = 10 /m,

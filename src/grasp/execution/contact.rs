@@ -33,7 +33,7 @@
 //!
 //! **Threshold in MuJoCo units (N·m).** Calibrated by `examples/contact_calibrate.rs`
 //! on recorded free-motion trajectories (the same reach/close trajectories with
-//! the object removed, [`crate::grasp::contact_record`]): the threshold is 1.5 × the
+//! the object removed, `tests/common/contact_record.rs`): the threshold is 1.5 × the
 //! largest |response| of any joint over all free-motion readings (larger than
 //! its 99.9th percentile, see [`DetectorParams::default`] for the numbers).
 //!
