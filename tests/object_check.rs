@@ -2,18 +2,26 @@
 //! fails with the problem named, a broken one is one error line.
 
 mod common;
-use common::{one_error_line, spamplan, stdout_of};
+use common::{copy_stapler, one_error_line, spamplan, stdout_of};
 
-use std::path::{Path, PathBuf};
-
-/// A copy of the stapler (xml + grasp file) in `dir`, grasp text edited by `edit`.
-fn copy_stapler(dir: &Path, edit: impl Fn(String) -> String) -> PathBuf {
-    let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("mjcf/objects");
-    let xml = dir.join("my_stapler.xml");
-    std::fs::copy(src.join("stapler.xml"), &xml).unwrap();
-    let toml = std::fs::read_to_string(src.join("stapler.grasp.toml")).unwrap();
-    std::fs::write(dir.join("my_stapler.grasp.toml"), edit(toml)).unwrap();
-    xml
+/// `object check` on a copy of the stapler whose wrist is `z` m above the
+/// object origin (shipped: 0.25): its one error line and its report.
+fn check_with_wrist_at(z: &str) -> (String, String) {
+    let dir = tempfile::tempdir().unwrap();
+    let xml = copy_stapler(dir.path(), |t| {
+        t.replace(
+            "wrist_pos = [0.02, -0.0305, 0.25]",
+            &format!("wrist_pos = [0.02, -0.0305, {z}]"),
+        )
+    });
+    let o = spamplan(dir.path())
+        .args(["object", "check", xml.to_str().unwrap()])
+        .output()
+        .unwrap();
+    (
+        one_error_line(&o),
+        String::from_utf8_lossy(&o.stdout).into(),
+    )
 }
 
 #[test]
@@ -48,21 +56,9 @@ fn the_shipped_objects_pass_with_their_measurements() {
 
 #[test]
 fn a_grasp_out_of_reach_is_a_named_problem() {
-    let dir = tempfile::tempdir().unwrap();
-    // the wrist 0.8 m above the stapler: out of the arm's reach over much of the region
-    let xml = copy_stapler(dir.path(), |t| {
-        t.replace(
-            "wrist_pos = [0.02, -0.0305, 0.25]",
-            "wrist_pos = [0.02, -0.0305, 0.8]",
-        )
-    });
-    let o = spamplan(dir.path())
-        .args(["object", "check", xml.to_str().unwrap()])
-        .output()
-        .unwrap();
-    let err = one_error_line(&o);
+    // 0.8 m above the stapler: out of the arm's reach over much of the region
+    let (err, out) = check_with_wrist_at("0.8");
     assert!(err.contains("object my_stapler: 2 problem(s)"), "{err}");
-    let out = String::from_utf8_lossy(&o.stdout);
     assert!(
         out.contains("the arm cannot reach the target grasp in") && out.contains("UNREACHABLE"),
         "{out}"
@@ -71,21 +67,9 @@ fn a_grasp_out_of_reach_is_a_named_problem() {
 
 #[test]
 fn fingers_that_close_on_air_are_a_named_problem() {
-    let dir = tempfile::tempdir().unwrap();
-    // the wrist 6 cm higher: reachable, but the closed fingers miss the stapler
-    let xml = copy_stapler(dir.path(), |t| {
-        t.replace(
-            "wrist_pos = [0.02, -0.0305, 0.25]",
-            "wrist_pos = [0.02, -0.0305, 0.31]",
-        )
-    });
-    let o = spamplan(dir.path())
-        .args(["object", "check", xml.to_str().unwrap()])
-        .output()
-        .unwrap();
-    let err = one_error_line(&o);
+    // 6 cm higher: reachable, but the closed fingers miss the stapler
+    let (err, out) = check_with_wrist_at("0.31");
     assert!(err.contains("object my_stapler: 1 problem(s)"), "{err}");
-    let out = String::from_utf8_lossy(&o.stdout);
     assert!(out.contains("the grasp closes on air"), "{out}");
 }
 

@@ -4,7 +4,7 @@
 //! file well under 90 s on 2 cores.
 
 mod common;
-use common::spamplan;
+use common::{copy_stapler, spamplan};
 
 use std::path::Path;
 
@@ -134,16 +134,6 @@ fn the_coke_bottle_is_symmetric_and_the_jug_is_not() {
     assert!(jug.symmetry.is_none());
     assert_eq!(e.error_sym, e.error);
     assert!(p.handle_hidden().is_some());
-}
-
-/// A copy of the stapler (xml + grasp file) in `dir`, grasp text edited by `edit`.
-fn copy_stapler(dir: &Path, edit: impl Fn(String) -> String) -> std::path::PathBuf {
-    let src = default_objects_dir().unwrap();
-    let xml = dir.join("my_stapler.xml");
-    std::fs::copy(src.join("stapler.xml"), &xml).unwrap();
-    let toml = std::fs::read_to_string(src.join("stapler.grasp.toml")).unwrap();
-    std::fs::write(dir.join("my_stapler.grasp.toml"), edit(toml)).unwrap();
-    xml
 }
 
 #[test]

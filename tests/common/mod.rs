@@ -6,6 +6,17 @@ use std::process::Output;
 
 use assert_cmd::Command;
 
+/// A copy of the shipped stapler (xml + grasp file) in `dir` as
+/// `my_stapler`, its grasp text edited by `edit`; returns the xml's path.
+pub fn copy_stapler(dir: &Path, edit: impl Fn(String) -> String) -> std::path::PathBuf {
+    let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("mjcf/objects");
+    let xml = dir.join("my_stapler.xml");
+    std::fs::copy(src.join("stapler.xml"), &xml).unwrap();
+    let toml = std::fs::read_to_string(src.join("stapler.grasp.toml")).unwrap();
+    std::fs::write(dir.join("my_stapler.grasp.toml"), edit(toml)).unwrap();
+    xml
+}
+
 /// The `spamplan` binary, run in `cwd`.
 pub fn spamplan(cwd: &Path) -> Command {
     let mut c = Command::cargo_bin("spamplan").unwrap();
