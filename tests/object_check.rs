@@ -85,3 +85,26 @@ fn a_missing_grasp_file_is_one_error_line() {
     let err = one_error_line(&o);
     assert!(err.contains("my_stapler.grasp.toml"), "{err}");
 }
+
+#[test]
+fn plan_says_why_a_goal_is_invalid() {
+    let dir = tempfile::tempdir().unwrap();
+    // 0.95 m above the stapler: no arm pose reaches the wrist
+    let xml = copy_stapler(dir.path(), |t| {
+        t.replace(
+            "wrist_pos = [0.02, -0.0305, 0.25]",
+            "wrist_pos = [0.02, -0.0305, 0.95]",
+        )
+    });
+    let out = stdout_of(
+        &spamplan(dir.path())
+            .args(["plan", "--object", xml.to_str().unwrap(), "--views", "0"])
+            .args(["--out", "res"])
+            .output()
+            .unwrap(),
+    );
+    assert!(
+        out.contains("status    InvalidGoal: the arm cannot reach the grasp's wrist pose"),
+        "{out}"
+    );
+}

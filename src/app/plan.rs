@@ -35,7 +35,10 @@ pub fn run(a: PlanArgs) -> Result<()> {
     let r = s.plan(kind, &PlannerParams::default(), a.seed);
     let st = &r.stats;
     println!("cost      {kind:?}");
-    println!("status    {:?}", r.status);
+    match r.why {
+        Some(why) => println!("status    {:?}: {why}", r.status),
+        None => println!("status    {:?}", r.status),
+    }
     println!(
         "stats     samples {}  edges {}  collision checks {}  time {:.3} s  path length {:.3} rad  information Σ(1−J) {:.3}  waypoints {}",
         st.samples,

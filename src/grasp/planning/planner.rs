@@ -78,7 +78,7 @@ use crate::world::joints::{ARM_HOME, ARM_READY, NUM_ARM, NUM_HAND};
 use crate::world::object::ObjectSpec;
 
 pub use crate::grasp::planning::problem::{
-    PlanResult, PlanResultStats, PlannerParams, ReachProblem,
+    PlanFailure, PlanResult, PlanResultStats, PlannerParams, ReachProblem,
 };
 
 /// x_root: arm at home, hand at the pre-grasp opening.
@@ -109,12 +109,17 @@ pub fn goal_config(
     Some(config(&arm, &object.grasp.grasp.joints.to_array()))
 }
 
-fn failed(status: PrmStatus, goal: Option<Vec<f64>>, t0: Instant, checks: usize) -> PlanResult {
+fn failed(why: PlanFailure, goal: Option<Vec<f64>>, t0: Instant, checks: usize) -> PlanResult {
+    let status = match why {
+        PlanFailure::StartInCollision | PlanFailure::RobotSetup => PrmStatus::InvalidStart,
+        _ => PrmStatus::InvalidGoal,
+    };
     PlanResult {
         status,
         trajectory: Vec::new(),
         closing_index: None,
         goal,
+        why: Some(why),
         stats: PlanResultStats {
             collision_checks: checks,
             time: t0.elapsed().as_secs_f64(),
@@ -266,6 +271,7 @@ fn direct_plan(start: &[f64], at: GraspGoal, collision_checks: usize, t0: Instan
         trajectory: traj,
         closing_index: Some(1),
         goal: Some(at.goal),
+        why: None,
         stats: PlanResultStats {
             collision_checks,
             time: t0.elapsed().as_secs_f64(),
@@ -331,6 +337,7 @@ fn roadmap_result(p: Plan, pres: &[(usize, Vec<f64>)], at: GraspGoal) -> PlanRes
         trajectory: Vec::new(),
         closing_index: None,
         goal: Some(at.goal.clone()),
+        why: (p.status == PrmStatus::InvalidStart).then_some(PlanFailure::StartInCollision),
         stats: PlanResultStats {
             samples: p.stats.samples,
             edges: p.stats.edges,
@@ -382,22 +389,27 @@ pub fn plan_reach_to_grasp_from(
 ) -> PlanResult {
     let t0 = Instant::now();
     let Some(p1) = problem.hyps.poses.first().copied() else {
-        return failed(PrmStatus::InvalidGoal, None, t0, 0);
+        return failed(PlanFailure::NoHypothesis, None, t0, 0);
     };
     let Some(mut chk) = Checkers::new(problem.world, problem.cloud, &p1, params) else {
-        return failed(PrmStatus::InvalidStart, None, t0, 0);
+        return failed(PlanFailure::RobotSetup, None, t0, 0);
     };
     let res = params.prm.edge_resolution;
     // x̂_goal: IK of the grasp at p¹
     let Some(goal) = goal_config(problem.world, problem.object, &p1, &params.ik) else {
-        return failed(PrmStatus::InvalidGoal, None, t0, chk.validity.checks());
+        return failed(
+            PlanFailure::GoalUnreachable,
+            None,
+            t0,
+            chk.validity.checks(),
+        );
     };
     let arm: [f64; NUM_ARM] = std::array::from_fn(|i| goal[i]);
     let touch_steps = params.touch_steps;
     let Some((open, touch)) = open_and_touch(problem.object, &arm, &mut chk.terminal, touch_steps)
     else {
         return failed(
-            PrmStatus::InvalidGoal,
+            PlanFailure::GoalInCollision,
             Some(goal),
             t0,
             chk.terminal.checks(),
@@ -418,7 +430,7 @@ pub fn plan_reach_to_grasp_from(
     let pres = approach_starts(problem, params, &at, &mut chk);
     if pres.is_empty() {
         // no free approach line: the grasp cannot be reached without touching first
-        return failed(PrmStatus::InvalidGoal, Some(at.goal), t0, chk.checks());
+        return failed(PlanFailure::NoFreeApproach, Some(at.goal), t0, chk.checks());
     }
     let cost = plan_cost(problem, params, &chk.ranges);
     let prm = PrmParams { seed, ..params.prm };

@@ -122,7 +122,26 @@ pub struct PlanResult {
     pub closing_index: Option<usize>,
     /// x̂_goal (if IK succeeded).
     pub goal: Option<Vec<f64>>,
+    /// Why an `InvalidGoal` / `InvalidStart` status was given (None otherwise).
+    pub why: Option<PlanFailure>,
     pub stats: PlanResultStats,
+}
+
+/// What made a query invalid, in words a user can act on.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, thiserror::Error)]
+pub enum PlanFailure {
+    #[error("no hypothesis to plan for (empty belief)")]
+    NoHypothesis,
+    #[error("the world's robot could not be set up for collision checking (its arm or hand joints, or its link shapes)")]
+    RobotSetup,
+    #[error("the robot's start configuration collides with the object at the estimate or with the table")]
+    StartInCollision,
+    #[error("the arm cannot reach the grasp's wrist pose at the estimated object pose (IK failed); `spamplan object check` shows where the grasp is reachable")]
+    GoalUnreachable,
+    #[error("with the hand open at the grasp's wrist pose a link is inside the object beyond ρ_term; `spamplan object check` lists the links and their clearances")]
+    GoalInCollision,
+    #[error("no approach line into the grasp is free: every approach start collides or touches the object first")]
+    NoFreeApproach,
 }
 
 /// One reach-to-grasp query, in the spirit of OMPL's `ProblemDefinition`:
