@@ -4,16 +4,19 @@
 mod common;
 use common::{copy_stapler, one_error_line, spamplan, stdout_of};
 
-/// `object check` on a copy of the stapler whose wrist is `z` m above the
-/// object origin (shipped: 0.25): its one error line and its report.
+/// A copy of the stapler in `dir` whose wrist is `z` m above the object
+/// origin (shipped: 0.25).
+fn stapler_with_wrist_at(dir: &std::path::Path, z: &str) -> std::path::PathBuf {
+    let shipped = "wrist_pos = [0.02, -0.0305, 0.25]";
+    copy_stapler(dir, |t| {
+        t.replace(shipped, &format!("wrist_pos = [0.02, -0.0305, {z}]"))
+    })
+}
+
+/// `object check` on [`stapler_with_wrist_at`] `z`: its one error line and its report.
 fn check_with_wrist_at(z: &str) -> (String, String) {
     let dir = tempfile::tempdir().unwrap();
-    let xml = copy_stapler(dir.path(), |t| {
-        t.replace(
-            "wrist_pos = [0.02, -0.0305, 0.25]",
-            &format!("wrist_pos = [0.02, -0.0305, {z}]"),
-        )
-    });
+    let xml = stapler_with_wrist_at(dir.path(), z);
     let o = spamplan(dir.path())
         .args(["object", "check", xml.to_str().unwrap()])
         .output()
@@ -90,12 +93,7 @@ fn a_missing_grasp_file_is_one_error_line() {
 fn plan_says_why_a_goal_is_invalid() {
     let dir = tempfile::tempdir().unwrap();
     // 0.95 m above the stapler: no arm pose reaches the wrist
-    let xml = copy_stapler(dir.path(), |t| {
-        t.replace(
-            "wrist_pos = [0.02, -0.0305, 0.25]",
-            "wrist_pos = [0.02, -0.0305, 0.95]",
-        )
-    });
+    let xml = stapler_with_wrist_at(dir.path(), "0.95");
     let out = stdout_of(
         &spamplan(dir.path())
             .args(["plan", "--object", xml.to_str().unwrap(), "--views", "0"])
