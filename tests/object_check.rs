@@ -106,3 +106,18 @@ fn plan_says_why_a_goal_is_invalid() {
         "{out}"
     );
 }
+
+#[test]
+fn a_strategy_iteration_records_why_its_plan_was_invalid() {
+    use spamplan::grasp::episode::run_strategy;
+    use spamplan::grasp::planning::planner::PlanFailure;
+    use spamplan::grasp::scenario::Scenario;
+    use spamplan::grasp::strategy::{Strategy, StrategyParams};
+    let dir = tempfile::tempdir().unwrap();
+    let xml = stapler_with_wrist_at(dir.path(), "0.95");
+    let mjcf = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("mjcf");
+    let s = Scenario::truth_only(xml.to_str().unwrap(), &mjcf, 1).unwrap();
+    let o = run_strategy(&s, Strategy::ELEMENTARY, &StrategyParams::default(), 1);
+    assert_eq!(o.iterations.len(), 1);
+    assert_eq!(o.iterations[0].plan_why, Some(PlanFailure::GoalUnreachable));
+}

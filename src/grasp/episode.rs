@@ -269,6 +269,7 @@ impl<'a> Episode<'a> {
         let mut plan: Option<PlanResult> = None;
         let (mut plan_time, mut samples) = (0.0, 0);
         let mut last_status = PrmStatus::NoPath;
+        let mut last_why = None;
         // after a contact, first try to go on from where the robot is (§7.3.3)
         let planner = PlannerParams {
             direct_from_start: index > 1 && params.replan_from == ReplanFrom::Current,
@@ -288,6 +289,7 @@ impl<'a> Episode<'a> {
             plan_time += r.stats.time;
             samples += r.stats.samples;
             last_status = r.status;
+            last_why = r.why;
             if r.status.exact() {
                 plan = Some(r);
                 break;
@@ -295,6 +297,7 @@ impl<'a> Episode<'a> {
         }
         self.out.plan_time += plan_time;
         let mut it = Iteration::planned(index, last_status, plan_time, samples, error_before);
+        it.plan_why = last_why;
         if let Some(p) = &plan {
             it.path_length = p.stats.path_length;
             it.information = p.stats.information_planned;

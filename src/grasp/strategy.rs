@@ -25,7 +25,7 @@ use crate::grasp::execution::execute::ExecParams;
 use crate::grasp::execution::lift::{LiftParams, LiftResult};
 use crate::grasp::execution::quality::QualityParams;
 use crate::grasp::planning::cost::CostKind;
-use crate::grasp::planning::planner::PlannerParams;
+use crate::grasp::planning::planner::{PlanFailure, PlannerParams};
 use crate::grasp::planning::space::PrmStatus;
 use crate::perception::PoseError;
 
@@ -273,6 +273,8 @@ pub struct Iteration {
     pub index: usize,
     pub end: IterationEnd,
     pub plan_status: PrmStatus,
+    /// Why the last planning attempt was invalid, if it was.
+    pub plan_why: Option<PlanFailure>,
     pub plan_time: f64,
     pub plan_samples: usize,
     pub path_length: f64,
@@ -318,6 +320,7 @@ impl Iteration {
             index,
             end: IterationEnd::NoPlan,
             plan_status,
+            plan_why: None,
             plan_time,
             plan_samples,
             path_length: 0.0,
