@@ -214,11 +214,7 @@ pub fn charts(out: &Path, runs: &[GraspRunRow], order: &Order) -> Result<()> {
         return Ok(());
     }
     let primary = primary_estimator(runs, order);
-    let runs: &[GraspRunRow] = &runs
-        .iter()
-        .filter(|r| primary.as_ref() == Some(&r.estimator))
-        .cloned()
-        .collect::<Vec<_>>();
+    let runs = &of_primary_estimator(runs, |r| &r.estimator, primary.as_deref());
     let trials_of = |rs: &[&GraspRunRow]| rs.iter().map(|r| r.key()).collect::<BTreeSet<_>>().len();
     for object in objects_in(runs, order) {
         let rows: Vec<&GraspRunRow> = runs.iter().filter(|r| r.object == object).collect();

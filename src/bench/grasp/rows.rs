@@ -410,6 +410,19 @@ pub fn primary_estimator(runs: &[GraspRunRow], order: &Order) -> Option<String> 
         .or_else(|| runs.first().map(|r| r.estimator.clone()))
 }
 
+/// The rows of the primary estimator ([`primary_estimator`]): what the
+/// charts and `summary.md` outside its estimator section describe.
+pub fn of_primary_estimator<R: Clone>(
+    rows: &[R],
+    estimator: impl Fn(&R) -> &str,
+    primary: Option<&str>,
+) -> Vec<R> {
+    rows.iter()
+        .filter(|r| primary.map_or(true, |p| p == estimator(r)))
+        .cloned()
+        .collect()
+}
+
 /// Estimators `runs` hold: those of `order` first, then any other, as met.
 pub fn estimators_in(runs: &[GraspRunRow], order: &Order) -> Vec<String> {
     let mut out: Vec<String> = Vec::new();

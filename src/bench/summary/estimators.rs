@@ -55,11 +55,7 @@ fn error_line(
     if xa.is_empty() {
         return "no pair".into();
     }
-    let med = |v: &[f64]| {
-        let mut v = v.to_vec();
-        v.sort_by(f64::total_cmp);
-        v[v.len() / 2]
-    };
+    let med = |v: &[f64]| median(v.to_vec()).unwrap_or(f64::NAN);
     let w = wilcoxon_signed_rank(&xa, &xb);
     let unit = if unit.is_empty() {
         String::new()

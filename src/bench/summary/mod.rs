@@ -13,9 +13,9 @@ use std::path::Path;
 use anyhow::{Context as _, Result};
 
 use crate::bench::grasp::{
-    conditions, estimators_in, mean_coverage, objects_in, pe_key, primary_estimator, views_in,
-    GraspIterationRow, GraspRunRow, Order, GRASP_TOLERANCE_DEG, GRASP_TOLERANCE_M, ITERATIONS_CSV,
-    RUNS_CSV,
+    conditions, estimators_in, mean_coverage, objects_in, of_primary_estimator, pe_key,
+    primary_estimator, views_in, GraspIterationRow, GraspRunRow, Order, GRASP_TOLERANCE_DEG,
+    GRASP_TOLERANCE_M, ITERATIONS_CSV, RUNS_CSV,
 };
 use crate::bench::push::{PushRunRow, RUNS_CSV as PUSH_RUNS_CSV};
 use crate::bench::stats::{mean_ci95, wilson95};
@@ -182,17 +182,8 @@ pub fn render(
     // several estimators: the sections below describe the primary one
     let all_runs = runs;
     let primary = primary_estimator(runs, order);
-    let of_primary = |e: &String| primary.as_ref().map_or(true, |p| p == e);
-    let runs: &[GraspRunRow] = &runs
-        .iter()
-        .filter(|r| of_primary(&r.estimator))
-        .cloned()
-        .collect::<Vec<_>>();
-    let iters: &[GraspIterationRow] = &iters
-        .iter()
-        .filter(|r| of_primary(&r.estimator))
-        .cloned()
-        .collect::<Vec<_>>();
+    let runs = &of_primary_estimator(runs, |r| &r.estimator, primary.as_deref());
+    let iters = &of_primary_estimator(iters, |r| &r.estimator, primary.as_deref());
     if estimators_in(all_runs, order).len() > 1 {
         estimator_section(&mut s, all_runs, order);
     }

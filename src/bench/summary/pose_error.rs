@@ -7,7 +7,7 @@
 use super::*;
 use crate::bench::paired::{mcnemar_exact, paired_proportion_diff_ci95};
 
-fn median(mut v: Vec<f64>) -> Option<f64> {
+pub(crate) fn median(mut v: Vec<f64>) -> Option<f64> {
     v.retain(|x| x.is_finite());
     v.sort_by(f64::total_cmp);
     (!v.is_empty()).then(|| v[v.len() / 2])
