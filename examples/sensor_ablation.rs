@@ -25,7 +25,9 @@ use anyhow::Result;
 use rayon::prelude::*;
 use spamplan::belief::observation::ObservationParams;
 use spamplan::belief::update::EXECUTION_OBSERVATION;
-use spamplan::bench::grasp::{model_seed, trial_seed, GRASP_TOLERANCE_DEG, GRASP_TOLERANCE_M};
+use spamplan::bench::grasp::{
+    converged, model_seed, trial_seed, GRASP_TOLERANCE_DEG, GRASP_TOLERANCE_M,
+};
 use spamplan::bench::paired::{mcnemar_exact, paired_proportion_diff_ci95, sign_test};
 use spamplan::grasp::episode::run_strategy;
 use spamplan::grasp::scenario::{ObjectModel, Scenario};
@@ -68,9 +70,7 @@ struct Run {
 fn run_of(o: &StrategyOutcome) -> Run {
     let updated: Vec<_> = o.iterations.iter().filter(|i| i.updated).collect();
     Run {
-        success: o.success
-            && o.grasp_error_linear <= GRASP_TOLERANCE_M
-            && o.grasp_error_deg <= GRASP_TOLERANCE_DEG,
+        success: o.success && converged(o),
         lifted: o.success,
         iterations: o.n_iterations() as f64,
         updates: updated.len(),
