@@ -18,13 +18,16 @@
 //!
 //! `cargo run --release --example sensor_ablation -- [TRIALS] [POSE_ERROR_CM] [VIEWS] [OBJECTS]`
 //! (defaults 10, 6, 1, jug,coke_bottle,stapler,spray_bottle).
+//! `cargo run --release --example sensor_ablation -- 10 6 1 jug,coke_bottle,stapler,spray_bottle free-space`
+//! runs the other study: MYCROFT and IR3ne with the update's free-space
+//! test (`FREE_SPACE_DEPTH`) and without it (the default: §6.4.1's distance model alone).
 
 use std::path::Path;
 
 use anyhow::Result;
 use rayon::prelude::*;
 use spamplan::belief::observation::ObservationParams;
-use spamplan::belief::update::EXECUTION_OBSERVATION;
+use spamplan::belief::update::{EXECUTION_OBSERVATION, FREE_SPACE_DEPTH};
 use spamplan::bench::grasp::{
     converged, model_seed, trial_seed, GRASP_TOLERANCE_DEG, GRASP_TOLERANCE_M,
 };
@@ -35,11 +38,23 @@ use spamplan::grasp::strategy::{Strategy, StrategyOutcome, StrategyParams};
 use spamplan::perception::calibration::Calibration;
 
 /// One variant: its name, strategy and parameters (built from the two
-/// models explicitly, so the variants do not move with the defaults).
-fn variants() -> Vec<(&'static str, Strategy, StrategyParams)> {
+/// models explicitly, so the variants do not move with the defaults). The
+/// first is the one the others are compared with.
+fn variants(study: &str) -> Vec<(&'static str, Strategy, StrategyParams)> {
     let mut split = StrategyParams::default();
     split.planner.observation = ObservationParams::default();
     split.observation = EXECUTION_OBSERVATION;
+    if study == "free-space" {
+        let (mut on, mut off) = (split, split);
+        on.update.free_space_depth = FREE_SPACE_DEPTH;
+        off.update.free_space_depth = f64::INFINITY;
+        return vec![
+            ("MYCROFT, free space", Strategy::MYCROFT, on),
+            ("MYCROFT, distance only", Strategy::MYCROFT, off),
+            ("IR3ne, free space", Strategy::IR3NE, on),
+            ("IR3ne, distance only", Strategy::IR3NE, off),
+        ];
+    }
     let mut update_both = split;
     update_both.planner.observation = EXECUTION_OBSERVATION;
     let mut planning_both = split;
@@ -52,16 +67,26 @@ fn variants() -> Vec<(&'static str, Strategy, StrategyParams)> {
     ]
 }
 
+fn free_space_text(p: &StrategyParams) -> String {
+    if p.update.free_space_depth.is_finite() {
+        format!("{} cm", p.update.free_space_depth * 100.0)
+    } else {
+        "off".to_string()
+    }
+}
+
 fn model_text(o: &ObservationParams) -> String {
     format!("λ = {} /m, d_max = {} cm", o.lambda, o.d_max * 100.0)
 }
 
-/// What one IR3ne run measured.
+/// What one run measured.
 #[derive(Clone, Copy)]
 struct Run {
     success: bool,
     lifted: bool,
     iterations: f64,
+    /// Linear error (m) of the last estimate.
+    final_error: f64,
     /// Contact updates, and how many brought the estimate closer.
     updates: usize,
     closer: usize,
@@ -73,6 +98,7 @@ fn run_of(o: &StrategyOutcome) -> Run {
         success: o.success && converged(o),
         lifted: o.success,
         iterations: o.n_iterations() as f64,
+        final_error: o.final_error.trans,
         updates: updated.len(),
         closer: updated
             .iter()
@@ -86,6 +112,10 @@ fn main() -> Result<()> {
     let trials: usize = a.get(1).map_or(Ok(10), |s| s.parse())?;
     let cm: f64 = a.get(2).map_or(Ok(6.0), |s| s.parse())?;
     let views: usize = a.get(3).map_or(Ok(1), |s| s.parse())?;
+    let study = a.get(5).map_or("model", |s| s.as_str());
+    if study != "model" && study != "free-space" {
+        anyhow::bail!("unknown study {study:?}: model or free-space");
+    }
     let objects: Vec<String> = a
         .get(4)
         .map_or("jug,coke_bottle,stapler,spray_bottle", |s| s.as_str())
@@ -93,7 +123,7 @@ fn main() -> Result<()> {
         .map(String::from)
         .collect();
     let mjcf = Path::new("mjcf");
-    let variants = variants();
+    let variants = variants(study);
     let calibration = Calibration { pose_error_cm: cm };
     // one row per scenario: the runs of every variant, None when perception failed
     let mut rows: Vec<(String, Vec<Run>)> = Vec::new();
@@ -120,29 +150,34 @@ fn main() -> Result<()> {
         }
         eprintln!("{name}: {trials} trials done");
     }
-    report(&variants, &rows, trials, cm, views, &objects);
+    report(&variants, &rows, (trials, cm, views), &objects, study);
     Ok(())
 }
 
 fn report(
     variants: &[(&str, Strategy, StrategyParams)],
     rows: &[(String, Vec<Run>)],
-    trials: usize,
-    cm: f64,
-    views: usize,
+    (trials, cm, views): (usize, f64, usize),
     objects: &[String],
+    study: &str,
 ) {
     let n = rows.len();
-    println!("# Contact observation model: IR3ne with three model pairs, MYCROFT beside them\n");
+    if study == "model" {
+        println!(
+            "# Contact observation model: IR3ne with three model pairs, MYCROFT beside them\n"
+        );
+    } else {
+        println!("# Free space in the belief update: MYCROFT and IR3ne with and without it\n");
+    }
     println!(
-        "`cargo run --release --example sensor_ablation -- {trials} {cm} {views} {}`: {n} scenarios ({} × {trials} trials, {views} view(s), {cm} cm calibration error; the grasp bench's `--seed 1` scenarios). Success = converged to the target grasp ({} cm / {}°) and lifted. Each variant against `split` on the same scenarios: exact McNemar on success (difference with its 95 % interval), sign test on iterations.\n",
+        "`cargo run --release --example sensor_ablation -- {trials} {cm} {views} {} {study}`: {n} scenarios ({} × {trials} trials, {views} view(s), {cm} cm calibration error; the grasp bench's `--seed 1` scenarios). Success = converged to the target grasp ({} cm / {}°) and lifted. Each variant against the first row on the same scenarios: exact McNemar on success (difference with its 95 % interval), sign test on iterations.\n",
         objects.join(","),
         objects.join(", "),
         GRASP_TOLERANCE_M * 100.0,
         GRASP_TOLERANCE_DEG
     );
-    println!("| variant | IG cost model | update model | success | lifted | mean iterations | updates closer | vs split: success | vs split: iterations |");
-    println!("|---|---|---|---|---|---|---|---|---|");
+    println!("| variant | IG cost model | update model | free space | success | lifted | mean iterations | median final error | updates closer | vs first: success | vs first: iterations |");
+    println!("|---|---|---|---|---|---|---|---|---|---|---|");
     for (k, (name, st, p)) in variants.iter().enumerate() {
         let col: Vec<Run> = rows.iter().map(|(_, r)| r[k]).collect();
         let base: Vec<Run> = rows.iter().map(|(_, r)| r[0]).collect();
@@ -178,17 +213,20 @@ fn report(
             )
         };
         println!(
-            "| {name} | {} | {} | {ok}/{n} | {lifted}/{n} | {:.2} | {closer}/{upd} | {vs_s} | {vs_i} |",
+            "| {name} | {} | {} | {} | {ok}/{n} | {lifted}/{n} | {:.2} | {:.1} cm | {closer}/{upd} | {vs_s} | {vs_i} |",
             if *st == Strategy::MYCROFT {
                 "– (plain cost)".to_string()
             } else {
                 model_text(&p.planner.observation)
             },
             model_text(&p.observation),
+            free_space_text(p),
             its.iter().sum::<f64>() / n.max(1) as f64,
+            100.0 * median(col.iter().map(|r| r.final_error).collect()),
         );
     }
-    if let Some(mk) = variants.iter().position(|v| v.1 == Strategy::MYCROFT) {
+    let mycroft = variants.iter().position(|v| v.1 == Strategy::MYCROFT);
+    if let Some(mk) = mycroft.filter(|_| study == "model") {
         println!("\nEach IR3ne variant against MYCROFT on the same scenarios (exact McNemar on success):\n");
         for (k, (name, _, _)) in variants.iter().enumerate().filter(|&(k, _)| k != mk) {
             let ab = rows
@@ -227,5 +265,15 @@ fn report(
             })
             .collect();
         println!("- {o}: {}", counts.join(" · "));
+    }
+}
+
+/// The median of `v` (NaN when empty).
+fn median(mut v: Vec<f64>) -> f64 {
+    v.sort_by(f64::total_cmp);
+    match v.len() {
+        0 => f64::NAN,
+        n if n % 2 == 1 => v[n / 2],
+        n => 0.5 * (v[n / 2 - 1] + v[n / 2]),
     }
 }

@@ -260,6 +260,50 @@ fn no_contact_along_a_path_through_b_lowers_b() {
 }
 
 #[test]
+fn a_quiet_path_through_the_inside_of_b_lowers_b_only_with_the_free_space_test() {
+    // the update's sharp model (d_max = 3 cm) over the 10 cm cube
+    let m = ObservationModel::new(
+        cube_model().cloud().clone(),
+        spamplan::belief::update::EXECUTION_OBSERVATION,
+    )
+    .unwrap();
+    // a fingertip (pad sideways) moving down through B's middle, 2–5 cm deep
+    // inside it: no surface within d_max faces the pad, so §6.4.1's model
+    // alone cannot tell A from B
+    let path: Vec<Vec<Isometry3<f64>>> = (0..=60)
+        .map(|k| {
+            vec![tip(
+                Vector3::new(0.3, 0.0, 0.08 - 0.001 * k as f64),
+                Vector3::x(),
+            )]
+        })
+        .collect();
+    let obs = ContactObservation {
+        tips: path.last().unwrap().clone(),
+        contact: vec![false],
+        touched: Touched::Object,
+        path,
+    };
+    let mut off = two(at(0.0, 0.0, 0.0), at(0.3, 0.0, 0.0));
+    weigh(&mut off, &m, &obs, &UpdateParams::default());
+    let w = off.weights();
+    assert!(w[1] > 0.5 * w[0], "distance model alone: {w:?}");
+    let free = UpdateParams {
+        free_space_depth: spamplan::belief::update::FREE_SPACE_DEPTH,
+        ..Default::default()
+    };
+    let mut on = two(at(0.0, 0.0, 0.0), at(0.3, 0.0, 0.0));
+    weigh(&mut on, &m, &obs, &free);
+    let w = on.weights();
+    assert!(w[1] < 1e-6 * w[0], "free space: {w:?}");
+    // the same path outside both leaves them equal with the test on
+    let mut far = two(at(0.0, 0.0, 0.0), at(0.6, 0.0, 0.0));
+    weigh(&mut far, &m, &obs, &free);
+    let w = far.weights();
+    assert!((w[0] - w[1]).abs() < 1e-9, "{w:?}");
+}
+
+#[test]
 fn environment_contact_skips_the_update() {
     let m = cube_model();
     let mut b = two(at(0.0, 0.0, 0.0), at(-0.08, 0.0, 0.0));

@@ -121,3 +121,36 @@ fn a_strategy_iteration_records_why_its_plan_was_invalid() {
     assert_eq!(o.iterations.len(), 1);
     assert_eq!(o.iterations[0].plan_why, Some(PlanFailure::GoalUnreachable));
 }
+
+#[test]
+fn a_box_turned_half_way_is_the_same_pose_and_the_same_grasp() {
+    use nalgebra::{UnitQuaternion, Vector3};
+    use spamplan::grasp::scenario::Scenario;
+    use spamplan::grasp::scoring::grasp_error;
+    use std::f64::consts::{FRAC_PI_2, PI};
+    let dir = tempfile::tempdir().unwrap();
+    let xml = copy_stapler(dir.path(), |t| t);
+    // the stapler's file with a 6 × 10 × 8 cm box as its geometry
+    let text = std::fs::read_to_string(&xml).unwrap();
+    let start = text.find("<geom").unwrap();
+    let end = text.rfind("</body>").unwrap();
+    let boxed = format!(
+        "{}<geom name=\"box\" type=\"box\" size=\"0.03 0.05 0.04\" pos=\"0 0 0.04\" mass=\"0.3\" group=\"2\"/>\n    {}",
+        &text[..start],
+        &text[end..]
+    );
+    std::fs::write(&xml, boxed).unwrap();
+    let mjcf = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("mjcf");
+    let s = Scenario::truth_only(xml.to_str().unwrap(), &mjcf, 3).unwrap();
+    assert_eq!(s.turns.len(), 3, "a box has three half turns");
+    let turned = |angle: f64| s.truth * UnitQuaternion::from_axis_angle(&Vector3::z_axis(), angle);
+    // a half turn about the vertical: the same box, the same grasp
+    let e = s.error(&turned(PI), &s.truth);
+    assert!(e.trans < 1e-9 && e.rot_deg < 1e-6, "{e:?}");
+    let (lin, deg) = grasp_error(&s, &turned(PI), &s.truth);
+    assert!(lin < 1e-9 && deg < 1e-6, "{lin} m, {deg}°");
+    // a quarter turn is neither
+    assert!(s.error(&turned(FRAC_PI_2), &s.truth).rot_deg > 89.0);
+    let (lin, deg) = grasp_error(&s, &turned(FRAC_PI_2), &s.truth);
+    assert!(deg > 89.0 && lin > 0.01, "{lin} m, {deg}°");
+}

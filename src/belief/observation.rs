@@ -97,6 +97,17 @@ impl ObservationModel {
         self.likelihood(d, &pad, &surface)
     }
 
+    /// How deep (m) the fingertip at `tip` would be inside the object at
+    /// `pose`: the depth below the nearest model point along that point's
+    /// outward normal, 0 when the tip is outside (the free-space test of the
+    /// update's no-contact readings, [`crate::belief::update`]).
+    pub fn depth_inside(&self, tip: &Isometry3<f64>, pose: &Isometry3<f64>) -> f64 {
+        let q = pose.inverse_transform_point(&tip.translation.vector.into());
+        let (i, _) = self.cloud.nearest(&q);
+        let below = (self.cloud.points()[i] - q).dot(&self.cloud.normals()[i]);
+        below.max(0.0)
+    }
+
     /// `h(x, p)`: the likelihoods of every fingertip, stacked.
     pub fn h(&self, tips: &[Isometry3<f64>], pose: &Isometry3<f64>) -> Vec<f64> {
         tips.iter()

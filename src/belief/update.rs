@@ -19,6 +19,21 @@
 //! contributes one reading every [`UpdateParams::path_spacing`] (1 cm) of its
 //! own travel; the poses of the observation itself are the final readings.
 //!
+//! **Free space (off by default).** §6.4.1's model depends on the distance
+//! to the nearest surface point only, so a fingertip that passed 2 cm
+//! *inside* a hypothesised object without feeling anything costs that
+//! hypothesis as little as one that passed 2 cm outside it. The optional
+//! free-space test ([`UpdateParams::free_space_depth`]) makes a no-contact
+//! reading's probability ε where a hypothesis puts the fingertip deeper than
+//! that below its surface (along the nearest model point's outward normal):
+//! the swept fingertips carve free space out of the belief. Measured at the
+//! 6 cm condition with 1 cm (`examples/sensor_ablation.rs`, study
+//! `free-space`, `results/free_space_ablation.md`: 40 paired scenarios) it
+//! did not help: MYCROFT 7/40 with it against 10/40 without (McNemar
+//! p = 0.375), 66/117 updates brought the estimate closer against 90/130.
+//! The partial model cloud's normals make "inside" unreliable near its
+//! holes and thin parts, so the default is §6.4.1's model alone.
+//!
 //! **Environment contacts.** A contact with the table or anything that is not
 //! the object skips the update (§6.4.4); the caller says what was touched
 //! ([`Touched`]): from MuJoCo's contact list in tests
@@ -74,6 +89,10 @@ pub const EXECUTION_OBSERVATION: ObservationParams = ObservationParams {
     d_max: 0.03,
 };
 
+/// The free-space depth (m) of the ablation in `results/free_space_ablation.md`
+/// (module docs): more than the pad's compliance and the detector's latency.
+pub const FREE_SPACE_DEPTH: f64 = 0.01;
+
 /// Tunables of the update (units in the field docs).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct UpdateParams {
@@ -93,6 +112,12 @@ pub struct UpdateParams {
     /// contact farther from every hypothesis is implausible for this object
     /// (a detector false positive, or another object) and skips the update.
     pub max_recovery_shift: f64,
+    /// Free space (m): a fingertip that read no contact where a hypothesis
+    /// puts it deeper than this inside the object makes that reading's
+    /// probability ε under the hypothesis (module docs); `f64::INFINITY`,
+    /// the default, turns the test off (§6.4.1's distance model alone).
+    /// [`FREE_SPACE_DEPTH`] is the measured alternative.
+    pub free_space_depth: f64,
 }
 
 impl Default for UpdateParams {
@@ -104,6 +129,7 @@ impl Default for UpdateParams {
             jitter_rot: 0.01,
             consistent_distance: 0.02,
             max_recovery_shift: 0.10,
+            free_space_depth: f64::INFINITY,
         }
     }
 }
@@ -152,19 +178,29 @@ pub fn effective_sample_size(belief: &Belief) -> f64 {
         .sum::<f64>()
 }
 
-/// ln Pr(y | x, pose) for one set of readings.
+/// ln Pr(y | x, pose) for one set of readings: §6.4.1's model, and for a
+/// no-contact reading the free-space test ([`UpdateParams::free_space_depth`]).
 pub fn log_likelihood(
     model: &ObservationModel,
     tips: &[Isometry3<f64>],
     contact: &[bool],
     pose: &Isometry3<f64>,
-    epsilon: f64,
+    params: &UpdateParams,
 ) -> f64 {
+    let epsilon = params.epsilon;
     tips.iter()
         .zip(contact)
         .map(|(t, &y)| {
             let h = model.contact_likelihood(t, pose);
-            let p = if y { h } else { 1.0 - h };
+            let p = if y {
+                h
+            } else if params.free_space_depth.is_finite()
+                && model.depth_inside(t, pose) > params.free_space_depth
+            {
+                0.0
+            } else {
+                1.0 - h
+            };
             p.clamp(epsilon, 1.0 - epsilon).ln()
         })
         .sum()
@@ -204,8 +240,8 @@ pub fn weigh(
         .iter()
         .map(|p| {
             p.weight.max(f64::MIN_POSITIVE).ln()
-                + log_likelihood(model, &obs.tips, &obs.contact, &p.pose, params.epsilon)
-                + log_likelihood(model, &path, &no, &p.pose, params.epsilon)
+                + log_likelihood(model, &obs.tips, &obs.contact, &p.pose, params)
+                + log_likelihood(model, &path, &no, &p.pose, params)
         })
         .collect();
     let max = logs.iter().copied().fold(f64::NEG_INFINITY, f64::max);

@@ -9,25 +9,36 @@ use crate::perception::PoseError;
 
 /// The grasp-configuration error (§7.3.6): wrist of the target grasp at
 /// `est` vs at `truth`, translation (m) and rotation (degrees), taking the
-/// best spin about the symmetry axis of a solid of revolution.
+/// best over the object's symmetries: every discrete turn
+/// ([`Scenario::turns`], e.g. a box's half turns) and, for a solid of
+/// revolution, every spin about its axis in 5° steps. A grasp equivalent to
+/// the target under a symmetry of the object is the target grasp.
 pub fn grasp_error(s: &Scenario, est: &Isometry3<f64>, truth: &Isometry3<f64>) -> (f64, f64) {
     let w = s.object.grasp.wrist_pose();
     let at_truth = truth * w;
-    let spins: Vec<f64> = match s.symmetry {
-        Some(_) => (0..72).map(|k| k as f64 * 5f64.to_radians()).collect(),
-        None => vec![0.0],
+    let spins: Vec<UnitQuaternion<f64>> = match &s.symmetry {
+        Some(a) => (0..72)
+            .map(|k| UnitQuaternion::from_axis_angle(a, k as f64 * 5f64.to_radians()))
+            .collect(),
+        None => vec![UnitQuaternion::identity()],
     };
+    // a turn about the revolution axis is one of the spins already
+    let about_axis = |t: &Isometry3<f64>| {
+        s.symmetry
+            .as_ref()
+            .is_some_and(|a| (t.rotation * a.into_inner()).dot(a) > 1.0 - 1e-9)
+    };
+    let turns = std::iter::once(Isometry3::identity())
+        .chain(s.turns.iter().copied().filter(|t| !about_axis(t)));
     let mut best = (f64::INFINITY, f64::INFINITY);
-    for phi in spins {
-        let spin = match &s.symmetry {
-            Some(a) => UnitQuaternion::from_axis_angle(a, phi),
-            None => UnitQuaternion::identity(),
-        };
-        let e = est * Isometry3::from_parts(Default::default(), spin) * w;
-        let lin = (e.translation.vector - at_truth.translation.vector).norm();
-        let ang = e.rotation.angle_to(&at_truth.rotation).to_degrees();
-        if lin + 0.001 * ang < best.0 + 0.001 * best.1 {
-            best = (lin, ang);
+    for turn in turns {
+        for spin in &spins {
+            let e = est * turn * Isometry3::from_parts(Default::default(), *spin) * w;
+            let lin = (e.translation.vector - at_truth.translation.vector).norm();
+            let ang = e.rotation.angle_to(&at_truth.rotation).to_degrees();
+            if lin + 0.001 * ang < best.0 + 0.001 * best.1 {
+                best = (lin, ang);
+            }
         }
     }
     best
