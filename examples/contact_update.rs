@@ -11,7 +11,7 @@
 //! at its mean); the model cloud (object frame, with normals) is 7 depth
 //! views of the object alone (`perception::model_cloud`). The detector sees
 //! only torques; MuJoCo contacts are printed for comparison. The update's
-//! observation model is `update::EXECUTION_OBSERVATION`; env LAMBDA / DMAX
+//! observation model is `observation::CONTACT_OBSERVATION`; env LAMBDA / DMAX
 //! override it (LAMBDA=10 DMAX=0.1 = the planning model), NOPATH=1 drops the
 //! no-contact path readings, SPACING / CONSIST set `UpdateParams`.
 
@@ -27,8 +27,9 @@ use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, Normal};
+use spamplan::belief::observation::CONTACT_OBSERVATION;
 use spamplan::belief::observation::{ObservationModel, ObservationParams};
-use spamplan::belief::update::{update, ContactObservation, UpdateParams, EXECUTION_OBSERVATION};
+use spamplan::belief::update::{update, ContactObservation, UpdateParams};
 use spamplan::belief::{Belief, Particle};
 use spamplan::geometry::CloudTree;
 use spamplan::grasp::execution::contact::{classify_detection, ContactDetector, DetectorParams};
@@ -75,9 +76,9 @@ fn main() -> Result<()> {
             .unwrap_or(d)
     };
     let op = ObservationParams {
-        lambda: env("LAMBDA", EXECUTION_OBSERVATION.lambda),
-        d_max: env("DMAX", EXECUTION_OBSERVATION.d_max),
-        ..EXECUTION_OBSERVATION
+        lambda: env("LAMBDA", CONTACT_OBSERVATION.lambda),
+        d_max: env("DMAX", CONTACT_OBSERVATION.d_max),
+        ..CONTACT_OBSERVATION
     };
     let om = ObservationModel::new(tree, op)?;
     let up = UpdateParams {

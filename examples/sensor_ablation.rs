@@ -3,18 +3,21 @@
 //! use. IR3ne is the strategy that uses both, so it runs three times on each
 //! scenario:
 //!
-//! * `split` (the default): the cost with the planning model (λ = 10 /m,
-//!   d_max = 10 cm), the update with the execution model (λ = 200 /m,
-//!   d_max = 3 cm);
-//! * `update model for both`: the cost with the execution model too;
-//! * `planning model for both`: the update with the planning model too;
+//! * `split`: the cost with the smooth model (`SMOOTH_OBSERVATION`:
+//!   λ = 10 /m, d_max = 10 cm), the update with the sharp one
+//!   (`CONTACT_OBSERVATION`: λ = 200 /m, d_max = 3 cm), the default before
+//!   this ablation;
+//! * `update model for both`: the sharp model for the cost too, the
+//!   default since (one contact model);
+//! * `planning model for both`: the smooth model for the update too;
 //! * `MYCROFT`: the plain cost, for reference.
 //!
 //! The scenarios are the grasp bench's (`--seed 1`: the same trial and model
-//! seeds), so the `split` column repeats the bench's IR3ne rows. Success as
-//! the bench's: converged to the target grasp (2 cm / 10°) and lifted. Each
-//! variant is compared with `split` by exact McNemar on success and a sign
-//! test on iterations, on the same scenarios. Prints markdown.
+//! seeds), so the `update model for both` column repeats the bench's IR3ne
+//! rows and `MYCROFT` its MYCROFT rows. Success as the bench's: converged to
+//! the target grasp (2 cm / 10°) and lifted. Each variant is compared with
+//! the first by exact McNemar on success and a sign test on iterations, on
+//! the same scenarios. Prints markdown.
 //!
 //! `cargo run --release --example sensor_ablation -- [TRIALS] [POSE_ERROR_CM] [VIEWS] [OBJECTS]`
 //! (defaults 10, 6, 1, jug,coke_bottle,stapler,spray_bottle).
@@ -26,8 +29,8 @@ use std::path::Path;
 
 use anyhow::Result;
 use rayon::prelude::*;
-use spamplan::belief::observation::ObservationParams;
-use spamplan::belief::update::{EXECUTION_OBSERVATION, FREE_SPACE_DEPTH};
+use spamplan::belief::observation::{ObservationParams, CONTACT_OBSERVATION, SMOOTH_OBSERVATION};
+use spamplan::belief::update::FREE_SPACE_DEPTH;
 use spamplan::bench::grasp::{
     converged, model_seed, trial_seed, GRASP_TOLERANCE_DEG, GRASP_TOLERANCE_M,
 };
@@ -42,8 +45,8 @@ use spamplan::perception::calibration::Calibration;
 /// first is the one the others are compared with.
 fn variants(study: &str) -> Vec<(&'static str, Strategy, StrategyParams)> {
     let mut split = StrategyParams::default();
-    split.planner.observation = ObservationParams::default();
-    split.observation = EXECUTION_OBSERVATION;
+    split.planner.observation = SMOOTH_OBSERVATION;
+    split.observation = CONTACT_OBSERVATION;
     if study == "free-space" {
         let (mut on, mut off) = (split, split);
         on.update.free_space_depth = FREE_SPACE_DEPTH;
@@ -56,9 +59,9 @@ fn variants(study: &str) -> Vec<(&'static str, Strategy, StrategyParams)> {
         ];
     }
     let mut update_both = split;
-    update_both.planner.observation = EXECUTION_OBSERVATION;
+    update_both.planner.observation = CONTACT_OBSERVATION;
     let mut planning_both = split;
-    planning_both.observation = ObservationParams::default();
+    planning_both.observation = SMOOTH_OBSERVATION;
     vec![
         ("split", Strategy::IR3NE, split),
         ("update model for both", Strategy::IR3NE, update_both),

@@ -264,7 +264,7 @@ fn a_quiet_path_through_the_inside_of_b_lowers_b_only_with_the_free_space_test()
     // the update's sharp model (d_max = 3 cm) over the 10 cm cube
     let m = ObservationModel::new(
         cube_model().cloud().clone(),
-        spamplan::belief::update::EXECUTION_OBSERVATION,
+        spamplan::belief::observation::CONTACT_OBSERVATION,
     )
     .unwrap();
     // a fingertip (pad sideways) moving down through B's middle, 2–5 cm deep

@@ -183,7 +183,12 @@ fn plane_cloud() -> Arc<CloudTree> {
 
 #[test]
 fn observation_model_range_and_facing() {
-    let obs = ObservationModel::new(plane_cloud(), ObservationParams::default()).unwrap();
+    // the smooth model: its 10 cm range holds the distances below
+    let obs = ObservationModel::new(
+        plane_cloud(),
+        spamplan::belief::observation::SMOOTH_OBSERVATION,
+    )
+    .unwrap();
     let p = obs.params;
     let down = UnitQuaternion::from_axis_angle(&Vector3::x_axis(), std::f64::consts::PI);
     let at =

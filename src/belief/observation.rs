@@ -25,20 +25,45 @@ pub struct ObservationParams {
     /// Normaliser η ∈ (0, 1]: the likelihood at zero distance.
     pub eta: f64,
     /// Decay rate λ (1/m), > 0. Golem uses 1/m, which varies the likelihood by
-    /// only 10 % over d_max; we default to 10/m so that h(x,p) falls to e⁻¹ at
-    /// d_max and hypotheses at different distances give different readings.
+    /// only 10 % over d_max.
     pub lambda: f64,
     /// Sensing range d_max (m); Golem's `distMax` = 0.10.
     pub d_max: f64,
 }
 
+/// The one contact model, of the information-gain cost (§6.4.2) and of the
+/// belief update (§6.4.4) alike: λ = 200 /m, d_max = 3 cm, a 5 mm decay,
+/// about the fingertip's radius. A fingertip reads contact where it touches
+/// the surface, not 2 cm away.
+///
+/// Why one, and why this one: with a smooth model for the cost
+/// ([`SMOOTH_OBSERVATION`]) and this one for the update, IR3ne succeeded in
+/// 7 of 40 paired 6 cm scenarios, with this one for both in 11 (McNemar
+/// p = 0.125), and with the smooth one for both in 4, where only 107 of 242
+/// updates brought the estimate closer (`examples/sensor_ablation.rs`,
+/// `results/sensor_ablation.md`). Nothing showed that the two steps need
+/// different models, and the update needs the sharp one.
+pub const CONTACT_OBSERVATION: ObservationParams = ObservationParams {
+    eta: 1.0,
+    lambda: 200.0,
+    d_max: 0.03,
+};
+
+/// A smooth sensing model (λ = 10 /m, d_max = 10 cm: h falls to e⁻¹ at
+/// d_max), the alternative of the ablation behind [`CONTACT_OBSERVATION`].
+/// It says a fingertip 2 cm from the surface reads contact with probability
+/// 0.82, so in the update a no-contact reading there costs the true pose a
+/// factor 0.18.
+pub const SMOOTH_OBSERVATION: ObservationParams = ObservationParams {
+    eta: 1.0,
+    lambda: 10.0,
+    d_max: 0.10,
+};
+
 impl Default for ObservationParams {
+    /// [`CONTACT_OBSERVATION`].
     fn default() -> Self {
-        ObservationParams {
-            eta: 1.0,
-            lambda: 10.0,
-            d_max: 0.10,
-        }
+        CONTACT_OBSERVATION
     }
 }
 

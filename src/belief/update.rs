@@ -40,18 +40,14 @@
 //! (`HandGeoms::truth` in `tests/common/contact_record.rs`), from the detected finger's
 //! height over the table in the real loop ([`crate::grasp::execution::contact::classify_detection`]).
 //!
-//! **Which observation parameters.** The planning model's defaults (λ = 10 /m,
-//! d_max = 0.10 m) are a smooth *sensing* model for the information gain: they
-//! say a fingertip 2 cm from the surface reads contact with probability 0.82,
-//! so a no-contact reading there costs the true pose a factor 0.18 and the
-//! contact barely separates hypotheses 3 cm apart. For the update build the
-//! [`ObservationModel`] over the same cloud with [`EXECUTION_OBSERVATION`]
-//! (λ = 200 /m, d_max = 3 cm: a 5 mm decay, about the fingertip's radius).
-//! Measured with `examples/contact_update.rs` (20 seeded trials per object,
-//! belief σ 2 cm / 0.15 rad around a pose 3 cm off, stop on the first
-//! detection, one update): mean linear error 30 → 11–20 mm with it
-//! (coke bottle 12, jug 18, spray bottle 19, stapler 20 mm), but 30 → 54 mm
-//! with the planning defaults.
+//! **Which observation parameters.** The one contact model
+//! [`crate::belief::observation::CONTACT_OBSERVATION`] (λ = 200 /m,
+//! d_max = 3 cm), the information-gain cost's too. Measured with
+//! `examples/contact_update.rs` (20 seeded trials per object, belief σ 2 cm
+//! / 0.15 rad around a pose 3 cm off, stop on the first detection, one
+//! update): mean linear error 30 → 11–20 mm with it (coke bottle 12, jug 18,
+//! spray bottle 19, stapler 20 mm), but 30 → 54 mm with the smooth model
+//! (λ = 10 /m, d_max = 0.10 m).
 //!
 //! **Resampling.** Systematic resampling (one uniform offset, N evenly spaced
 //! pointers) after every update, then the regularised filter's kernel
@@ -79,15 +75,8 @@ use nalgebra::{Isometry3, Matrix3, Translation3, UnitQuaternion, Vector3};
 use rand::Rng;
 use rand_distr::StandardNormal;
 
-use crate::belief::observation::{ObservationModel, ObservationParams, Touched};
+use crate::belief::observation::{ObservationModel, Touched};
 use crate::belief::{Belief, Particle};
-
-/// Observation parameters for the execution-time update (module docs).
-pub const EXECUTION_OBSERVATION: ObservationParams = ObservationParams {
-    eta: 1.0,
-    lambda: 200.0,
-    d_max: 0.03,
-};
 
 /// The free-space depth (m) of the ablation in `results/free_space_ablation.md`
 /// (module docs): more than the pad's compliance and the detector's latency.

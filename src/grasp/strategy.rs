@@ -19,7 +19,7 @@ use nalgebra::Isometry3;
 
 use crate::belief::observation::ObservationParams;
 use crate::belief::observation::Touched;
-use crate::belief::update::{UpdateParams, EXECUTION_OBSERVATION};
+use crate::belief::update::UpdateParams;
 use crate::grasp::execution::contact::DetectorParams;
 use crate::grasp::execution::execute::ExecParams;
 use crate::grasp::execution::lift::{LiftParams, LiftResult};
@@ -185,7 +185,8 @@ pub struct StrategyParams {
     pub exec: ExecParams,
     pub detector: DetectorParams,
     pub update: UpdateParams,
-    /// The observation model of the belief update ([`EXECUTION_OBSERVATION`]).
+    /// The observation model of the belief update (the one contact model,
+    /// [`crate::belief::observation::CONTACT_OBSERVATION`], as the planner's).
     pub observation: ObservationParams,
     pub lift: LiftParams,
     pub quality: QualityParams,
@@ -211,7 +212,7 @@ impl Default for StrategyParams {
             exec: ExecParams::default(),
             detector: DetectorParams::default(),
             update: UpdateParams::default(),
-            observation: EXECUTION_OBSERVATION,
+            observation: ObservationParams::default(),
             lift: LiftParams::default(),
             quality: QualityParams::default(),
             grasp_contact_torque: 0.02,
