@@ -154,3 +154,68 @@ fn a_box_turned_half_way_is_the_same_pose_and_the_same_grasp() {
     let (lin, deg) = grasp_error(&s, &turned(FRAC_PI_2), &s.truth);
     assert!(deg > 89.0 && lin > 0.01, "{lin} m, {deg}°");
 }
+
+#[test]
+fn an_open_hand_inside_the_object_is_a_named_problem() {
+    // 3 cm towards the thumb: the open fingers land on the stapler's top
+    let dir = tempfile::tempdir().unwrap();
+    let xml = copy_stapler(dir.path(), |t| {
+        t.replace(
+            "wrist_pos = [0.02, -0.0305, 0.25]",
+            "wrist_pos = [0.02, 0.0, 0.25]",
+        )
+    });
+    let o = spamplan(dir.path())
+        .args(["object", "check", xml.to_str().unwrap()])
+        .output()
+        .unwrap();
+    let err = one_error_line(&o);
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert!(err.contains("object my_stapler: 1 problem(s)"), "{err}");
+    assert!(
+        out.contains("at the target grasp with the hand open,")
+            && out.contains("mm inside the object (the guarded approach allows 2.0 mm)"),
+        "{out}"
+    );
+}
+
+#[test]
+fn an_object_too_tall_for_the_home_pose_is_a_named_problem() {
+    let dir = tempfile::tempdir().unwrap();
+    let xml = copy_stapler(dir.path(), |t| t);
+    // an 8 × 8 × 38 cm tower instead of the stapler: the arm's home pose
+    // passes 0.43 m above the table, its links lower
+    let text = std::fs::read_to_string(&xml).unwrap();
+    let (start, end) = (text.find("<geom").unwrap(), text.rfind("</body>").unwrap());
+    let tower = "<geom name=\"tower\" type=\"box\" size=\"0.04 0.04 0.19\" pos=\"0 0 0.19\" mass=\"0.3\" group=\"2\"/>\n    ";
+    std::fs::write(&xml, format!("{}{tower}{}", &text[..start], &text[end..])).unwrap();
+    let o = spamplan(dir.path())
+        .args(["object", "check", xml.to_str().unwrap()])
+        .output()
+        .unwrap();
+    let err = one_error_line(&o);
+    assert!(err.contains("object my_stapler:"), "{err}");
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        out.contains("the robot's home pose touches the object in")
+            && out.contains("the object is too tall or too wide for the table region"),
+        "{out}"
+    );
+}
+
+#[test]
+fn a_nan_in_the_grasp_file_is_one_error_line_naming_the_field() {
+    let dir = tempfile::tempdir().unwrap();
+    let xml = copy_stapler(dir.path(), |t| {
+        t.replace("thumb_prox = 0.45", "thumb_prox = nan")
+    });
+    let o = spamplan(dir.path())
+        .args(["object", "check", xml.to_str().unwrap()])
+        .output()
+        .unwrap();
+    let err = one_error_line(&o);
+    assert!(
+        err.contains("my_stapler.grasp.toml") && err.contains("grasp.joints.thumb_prox = NaN rad"),
+        "{err}"
+    );
+}

@@ -311,8 +311,16 @@ impl GraspWorld {
                 return self.object_pose(data);
             }
         }
+        let touching_robot = self
+            .robot_object_contacts(data)
+            .is_ok_and(|c| c.iter().any(|c| c.dist < 0.0));
+        let why = if touching_robot {
+            ": it rests against the robot in its home pose, so the object is too tall or too wide for the table region"
+        } else {
+            ""
+        };
         bail!(
-            "object {} did not come to rest within {} s (dropped at x {x:.3} y {y:.3} yaw {yaw:.3})",
+            "object {} did not come to rest within {} s (dropped at x {x:.3} y {y:.3} yaw {yaw:.3}){why}",
             self.object.name,
             r.max_time
         )
