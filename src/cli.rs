@@ -40,6 +40,29 @@ pub enum Command {
 pub enum ObjectCommand {
     /// Validate an object and its grasp file and measure them in the grasp world: home-pose collisions and reachability over the placement region, link clearances and contacts at the target grasp, size against the hand.
     Check(ObjectCheckArgs),
+    /// Search a target grasp in MuJoCo and write NAME.grasp.toml beside NAME.xml (or --out): candidates from the model cloud's top surface, the hand closed on each, the best lift-tested from the home pose (src/grasp/synthesis).
+    Grasp(ObjectGraspArgs),
+}
+
+#[derive(Debug, clap::Args)]
+pub struct ObjectGraspArgs {
+    /// Object: a name in mjcf/objects or a path to NAME.xml.
+    pub object: String,
+    /// Seed of the lift tests' placements and perturbations.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Wall-clock budget (s): past it the search stops starting new stages.
+    #[arg(long, default_value_t = 300.0)]
+    pub budget: f64,
+    /// Where to write the grasp file (default: NAME.grasp.toml beside NAME.xml).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Overwrite an existing grasp file.
+    #[arg(long)]
+    pub force: bool,
+    /// Directory holding the MJCF scenes.
+    #[arg(long, default_value = "mjcf")]
+    pub mjcf: PathBuf,
 }
 
 #[derive(Debug, clap::Args)]

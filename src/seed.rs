@@ -45,6 +45,8 @@ pub mod stream {
     pub const GRASP_TRIAL: u64 = 30;
     /// Grasp bench: an object's model cloud and surflet table, `[GRASP_OBJECT_MODEL, fnv1a(object)]`.
     pub const GRASP_OBJECT_MODEL: u64 = 31;
+    /// Grasp synthesis: its placements and perturbations.
+    pub const GRASP_SYNTHESIS: u64 = 32;
     /// Grasp episode: estimates and planning hypotheses of one strategy run.
     pub const GRASP_EPISODE: u64 = 0x6e_7261_7370;
     /// Grasp scenario: placement and query views, as `seed ^ SCENARIO_VIEWS`.

@@ -219,3 +219,73 @@ fn a_nan_in_the_grasp_file_is_one_error_line_naming_the_field() {
         "{err}"
     );
 }
+
+#[test]
+fn object_grasp_never_overwrites_a_grasp_file_without_force() {
+    let dir = tempfile::tempdir().unwrap();
+    let xml = copy_stapler(dir.path(), |t| t);
+    let before = std::fs::read_to_string(dir.path().join("my_stapler.grasp.toml")).unwrap();
+    let o = spamplan(dir.path())
+        .args(["object", "grasp", xml.to_str().unwrap()])
+        .output()
+        .unwrap();
+    let err = one_error_line(&o);
+    assert!(
+        err.contains("my_stapler.grasp.toml exists: --force overwrites it"),
+        "{err}"
+    );
+    let after = std::fs::read_to_string(dir.path().join("my_stapler.grasp.toml")).unwrap();
+    assert_eq!(before, after);
+}
+
+#[test]
+#[ignore = "slow (about a minute): run with --include-ignored, as CI does"]
+fn synthesis_finds_a_grasp_that_lifts_the_stapler_without_its_grasp_file() {
+    use spamplan::grasp::synthesis::candidates::CandidateParams;
+    use spamplan::grasp::synthesis::grasp_file::grasp_file_text;
+    use spamplan::grasp::synthesis::{synthesize, SynthesisParams};
+    use spamplan::perception::model::ObjectModel;
+    use spamplan::world::object::GraspSpec;
+    let mjcf = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("mjcf");
+    let m = ObjectModel::new("stapler", &mjcf, 1).unwrap();
+    // a small search: 8 surface points × 8 headings × 1 depth, one finalist
+    let params = SynthesisParams {
+        candidates: CandidateParams {
+            points: 8,
+            headings: 8,
+            depths: vec![0.025],
+            ..Default::default()
+        },
+        shortlist: 3,
+        first_placements: 2,
+        finalists: 1,
+        placements: 3,
+        perturbations: 1,
+        ..Default::default()
+    };
+    let syn = synthesize(&m, &params, 5).unwrap();
+    assert_eq!(syn.generated, 64);
+    assert!(syn.closed >= 1 && syn.filtered >= syn.closed);
+    assert!(
+        syn.scores.lifts >= 2,
+        "the synthesized grasp lifted {}/3",
+        syn.scores.lifts
+    );
+    // the thumb and two fingers close on the stapler
+    let j = syn.grasp.grasp.joints;
+    assert!(j.thumb_prox > 0.0);
+    // the file it writes parses back to the same grasp
+    let text = grasp_file_text("stapler", &syn, "test");
+    let back = GraspSpec::parse(&text, std::path::Path::new("test.grasp.toml")).unwrap();
+    for (a, b) in back
+        .grasp
+        .joints
+        .to_array()
+        .iter()
+        .zip(syn.grasp.grasp.joints.to_array())
+    {
+        assert!((a - b).abs() < 1e-4);
+    }
+    let (p, q) = (back.grasp.wrist_pos, syn.grasp.grasp.wrist_pos);
+    assert!((0..3).all(|k| (p[k] - q[k]).abs() < 1e-4));
+}

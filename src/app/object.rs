@@ -1,14 +1,20 @@
 //! `spamplan object check`: an object and its grasp file, validated and
 //! measured in the grasp world ([`crate::grasp::check`]), as a report; exits
 //! non-zero with the list of problems when a sweep could not succeed.
+//! `spamplan object grasp`: a target grasp searched in MuJoCo
+//! ([`crate::grasp::synthesis`]), written as the object's grasp file.
 
 use anyhow::{bail, Result};
 
-use crate::cli::{ObjectCheckArgs, ObjectCommand};
+use crate::cli::{ObjectCheckArgs, ObjectCommand, ObjectGraspArgs};
 use crate::grasp::check::{check_object, ObjectCheck, HEADINGS_DEG};
 use crate::grasp::planning::problem::PlannerParams;
+use crate::grasp::synthesis::grasp_file::{grasp_file_text, scores_line};
+use crate::grasp::synthesis::{full_scores, synthesize, SynthesisParams};
 use crate::perception::model::ObjectModel;
+use crate::perception::params::PerceptionParams;
 use crate::world::joints::FINGERS;
+use crate::world::object::{GraspSpec, ObjectSpec};
 
 /// Links listed by clearance, nearest first.
 const NEAREST_LINKS: usize = 6;
@@ -16,7 +22,79 @@ const NEAREST_LINKS: usize = 6;
 pub fn run(c: ObjectCommand) -> Result<()> {
     match c {
         ObjectCommand::Check(a) => check(a),
+        ObjectCommand::Grasp(a) => grasp(a),
     }
+}
+
+/// A grasp file's text with the hand at the origin (the search does not use
+/// it; the object model needs some grasp to be built).
+const PLACEHOLDER: &str = "model_views = 7\n[grasp]\nwrist_pos = [0.0, 0.0, 0.3]\nwrist_quat = [0.0, 1.0, 0.0, 0.0]\n[grasp.joints]\nthumb_abd = 0.0\nthumb_prox = 0.0\nthumb_mid = 0.0\nindex_abd = 0.0\nindex_prox = 0.0\nindex_mid = 0.0\nmiddle_abd = 0.0\nmiddle_prox = 0.0\nmiddle_mid = 0.0\nring_abd = 0.0\nring_prox = 0.0\nring_mid = 0.0\nlittle_abd = 0.0\nlittle_prox = 0.0\nlittle_mid = 0.0\n[pregrasp]\nwrist_offset = [0.0, 0.0, 0.1]\n[pregrasp.joints]\nthumb_abd = 0.0\nthumb_prox = 0.0\nthumb_mid = 0.0\nindex_abd = 0.0\nindex_prox = 0.0\nindex_mid = 0.0\nmiddle_abd = 0.0\nmiddle_prox = 0.0\nmiddle_mid = 0.0\nring_abd = 0.0\nring_prox = 0.0\nring_mid = 0.0\nlittle_abd = 0.0\nlittle_prox = 0.0\nlittle_mid = 0.0\n";
+
+fn grasp(a: ObjectGraspArgs) -> Result<()> {
+    if !(a.budget.is_finite() && a.budget > 0.0) {
+        bail!(
+            "--budget must be a positive number of seconds, got {}",
+            a.budget
+        );
+    }
+    let mjcf = crate::world::scenes::mjcf_dir(&a.mjcf)?;
+    let xml = if a.object.ends_with(".xml") || a.object.contains('/') {
+        std::path::PathBuf::from(&a.object)
+    } else {
+        mjcf.join("objects").join(format!("{}.xml", a.object))
+    };
+    let placeholder = GraspSpec::parse(PLACEHOLDER, std::path::Path::new("(placeholder)"))?;
+    let spec = ObjectSpec::with_grasp(&xml, placeholder)?;
+    let out = a.out.clone().unwrap_or_else(|| spec.grasp_file.clone());
+    if out.exists() && !a.force {
+        bail!(
+            "{} exists: --force overwrites it, --out writes elsewhere",
+            out.display()
+        );
+    }
+    // the object's own grasp file, if any, is scored beside the synthesized one
+    let existing = std::fs::read_to_string(&spec.grasp_file)
+        .ok()
+        .map(|t| GraspSpec::parse(&t, &spec.grasp_file))
+        .transpose()?;
+    let spec = match &existing {
+        Some(g) => ObjectSpec {
+            grasp: GraspSpec {
+                model_views: g.model_views,
+                ..spec.grasp.clone()
+            },
+            ..spec
+        },
+        None => spec,
+    };
+    let name = spec.name.clone();
+    let m = ObjectModel::build(spec, &mjcf, PerceptionParams::default(), 1)?;
+    let params = SynthesisParams {
+        budget: a.budget,
+        ..SynthesisParams::default()
+    };
+    let syn = synthesize(&m, &params, a.seed)?;
+    let command = format!("spamplan object grasp {} --seed {}", a.object, a.seed);
+    let text = grasp_file_text(&name, &syn, &command);
+    GraspSpec::parse(&text, &out)?;
+    std::fs::write(&out, &text)
+        .map_err(|e| anyhow::anyhow!("cannot write {}: {e}", out.display()))?;
+    println!(
+        "search       {} candidates, {} passed reach and clearance, {} closed with thumb + 2 fingers, {} lift-tested, {:.0} s{}",
+        syn.generated,
+        syn.filtered,
+        syn.closed,
+        syn.lift_tested,
+        syn.seconds,
+        if syn.budget_hit { " (cut short by --budget)" } else { "" }
+    );
+    println!("synthesized  {}", scores_line(&syn.scores));
+    if let Some(g) = existing {
+        let s = full_scores(&m, &g, a.seed, &params);
+        println!("grasp file   {} (the same tests)", scores_line(&s));
+    }
+    println!("wrote        {}", out.display());
+    Ok(())
 }
 
 fn check(a: ObjectCheckArgs) -> Result<()> {

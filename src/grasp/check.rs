@@ -29,6 +29,7 @@ use crate::grasp::planning::problem::PlannerParams;
 use crate::mujoco::{Data, ObjKind};
 use crate::perception::model::ObjectModel;
 use crate::world::joints::{ARM_READY, FINGERS};
+use crate::world::object::GraspSpec;
 use crate::world::GraspWorld;
 
 /// Headings of every checked placement (degrees).
@@ -141,6 +142,15 @@ impl ObjectCheck {
 /// Checks `m`'s object and grasp file in its robot world with the planner's
 /// `params` (module doc).
 pub fn check_object(m: &ObjectModel, params: &PlannerParams) -> Result<ObjectCheck> {
+    check_grasp(m, &m.spec.grasp, params)
+}
+
+/// [`check_object`] for the target grasp `grasp` in place of the grasp file's.
+pub fn check_grasp(
+    m: &ObjectModel,
+    grasp: &GraspSpec,
+    params: &PlannerParams,
+) -> Result<ObjectCheck> {
     let world = &m.world;
     let ik = &params.ik;
     let mut placements = Vec::new();
@@ -155,7 +165,7 @@ pub fn check_object(m: &ObjectModel, params: &PlannerParams) -> Result<ObjectChe
                 let pose = world.place_at(&mut data, x, y, h.to_radians())?;
                 data.forward()?;
                 let home_contact = deepest(world.robot_object_contacts(&data)?);
-                let wrist = pose * m.spec.grasp.wrist_pose();
+                let wrist = pose * grasp.wrist_pose();
                 placements.push(Placement {
                     x,
                     y,
@@ -168,18 +178,17 @@ pub fn check_object(m: &ObjectModel, params: &PlannerParams) -> Result<ObjectChe
     }
     world.reset(&mut data)?;
     let pose = world.place_at(&mut data, xs[1], ys[1], 0.0)?;
-    let mut approach = m.spec.grasp.wrist_pose();
-    approach.translation.vector += nalgebra::Vector3::from(m.spec.grasp.pregrasp.wrist_offset);
+    let approach = grasp.pregrasp_wrist_pose();
     let approach_clearances = match arm_ik(world, &(pose * approach), &ARM_READY, ik) {
         Some(arm) => {
             world.set_arm(&mut data, &arm)?;
-            world.set_hand(&mut data, &m.spec.grasp.pregrasp.joints.to_array())?;
+            world.set_hand(&mut data, &grasp.pregrasp.joints.to_array())?;
             data.forward()?;
             link_clearances(world, &data, &m.model.points, &pose)?
         }
         None => Vec::new(),
     };
-    let at_grasp = at_target(m, &mut data, &pose, ik)?;
+    let at_grasp = at_target(m, grasp, &mut data, &pose, ik)?;
     let (clearances, closed_contacts, fingertip_gaps) = match at_grasp {
         Some(t) => t,
         None => (Vec::new(), Vec::new(), [f64::NAN; 5]),
@@ -187,7 +196,7 @@ pub fn check_object(m: &ObjectModel, params: &PlannerParams) -> Result<ObjectChe
     Ok(ObjectCheck {
         name: m.spec.name.clone(),
         extent: extent(&m.model.points),
-        opening: opening(world, &mut data, m)?,
+        opening: opening(world, &mut data, grasp)?,
         placements,
         approach_clearances,
         safety_radius: params.collision.safety_radius,
@@ -213,19 +222,20 @@ type AtTarget = (Vec<Clearance>, Vec<Clearance>, [f64; 5]);
 /// at the grasp, the object at `pose`; None when the grasp is unreachable.
 fn at_target(
     m: &ObjectModel,
+    grasp: &GraspSpec,
     data: &mut Data,
     pose: &Isometry3<f64>,
     ik: &IkOptions,
 ) -> Result<Option<AtTarget>> {
     let world = &m.world;
-    let Some(arm) = arm_ik(world, &(pose * m.spec.grasp.wrist_pose()), &ARM_READY, ik) else {
+    let Some(arm) = arm_ik(world, &(pose * grasp.wrist_pose()), &ARM_READY, ik) else {
         return Ok(None);
     };
     world.set_arm(data, &arm)?;
-    world.set_hand(data, &m.spec.grasp.pregrasp.joints.to_array())?;
+    world.set_hand(data, &grasp.pregrasp.joints.to_array())?;
     data.forward()?;
     let clearances = link_clearances(world, data, &m.model.points, pose)?;
-    world.set_hand(data, &m.spec.grasp.grasp.joints.to_array())?;
+    world.set_hand(data, &grasp.grasp.joints.to_array())?;
     data.forward()?;
     let mut closed: Vec<Clearance> = Vec::new();
     for c in world.robot_object_contacts(data)? {
@@ -256,7 +266,7 @@ fn at_target(
 
 /// Every robot link's clearance from the cloud `points` (object frame) of
 /// the object at `pose`, nearest first.
-fn link_clearances(
+pub fn link_clearances(
     world: &GraspWorld,
     data: &Data,
     points: &[Point3<f64>],
@@ -302,8 +312,8 @@ fn extent(points: &[Point3<f64>]) -> [f64; 3] {
 }
 
 /// Thumb tip to each other finger tip with the hand in its pre-grasp shape (m).
-fn opening(world: &GraspWorld, data: &mut Data, m: &ObjectModel) -> Result<[f64; 4]> {
-    world.set_hand(data, &m.spec.grasp.pregrasp.joints.to_array())?;
+fn opening(world: &GraspWorld, data: &mut Data, grasp: &GraspSpec) -> Result<[f64; 4]> {
+    world.set_hand(data, &grasp.pregrasp.joints.to_array())?;
     data.forward()?;
     let tips = world.fingertip_poses(data)?;
     debug_assert_eq!(FINGERS[0], "thumb");

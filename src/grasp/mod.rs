@@ -18,4 +18,5 @@ pub mod planning;
 pub mod scenario;
 pub mod scoring;
 pub mod strategy;
+pub mod synthesis;
 pub mod trial;

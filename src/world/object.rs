@@ -35,6 +35,27 @@ pub struct HandJoints {
 }
 
 impl HandJoints {
+    /// From values in the fixed order of [`crate::world::joints::HAND_JOINTS`].
+    pub fn from_array(q: &[f64; NUM_HAND]) -> HandJoints {
+        HandJoints {
+            thumb_abd: q[0],
+            thumb_prox: q[1],
+            thumb_mid: q[2],
+            index_abd: q[3],
+            index_prox: q[4],
+            index_mid: q[5],
+            middle_abd: q[6],
+            middle_prox: q[7],
+            middle_mid: q[8],
+            ring_abd: q[9],
+            ring_prox: q[10],
+            ring_mid: q[11],
+            little_abd: q[12],
+            little_prox: q[13],
+            little_mid: q[14],
+        }
+    }
+
     /// The values in the fixed order of [`crate::world::joints::HAND_JOINTS`].
     pub fn to_array(&self) -> [f64; NUM_HAND] {
         [
@@ -221,6 +242,34 @@ impl ObjectSpec {
 
     /// Loads `NAME.xml` and the `NAME.grasp.toml` beside it.
     pub fn from_xml(xml: &Path) -> Result<ObjectSpec> {
+        let (name, xml) = ObjectSpec::load_mjcf(xml)?;
+        let grasp_file = xml.with_file_name(format!("{name}.grasp.toml"));
+        let text = std::fs::read_to_string(&grasp_file)
+            .with_context(|| format!("grasp file {} cannot be read", grasp_file.display()))?;
+        let grasp = GraspSpec::parse(&text, &grasp_file)?;
+        Ok(ObjectSpec {
+            name,
+            xml,
+            grasp_file,
+            grasp,
+        })
+    }
+
+    /// Loads `NAME.xml` with `grasp` in place of a grasp file (grasp
+    /// synthesis: the file `NAME.grasp.toml` need not exist yet).
+    pub fn with_grasp(xml: &Path, grasp: GraspSpec) -> Result<ObjectSpec> {
+        let (name, xml) = ObjectSpec::load_mjcf(xml)?;
+        let grasp_file = xml.with_file_name(format!("{name}.grasp.toml"));
+        Ok(ObjectSpec {
+            name,
+            xml,
+            grasp_file,
+            grasp,
+        })
+    }
+
+    /// The canonical path and stem of an object MJCF, its numbers checked.
+    fn load_mjcf(xml: &Path) -> Result<(String, PathBuf)> {
         let xml = xml
             .canonicalize()
             .with_context(|| format!("object file {} not found", xml.display()))?;
@@ -234,16 +283,7 @@ impl ObjectSpec {
         if let Some(bad) = crate::mujoco::mjcf_numbers::first_bad_number(&mjcf) {
             bail!("object file {}: {bad}", xml.display());
         }
-        let grasp_file = xml.with_file_name(format!("{name}.grasp.toml"));
-        let text = std::fs::read_to_string(&grasp_file)
-            .with_context(|| format!("grasp file {} cannot be read", grasp_file.display()))?;
-        let grasp = GraspSpec::parse(&text, &grasp_file)?;
-        Ok(ObjectSpec {
-            name,
-            xml,
-            grasp_file,
-            grasp,
-        })
+        Ok((name, xml))
     }
 
     /// Names of the objects in `objects_dir` (every `NAME.xml`), sorted.
