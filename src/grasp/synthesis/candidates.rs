@@ -25,9 +25,9 @@ pub struct CandidateParams {
 impl Default for CandidateParams {
     fn default() -> Self {
         CandidateParams {
-            points: 16,
+            points: 40,
             max_tilt: 35f64.to_radians(),
-            headings: 8,
+            headings: 12,
             depths: vec![0.01, 0.025, 0.04],
         }
     }
