@@ -1,8 +1,8 @@
 //! Candidate target grasps from the model cloud's surface (the first step of
-//! [`super::synthesize`]): the hand approaches an upward-facing patch of the
-//! surface against its normal, turned to one of several headings about the
-//! vertical, and sinks the patch to one of several depths into its grasp
-//! centre.
+//! [`super::synthesize`]): the hand comes down from above onto one of the
+//! points it meets first ([`top_points`]), turned to one of several headings
+//! about the vertical, and sinks the point to one of several depths into its
+//! grasp centre.
 
 use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
 
@@ -13,9 +13,10 @@ use crate::geometry::CloudTree;
 pub struct CandidateParams {
     /// Surface points kept, spread over the top surface by farthest-point sampling.
     pub points: usize,
-    /// A point is on the top surface if its outward normal is within this
-    /// angle of the vertical (rad).
-    pub max_tilt: f64,
+    /// Width (m) of the columns of [`top_points`].
+    pub cell: f64,
+    /// [`top_points`] keeps the upper this share of the object's height.
+    pub upper: f64,
     /// Headings of the palm about the vertical, evenly spaced over a turn.
     pub headings: usize,
     /// Depths (m) of the hand's grasp centre below the surface point.
@@ -26,7 +27,8 @@ impl Default for CandidateParams {
     fn default() -> Self {
         CandidateParams {
             points: 40,
-            max_tilt: 35f64.to_radians(),
+            cell: 0.01,
+            upper: 0.5,
             headings: 12,
             depths: vec![0.01, 0.025, 0.04],
         }
@@ -69,24 +71,62 @@ pub fn spread(points: &[Point3<f64>], n: usize) -> Vec<usize> {
     chosen
 }
 
+/// The points a hand coming down from above meets first: in every
+/// [`CandidateParams::cell`]-wide column of the cloud (about `up`), the
+/// highest point, kept when it is in the upper [`CandidateParams::upper`]
+/// share of the object's height. Rims, lids, caps and the tops of boxes
+/// are such points; a bowl's inside bottom is not.
+pub fn top_points(
+    cloud: &CloudTree,
+    up: &Vector3<f64>,
+    params: &CandidateParams,
+) -> Vec<Point3<f64>> {
+    use std::collections::BTreeMap;
+    let up = up.normalize();
+    let (a, b) = {
+        let a = if up.x.abs() < 0.9 {
+            Vector3::x()
+        } else {
+            Vector3::y()
+        };
+        let a = (a - up * a.dot(&up)).normalize();
+        (a, up.cross(&a))
+    };
+    let h = |p: &Point3<f64>| p.coords.dot(&up);
+    let (lo, hi) = cloud
+        .points()
+        .iter()
+        .map(h)
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, u), v| {
+            (l.min(v), u.max(v))
+        });
+    let floor = hi - params.upper * (hi - lo);
+    let mut columns: BTreeMap<(i64, i64), Point3<f64>> = BTreeMap::new();
+    for p in cloud.points() {
+        let key = (
+            (p.coords.dot(&a) / params.cell).floor() as i64,
+            (p.coords.dot(&b) / params.cell).floor() as i64,
+        );
+        let e = columns.entry(key).or_insert(*p);
+        if h(p) > h(e) {
+            *e = *p;
+        }
+    }
+    columns.into_values().filter(|p| h(p) >= floor).collect()
+}
+
 /// The candidates of the model cloud `cloud` (object frame) for a hand whose
 /// grasp centre sits at `centre` in the hand_base frame, with `up` the
-/// object-frame vertical when the object rests on the table. The wrist's z
-/// (the approach) points down, its x (the palm normal) along the heading.
+/// object-frame vertical when the object rests on the table: over
+/// [`top_points`] spread by farthest-point sampling. The wrist's z (the
+/// approach) points down, its x (the palm normal) along the heading.
 pub fn candidates(
     cloud: &CloudTree,
     up: &Vector3<f64>,
     centre: &Vector3<f64>,
     params: &CandidateParams,
 ) -> Vec<Candidate> {
-    let cos = params.max_tilt.cos();
-    let top: Vec<Point3<f64>> = cloud
-        .points()
-        .iter()
-        .zip(cloud.normals())
-        .filter(|(_, n)| n.dot(up) >= cos)
-        .map(|(p, _)| *p)
-        .collect();
+    let top = top_points(cloud, up, params);
     // hand pointing down: the rotation taking the vertical to the approach
     let down = UnitQuaternion::rotation_between(&Vector3::z(), &-up).unwrap_or_else(|| {
         UnitQuaternion::from_axis_angle(&Vector3::x_axis(), std::f64::consts::PI)

@@ -1,11 +1,12 @@
 //! Grasp synthesis behind `spamplan object grasp`: a target grasp for an
 //! object that has none, searched in MuJoCo.
 //!
-//! 1. **Candidates** ([`candidates`]): the hand points down onto an
-//!    upward-facing patch of the model cloud (farthest-point spread over the
-//!    top surface), at several palm headings and several depths of the patch
-//!    into the hand's grasp centre (the midpoint between the open thumb's
-//!    pad and the open fingers' pads).
+//! 1. **Candidates** ([`candidates`]): the hand points down onto one of the
+//!    points a hand from above meets first (the highest point of each 1 cm
+//!    column of the model cloud, in the upper half of the object's height;
+//!    farthest-point spread), at several palm headings and several depths
+//!    of that point into the hand's grasp centre (the midpoint between the
+//!    open thumb's pad and the open fingers' pads).
 //! 2. **Cheap filters**, with the object at rest in the middle of the
 //!    placement region: the arm reaches the wrist pose (the planner's IK);
 //!    the open hand there clears the object by the planner's ρ_term; the
