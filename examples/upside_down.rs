@@ -66,7 +66,9 @@ fn main() -> Result<()> {
             v[v.len() / 2]
         }
     };
-    println!("# Upside-down estimates of {name}: one view, before and after the table constraint\n");
+    println!(
+        "# Upside-down estimates of {name}: one view, before and after the table constraint\n"
+    );
     println!(
         "`cargo run --release --example upside_down -- {name} {trials}`: {n} of {trials} one-view trials perceived (the grasp bench's `--seed 1` scenarios, exact calibration), mean-shift + clustering.\n"
     );
