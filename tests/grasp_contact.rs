@@ -198,6 +198,16 @@ fn tip(p: Vector3<f64>, n: Vector3<f64>) -> Isometry3<f64> {
     Isometry3::from_parts(Translation3::from(p), r)
 }
 
+/// A fingertip path that felt nothing, ending at its last pose.
+fn quiet(path: Vec<Vec<Isometry3<f64>>>) -> ContactObservation {
+    ContactObservation {
+        tips: path.last().unwrap().clone(),
+        contact: vec![false],
+        touched: Touched::Object,
+        path,
+    }
+}
+
 fn two(a: Isometry3<f64>, b: Isometry3<f64>) -> Belief {
     Belief::new(vec![
         Particle {
@@ -246,12 +256,7 @@ fn no_contact_along_a_path_through_b_lowers_b() {
             )]
         })
         .collect();
-    let obs = ContactObservation {
-        tips: path.last().unwrap().clone(),
-        contact: vec![false],
-        touched: Touched::Object,
-        path,
-    };
+    let obs = quiet(path);
     let n = weigh(&mut b, &m, &obs, &UpdateParams::default());
     let w = b.weights();
     eprintln!("path readings {n}, weights {w:?}");
@@ -278,12 +283,7 @@ fn a_quiet_path_through_the_inside_of_b_lowers_b_only_with_the_free_space_test()
             )]
         })
         .collect();
-    let obs = ContactObservation {
-        tips: path.last().unwrap().clone(),
-        contact: vec![false],
-        touched: Touched::Object,
-        path,
-    };
+    let obs = quiet(path);
     let mut off = two(at(0.0, 0.0, 0.0), at(0.3, 0.0, 0.0));
     weigh(&mut off, &m, &obs, &UpdateParams::default());
     let w = off.weights();

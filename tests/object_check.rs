@@ -13,11 +13,9 @@ fn stapler_with_wrist_at(dir: &std::path::Path, z: &str) -> std::path::PathBuf {
     })
 }
 
-/// `object check` on [`stapler_with_wrist_at`] `z`: its one error line and its report.
-fn check_with_wrist_at(z: &str) -> (String, String) {
-    let dir = tempfile::tempdir().unwrap();
-    let xml = stapler_with_wrist_at(dir.path(), z);
-    let o = spamplan(dir.path())
+/// `object check` on `xml` (run in `dir`) that fails: its one error line and its report.
+fn failed_check(dir: &std::path::Path, xml: &std::path::Path) -> (String, String) {
+    let o = spamplan(dir)
         .args(["object", "check", xml.to_str().unwrap()])
         .output()
         .unwrap();
@@ -25,6 +23,24 @@ fn check_with_wrist_at(z: &str) -> (String, String) {
         one_error_line(&o),
         String::from_utf8_lossy(&o.stdout).into(),
     )
+}
+
+/// `object check` on [`stapler_with_wrist_at`] `z`: its one error line and its report.
+fn check_with_wrist_at(z: &str) -> (String, String) {
+    let dir = tempfile::tempdir().unwrap();
+    let xml = stapler_with_wrist_at(dir.path(), z);
+    failed_check(dir.path(), &xml)
+}
+
+/// Replaces the geoms of the object in `xml` by `geoms`.
+fn with_geoms(xml: &std::path::Path, geoms: &str) {
+    let text = std::fs::read_to_string(xml).unwrap();
+    let (start, end) = (text.find("<geom").unwrap(), text.rfind("</body>").unwrap());
+    std::fs::write(
+        xml,
+        format!("{}{geoms}\n    {}", &text[..start], &text[end..]),
+    )
+    .unwrap();
 }
 
 #[test]
@@ -131,15 +147,10 @@ fn a_box_turned_half_way_is_the_same_pose_and_the_same_grasp() {
     let dir = tempfile::tempdir().unwrap();
     let xml = copy_stapler(dir.path(), |t| t);
     // the stapler's file with a 6 × 10 × 8 cm box as its geometry
-    let text = std::fs::read_to_string(&xml).unwrap();
-    let start = text.find("<geom").unwrap();
-    let end = text.rfind("</body>").unwrap();
-    let boxed = format!(
-        "{}<geom name=\"box\" type=\"box\" size=\"0.03 0.05 0.04\" pos=\"0 0 0.04\" mass=\"0.3\" group=\"2\"/>\n    {}",
-        &text[..start],
-        &text[end..]
+    with_geoms(
+        &xml,
+        r#"<geom name="box" type="box" size="0.03 0.05 0.04" pos="0 0 0.04" mass="0.3" group="2"/>"#,
     );
-    std::fs::write(&xml, boxed).unwrap();
     let mjcf = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("mjcf");
     let s = Scenario::truth_only(xml.to_str().unwrap(), &mjcf, 3).unwrap();
     assert_eq!(s.turns.len(), 3, "a box has three half turns");
@@ -165,12 +176,7 @@ fn an_open_hand_inside_the_object_is_a_named_problem() {
             "wrist_pos = [0.02, 0.0, 0.25]",
         )
     });
-    let o = spamplan(dir.path())
-        .args(["object", "check", xml.to_str().unwrap()])
-        .output()
-        .unwrap();
-    let err = one_error_line(&o);
-    let out = String::from_utf8_lossy(&o.stdout);
+    let (err, out) = failed_check(dir.path(), &xml);
     assert!(err.contains("object my_stapler: 1 problem(s)"), "{err}");
     assert!(
         out.contains("at the target grasp with the hand open,")
@@ -185,17 +191,12 @@ fn an_object_too_tall_for_the_home_pose_is_a_named_problem() {
     let xml = copy_stapler(dir.path(), |t| t);
     // an 8 × 8 × 38 cm tower instead of the stapler: the arm's home pose
     // passes 0.43 m above the table, its links lower
-    let text = std::fs::read_to_string(&xml).unwrap();
-    let (start, end) = (text.find("<geom").unwrap(), text.rfind("</body>").unwrap());
-    let tower = "<geom name=\"tower\" type=\"box\" size=\"0.04 0.04 0.19\" pos=\"0 0 0.19\" mass=\"0.3\" group=\"2\"/>\n    ";
-    std::fs::write(&xml, format!("{}{tower}{}", &text[..start], &text[end..])).unwrap();
-    let o = spamplan(dir.path())
-        .args(["object", "check", xml.to_str().unwrap()])
-        .output()
-        .unwrap();
-    let err = one_error_line(&o);
+    with_geoms(
+        &xml,
+        r#"<geom name="tower" type="box" size="0.04 0.04 0.19" pos="0 0 0.19" mass="0.3" group="2"/>"#,
+    );
+    let (err, out) = failed_check(dir.path(), &xml);
     assert!(err.contains("object my_stapler:"), "{err}");
-    let out = String::from_utf8_lossy(&o.stdout);
     assert!(
         out.contains("the robot's home pose touches the object in")
             && out.contains("the object is too tall or too wide for the table region"),
