@@ -25,6 +25,9 @@
 //!    all, and under [`SynthesisParams::perturbations`] perturbed beliefs
 //!    (±5 mm along a random horizontal direction, ±5° about the vertical:
 //!    robustness to a small pose error).
+//!    If none of the shortlist lifts, a second round of steps 1–4 tries
+//!    deeper grasp centres ([`SynthesisParams::deeper`]: a tall, heavy
+//!    object is held lower), and the finalists come from both rounds.
 //! 5. **The winner** has the most lifts, then the most robust lifts, then the
 //!    highest mean ε; its reachability over the placement region is
 //!    measured as `object check` does.
@@ -66,6 +69,9 @@ use closing::{close_on, Closed, ClosingParams};
 #[derive(Debug, Clone, PartialEq)]
 pub struct SynthesisParams {
     pub candidates: CandidateParams,
+    /// Grasp-centre depths (m) of the second round, tried only when no
+    /// shortlisted grasp of the first lifts.
+    pub deeper: Vec<f64>,
     pub closing: ClosingParams,
     /// Pre-grasp: the wrist this far back along the approach (m), hand open.
     pub pregrasp_distance: f64,
@@ -92,6 +98,7 @@ impl Default for SynthesisParams {
     fn default() -> Self {
         SynthesisParams {
             candidates: CandidateParams::default(),
+            deeper: vec![0.06, 0.08],
             closing: ClosingParams::default(),
             pregrasp_distance: 0.1,
             max_closing: 48,
@@ -310,22 +317,30 @@ pub fn full_scores(
     s
 }
 
-/// Searches a target grasp for `m` (module docs). `m`'s own grasp file is
-/// not used.
-pub fn synthesize(m: &ObjectModel, params: &SynthesisParams, seed: u64) -> Result<Synthesis> {
-    let t0 = Instant::now();
-    let over = || t0.elapsed().as_secs_f64() > params.budget;
+/// One round of steps 1–4 over candidates laid out by `cands`: the counts,
+/// the shortlisted grasps, and their first lift-test scores, best first.
+struct Round {
+    generated: usize,
+    filtered: usize,
+    closed: usize,
+    specs: Vec<GraspSpec>,
+    ranked: Vec<(usize, Scores)>,
+}
+
+fn round(
+    m: &ObjectModel,
+    pose: &Isometry3<f64>,
+    cands: &CandidateParams,
+    params: &SynthesisParams,
+    seed: u64,
+) -> Result<Round> {
     let planner = PlannerParams::default();
     let centre = grasp_centre(m)?;
-    let all = candidates::candidates(&m.cloud, &up_of(m), &centre, &params.candidates);
-    let generated = all.len();
+    let all = candidates::candidates(&m.cloud, &up_of(m), &centre, cands);
     let w = &m.world;
-    let mut d = w.new_data()?;
-    let r = w.region;
-    let pose = w.place_at(&mut d, 0.5 * (r.x.0 + r.x.1), 0.5 * (r.y.0 + r.y.1), 0.0)?;
     let arms: Vec<Option<[f64; NUM_ARM]>> = all
         .par_iter()
-        .map(|c| filter_and_close(m, &pose, c, &planner, params))
+        .map(|c| filter_and_close(m, pose, c, &planner, params))
         .collect();
     let passed: Vec<(Candidate, [f64; NUM_ARM])> = all
         .iter()
@@ -339,7 +354,7 @@ pub fn synthesize(m: &ObjectModel, params: &SynthesisParams, seed: u64) -> Resul
         .collect();
     let closed: Vec<Option<Closed>> = picked
         .par_iter()
-        .map(|(_, arm)| close_on(w, &pose, arm, &params.closing).ok())
+        .map(|(_, arm)| close_on(w, pose, arm, &params.closing).ok())
         .collect();
     let mut good: Vec<(Candidate, Closed)> = picked
         .iter()
@@ -348,12 +363,6 @@ pub fn synthesize(m: &ObjectModel, params: &SynthesisParams, seed: u64) -> Resul
         .filter(|(_, k)| k.touched[0] && k.touched[1..].iter().filter(|&&t| t).count() >= 2)
         .collect();
     let n_closed = good.len();
-    if good.is_empty() {
-        bail!(
-            "object {}: no candidate grasp closed with the thumb and two fingers on the object ({generated} generated, {filtered} passed the reach and clearance filters); the object may be larger than the hand's opening or out of reach",
-            m.spec.name
-        );
-    }
     // stable: fingers on the object, then ε of the closed hand
     good.sort_by(|a, b| {
         let n = |k: &Closed| k.touched.iter().filter(|&&t| t).count();
@@ -373,23 +382,70 @@ pub fn synthesize(m: &ObjectModel, params: &SynthesisParams, seed: u64) -> Resul
         .map(|(i, g)| (i, score(m, g, &first, 0, params)))
         .collect();
     ranked.sort_by(|a, b| b.1.key().cmp(&a.1.key()).then(a.0.cmp(&b.0)));
+    Ok(Round {
+        generated: all.len(),
+        filtered,
+        closed: n_closed,
+        specs,
+        ranked,
+    })
+}
+
+/// Searches a target grasp for `m` (module docs). `m`'s own grasp file is
+/// not used. When no shortlisted grasp lifts in the first tests, a second
+/// round tries the deeper grasp-centre depths
+/// [`SynthesisParams::deeper`] (a tall, heavy object held low), and the
+/// finalists come from both rounds.
+pub fn synthesize(m: &ObjectModel, params: &SynthesisParams, seed: u64) -> Result<Synthesis> {
+    let t0 = Instant::now();
+    let over = || t0.elapsed().as_secs_f64() > params.budget;
+    let w = &m.world;
+    let mut d = w.new_data()?;
+    let r = w.region;
+    let pose = w.place_at(&mut d, 0.5 * (r.x.0 + r.x.1), 0.5 * (r.y.0 + r.y.1), 0.0)?;
+    let mut pool = round(m, &pose, &params.candidates, params, seed)?;
+    let lifts = |p: &Round| p.ranked.first().map_or(0, |r| r.1.lifts);
+    if lifts(&pool) == 0 && !params.deeper.is_empty() && !over() {
+        let deeper = CandidateParams {
+            depths: params.deeper.clone(),
+            ..params.candidates.clone()
+        };
+        let more = round(m, &pose, &deeper, params, seed)?;
+        let offset = pool.specs.len();
+        pool.generated += more.generated;
+        pool.filtered += more.filtered;
+        pool.closed += more.closed;
+        pool.specs.extend(more.specs);
+        pool.ranked
+            .extend(more.ranked.into_iter().map(|(i, s)| (i + offset, s)));
+        pool.ranked
+            .sort_by(|a, b| b.1.key().cmp(&a.1.key()).then(a.0.cmp(&b.0)));
+    }
+    if pool.specs.is_empty() {
+        bail!(
+            "object {}: no candidate grasp closed with the thumb and two fingers on the object ({} generated, {} passed the reach and clearance filters); the object may be larger than the hand's opening or out of reach",
+            m.spec.name,
+            pool.generated,
+            pool.filtered
+        );
+    }
     let budget_hit = over();
     let finalists = if budget_hit { 1 } else { params.finalists };
     let mut best: Option<(usize, Scores)> = None;
-    for &(i, _) in ranked.iter().take(finalists) {
-        let s = full_scores(m, &specs[i], seed, params);
+    for &(i, _) in pool.ranked.iter().take(finalists) {
+        let s = full_scores(m, &pool.specs[i], seed, params);
         if !matches!(&best, Some(b) if s.key() <= b.1.key()) {
             best = Some((i, s));
         }
     }
     let (i, scores) = best.expect("at least one finalist");
     Ok(Synthesis {
-        grasp: specs[i].clone(),
+        grasp: pool.specs[i].clone(),
         scores,
-        generated,
-        filtered,
-        closed: n_closed,
-        lift_tested: specs.len(),
+        generated: pool.generated,
+        filtered: pool.filtered,
+        closed: pool.closed,
+        lift_tested: pool.specs.len(),
         seconds: t0.elapsed().as_secs_f64(),
         budget_hit,
     })
