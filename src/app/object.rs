@@ -14,7 +14,8 @@ use crate::grasp::synthesis::{full_scores, synthesize, SynthesisParams};
 use crate::perception::model::ObjectModel;
 use crate::perception::params::PerceptionParams;
 use crate::world::joints::FINGERS;
-use crate::world::object::{GraspSpec, ObjectSpec};
+use crate::world::joints::NUM_HAND;
+use crate::world::object::{Grasp, GraspSpec, HandJoints, ObjectSpec, PreGrasp};
 
 /// Links listed by clearance, nearest first.
 const NEAREST_LINKS: usize = 6;
@@ -26,9 +27,24 @@ pub fn run(c: ObjectCommand) -> Result<()> {
     }
 }
 
-/// A grasp file's text with the hand at the origin (the search does not use
-/// it; the object model needs some grasp to be built).
-const PLACEHOLDER: &str = "model_views = 7\n[grasp]\nwrist_pos = [0.0, 0.0, 0.3]\nwrist_quat = [0.0, 1.0, 0.0, 0.0]\n[grasp.joints]\nthumb_abd = 0.0\nthumb_prox = 0.0\nthumb_mid = 0.0\nindex_abd = 0.0\nindex_prox = 0.0\nindex_mid = 0.0\nmiddle_abd = 0.0\nmiddle_prox = 0.0\nmiddle_mid = 0.0\nring_abd = 0.0\nring_prox = 0.0\nring_mid = 0.0\nlittle_abd = 0.0\nlittle_prox = 0.0\nlittle_mid = 0.0\n[pregrasp]\nwrist_offset = [0.0, 0.0, 0.1]\n[pregrasp.joints]\nthumb_abd = 0.0\nthumb_prox = 0.0\nthumb_mid = 0.0\nindex_abd = 0.0\nindex_prox = 0.0\nindex_mid = 0.0\nmiddle_abd = 0.0\nmiddle_prox = 0.0\nmiddle_mid = 0.0\nring_abd = 0.0\nring_prox = 0.0\nring_mid = 0.0\nlittle_abd = 0.0\nlittle_prox = 0.0\nlittle_mid = 0.0\n";
+/// A stand-in grasp for an object without a grasp file (the search never
+/// reads it; an object model needs some grasp to be built): the open hand
+/// above the origin, 7 model views.
+fn stand_in() -> GraspSpec {
+    let open = HandJoints::from_array(&[0.0; NUM_HAND]);
+    GraspSpec {
+        model_views: 7,
+        grasp: Grasp {
+            wrist_pos: [0.0, 0.0, 0.3],
+            wrist_quat: [0.0, 1.0, 0.0, 0.0],
+            joints: open,
+        },
+        pregrasp: PreGrasp {
+            wrist_offset: [0.0, 0.0, 0.1],
+            joints: open,
+        },
+    }
+}
 
 fn grasp(a: ObjectGraspArgs) -> Result<()> {
     if !(a.budget.is_finite() && a.budget > 0.0) {
@@ -38,34 +54,23 @@ fn grasp(a: ObjectGraspArgs) -> Result<()> {
         );
     }
     let mjcf = crate::world::scenes::mjcf_dir(&a.mjcf)?;
-    let xml = if a.object.ends_with(".xml") || a.object.contains('/') {
-        std::path::PathBuf::from(&a.object)
-    } else {
-        mjcf.join("objects").join(format!("{}.xml", a.object))
-    };
-    let placeholder = GraspSpec::parse(PLACEHOLDER, std::path::Path::new("(placeholder)"))?;
-    let spec = ObjectSpec::with_grasp(&xml, placeholder)?;
-    let out = a.out.clone().unwrap_or_else(|| spec.grasp_file.clone());
+    let xml = ObjectSpec::xml_path(&a.object, &mjcf.join("objects"))?;
+    let bare = ObjectSpec::with_grasp(&xml, stand_in())?;
+    let out = a.out.clone().unwrap_or_else(|| bare.grasp_file.clone());
     if out.exists() && !a.force {
         bail!(
             "{} exists: --force overwrites it, --out writes elsewhere",
             out.display()
         );
     }
-    // the object's own grasp file, if any, is scored beside the synthesized one
-    let existing = std::fs::read_to_string(&spec.grasp_file)
-        .ok()
-        .map(|t| GraspSpec::parse(&t, &spec.grasp_file))
-        .transpose()?;
-    let spec = match &existing {
-        Some(g) => ObjectSpec {
-            grasp: GraspSpec {
-                model_views: g.model_views,
-                ..spec.grasp.clone()
-            },
-            ..spec
-        },
-        None => spec,
+    // the object's own grasp file, if any: its model views, and its grasp
+    // scored beside the synthesized one
+    let (spec, existing) = if bare.grasp_file.exists() {
+        let spec = ObjectSpec::from_xml(&xml)?;
+        let g = spec.grasp.clone();
+        (spec, Some(g))
+    } else {
+        (bare, None)
     };
     let name = spec.name.clone();
     let m = ObjectModel::build(spec, &mjcf, PerceptionParams::default(), 1)?;
@@ -90,7 +95,7 @@ fn grasp(a: ObjectGraspArgs) -> Result<()> {
     );
     println!("synthesized  {}", scores_line(&syn.scores));
     if let Some(g) = existing {
-        let s = full_scores(&m, &g, a.seed, &params);
+        let s = full_scores(&m, &g, a.seed, &params, &[]);
         println!("grasp file   {} (the same tests)", scores_line(&s));
     }
     println!("wrote        {}", out.display());

@@ -122,15 +122,18 @@ impl ObservationModel {
         self.likelihood(d, &pad, &surface)
     }
 
-    /// How deep (m) the fingertip at `tip` would be inside the object at
-    /// `pose`: the depth below the nearest model point along that point's
-    /// outward normal, 0 when the tip is outside (the free-space test of the
-    /// update's no-contact readings, [`crate::belief::update`]).
-    pub fn depth_inside(&self, tip: &Isometry3<f64>, pose: &Isometry3<f64>) -> f64 {
+    /// [`ObservationModel::contact_likelihood`] and how deep (m) the
+    /// fingertip would be inside the object at `pose`: its depth below the
+    /// nearest model point along that point's outward normal, 0 outside (the
+    /// free-space test of the update's no-contact readings,
+    /// [`crate::belief::update`]); one nearest-point query for both.
+    pub fn likelihood_and_depth(&self, tip: &Isometry3<f64>, pose: &Isometry3<f64>) -> (f64, f64) {
         let q = pose.inverse_transform_point(&tip.translation.vector.into());
-        let (i, _) = self.cloud.nearest(&q);
-        let below = (self.cloud.points()[i] - q).dot(&self.cloud.normals()[i]);
-        below.max(0.0)
+        let (i, d) = self.cloud.nearest(&q);
+        let normal = self.cloud.normals()[i];
+        let depth = (self.cloud.points()[i] - q).dot(&normal).max(0.0);
+        let pad = tip.rotation * Vector3::z();
+        (self.likelihood(d, &pad, &(pose.rotation * normal)), depth)
     }
 
     /// `h(x, p)`: the likelihoods of every fingertip, stacked.

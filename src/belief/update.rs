@@ -180,15 +180,20 @@ pub fn log_likelihood(
     tips.iter()
         .zip(contact)
         .map(|(t, &y)| {
-            let h = model.contact_likelihood(t, pose);
-            let p = if y {
-                h
-            } else if params.free_space_depth.is_finite()
-                && model.depth_inside(t, pose) > params.free_space_depth
-            {
-                0.0
+            let p = if !params.free_space_depth.is_finite() {
+                let h = model.contact_likelihood(t, pose);
+                if y {
+                    h
+                } else {
+                    1.0 - h
+                }
             } else {
-                1.0 - h
+                let (h, depth) = model.likelihood_and_depth(t, pose);
+                match (y, depth > params.free_space_depth) {
+                    (true, _) => h,
+                    (false, true) => 0.0,
+                    (false, false) => 1.0 - h,
+                }
             };
             p.clamp(epsilon, 1.0 - epsilon).ln()
         })

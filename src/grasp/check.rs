@@ -22,7 +22,7 @@
 use anyhow::{Context as _, Result};
 use nalgebra::{Isometry3, Point3};
 
-use crate::grasp::planning::collision::{link_shapes_from_model, CollisionParams};
+use crate::grasp::planning::collision::{link_shapes_from_model, CollisionParams, LinkShape};
 use crate::grasp::planning::ik::IkOptions;
 use crate::grasp::planning::planner::arm_ik;
 use crate::grasp::planning::problem::PlannerParams;
@@ -178,17 +178,18 @@ pub fn check_grasp(
     }
     world.reset(&mut data)?;
     let pose = world.place_at(&mut data, xs[1], ys[1], 0.0)?;
+    let links = robot_links(world)?;
     let approach = grasp.pregrasp_wrist_pose();
     let approach_clearances = match arm_ik(world, &(pose * approach), &ARM_READY, ik) {
         Some(arm) => {
             world.set_arm(&mut data, &arm)?;
             world.set_hand(&mut data, &grasp.pregrasp.joints.to_array())?;
             data.forward()?;
-            link_clearances(world, &data, &m.model.points, &pose)?
+            link_clearances(world, &links, &data, &m.model.points, &pose)?
         }
         None => Vec::new(),
     };
-    let at_grasp = at_target(m, grasp, &mut data, &pose, ik)?;
+    let at_grasp = at_target(m, grasp, &links, &mut data, &pose, ik)?;
     let (clearances, closed_contacts, fingertip_gaps) = match at_grasp {
         Some(t) => t,
         None => (Vec::new(), Vec::new(), [f64::NAN; 5]),
@@ -223,6 +224,7 @@ type AtTarget = (Vec<Clearance>, Vec<Clearance>, [f64; 5]);
 fn at_target(
     m: &ObjectModel,
     grasp: &GraspSpec,
+    links: &[LinkShape],
     data: &mut Data,
     pose: &Isometry3<f64>,
     ik: &IkOptions,
@@ -234,7 +236,7 @@ fn at_target(
     world.set_arm(data, &arm)?;
     world.set_hand(data, &grasp.pregrasp.joints.to_array())?;
     data.forward()?;
-    let clearances = link_clearances(world, data, &m.model.points, pose)?;
+    let clearances = link_clearances(world, links, data, &m.model.points, pose)?;
     world.set_hand(data, &grasp.grasp.joints.to_array())?;
     data.forward()?;
     let mut closed: Vec<Clearance> = Vec::new();
@@ -264,26 +266,35 @@ fn at_target(
     Ok(Some((clearances, closed, gaps)))
 }
 
-/// Every robot link's clearance from the cloud `points` (object frame) of
-/// the object at `pose`, nearest first.
+/// The planner's convex bound of every robot link of `world` (built once
+/// per world: [`link_clearances`] poses them).
+pub fn robot_links(world: &GraspWorld) -> Result<Vec<LinkShape>> {
+    link_shapes_from_model(
+        &world.model,
+        &world.robot()?.robot_geoms,
+        &CollisionParams::default(),
+    )
+    .context("a robot geom has no convex bound")
+}
+
+/// Every link's clearance (bounds `links`, posed by `data`) from the cloud
+/// `points` (object frame) of the object at `pose`, nearest first.
 pub fn link_clearances(
     world: &GraspWorld,
+    links: &[LinkShape],
     data: &Data,
     points: &[Point3<f64>],
     pose: &Isometry3<f64>,
 ) -> Result<Vec<Clearance>> {
-    let geoms = &world.robot()?.robot_geoms;
-    let shapes = link_shapes_from_model(&world.model, geoms, &CollisionParams::default())
-        .context("a robot geom has no convex bound")?;
-    let mut out = Vec::with_capacity(shapes.len());
-    for (s, &g) in shapes.iter().zip(geoms) {
-        let link_from_object = data.geom_pose(g)?.inverse() * pose;
+    let mut out = Vec::with_capacity(links.len());
+    for s in links {
+        let link_from_object = data.geom_pose(s.geom)?.inverse() * pose;
         let clearance = points
             .iter()
             .map(|p| s.shape.signed_distance(&(link_from_object * p)))
             .fold(f64::INFINITY, f64::min);
         out.push(Clearance {
-            link: geom_name(world, g),
+            link: geom_name(world, s.geom),
             clearance,
         });
     }

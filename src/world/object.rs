@@ -218,11 +218,16 @@ impl ObjectSpec {
     /// (has a separator or ends in `.xml`) → that file. Unknown names list the
     /// available ones.
     pub fn resolve(name_or_path: &str, objects_dir: &Path) -> Result<ObjectSpec> {
+        ObjectSpec::from_xml(&ObjectSpec::xml_path(name_or_path, objects_dir)?)
+    }
+
+    /// The MJCF file [`ObjectSpec::resolve`] loads for `name_or_path`.
+    pub fn xml_path(name_or_path: &str, objects_dir: &Path) -> Result<PathBuf> {
         let looks_like_path = name_or_path.ends_with(".xml")
             || name_or_path.contains('/')
             || name_or_path.contains(std::path::MAIN_SEPARATOR);
         if looks_like_path {
-            return ObjectSpec::from_xml(Path::new(name_or_path));
+            return Ok(PathBuf::from(name_or_path));
         }
         let xml = objects_dir.join(format!("{name_or_path}.xml"));
         if !xml.is_file() {
@@ -237,7 +242,7 @@ impl ObjectSpec {
                 }
             );
         }
-        ObjectSpec::from_xml(&xml)
+        Ok(xml)
     }
 
     /// Loads `NAME.xml` and the `NAME.grasp.toml` beside it.

@@ -52,8 +52,9 @@ use rayon::prelude::*;
 
 use crate::belief::hypotheses::Hypotheses;
 use crate::belief::{Belief, Particle};
-use crate::grasp::check::{check_grasp, link_clearances};
+use crate::grasp::check::{check_grasp, link_clearances, robot_links};
 use crate::grasp::episode::run_strategy;
+use crate::grasp::planning::collision::LinkShape;
 use crate::grasp::planning::planner::arm_ik;
 use crate::grasp::planning::problem::PlannerParams;
 use crate::grasp::scenario::Scenario;
@@ -199,10 +200,11 @@ pub fn grasp_spec(
     }
 }
 
-/// Steps 2–3 for one candidate: the arm configuration and the closed hand,
-/// or None when a filter rejects it.
-fn filter_and_close(
+/// Step 2 for one candidate: the arm configuration at its wrist pose, or
+/// None when a filter rejects it (`links`: the robot's link bounds).
+fn passes_filters(
     m: &ObjectModel,
+    links: &[LinkShape],
     pose: &Isometry3<f64>,
     c: &Candidate,
     planner: &PlannerParams,
@@ -215,7 +217,7 @@ fn filter_and_close(
         w.set_arm(d, &arm).ok()?;
         w.set_hand(d, &[0.0; NUM_HAND]).ok()?;
         d.forward().ok()?;
-        let c = link_clearances(w, d, &m.model.points, pose).ok()?;
+        let c = link_clearances(w, links, d, &m.model.points, pose).ok()?;
         (c.first()?.clearance >= need).then_some(arm)
     };
     let arm = clear(&c.wrist, planner.terminal_safety_radius, &mut d)?;
@@ -224,21 +226,18 @@ fn filter_and_close(
     Some(arm)
 }
 
-/// The lift tests of `grasp` (module docs, step 4): at `placements` true
-/// poses, and with the belief at perturbed poses for the first
-/// `perturbations` of them; (lifted, ε) per test, placements first.
+/// One lift test's outcome: lifted, and the ε of the reached grasp.
+pub type Lift = (bool, f64);
+
+/// The lift tests of `grasp` (module docs, step 4): ELEMENTARY at the true
+/// pose of each placement `(seed, false)`, or with the belief perturbed
+/// `(seed, true)`; in the order given.
 fn lift_tests(
     m: &ObjectModel,
     grasp: &GraspSpec,
-    seeds: &[u64],
-    perturbations: usize,
+    tests: &[(u64, bool)],
     params: &SynthesisParams,
-) -> Vec<(bool, f64)> {
-    let tests: Vec<(u64, bool)> = seeds
-        .iter()
-        .map(|&s| (s, false))
-        .chain(seeds.iter().take(perturbations).map(|&s| (s, true)))
-        .collect();
+) -> Vec<Lift> {
     tests
         .par_iter()
         .map(|&(seed, perturbed)| {
@@ -267,20 +266,12 @@ fn lift_tests(
         .collect()
 }
 
-/// Lift-test scores of `grasp` over `seeds` and `perturbations`.
-fn score(
-    m: &ObjectModel,
-    grasp: &GraspSpec,
-    seeds: &[u64],
-    perturbations: usize,
-    params: &SynthesisParams,
-) -> Scores {
-    let r = lift_tests(m, grasp, seeds, perturbations, params);
-    let (true_pose, perturbed) = r.split_at(seeds.len());
+/// Scores from true-pose and perturbed lift tests (reach not measured).
+fn scores_of(true_pose: &[Lift], perturbed: &[Lift]) -> Scores {
     let lifted: Vec<f64> = true_pose.iter().filter(|t| t.0).map(|t| t.1).collect();
     Scores {
         lifts: lifted.len(),
-        placements: seeds.len(),
+        placements: true_pose.len(),
         robust: perturbed.iter().filter(|t| t.0).count(),
         perturbations: perturbed.len(),
         epsilon: if lifted.is_empty() {
@@ -301,15 +292,26 @@ pub fn placement_seeds(seed: u64, n: usize) -> Vec<u64> {
 }
 
 /// The full test of one grasp (placements, perturbations, reach): the
-/// finalists' and the hand-tuned grasp's.
+/// finalists' and the hand-tuned grasp's. `known` are the outcomes of the
+/// first placements already tested (the finalists' first tests), not run again.
 pub fn full_scores(
     m: &ObjectModel,
     grasp: &GraspSpec,
     seed: u64,
     params: &SynthesisParams,
+    known: &[Lift],
 ) -> Scores {
     let seeds = placement_seeds(seed, params.placements);
-    let mut s = score(m, grasp, &seeds, params.perturbations, params);
+    let known = &known[..known.len().min(seeds.len())];
+    let tests: Vec<(u64, bool)> = seeds[known.len()..]
+        .iter()
+        .map(|&s| (s, false))
+        .chain(seeds.iter().take(params.perturbations).map(|&s| (s, true)))
+        .collect();
+    let r = lift_tests(m, grasp, &tests, params);
+    let (rest, perturbed) = r.split_at(seeds.len() - known.len());
+    let true_pose: Vec<Lift> = known.iter().chain(rest).copied().collect();
+    let mut s = scores_of(&true_pose, perturbed);
     if let Ok(c) = check_grasp(m, grasp, &PlannerParams::default()) {
         s.reachable = c.placements.iter().filter(|p| p.reachable).count();
         s.checked = c.placements.len();
@@ -317,30 +319,34 @@ pub fn full_scores(
     s
 }
 
+/// What every round shares: the object at rest in the middle of the
+/// placement region, the robot's link bounds and the hand's grasp centre.
+struct Setting<'a> {
+    m: &'a ObjectModel,
+    pose: Isometry3<f64>,
+    links: Vec<LinkShape>,
+    centre: Vector3<f64>,
+}
+
 /// One round of steps 1–4 over candidates laid out by `cands`: the counts,
-/// the shortlisted grasps, and their first lift-test scores, best first.
+/// the shortlisted grasps, their first lift tests, and their scores, best first.
 struct Round {
     generated: usize,
     filtered: usize,
     closed: usize,
     specs: Vec<GraspSpec>,
+    first: Vec<Vec<Lift>>,
     ranked: Vec<(usize, Scores)>,
 }
 
-fn round(
-    m: &ObjectModel,
-    pose: &Isometry3<f64>,
-    cands: &CandidateParams,
-    params: &SynthesisParams,
-    seed: u64,
-) -> Result<Round> {
+fn round(at: &Setting, cands: &CandidateParams, params: &SynthesisParams, seed: u64) -> Round {
+    let (m, pose) = (at.m, &at.pose);
     let planner = PlannerParams::default();
-    let centre = grasp_centre(m)?;
-    let all = candidates::candidates(&m.cloud, &up_of(m), &centre, cands);
+    let all = candidates::candidates(&m.cloud, &up_of(m), &at.centre, cands);
     let w = &m.world;
     let arms: Vec<Option<[f64; NUM_ARM]>> = all
         .par_iter()
-        .map(|c| filter_and_close(m, pose, c, &planner, params))
+        .map(|c| passes_filters(m, &at.links, pose, c, &planner, params))
         .collect();
     let passed: Vec<(Candidate, [f64; NUM_ARM])> = all
         .iter()
@@ -375,20 +381,28 @@ fn round(
         .iter()
         .map(|(c, k)| grasp_spec(m, &c.wrist, k.joints, params))
         .collect();
-    let first = placement_seeds(seed, params.first_placements);
-    let mut ranked: Vec<(usize, Scores)> = specs
+    let tests: Vec<(u64, bool)> = placement_seeds(seed, params.first_placements)
+        .into_iter()
+        .map(|s| (s, false))
+        .collect();
+    let first: Vec<Vec<Lift>> = specs
+        .iter()
+        .map(|g| lift_tests(m, g, &tests, params))
+        .collect();
+    let mut ranked: Vec<(usize, Scores)> = first
         .iter()
         .enumerate()
-        .map(|(i, g)| (i, score(m, g, &first, 0, params)))
+        .map(|(i, r)| (i, scores_of(r, &[])))
         .collect();
     ranked.sort_by(|a, b| b.1.key().cmp(&a.1.key()).then(a.0.cmp(&b.0)));
-    Ok(Round {
+    Round {
         generated: all.len(),
         filtered,
         closed: n_closed,
         specs,
+        first,
         ranked,
-    })
+    }
 }
 
 /// Searches a target grasp for `m` (module docs). `m`'s own grasp file is
@@ -402,20 +416,26 @@ pub fn synthesize(m: &ObjectModel, params: &SynthesisParams, seed: u64) -> Resul
     let w = &m.world;
     let mut d = w.new_data()?;
     let r = w.region;
-    let pose = w.place_at(&mut d, 0.5 * (r.x.0 + r.x.1), 0.5 * (r.y.0 + r.y.1), 0.0)?;
-    let mut pool = round(m, &pose, &params.candidates, params, seed)?;
+    let at = Setting {
+        m,
+        pose: w.place_at(&mut d, 0.5 * (r.x.0 + r.x.1), 0.5 * (r.y.0 + r.y.1), 0.0)?,
+        links: robot_links(w)?,
+        centre: grasp_centre(m)?,
+    };
+    let mut pool = round(&at, &params.candidates, params, seed);
     let lifts = |p: &Round| p.ranked.first().map_or(0, |r| r.1.lifts);
     if lifts(&pool) == 0 && !params.deeper.is_empty() && !over() {
         let deeper = CandidateParams {
             depths: params.deeper.clone(),
             ..params.candidates.clone()
         };
-        let more = round(m, &pose, &deeper, params, seed)?;
+        let more = round(&at, &deeper, params, seed);
         let offset = pool.specs.len();
         pool.generated += more.generated;
         pool.filtered += more.filtered;
         pool.closed += more.closed;
         pool.specs.extend(more.specs);
+        pool.first.extend(more.first);
         pool.ranked
             .extend(more.ranked.into_iter().map(|(i, s)| (i + offset, s)));
         pool.ranked
@@ -433,7 +453,7 @@ pub fn synthesize(m: &ObjectModel, params: &SynthesisParams, seed: u64) -> Resul
     let finalists = if budget_hit { 1 } else { params.finalists };
     let mut best: Option<(usize, Scores)> = None;
     for &(i, _) in pool.ranked.iter().take(finalists) {
-        let s = full_scores(m, &pool.specs[i], seed, params);
+        let s = full_scores(m, &pool.specs[i], seed, params, &pool.first[i]);
         if !matches!(&best, Some(b) if s.key() <= b.1.key()) {
             best = Some((i, s));
         }
