@@ -13,8 +13,15 @@ use crate::perception::truth::{
     symmetric_pose_error, GEOM_BOX, GEOM_CAPSULE, GEOM_CYLINDER, GEOM_ELLIPSOID, GEOM_SPHERE,
 };
 
-/// Position (m) and size (m) agreement for two geoms to be the same.
-const TOL: f64 = 1e-6;
+/// Position (m) and size (m) agreement for two geoms to be the same, and
+/// the tolerance on rotation-matrix entries: 20 µm, so that a ring of geoms
+/// whose positions an MJCF file states to 5 decimals (e.g. the bowl's walls
+/// at 30° steps, each rounded by up to 5 µm) still maps onto itself.
+const TOL: f64 = 2e-5;
+
+/// Largest n of the n-fold turns about the object's vertical axis that are
+/// tried besides the multiples of 90° (a ring of 12 walls 30° apart).
+const MAX_FOLD: usize = 12;
 
 /// One geom in the object's body frame.
 struct Geom {
@@ -91,10 +98,28 @@ fn maps_onto(a: &Geom, b: &Geom, r: &Matrix3<f64>, centre: &Vector3<f64>) -> boo
     }
 }
 
+/// The candidate turns: the 24 axis rotations, then the turns by 360°·k/n
+/// about the object-frame z axis for n up to [`MAX_FOLD`] that are not among
+/// them (each once).
+fn candidate_rotations() -> Vec<Matrix3<f64>> {
+    let mut out = axis_rotations();
+    for n in 3..=MAX_FOLD {
+        for k in 1..n {
+            let angle = 2.0 * std::f64::consts::PI * k as f64 / n as f64;
+            let r = Rotation3::from_axis_angle(&Vector3::z_axis(), angle).into_inner();
+            if out.iter().all(|m| (m - r).amax() > 1e-9) {
+                out.push(r);
+            }
+        }
+    }
+    out
+}
+
 /// The object's discrete symmetries other than the identity, as object-frame
 /// isometries S with geometry(S·x) = geometry(x): rotations by multiples of
-/// 90° about the object-frame axes through the centre of the geoms'
-/// positions that map every geom onto a geom of the same shape. Empty when
+/// 90° about the object-frame axes, and by 360°/n (n ≤ [`MAX_FOLD`]) about
+/// its vertical axis, through the centre of the geoms' positions, that map
+/// every geom onto a geom of the same shape. Empty when
 /// `geoms` is empty or the geometry has none (the shipped jug, stapler and
 /// spray bottle, whose handle, hinge or nozzle breaks every turn).
 pub fn discrete_symmetries(model: &Model, geoms: &[usize]) -> Vec<Isometry3<f64>> {
@@ -103,7 +128,7 @@ pub fn discrete_symmetries(model: &Model, geoms: &[usize]) -> Vec<Isometry3<f64>
         return Vec::new();
     }
     let centre = gs.iter().map(|g| g.pos).sum::<Vector3<f64>>() / gs.len() as f64;
-    axis_rotations()
+    candidate_rotations()
         .into_iter()
         .skip(1)
         .filter(|r| {
@@ -146,7 +171,7 @@ mod tests {
 
     fn object(geoms: &str) -> (Model, Vec<usize>) {
         let xml = format!(
-            "<mujoco><worldbody><body name=\"obj\"><freejoint/>{geoms}</body></worldbody></mujoco>"
+            "<mujoco><compiler angle=\"radian\"/><worldbody><body name=\"obj\"><freejoint/>{geoms}</body></worldbody></mujoco>"
         );
         let m = Model::from_xml_str(&xml, "symmetry_test").unwrap();
         let n = m.geom_type().len();
@@ -191,6 +216,44 @@ mod tests {
             r#"<geom type="box" size="0.04 0.04 0.09" pos="0 0 0.09"/>
                <geom type="capsule" size="0.01 0.03" pos="0.06 0 0.12"/>"#,
         );
+        let turns = discrete_symmetries(&m, &g);
+        assert!(turns.is_empty(), "{turns:?}");
+    }
+
+    #[test]
+    fn the_bowls_ring_of_twelve_walls_has_its_eleven_turns_about_the_vertical() {
+        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/mjcf/objects/bowl.xml");
+        // the object files state angles in radians, as the worlds that
+        // include them declare
+        let xml = std::fs::read_to_string(path)
+            .unwrap()
+            .replacen("<mujoco>", r#"<mujoco><compiler angle="radian"/>"#, 1);
+        let m = Model::from_xml_str(&xml, "bowl").unwrap();
+        let g: Vec<usize> = (0..m.geom_type().len()).collect();
+        let turns = discrete_symmetries(&m, &g);
+        assert_eq!(turns.len(), 11, "{turns:?}");
+        for s in &turns {
+            let axis = s.rotation.axis().expect("a turn");
+            assert!(axis.z.abs() > 1.0 - 1e-9, "about the vertical: {axis:?}");
+            let deg = s.rotation.angle().to_degrees();
+            assert!((deg / 30.0 - (deg / 30.0).round()).abs() < 1e-6, "{deg}°");
+        }
+        // A hexagonal ring of 6 boxes: 5 turns about z, and the half turns
+        // about x and y (the other horizontal half turns are not tried); one
+        // box less breaks every one of them.
+        let wall = |k: usize| {
+            let a = k as f64 * std::f64::consts::PI / 3.0;
+            format!(
+                r#"<geom type="box" size="0.003 0.02 0.03" pos="{:.5} {:.5} 0" euler="0 0 {:.5}"/>"#,
+                0.05 * a.cos(),
+                0.05 * a.sin(),
+                a
+            )
+        };
+        let ring: String = (0..6).map(wall).collect();
+        let (m, g) = object(&ring);
+        assert_eq!(discrete_symmetries(&m, &g).len(), 7);
+        let (m, g) = object(&(0..5).map(wall).collect::<String>());
         let turns = discrete_symmetries(&m, &g);
         assert!(turns.is_empty(), "{turns:?}");
     }
