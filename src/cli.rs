@@ -4,6 +4,8 @@ use std::path::PathBuf;
 
 use clap::{Parser, Subcommand, ValueEnum};
 
+use crate::push::ReplanMode;
+
 /// Planning Simultaneous Perception and Manipulation — benchmarks on MuJoCo 2.2.
 #[derive(Debug, Parser)]
 #[command(name = "spamplan", version, about, propagate_version = true)]
@@ -235,6 +237,9 @@ pub struct PushArgs {
     /// (status time_limit when hit; results then depend on the machine's speed).
     #[arg(long, value_parser = seconds_budget, allow_hyphen_values = true)]
     pub time_limit: Option<f64>,
+    /// How a re-plan starts: cold (a new RRT, the thesis's re-planning) or warm (a new RRT that may join the last plan's path).
+    #[arg(long, default_value = "cold", value_parser = replan_mode)]
+    pub replan: ReplanMode,
     /// Worker threads for the candidate pushes (default: all cores).
     #[arg(long, value_parser = clap::value_parser!(u32).range(1..=1024), allow_hyphen_values = true)]
     pub threads: Option<u32>,
@@ -244,6 +249,10 @@ pub struct PushArgs {
     /// Directory holding the MJCF scenes.
     #[arg(long, default_value = "mjcf")]
     pub mjcf: PathBuf,
+}
+
+fn replan_mode(s: &str) -> Result<ReplanMode, String> {
+    s.parse()
 }
 
 fn perturbation(s: &str) -> Result<f64, String> {
@@ -324,6 +333,9 @@ pub struct BenchArgs {
     /// Push suite: relative change of the executing world's object friction and mass.
     #[arg(long, default_value_t = 0.1, allow_hyphen_values = true, value_parser = perturbation)]
     pub perturb: f64,
+    /// Push suite: how a re-plan starts, cold (a new RRT) or warm (a new RRT that may join the last plan's path).
+    #[arg(long, default_value = "cold", value_parser = replan_mode)]
+    pub replan: ReplanMode,
     /// Continue a sweep from the CSVs already in --out (no trial is repeated or duplicated).
     #[arg(long)]
     pub resume: bool,

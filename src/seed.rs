@@ -35,6 +35,9 @@ pub mod stream {
     pub const EXEC_TRACK: u64 = 2;
     /// Push execution: goal correction j after path k, `[EXEC_CORRECT, k, j, attempt]`.
     pub const EXEC_CORRECT: u64 = 3;
+    /// Warm push re-plan: the junction check of iteration k's π step s,
+    /// `[RRT_JUNCTION, k, s]` (`push::rrt::Graft`).
+    pub const RRT_JUNCTION: u64 = 4;
     /// Push bench: the random start/goal pair of task t, `[PUSH_TASK, t]`.
     pub const PUSH_TASK: u64 = 10;
     /// Push bench: configuration c on task t, `[PUSH_TRIAL, c, t]`.

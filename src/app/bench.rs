@@ -58,6 +58,7 @@ pub fn context(a: &BenchArgs) -> Result<bench::Context> {
             robot: super::robot(a.robot),
             size: push_size(a),
             perturb: a.perturb,
+            replan: a.replan,
             configs,
             resume: a.resume,
             shard,

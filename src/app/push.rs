@@ -227,6 +227,7 @@ fn trial_spec(a: &PushArgs, setup: &Setup) -> Result<TrialSpec> {
         exec: ExecParams {
             max_total_nodes: a.max_total_nodes.map(|n| n as usize),
             time_limit: a.time_limit.map(std::time::Duration::from_secs_f64),
+            replan: a.replan,
             ..ExecParams::default()
         },
     })
@@ -273,9 +274,15 @@ fn print_summary(run: &PushRunRow, report: &ExecReport) {
         "pushes          {} executed ({} on the first plan; {} re-selected while tracking)",
         run.pushes, run.planned_pushes, run.reselected
     );
-    println!("re-plans        {}", run.replans);
+    println!("re-plans        {} ({})", run.replans, run.replan);
     for (i, why) in report.replan_reasons.iter().enumerate() {
-        println!("  re-plan {:>2}    {why}", i + 1);
+        let plan = report.plans.get(i + 1);
+        let joined = match plan.and_then(|p| p.grafted) {
+            Some(j) => format!("; joined the previous path at its step {j}"),
+            None => String::new(),
+        };
+        let nodes = plan.map_or(0, |p| p.nodes.len());
+        println!("  re-plan {:>2}    {why} ({nodes} nodes{joined})", i + 1);
     }
     println!("planning time   {:.2} s", run.planning_time_s);
     println!(

@@ -28,64 +28,27 @@
 //! the planner keeps its nodes in, so an executed push that lands a little
 //! off a node near the workspace's edge is re-planned from.
 
-use std::sync::Arc;
 use std::time::Instant;
 
 use nalgebra::Isometry3;
 
 use crate::geometry::{GoalError, Satisfied};
-use crate::mujoco::{Data, MjError, MjResult, Model, State};
+use crate::mujoco::{Data, MjError, State};
 
 use crate::planner_status::PlannerStatus;
 use crate::push::params::{PushParams, RrtParams};
 use crate::push::pusher::Pusher;
 use crate::push::rrt::{
-    build_rrt_from_state, settle_at, NodeRecord, PathStep, Plan, PlanError, RrtProblem, Settled,
+    build_rrt_from_state, settle_at, Graft, NodeRecord, PathStep, Plan, PlanError, RrtProblem,
+    Settled,
 };
 use crate::push::simulate::{simulate_push, AimedPush, SimStatus, StopRule};
 use crate::push::tracking::{track, PlannedPush};
 use crate::push::world::PushWorld;
+
+pub use crate::push::perturbation::{perturbed_world, Perturbation};
+pub use crate::push::rrt::ReplanMode;
 use crate::seed::{derive_seed, stream};
-
-/// How the executing world differs from the planner's model (relative changes:
-/// 0.2 = 20 % more). Applied to the polyflap only: its flanges' sliding
-/// friction and its mass (with inertia scaled alike).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Perturbation {
-    pub friction: f64,
-    pub mass: f64,
-}
-
-impl Perturbation {
-    pub const NONE: Perturbation = Perturbation {
-        friction: 0.0,
-        mass: 0.0,
-    };
-
-    /// Friction and mass both scaled by (1 + p).
-    pub fn uniform(p: f64) -> Perturbation {
-        Perturbation {
-            friction: p,
-            mass: p,
-        }
-    }
-
-    /// A copy of the planner's model with the perturbation applied.
-    pub fn apply(&self, world: &PushWorld) -> MjResult<Model> {
-        let ok = |v: f64| v > -1.0 && v.is_finite();
-        if !(ok(self.friction) && ok(self.mass)) {
-            return Err(MjError::InvalidArgument(format!(
-                "perturbation must keep friction and mass positive: {self:?}"
-            )));
-        }
-        let mut m = (*world.model).clone();
-        for g in world.flanges {
-            m.geom_friction_mut()[g * 3] *= 1.0 + self.friction;
-        }
-        m.scale_body_mass(world.object_body, 1.0 + self.mass)?;
-        Ok(m)
-    }
-}
 
 /// Tunables of execution with re-planning.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -113,6 +76,10 @@ pub struct ExecParams {
     /// the trial ends `time_limit` when nothing is. Results then depend on the
     /// machine's speed.
     pub time_limit: Option<std::time::Duration>,
+    /// How a re-plan starts: from an empty tree (`Cold`, the thesis's
+    /// re-planning) or joining the last plan that reached the goal (`Warm`,
+    /// [`Graft`]).
+    pub replan: ReplanMode,
 }
 
 impl ExecParams {
@@ -143,6 +110,7 @@ impl Default for ExecParams {
             corrections: 2,
             max_total_nodes: None,
             time_limit: None,
+            replan: ReplanMode::Cold,
         }
     }
 }
@@ -294,7 +262,15 @@ pub fn plan_and_execute(
             Err(status) => break status,
         };
         let k = plans.len();
-        let plan = run.replan(trial, k, left, on_node)?;
+        let graft = match exec.replan {
+            ReplanMode::Cold => None,
+            ReplanMode::Warm => plans.last().filter(|p| p.is_solved()).map(|p| Graft {
+                path: p.path.clone(),
+                first: run.aimed,
+                tolerance: exec.deviation,
+            }),
+        };
+        let plan = run.replan(trial, k, left, graft.as_ref(), on_node)?;
         let solved = plan.status.exact();
         let has_pushes = plan.path.len() > 1;
         plans.push(plan);
@@ -303,7 +279,8 @@ pub fn plan_and_execute(
             run.replan_reasons.push(ReplanReason::NothingToExecute);
             continue;
         }
-        for (target, planned) in targets(&plans[k].path, goal) {
+        for (i, (target, planned)) in targets(&plans[k].path, goal).into_iter().enumerate() {
+            run.aimed = i + 1; // the path step `target` is (the path's length for the goal)
             match run.reach(trial, k, &target, planned)? {
                 Next::Target => {}
                 Next::Replan(why) => {
@@ -384,6 +361,8 @@ struct Execution {
     planning_step_time: f64,
     reselected: usize,
     replan_reasons: Vec<ReplanReason>,
+    /// The step of the current plan's path being pushed towards.
+    aimed: usize,
 }
 
 impl Execution {
@@ -400,16 +379,19 @@ impl Execution {
             planning_step_time: 0.0,
             reselected: 0,
             replan_reasons: Vec::new(),
+            aimed: 0,
         }
     }
 
     /// Plan `k` from the observed state (a fresh, seed-derived RRT per
-    /// re-plan), within what is left of the trial's budget.
+    /// re-plan, joining `graft` if given), within what is left of the
+    /// trial's budget.
     fn replan(
         &mut self,
         trial: &ExecTrial,
         k: usize,
         left: Budget,
+        graft: Option<&Graft>,
         on_node: &mut dyn FnMut(usize, &NodeRecord),
     ) -> Result<Plan, PlanError> {
         let base = trial.rrt_params;
@@ -437,6 +419,7 @@ impl Execution {
             push_params: trial.push_params,
             params,
             seed: derive_seed(trial.seed, &[stream::EXEC_TRACK, k as u64]),
+            graft,
         };
         // The root is the world's observed state itself (the object at rest
         // where it lies, the pusher parked), not the pose settled afresh.
@@ -572,7 +555,7 @@ fn targets<'p>(
             let planned = PlannedPush {
                 push,
                 checkpoints: w[1].checkpoints,
-                parent: w[0].pose,
+                parent: w[1].planned_from.unwrap_or(w[0].pose),
             };
             (w[1].pose, Some(planned))
         })
@@ -581,14 +564,4 @@ fn targets<'p>(
     // plan's best node is often a few millimetres outside the tolerance).
     targets.push((*goal, None));
     targets
-}
-
-/// The executing world: `world`'s scene with `p` applied. Its workspace is
-/// the planner's reach: the planner keeps nodes inside its (inset) workspace,
-/// and the executed object is lost only when it leaves the reach, since
-/// anywhere inside it the planner can start again.
-pub fn perturbed_world(world: &PushWorld, p: &Perturbation) -> MjResult<PushWorld> {
-    let mut real = PushWorld::new(Arc::new(p.apply(world)?), world.reach)?;
-    real.reach = world.reach;
-    Ok(real)
 }

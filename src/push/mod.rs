@@ -15,12 +15,15 @@
 
 pub mod actions;
 pub mod execute;
+pub mod graft;
 pub mod katana;
 pub mod local;
 pub mod params;
+pub mod perturbation;
 pub mod pusher;
 pub mod rrt;
 pub mod simulate;
+pub mod states;
 pub mod task;
 pub mod tracking;
 pub mod trial;
@@ -28,12 +31,16 @@ pub mod workspace;
 pub mod world;
 
 pub use actions::{sample_random_actions, Push};
-pub use execute::{plan_and_execute, ExecParams, ExecReport, ExecStatus, ExecTrial, Perturbation};
+pub use execute::{
+    plan_and_execute, ExecParams, ExecReport, ExecStatus, ExecTrial, Perturbation, ReplanMode,
+};
 pub use katana::Katana;
 pub use local::{local_push_planner, select_action, LocalPlan, PushStep};
 pub use params::{PushParams, RrtParams, SettleParams};
 pub use pusher::Pusher;
-pub use rrt::{build_rrt, build_rrt_observed, NodeRecord, Plan, PlanError, RrtProblem, RrtStatus};
+pub use rrt::{
+    build_rrt, build_rrt_observed, Graft, NodeRecord, Plan, PlanError, RrtProblem, RrtStatus,
+};
 pub use simulate::{simulate_action, SimOutcome, SimStatus};
 pub use task::PushTask;
 pub use workspace::{Aabb, Sector, Workspace};

@@ -26,21 +26,27 @@
 //! * Each node keeps the full MuJoCo state after settling, so the next push
 //!   starts from exactly the physics the planner saw.
 
-use std::f64::consts::PI;
 use std::time::{Duration, Instant};
 
-use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
+use nalgebra::Isometry3;
 use rand::Rng;
 
 use crate::geometry::{GoalError, PoseMetric};
-use crate::mujoco::{Data, MjError, State};
+use crate::mujoco::{MjError, State};
 
 use crate::planner_status::PlannerStatus;
-use crate::push::actions::{uniform, Push};
+use crate::push::actions::Push;
 use crate::push::local::{local_push_planner, PushStep};
 use crate::push::params::{PushParams, RrtParams};
 use crate::push::pusher::Pusher;
+use crate::push::tracking::{track, PlannedPush};
 use crate::push::world::PushWorld;
+
+pub use crate::push::graft::{Graft, ReplanMode};
+pub use crate::push::states::{
+    random_state, resting_orientations, settled_state, validate_pose, validate_start,
+};
+pub(crate) use crate::push::states::{settle_at, Settled};
 use crate::seed::{derive_rng, derive_seed, stream};
 
 /// How planning ended.
@@ -123,6 +129,10 @@ pub struct PathStep {
     pub push: Option<Push>,
     /// Δt checkpoints the push ran for in the planner (0 for the start).
     pub checkpoints: usize,
+    /// The pose the push was planned from when that is not the previous
+    /// step's: the first step after a warm re-plan joined an old path
+    /// ([`Graft`]) was planned from the old step, a tolerance away.
+    pub planned_from: Option<Isometry3<f64>>,
 }
 
 /// The outcome of BUILD_RRT.
@@ -150,6 +160,9 @@ pub struct Plan {
     pub step_time: f64,
     /// Wall time (s).
     pub elapsed: f64,
+    /// Where a warm re-plan joined the previous plan's path: the index of the
+    /// path step it reached ([`Graft`]); `None` for a plan grown on its own.
+    pub grafted: Option<usize>,
 }
 
 impl Plan {
@@ -163,130 +176,9 @@ impl Plan {
     }
 }
 
-/// Checks that a pose is finite, has a unit rotation (|q| within 1e-6 of 1)
-/// and that its position lies in the world's workspace (for the finger: its
-/// envelope; for the Katana: the sector of [`Katana::workspace`](crate::push::Katana::workspace)).
-/// Goals, user-given starts and RRT nodes must pass this.
-pub fn validate_pose(world: &PushWorld, x: &Isometry3<f64>) -> Result<(), String> {
-    validate_in(
-        x,
-        |t| world.in_workspace(t),
-        "the workspace (the pusher's reach)",
-    )
-}
-
-/// [`validate_pose`] against the world's reach, which contains the workspace:
-/// the root of a re-plan is the observed pose, which may lie a little outside
-/// the workspace after an executed push ([`Katana::reach`](crate::push::Katana::reach)).
-pub fn validate_start(world: &PushWorld, x: &Isometry3<f64>) -> Result<(), String> {
-    validate_in(x, |t| world.in_reach(t), "the pusher's reach")
-}
-
-fn validate_in(
-    x: &Isometry3<f64>,
-    inside: impl Fn(&Vector3<f64>) -> bool,
-    region: &str,
-) -> Result<(), String> {
-    let t = x.translation.vector;
-    let q = x.rotation.quaternion();
-    if !t.iter().chain(q.coords.iter()).all(|v| v.is_finite()) {
-        return Err(format!("pose has a non-finite component: {x:?}"));
-    }
-    if (q.norm() - 1.0).abs() > 1e-6 {
-        return Err(format!(
-            "rotation is not a unit quaternion (|q| = {})",
-            q.norm()
-        ));
-    }
-    if !inside(&t) {
-        return Err(format!(
-            "position ({:.3}, {:.3}, {:.3}) m is outside {region}",
-            t.x, t.y, t.z
-        ));
-    }
-    Ok(())
-}
-
-/// The settled MuJoCo state with the object placed at `x` and the pusher at home.
-pub fn settled_state(
-    world: &PushWorld,
-    pusher: &dyn Pusher,
-    x: &Isometry3<f64>,
-    params: &PushParams,
-) -> Result<(State, Isometry3<f64>), PlanError> {
-    settle_at(world, pusher, x, params).map(|s| (s.state, s.pose))
-}
-
-/// [`settled_state`] with what the settling cost.
-pub(crate) struct Settled {
-    pub state: State,
-    pub pose: Isometry3<f64>,
-    /// `mj_step` calls made and the wall time inside them.
-    pub steps: usize,
-    pub step_time: Duration,
-}
-
-pub(crate) fn settle_at(
-    world: &PushWorld,
-    pusher: &dyn Pusher,
-    x: &Isometry3<f64>,
-    params: &PushParams,
-) -> Result<Settled, PlanError> {
-    // A fresh Data (not a pooled one): the start state is built from the
-    // model's defaults, not restored, so nothing may be left over in it.
-    let mut d = Data::new(world.model.clone())?;
-    d.set_free_joint_pose(world.object_joint, x)?;
-    pusher.place(&mut d, &pusher.home());
-    d.forward()?;
-    let (settled, _) = world.settle(&mut d, &params.settle)?;
-    if !settled {
-        return Err(PlanError::InvalidStart(
-            "the object does not come to rest at the start pose".into(),
-        ));
-    }
-    Ok(Settled {
-        pose: world.object_pose(&d)?,
-        state: d.save(),
-        steps: d.steps_taken() as usize,
-        step_time: d.step_time(),
-    })
-}
-
-/// The polyflap's stable resting orientations before yaw (see the module docs).
-pub fn resting_orientations() -> [UnitQuaternion<f64>; 3] {
-    let y = Vector3::y_axis();
-    [
-        UnitQuaternion::identity(), // flange_a flat, flange_b up
-        UnitQuaternion::from_axis_angle(&y, -PI / 2.0), // flange_b flat, flange_a up
-        UnitQuaternion::from_axis_angle(&y, 3.0 * PI / 4.0), // inverted V on both edges
-    ]
-}
-
-/// RANDOM_STATE(): a resting pose in the workspace (or `None` after `tries`).
-pub fn random_state<R: Rng>(
-    world: &PushWorld,
-    tries: usize,
-    rng: &mut R,
-) -> Option<Isometry3<f64>> {
-    let r = world.workspace.region;
-    let rest = resting_orientations();
-    for _ in 0..tries {
-        let yaw = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), uniform(rng, -PI, PI));
-        let q = yaw * rest[rng.gen_range(0..rest.len())];
-        let p = Vector3::new(
-            uniform(rng, r.min.x, r.max.x),
-            uniform(rng, r.min.y, r.max.y),
-            world.rest_height(&q),
-        );
-        if world.in_workspace(&p) {
-            return Some(Isometry3::from_parts(Translation3::from(p), q));
-        }
-    }
-    None
-}
-
 /// What one BUILD_RRT call plans in and towards: the model world, the
-/// pusher, the goal G, the push and RRT parameters and the seed.
+/// pusher, the goal G, the push and RRT parameters and the seed, and for a
+/// warm re-plan the previous path to join.
 #[derive(Clone, Copy)]
 pub struct RrtProblem<'a> {
     pub world: &'a PushWorld,
@@ -295,6 +187,7 @@ pub struct RrtProblem<'a> {
     pub push_params: &'a PushParams,
     pub params: &'a RrtParams,
     pub seed: u64,
+    pub graft: Option<&'a Graft>,
 }
 
 /// BUILD_RRT(x_init, Δt, G) (Alg. 1) from `start` towards `goal`.
@@ -315,6 +208,7 @@ pub fn build_rrt(
         push_params,
         params,
         seed,
+        graft: None,
     };
     build_rrt_observed(&problem, start, &mut |_| {})
 }
@@ -454,10 +348,87 @@ impl Growth {
         self.nodes.push(node);
     }
 
-    /// The plan along the path to `best_node`.
-    fn into_plan(self, status: RrtStatus, best_node: usize, goal_error: GoalError) -> Plan {
-        let path = solution_path(&self.nodes, best_node);
+    /// The first pose of π (of iteration `k`) that satisfies the goal or
+    /// joins the graft, with the graft step it joins (`None` for the goal).
+    fn first_arrival(
+        &mut self,
+        pi: &[PushStep],
+        problem: &RrtProblem,
+        k: usize,
+    ) -> Result<Option<(usize, Option<usize>)>, PlanError> {
+        for (s, p) in pi.iter().enumerate() {
+            if problem.params.satisfied.test(&p.pose, problem.goal) {
+                return Ok(Some((s, None)));
+            }
+            let (Some(graft), Some(j)) =
+                (problem.graft, problem.graft.and_then(|g| g.join(&p.pose)))
+            else {
+                continue;
+            };
+            let seed = derive_seed(problem.seed, &[stream::RRT_JUNCTION, k as u64, s as u64]);
+            if self.junction_holds(problem, graft, &p.state, j, seed)? {
+                return Ok(Some((s, Some(j))));
+            }
+        }
+        Ok(None)
+    }
+
+    /// Whether the tracker, run in the planner's model from `state` (within
+    /// the tolerance of graft step `j`), finds a push predicted to land
+    /// within the tolerance of step `j + 1`: the junction is followed as
+    /// execution would follow it ([`track`]), so a join the tracker would
+    /// give up on at once is not made. Its cost is added to the counters.
+    fn junction_holds(
+        &mut self,
+        problem: &RrtProblem,
+        graft: &Graft,
+        state: &State,
+        j: usize,
+        seed: u64,
+    ) -> Result<bool, PlanError> {
+        let (from, next) = (&graft.path[j], &graft.path[j + 1]);
+        let planned = next.push.as_ref().map(|push| PlannedPush {
+            push,
+            checkpoints: next.checkpoints,
+            parent: next.planned_from.unwrap_or(from.pose),
+        });
+        let choice = track(
+            problem.world,
+            problem.pusher,
+            state,
+            &next.pose,
+            planned,
+            problem.push_params,
+            seed,
+        )?;
+        let Some(choice) = choice else {
+            return Ok(false);
+        };
+        self.candidates += choice.candidates;
+        self.sim_steps += choice.sim_steps;
+        self.step_time += choice.step_time;
+        Ok(graft.tolerance.test(&choice.predicted, &next.pose))
+    }
+
+    /// The plan along the path to `best_node`, continued along the graft's
+    /// path after step `joined` when the tree joined it there.
+    fn into_plan(
+        self,
+        status: RrtStatus,
+        best_node: usize,
+        goal_error: GoalError,
+        joined: Option<(&Graft, usize)>,
+    ) -> Plan {
+        let mut path = solution_path(&self.nodes, best_node);
+        if let Some((graft, j)) = joined {
+            let mut rest = graft.path[j + 1..].to_vec();
+            if let Some(first) = rest.first_mut() {
+                first.planned_from = Some(graft.path[j].pose);
+            }
+            path.extend(rest);
+        }
         Plan {
+            grafted: joined.map(|(_, j)| j),
             status,
             path,
             goal_error,
@@ -474,11 +445,17 @@ impl Growth {
 }
 
 /// x_rand ← RANDOM_STATE() with goal bias (`None` when no workspace pose was
-/// drawn within the tries).
+/// drawn within the tries). A warm re-plan's biased draws pick the goal or
+/// one of the graft's joinable steps, uniformly.
 fn random_target<R: Rng>(problem: &RrtProblem, rng: &mut R) -> Option<Isometry3<f64>> {
     let params = problem.params;
     if rng.gen_bool(params.goal_bias.clamp(0.0, 1.0)) {
-        Some(*problem.goal)
+        let steps = problem.graft.map_or(&[][..], |g| g.joinable());
+        if steps.is_empty() {
+            return Some(*problem.goal);
+        }
+        let i = rng.gen_range(0..=steps.len());
+        Some(steps.get(i).map_or(*problem.goal, |s| s.pose))
     } else {
         random_state(problem.world, params.sample_tries, rng)
     }
@@ -507,8 +484,18 @@ fn grow_rrt(
 
     let mut tree = Growth::init(root, clock);
     let mut status = None;
+    let mut joined = None;
     if params.satisfied.test(&tree.nodes[0].pose, goal) {
         status = Some(RrtStatus::Solved);
+    } else if let Some((graft, j)) = problem
+        .graft
+        .and_then(|g| Some((g, g.join(&tree.nodes[0].pose)?)))
+    {
+        let seed = derive_seed(problem.seed, &[stream::RRT_JUNCTION]);
+        let state = tree.nodes[0].state.clone();
+        if tree.junction_holds(problem, graft, &state, j, seed)? {
+            (status, joined) = (Some(RrtStatus::Solved), Some(j));
+        }
     }
 
     while status.is_none() {
@@ -527,10 +514,11 @@ fn grow_rrt(
         if pi.is_empty() {
             continue;
         }
-        // SATISFIED on every pose of π; cut π at the first that reaches G.
-        if let Some(s) = pi.iter().position(|p| params.satisfied.test(&p.pose, goal)) {
+        // SATISFIED on every pose of π; cut π at the first that reaches G
+        // (or, warm, that joins the previous path).
+        if let Some((s, j)) = tree.first_arrival(&pi, problem, k)? {
             pi.truncate(s + 1);
-            status = Some(RrtStatus::Solved);
+            (status, joined) = (Some(RrtStatus::Solved), j);
         }
         tree.add_node(near, pi, k, |x| metric.error(x, goal), on_node);
     }
@@ -542,8 +530,13 @@ fn grow_rrt(
     } else {
         nearest(&tree.nodes, &metric, goal)
     };
-    let goal_error = metric.error(&tree.nodes[best_node].pose, goal);
-    Ok(tree.into_plan(status, best_node, goal_error))
+    let joined = problem.graft.zip(joined);
+    let goal_error = match joined {
+        // the joined path ends where the old plan reached the goal
+        Some((g, _)) => metric.error(&g.path.last().expect("a path").pose, goal),
+        None => metric.error(&tree.nodes[best_node].pose, goal),
+    };
+    Ok(tree.into_plan(status, best_node, goal_error, joined))
 }
 
 /// The start pose, then the pose after each push on the edges root → `node`.
@@ -552,6 +545,7 @@ fn solution_path(nodes: &[TreeNode], node: usize) -> Vec<PathStep> {
         pose: nodes[0].pose,
         push: None,
         checkpoints: 0,
+        planned_from: None,
     }];
     for i in path_to(nodes, node).into_iter().skip(1) {
         for step in &nodes[i].edge {
@@ -559,6 +553,7 @@ fn solution_path(nodes: &[TreeNode], node: usize) -> Vec<PathStep> {
                 pose: step.pose,
                 push: Some(step.push.clone()),
                 checkpoints: step.checkpoints,
+                planned_from: None,
             });
         }
     }

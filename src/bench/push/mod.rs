@@ -20,7 +20,7 @@ use crate::bench::charts::{band_panels, mean_band, BandSeries, Panel};
 use crate::bench::ompl_log::{OmplExperiment, OmplPlanner, OmplType};
 use crate::bench::sweep::{read_rows, read_shards, Appender, Shard};
 use crate::bench::Context;
-use crate::push::execute::{ExecParams, ExecReport, Perturbation, ReplanReason};
+use crate::push::execute::{ExecParams, ExecReport, Perturbation, ReplanMode, ReplanReason};
 use crate::push::rrt::path_to;
 use crate::push::trial::{run_trial, Config, Robot, Setup, Task, TrialSpec};
 use crate::push::RrtParams;
@@ -75,6 +75,8 @@ pub struct PushOptions {
     pub robot: Robot,
     pub size: SweepSize,
     pub perturb: f64,
+    /// How re-plans start (`--replan`).
+    pub replan: ReplanMode,
     /// Labels of the configurations to run (`None`: all of [`Config::thesis`]).
     pub configs: Option<Vec<String>>,
     /// Continue from the CSVs in the output directory.

@@ -30,6 +30,13 @@ pub struct PushRunRow {
     /// Pushes executed in the real world.
     pub pushes: usize,
     pub replans: usize,
+    /// `--replan`: cold (every re-plan a new RRT) or warm (re-plans may join
+    /// the last plan's path).
+    #[serde(default = "cold")]
+    pub replan: String,
+    /// Re-plans that joined the previous plan's path (warm only).
+    #[serde(default)]
+    pub joined: usize,
     /// Executed pushes the tracker chose in place of the plan's own (the plan's
     /// push carried along with the object, or a fresh one; `push::tracking`).
     #[serde(default)]
@@ -63,6 +70,10 @@ pub struct PushRunRow {
     #[serde(default)]
     pub stepping_steps_per_s: f64,
 }
+fn cold() -> String {
+    ReplanMode::Cold.name().into()
+}
+
 /// One row of `push_nodes.csv`: one new RRT node (plus each plan's root).
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct PushNodeRow {
@@ -145,6 +156,8 @@ pub fn rows(
         planned_pushes: first.map_or(0, |p| p.pushes()),
         pushes: report.executed.len(),
         replans: report.replans,
+        replan: spec.exec.replan.name().into(),
+        joined: report.plans.iter().filter(|p| p.grafted.is_some()).count(),
         reselected: report.reselected,
         final_trans_err_m: report.final_error.pose.trans,
         final_rot_err_deg: report.final_error.pose.rot_deg,
@@ -190,6 +203,8 @@ pub(crate) fn error_row(spec: &TrialSpec, setup: &Setup, msg: &str, threads: usi
         planned_pushes: 0,
         pushes: 0,
         replans: 0,
+        replan: spec.exec.replan.name().into(),
+        joined: 0,
         reselected: 0,
         final_trans_err_m: e.pose.trans,
         final_rot_err_deg: e.pose.rot_deg,

@@ -131,6 +131,7 @@ pub fn run(ctx: &Context, opts: &PushOptions) -> Result<()> {
         "trials_per_config": opts.size.trials,
         "max_iterations": opts.size.max_iterations,
         "perturb": opts.perturb,
+        "replan": opts.replan.name(),
         "configs": configs_json(&opts.selected()),
     });
     write_meta(ctx, &meta)?;
@@ -190,6 +191,10 @@ fn identity(
     id.insert("seed".into(), ctx.seed.into());
     id.insert("robot".into(), opts.robot.name().into());
     id.insert("perturb".into(), opts.perturb.into());
+    // absent = cold, so the runs written before `--replan` existed still resume
+    if opts.replan != ReplanMode::Cold {
+        id.insert("replan".into(), opts.replan.name().into());
+    }
     id.insert("max_iterations".into(), opts.size.max_iterations.into());
     id.insert(
         "mjcf".into(),
@@ -307,7 +312,10 @@ fn trial_spec(
             max_iterations: Some(opts.size.max_iterations),
             ..RrtParams::default()
         },
-        exec: ExecParams::default(),
+        exec: ExecParams {
+            replan: opts.replan,
+            ..ExecParams::default()
+        },
     }
 }
 
