@@ -4,6 +4,7 @@ use std::path::PathBuf;
 
 use clap::{Parser, Subcommand, ValueEnum};
 
+use crate::push::task_set::TaskSet;
 use crate::push::ReplanMode;
 
 /// Planning Simultaneous Perception and Manipulation — benchmarks on MuJoCo 2.2.
@@ -218,6 +219,9 @@ pub struct PushArgs {
     /// The thesis's Fig. 5.3 task: goal 28 cm and 90° from the start, a tip-over on the way.
     #[arg(long, conflicts_with_all = ["start", "goal"])]
     pub thesis_example: bool,
+    /// A task of the hard set by name (bench --tasks hard): yaw90_in_place, yaw180_in_place, flip_a_to_b_in_place, flip_b_to_a_in_place, a_to_v, v_to_b_turned, flip_across, outer_arc, outer_to_inner, edge_yaw90.
+    #[arg(long, conflicts_with_all = ["start", "goal", "thesis_example"])]
+    pub task: Option<String>,
     /// Relative change of the executing world's object friction and mass (0.1 = +10 %).
     #[arg(long, default_value_t = 0.1, allow_hyphen_values = true, value_parser = perturbation)]
     pub perturb: f64,
@@ -252,6 +256,10 @@ pub struct PushArgs {
 }
 
 fn replan_mode(s: &str) -> Result<ReplanMode, String> {
+    s.parse()
+}
+
+fn task_set_name(s: &str) -> Result<TaskSet, String> {
     s.parse()
 }
 
@@ -336,6 +344,12 @@ pub struct BenchArgs {
     /// Push suite: how a re-plan starts, cold (a new RRT) or warm (a new RRT that may join the last plan's path).
     #[arg(long, default_value = "cold", value_parser = replan_mode)]
     pub replan: ReplanMode,
+    /// Push suite: the tasks, random (start/goal pairs from the seed) or hard (the fixed set of ten: in-place turns, tip-overs, the reach's edge; --trials k takes the first k).
+    #[arg(long, default_value = "random", value_parser = task_set_name)]
+    pub tasks: TaskSet,
+    /// Push suite: cap on the RRT nodes of all plans of a trial together (status node_limit when hit).
+    #[arg(long, value_parser = clap::value_parser!(u32).range(2..), allow_hyphen_values = true)]
+    pub max_total_nodes: Option<u32>,
     /// Continue a sweep from the CSVs already in --out (no trial is repeated or duplicated).
     #[arg(long)]
     pub resume: bool,

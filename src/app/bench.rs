@@ -6,6 +6,7 @@ use anyhow::{Context as _, Result};
 
 use crate::bench::{self, grasp, push, sweep, RunMeta, Suite};
 use crate::cli::{BenchArgs, SuiteName};
+use crate::push::task_set::{TaskSet, HARD};
 use crate::push::trial::Config;
 use crate::world::scenes;
 
@@ -59,6 +60,8 @@ pub fn context(a: &BenchArgs) -> Result<bench::Context> {
             size: push_size(a),
             perturb: a.perturb,
             replan: a.replan,
+            tasks: a.tasks,
+            max_total_nodes: a.max_total_nodes.map(|n| n as usize),
             configs,
             resume: a.resume,
             shard,
@@ -141,10 +144,14 @@ fn push_size(a: &BenchArgs) -> push::SweepSize {
     } else {
         push::SweepSize::DEFAULT
     };
-    push::SweepSize {
-        trials: a.trials.map_or(base.trials, |t| t as usize),
-        ..base
-    }
+    // the hard set runs all its tasks unless --trials asks for fewer
+    let trials = match a.tasks {
+        TaskSet::Random => a.trials.map_or(base.trials, |t| t as usize),
+        TaskSet::Hard => a
+            .trials
+            .map_or(HARD.len(), |t| (t as usize).min(HARD.len())),
+    };
+    push::SweepSize { trials, ..base }
 }
 
 /// `--configs`: the asked labels, checked and put in the thesis's order.

@@ -19,6 +19,7 @@ use crate::world::scenes;
 use crate::plot::push_trial::{draw_solution, Frame};
 use crate::push::execute::{ExecParams, ExecReport, ExecStatus, Perturbation};
 use crate::push::rrt::validate_pose;
+use crate::push::task_set::{hard_names, hard_task};
 use crate::push::trial::{parse_pose, run_trial, Config, Setup, Task, TrialSpec};
 use crate::push::{NodeRecord, RrtParams};
 
@@ -193,6 +194,11 @@ impl NodeStream {
 fn trial_spec(a: &PushArgs, setup: &Setup) -> Result<TrialSpec> {
     let random = if a.thesis_example {
         setup.thesis_task()?
+    } else if let Some(name) = &a.task {
+        let Some(def) = hard_task(name) else {
+            anyhow::bail!("--task: unknown task '{name}' (known: {})", hard_names());
+        };
+        def.task(&setup.world, setup.pusher.as_ref())?
     } else {
         setup.random_task(a.seed)?
     };

@@ -225,9 +225,11 @@ mod tests {
         let path = concat!(env!("CARGO_MANIFEST_DIR"), "/mjcf/objects/bowl.xml");
         // the object files state angles in radians, as the worlds that
         // include them declare
-        let xml = std::fs::read_to_string(path)
-            .unwrap()
-            .replacen("<mujoco>", r#"<mujoco><compiler angle="radian"/>"#, 1);
+        let xml = std::fs::read_to_string(path).unwrap().replacen(
+            "<mujoco>",
+            r#"<mujoco><compiler angle="radian"/>"#,
+            1,
+        );
         let m = Model::from_xml_str(&xml, "bowl").unwrap();
         let g: Vec<usize> = (0..m.geom_type().len()).collect();
         let turns = discrete_symmetries(&m, &g);

@@ -10,6 +10,7 @@
 //! * [`rrt`] — BUILD_RRT (Alg. 1);
 //! * [`execute`], [`tracking`] — execution with re-planning in a perturbed world;
 //! * [`task`] — start/goal tasks: the Fig. 5.3 example and random ones (§5.4);
+//! * [`task_set`] — a fixed set of harder tasks (in-place turns, tip-overs, the reach's edge);
 //! * [`workspace`] — where object poses may lie, and `L` of eq. (5.4);
 //! * [`params`] — every tunable, with its default and source.
 
@@ -25,6 +26,7 @@ pub mod rrt;
 pub mod simulate;
 pub mod states;
 pub mod task;
+pub mod task_set;
 pub mod tracking;
 pub mod trial;
 pub mod workspace;

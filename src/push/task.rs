@@ -212,14 +212,18 @@ fn random_in(
 }
 
 /// Whether MuJoCo's settled pose is (within 1 cm / 3°) the pose it started from.
-fn rests_at(x: &Isometry3<f64>, settled: &Isometry3<f64>) -> bool {
+pub(crate) fn rests_at(x: &Isometry3<f64>, settled: &Isometry3<f64>) -> bool {
     trans_distance(x, settled) < SETTLE_TOL_TRANS
         && rot_angle(&x.rotation, &settled.rotation) < SETTLE_TOL_ROT
 }
 
 /// The pose with orientation `q` whose fold line is above `p` (x–y) and whose
 /// lowest corner touches the table.
-fn resting(world: &PushWorld, p: Vector3<f64>, q: UnitQuaternion<f64>) -> Isometry3<f64> {
+pub(crate) fn resting(
+    world: &PushWorld,
+    p: Vector3<f64>,
+    q: UnitQuaternion<f64>,
+) -> Isometry3<f64> {
     let z = world.rest_height(&q);
     Isometry3::from_parts(Translation3::new(p.x, p.y, z), q)
 }

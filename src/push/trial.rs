@@ -17,6 +17,7 @@ use crate::push::params::{PushParams, RrtParams};
 use crate::push::pusher::Pusher;
 use crate::push::rrt::{resting_orientations, NodeRecord, PlanError};
 use crate::push::task::PushTask;
+use crate::push::task_set;
 use crate::push::world::PushWorld;
 
 /// Which robot pushes.
@@ -75,6 +76,15 @@ impl Setup {
     /// A random task from `seed` ([`PushTask::random`]).
     pub fn random_task(&self, seed: u64) -> Result<Task> {
         Ok(PushTask::random(&self.world, self.pusher.as_ref(), seed)?)
+    }
+
+    /// The first `k` tasks of the hard set ([`task_set::HARD`]).
+    pub fn hard_tasks(&self, k: usize) -> Result<Vec<Task>> {
+        task_set::HARD
+            .iter()
+            .take(k)
+            .map(|t| Ok(t.task(&self.world, self.pusher.as_ref())?))
+            .collect()
     }
 
     /// The thesis's Fig. 5.3 task ([`PushTask::thesis_example`]).

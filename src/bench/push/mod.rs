@@ -22,6 +22,7 @@ use crate::bench::sweep::{read_rows, read_shards, Appender, Shard};
 use crate::bench::Context;
 use crate::push::execute::{ExecParams, ExecReport, Perturbation, ReplanMode, ReplanReason};
 use crate::push::rrt::path_to;
+use crate::push::task_set::{self, TaskSet};
 use crate::push::trial::{run_trial, Config, Robot, Setup, Task, TrialSpec};
 use crate::push::RrtParams;
 use crate::seed::{derive_seed, stream};
@@ -77,6 +78,10 @@ pub struct PushOptions {
     pub perturb: f64,
     /// How re-plans start (`--replan`).
     pub replan: ReplanMode,
+    /// Random tasks or the hard set (`--tasks`).
+    pub tasks: TaskSet,
+    /// Cap on the RRT nodes of all plans of a trial (`--max-total-nodes`).
+    pub max_total_nodes: Option<usize>,
     /// Labels of the configurations to run (`None`: all of [`Config::thesis`]).
     pub configs: Option<Vec<String>>,
     /// Continue from the CSVs in the output directory.
@@ -116,6 +121,7 @@ fn configs_json(configs: &[Config]) -> serde_json::Value {
 
 pub const RUNS_CSV: &str = "push_runs.csv";
 pub const NODES_CSV: &str = "push_nodes.csv";
+pub const TASKS_CSV: &str = "push_tasks.csv";
 
 /// `spamplan merge` for the push suite: shard outputs → one results set in the
 /// order a single run writes (configuration, trial; nodes by plan and node).
@@ -141,6 +147,10 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<bool> {
         .find(|p| p.exists())
     {
         std::fs::copy(meta, out.join("push_meta.json"))?;
+    }
+    // every shard lists every task
+    if let Some(tasks) = dirs.iter().map(|d| d.join(TASKS_CSV)).find(|p| p.exists()) {
+        std::fs::copy(tasks, out.join(TASKS_CSV))?;
     }
     charts(out, &nodes)?;
     Ok(true)

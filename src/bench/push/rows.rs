@@ -221,3 +221,44 @@ pub(crate) fn error_row(spec: &TrialSpec, setup: &Setup, msg: &str, threads: usi
         stepping_steps_per_s: 0.0,
     }
 }
+
+/// One row of `push_tasks.csv`: the task of one trial index, as resting
+/// poses (x, y in m; yaw in degrees about the vertical; resting class a, b or
+/// v) and their separation.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct PushTaskRow {
+    pub trial: usize,
+    pub task: String,
+    pub start_x: f64,
+    pub start_y: f64,
+    pub start_yaw_deg: f64,
+    pub start_class: char,
+    pub goal_x: f64,
+    pub goal_y: f64,
+    pub goal_yaw_deg: f64,
+    pub goal_class: char,
+    pub trans_m: f64,
+    pub rot_deg: f64,
+}
+
+impl PushTaskRow {
+    pub fn new(trial: usize, task: String, t: &Task) -> PushTaskRow {
+        let (start_class, start_yaw_deg) = task_set::class_and_yaw(&t.start);
+        let (goal_class, goal_yaw_deg) = task_set::class_and_yaw(&t.goal);
+        let (trans_m, rot_deg) = t.separation();
+        PushTaskRow {
+            trial,
+            task,
+            start_x: t.start.translation.x,
+            start_y: t.start.translation.y,
+            start_yaw_deg,
+            start_class,
+            goal_x: t.goal.translation.x,
+            goal_y: t.goal.translation.y,
+            goal_yaw_deg,
+            goal_class,
+            trans_m,
+            rot_deg,
+        }
+    }
+}

@@ -132,13 +132,19 @@ pub fn run(ctx: &Context, opts: &PushOptions) -> Result<()> {
         "max_iterations": opts.size.max_iterations,
         "perturb": opts.perturb,
         "replan": opts.replan.name(),
+        "tasks": opts.tasks.name(),
+        "max_total_nodes": opts.max_total_nodes,
         "configs": configs_json(&opts.selected()),
     });
     write_meta(ctx, &meta)?;
     // The same T tasks for every configuration.
-    let tasks: Vec<Task> = (0..opts.size.trials)
-        .map(|t| setup.random_task(derive_seed(ctx.seed, &[stream::PUSH_TASK, t as u64])))
-        .collect::<Result<_>>()?;
+    let tasks: Vec<Task> = match opts.tasks {
+        TaskSet::Random => (0..opts.size.trials)
+            .map(|t| setup.random_task(derive_seed(ctx.seed, &[stream::PUSH_TASK, t as u64])))
+            .collect::<Result<_>>()?,
+        TaskSet::Hard => setup.hard_tasks(opts.size.trials)?,
+    };
+    write_tasks(&ctx.out.join(TASKS_CSV), opts.tasks, &tasks)?;
     let clock = std::time::Instant::now();
     let mut job = 0;
     // `c` stays the thesis index, so a selection changes no seed.
@@ -194,6 +200,12 @@ fn identity(
     // absent = cold, so the runs written before `--replan` existed still resume
     if opts.replan != ReplanMode::Cold {
         id.insert("replan".into(), opts.replan.name().into());
+    }
+    if opts.tasks != TaskSet::Random {
+        id.insert("tasks".into(), opts.tasks.name().into());
+    }
+    if let Some(n) = opts.max_total_nodes {
+        id.insert("max_total_nodes".into(), n.into());
     }
     id.insert("max_iterations".into(), opts.size.max_iterations.into());
     id.insert(
@@ -314,6 +326,7 @@ fn trial_spec(
         },
         exec: ExecParams {
             replan: opts.replan,
+            max_total_nodes: opts.max_total_nodes,
             ..ExecParams::default()
         },
     }
@@ -383,4 +396,21 @@ pub(crate) fn summary_line(runs: &[PushRunRow]) {
             nodes as f64 / n.max(1) as f64
         );
     }
+}
+
+/// `push_tasks.csv`: every task of the sweep, trial by trial (the same for
+/// every configuration and shard).
+fn write_tasks(path: &Path, set: TaskSet, tasks: &[Task]) -> Result<()> {
+    let rows: Vec<PushTaskRow> = tasks
+        .iter()
+        .enumerate()
+        .map(|(t, task)| {
+            let name = match set {
+                TaskSet::Random => format!("random_{t}"),
+                TaskSet::Hard => task_set::HARD[t].name.to_string(),
+            };
+            PushTaskRow::new(t, name, task)
+        })
+        .collect();
+    crate::bench::record::write_csv(path, &rows)
 }

@@ -17,7 +17,7 @@ use crate::bench::grasp::{
     primary_estimator, views_in, GraspIterationRow, GraspRunRow, Order, GRASP_TOLERANCE_DEG,
     GRASP_TOLERANCE_M, ITERATIONS_CSV, RUNS_CSV,
 };
-use crate::bench::push::{PushRunRow, RUNS_CSV as PUSH_RUNS_CSV};
+use crate::bench::push::{PushRunRow, PushTaskRow, RUNS_CSV as PUSH_RUNS_CSV, TASKS_CSV};
 use crate::bench::stats::{mean_ci95, wilson95};
 use crate::bench::sweep::read_rows;
 use crate::grasp::strategy::Strategy;
@@ -27,6 +27,7 @@ mod estimators;
 mod grasp;
 mod pose_error;
 mod push;
+mod push_tasks;
 #[cfg(test)]
 mod tests;
 
@@ -35,6 +36,7 @@ use estimators::*;
 use grasp::*;
 use pose_error::*;
 use push::*;
+use push_tasks::*;
 
 pub const SUMMARY_MD: &str = "summary.md";
 
@@ -47,7 +49,12 @@ pub fn write(dir: &Path) -> Result<()> {
         return Ok(());
     }
     let order = Order::of_dir(dir).unwrap_or_else(Order::none);
-    let text = render(&grasp_runs, &grasp_iters, &push_runs, &order, &header(dir));
+    let mut text = render(&grasp_runs, &grasp_iters, &push_runs, &order, &header(dir));
+    // a named task set (not random draws) gets its per-task table
+    let tasks: Vec<PushTaskRow> = read_rows(&dir.join(TASKS_CSV))?;
+    if !push_runs.is_empty() && tasks.iter().any(|t| !t.task.starts_with("random_")) {
+        push_task_section(&mut text, &push_runs, &tasks);
+    }
     let p = dir.join(SUMMARY_MD);
     std::fs::write(&p, text).with_context(|| format!("cannot write {}", p.display()))?;
     Ok(())
