@@ -19,14 +19,16 @@ pub(crate) fn push_task_section(s: &mut String, push: &[PushRunRow], tasks: &[Pu
         rule += "---|";
     }
     let _ = writeln!(s, "{head}\n{rule}");
+    // whole degrees, and no "-0°"
+    let deg = |y: f64| y.round() + 0.0;
     for t in tasks {
         let mut line = format!(
             "| {} | {} {:.0}° → {} {:.0}° | {:.1} cm, {:.0}° |",
             t.task,
             t.start_class,
-            t.start_yaw_deg,
+            deg(t.start_yaw_deg),
             t.goal_class,
-            t.goal_yaw_deg,
+            deg(t.goal_yaw_deg),
             t.trans_m * 100.0,
             t.rot_deg
         );
