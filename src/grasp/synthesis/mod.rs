@@ -9,7 +9,8 @@
 //!    open thumb's pad and the open fingers' pads).
 //! 2. **Cheap filters**, with the object at rest in the middle of the
 //!    placement region: the arm reaches the wrist pose (the planner's IK);
-//!    the open hand there clears the object by the planner's ρ_term; the
+//!    the open hand there clears the object by the planner's ρ_term plus
+//!    [`SynthesisParams::scan_margin_sigmas`] of the scan's noise; the
 //!    approach start, 10 cm back along the approach, clears it by ρ (the
 //!    rules of `spamplan object check`).
 //! 3. **Closing** ([`closing`]): the servos close every finger towards a
@@ -93,6 +94,15 @@ pub struct SynthesisParams {
     pub perturb_yaw: f64,
     /// Wall-clock budget (s); the search stops starting new stages past it.
     pub budget: f64,
+    /// Clearance the open hand must keep at the target beyond the planner's
+    /// ρ_term, in units of the model scan's depth-noise σ. The bench and
+    /// `grasp` scan the model with their own seed, and another scan's
+    /// nearest points to the hand can lie a few σ closer: the cereal box's
+    /// grasp synthesized without a margin cleared its own scan and was
+    /// refused (InvalidGoal) against the bench's in every trial. Default 3
+    /// (6 mm at the 2 mm σ): the least of n Gaussian deviates passes −3σ
+    /// only for n beyond several hundred points.
+    pub scan_margin_sigmas: f64,
 }
 
 impl Default for SynthesisParams {
@@ -111,6 +121,7 @@ impl Default for SynthesisParams {
             perturb_pos: 0.005,
             perturb_yaw: 5f64.to_radians(),
             budget: 300.0,
+            scan_margin_sigmas: 3.0,
         }
     }
 }
@@ -220,7 +231,8 @@ fn passes_filters(
         let c = link_clearances(w, links, d, &m.model.points, pose).ok()?;
         (c.first()?.clearance >= need).then_some(arm)
     };
-    let arm = clear(&c.wrist, planner.terminal_safety_radius, &mut d)?;
+    let margin = params.scan_margin_sigmas * m.params.camera.noise_sigma;
+    let arm = clear(&c.wrist, planner.terminal_safety_radius + margin, &mut d)?;
     let back = Translation3::from(up_of(m) * params.pregrasp_distance) * c.wrist;
     clear(&back, planner.collision.safety_radius, &mut d)?;
     Some(arm)
