@@ -60,6 +60,35 @@ fn old_plan(world: &PushWorld, finger: &Finger, goal: &Isometry3<f64>) -> &'stat
     })
 }
 
+/// The old plan's path as a graft joinable from step `first`.
+fn graft_of(old: &Plan, first: usize) -> Graft {
+    Graft {
+        path: old.path.clone(),
+        first,
+        tolerance: TOLERANCE,
+    }
+}
+
+/// A warm re-plan's problem towards `goal`, joining `graft` (seed 7).
+fn warm_problem<'a>(
+    world: &'a PushWorld,
+    finger: &'a Finger,
+    goal: &'a Isometry3<f64>,
+    params: &'a PushParams,
+    rrt: &'a RrtParams,
+    graft: &'a Graft,
+) -> RrtProblem<'a> {
+    RrtProblem {
+        world,
+        pusher: finger,
+        goal,
+        push_params: params,
+        params: rrt,
+        seed: 7,
+        graft: Some(graft),
+    }
+}
+
 #[test]
 fn a_warm_replan_near_the_old_path_joins_it_without_growing_a_tree() {
     let (world, finger) = scene();
@@ -72,21 +101,10 @@ fn a_warm_replan_near_the_old_path_joins_it_without_growing_a_tree() {
         node.rotation,
     );
     let params = PushParams::default();
+    let rrt_params = rrt();
     let (state, observed) = settled_state(&world, &finger, &off, &params).unwrap();
-    let graft = Graft {
-        path: old.path.clone(),
-        first: 1,
-        tolerance: TOLERANCE,
-    };
-    let problem = RrtProblem {
-        world: &world,
-        pusher: &finger,
-        goal: &goal,
-        push_params: &params,
-        params: &rrt(),
-        seed: 7,
-        graft: Some(&graft),
-    };
+    let graft = graft_of(old, 1);
+    let problem = warm_problem(&world, &finger, &goal, &params, &rrt_params, &graft);
     let plan = spamplan::push::rrt::build_rrt_from_state(&problem, &state, &mut |_| {}).unwrap();
     let j = plan
         .grafted
@@ -126,26 +144,15 @@ fn a_warm_replan_from_off_the_path_grows_until_it_reaches_the_goal_or_a_step() {
     let goal = yawed(0.05, 0.0, 45.0);
     let old = old_plan(&world, &finger, &goal);
     let params = PushParams::default();
+    let rrt_params = rrt();
     // 6 cm beside the start, outside every step's tolerance.
     let start = yawed(-0.1, 0.06, 0.0);
     let (_, observed) = settled_state(&world, &finger, &start, &params).unwrap();
     assert!(old.path[..old.path.len() - 1]
         .iter()
         .all(|s| !TOLERANCE.test(&observed, &s.pose)));
-    let graft = Graft {
-        path: old.path.clone(),
-        first: 0,
-        tolerance: TOLERANCE,
-    };
-    let problem = RrtProblem {
-        world: &world,
-        pusher: &finger,
-        goal: &goal,
-        push_params: &params,
-        params: &rrt(),
-        seed: 7,
-        graft: Some(&graft),
-    };
+    let graft = graft_of(old, 0);
+    let problem = warm_problem(&world, &finger, &goal, &params, &rrt_params, &graft);
     let mut added = 0;
     let plan = build_rrt_observed(&problem, &start, &mut |_| added += 1).unwrap();
     assert_eq!(plan.status, RrtStatus::Solved);

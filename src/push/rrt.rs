@@ -360,9 +360,7 @@ impl Growth {
             if problem.params.satisfied.test(&p.pose, problem.goal) {
                 return Ok(Some((s, None)));
             }
-            let (Some(graft), Some(j)) =
-                (problem.graft, problem.graft.and_then(|g| g.join(&p.pose)))
-            else {
+            let Some((graft, j)) = problem.graft.and_then(|g| Some((g, g.join(&p.pose)?))) else {
                 continue;
             };
             let seed = derive_seed(problem.seed, &[stream::RRT_JUNCTION, k as u64, s as u64]);

@@ -114,6 +114,16 @@ pub fn resting_orientations() -> [UnitQuaternion<f64>; 3] {
     ]
 }
 
+/// The resting classes' letters, in the order of [`resting_orientations`]:
+/// a (flange_a flat), b (flange_b flat), v (the inverted V).
+pub const RESTING_CLASSES: [char; 3] = ['a', 'b', 'v'];
+
+/// The resting orientation of class `c` ([`RESTING_CLASSES`]), if it is one.
+pub fn resting_class(c: char) -> Option<UnitQuaternion<f64>> {
+    let i = RESTING_CLASSES.iter().position(|&k| k == c)?;
+    Some(resting_orientations()[i])
+}
+
 /// RANDOM_STATE(): a resting pose in the workspace (or `None` after `tries`).
 pub fn random_state<R: Rng>(
     world: &PushWorld,

@@ -17,7 +17,8 @@ use nalgebra::{Isometry3, UnitQuaternion, Vector3};
 
 use crate::push::params::PushParams;
 use crate::push::pusher::Pusher;
-use crate::push::rrt::{resting_orientations, settled_state, PlanError};
+use crate::push::rrt::{settled_state, PlanError};
+use crate::push::states::{resting_class, resting_orientations, RESTING_CLASSES};
 use crate::push::task::{resting, rests_at, PushTask};
 use crate::push::world::PushWorld;
 
@@ -142,13 +143,8 @@ impl TaskDef {
 
 /// The pose of `p` in `world` before settling.
 pub fn pose_of(world: &PushWorld, p: &Placement) -> Result<Isometry3<f64>, String> {
-    let rest = resting_orientations();
-    let class = match p.class {
-        'a' => rest[0],
-        'b' => rest[1],
-        'v' => rest[2],
-        c => return Err(format!("resting class '{c}' must be a, b or v")),
-    };
+    let class = resting_class(p.class)
+        .ok_or_else(|| format!("resting class '{}' must be a, b or v", p.class))?;
     let (xy, outwards) = match world.workspace.sector {
         Some(s) => {
             let r = s.r_min + p.u * (s.r_max - s.r_min);
@@ -196,7 +192,7 @@ fn settled(
 /// comes nearest to `x`'s.
 pub fn class_and_yaw(x: &Isometry3<f64>) -> (char, f64) {
     let mut best = ('a', 0.0, f64::NEG_INFINITY);
-    for (c, q) in ['a', 'b', 'v'].into_iter().zip(resting_orientations()) {
+    for (c, q) in RESTING_CLASSES.into_iter().zip(resting_orientations()) {
         let turn = x.rotation * q.inverse();
         let up = (turn * Vector3::z()).z;
         if up > best.2 {

@@ -15,7 +15,8 @@ use crate::push::execute::{
 };
 use crate::push::params::{PushParams, RrtParams};
 use crate::push::pusher::Pusher;
-use crate::push::rrt::{resting_orientations, NodeRecord, PlanError};
+use crate::push::rrt::{NodeRecord, PlanError};
+use crate::push::states::resting_class;
 use crate::push::task::PushTask;
 use crate::push::task_set;
 use crate::push::world::PushWorld;
@@ -156,12 +157,13 @@ pub fn parse_pose(text: &str, world: &PushWorld) -> Result<Isometry3<f64>> {
         num(parts[1], "y")?,
         num(parts[2], "yaw")?,
     );
-    let rest = resting_orientations();
-    let r = match parts.get(3).copied().unwrap_or("a") {
-        "a" => rest[0],
-        "b" => rest[1],
-        "v" => rest[2],
-        other => bail!("pose '{text}': resting class '{other}' must be a, b or v"),
+    let class = parts.get(3).copied().unwrap_or("a");
+    let mut letters = class.chars();
+    let (Some(c), None) = (letters.next(), letters.next()) else {
+        bail!("pose '{text}': resting class '{class}' must be a, b or v");
+    };
+    let Some(r) = resting_class(c) else {
+        bail!("pose '{text}': resting class '{class}' must be a, b or v");
     };
     let q = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), yaw.to_radians()) * r;
     Ok(Isometry3::from_parts(
