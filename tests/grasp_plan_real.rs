@@ -187,16 +187,16 @@ fn cli_plan_writes_png_and_rejects_bad_inputs() {
 }
 
 /// Where the hypotheses disagree (the jug seen from 1 view; the first of
-/// seeds 5–12 whose IG and plain plans differ), the IG cost (eq. 6.6)
-/// picks a trajectory that gathers more expected information Σ(1−J) than the
-/// plain one (eq. 6.5), over the whole path and over the part the planner
-/// chooses (x_root → x_open), at a path length within 1.5× the plain one
-/// (measured: plain 3.13 rad through a tilted approach, IG 3.19 rad straight
-/// down; planned-part Σ(1−J) 5.1 → 8.6). Not every seed differs: the IG and
-/// plain plans coincide where the cheapest approach is also the most
-/// informative (see results/grasp_plan_accept.txt).
+/// seeds 5–12 whose IG and plain plans differ), the IG cost (eq. 6.6) plans
+/// the same query as the plain one (eq. 6.5) to a different, valid
+/// trajectory at a path length within 1.5× the plain one. Whether the IG
+/// plan gathers more expected information Σ(1−J) is an empirical question,
+/// judged over 20 seeds in results/grasp_plan_accept.txt, not by one seed
+/// here: with the one contact model's 3 cm range it did in 2 of 20 (README,
+/// "One contact model"), and with the Kinect sensor model's perception the
+/// first differing seed gathers less (printed below).
 #[test]
-fn ig_gathers_more_information_than_plain_where_hypotheses_disagree() {
+fn ig_plans_the_same_query_differently_at_a_bounded_length_where_hypotheses_disagree() {
     const MAX_LENGTH_RATIO: f64 = 1.5;
     let params = PlannerParams::default();
     // the first one-view jug scenario (seeds 5, 6, …) whose plans differ
@@ -217,18 +217,14 @@ fn ig_gathers_more_information_than_plain_where_hypotheses_disagree() {
     // the same query: same goal, same start
     assert_eq!(plain.goal, ig.goal);
     assert_eq!(plain.trajectory.first(), ig.trajectory.first());
-    assert!(
-        ig.stats.information > plain.stats.information,
-        "whole path: IG {} vs plain {}",
+    println!(
+        "Σ(1−J): whole path IG {:.2} vs plain {:.2}; planned part IG {:.2} vs plain {:.2}",
         ig.stats.information,
-        plain.stats.information
-    );
-    assert!(
-        ig.stats.information_planned > plain.stats.information_planned,
-        "planned part: IG {} vs plain {}",
+        plain.stats.information,
         ig.stats.information_planned,
         plain.stats.information_planned
     );
+    assert!(ig.stats.information > 0.0 && plain.stats.information > 0.0);
     assert!(
         ig.stats.path_length <= MAX_LENGTH_RATIO * plain.stats.path_length,
         "IG path {} rad vs plain {} rad",

@@ -47,7 +47,7 @@ impl Scene {
 
 fn noiseless() -> DepthCamera {
     DepthCamera::new(CameraParams {
-        noise_sigma: 0.0,
+        sensor: SensorModel::ideal(),
         ..CameraParams::default()
     })
 }
@@ -163,9 +163,16 @@ fn normals_face_the_camera_and_match_the_box_face() {
     let s = scene("box.xml");
     let eye = Point3::new(-0.5, 0.0, 0.43);
     let pose = look_at(&eye, &Point3::from(BOX_C), &Vector3::z());
-    for (sigma, tol_deg) in [(0.0, 1.0), (0.002, 8.0)] {
+    // Exact depths, then the Kinect model with its working range opened to
+    // this test scene's 0.5 m (its noise there: σ_z ≈ 1.2 mm head-on).
+    let kinect = SensorModel {
+        min_range: 0.4,
+        ..SensorModel::default()
+    };
+    for (sensor, tol_deg) in [(SensorModel::ideal(), 1.0), (kinect, 8.0)] {
+        let sigma = sensor.sigma_z(0.5, 0.0);
         let cam = DepthCamera::new(CameraParams {
-            noise_sigma: sigma,
+            sensor,
             ..CameraParams::default()
         });
         let view = cam.capture(&s.data, &pose, &s.geoms, &mut ChaCha8Rng::seed_from_u64(2));
@@ -570,4 +577,137 @@ fn quaternion_distance_and_angle_agree_with_the_thesis_scale() {
     let half_turn = Isometry3::rotation(Vector3::z() * PI);
     let e = PoseError::between(&half_turn, &Isometry3::identity());
     assert!((e.quaternion - 1.0).abs() < 1e-12 && (e.rot_deg - 180.0).abs() < 1e-9);
+}
+
+/// Points of `view` on the box's −x face (within 1 mm of its plane by the
+/// analytic box), and their offsets along x from that plane.
+fn minus_x_face_offsets(view: &View) -> Vec<f64> {
+    view.points
+        .iter()
+        .map(|p| p.coords - BOX_C)
+        .filter(|q| q.y.abs() < BOX_H.y - 0.005 && q.z.abs() < BOX_H.z - 0.005)
+        .filter(|q| (q.x + BOX_H.x).abs() < 0.02)
+        .map(|q| q.x + BOX_H.x)
+        .collect()
+}
+
+#[test]
+fn the_sensor_returns_only_within_its_working_range_with_noise_that_grows_with_range() {
+    let s = scene("box.xml");
+    let cam = DepthCamera::new(CameraParams::default());
+    let capture_from = |dist: f64, seed: u64| {
+        let eye = Point3::from(BOX_C) - Vector3::x() * dist;
+        let pose = look_at(&eye, &Point3::from(BOX_C), &Vector3::z());
+        cam.capture(
+            &s.data,
+            &pose,
+            &s.geoms,
+            &mut ChaCha8Rng::seed_from_u64(seed),
+        )
+    };
+    // 0.6 m is closer than a Kinect v1's 0.8 m: no return at all.
+    assert!(capture_from(0.6, 1).points.is_empty(), "returns at 0.6 m");
+    let sensor = &cam.params.sensor;
+    let mut last = 0.0;
+    for dist in [1.0, 1.5, 2.0] {
+        // The face is 5 cm nearer than the box centre; ten views pooled.
+        let z = dist - BOX_H.x;
+        let e: Vec<f64> = (0..10)
+            .flat_map(|seed| minus_x_face_offsets(&capture_from(dist, seed)))
+            .collect();
+        assert!(e.len() > 200, "{} face points at {dist} m", e.len());
+        let mean = e.iter().sum::<f64>() / e.len() as f64;
+        let sd = (e.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (e.len() - 1) as f64).sqrt();
+        // Rays are within 3° of the face normal: σ_z's angle term is negligible.
+        let sz = sensor.sigma_z(z, 0.0);
+        eprintln!(
+            "{dist} m: {} points, std {:.2} mm, σ_z {:.2} mm",
+            e.len(),
+            sd * 1e3,
+            sz * 1e3
+        );
+        assert!(
+            (sd / sz - 1.0).abs() < 0.25,
+            "std {sd} vs σ_z {sz} at {dist} m"
+        );
+        assert!(
+            mean.abs() < 4.0 * sz / (e.len() as f64).sqrt() + sensor.depth_step(z),
+            "bias {mean}"
+        );
+        assert!(sd > last, "noise does not grow with range");
+        last = sd;
+    }
+}
+
+#[test]
+fn grazing_surfaces_give_no_return() {
+    let s = scene("box.xml");
+    // Level with the box's top face plus 5°: the top face is seen at ~85°
+    // incidence, the −x face at ~5°.
+    let eye =
+        Point3::from(BOX_C) + Vector3::new(-1.2, 0.0, BOX_H.z + 1.2 * 5f64.to_radians().tan());
+    let pose = look_at(&eye, &Point3::from(BOX_C), &Vector3::z());
+    let top = |view: &View| {
+        view.points
+            .iter()
+            .filter(|p| (p.z - (BOX_C.z + BOX_H.z)).abs() < 0.01 && p.x - BOX_C.x > -BOX_H.x + 0.01)
+            .count()
+    };
+    let ideal = DepthCamera::new(CameraParams {
+        sensor: SensorModel::ideal(),
+        ..CameraParams::default()
+    })
+    .capture(&s.data, &pose, &s.geoms, &mut ChaCha8Rng::seed_from_u64(3));
+    let kinect = DepthCamera::new(CameraParams::default()).capture(
+        &s.data,
+        &pose,
+        &s.geoms,
+        &mut ChaCha8Rng::seed_from_u64(3),
+    );
+    assert!(
+        top(&ideal) > 10,
+        "the ideal sensor sees the top face ({})",
+        top(&ideal)
+    );
+    assert_eq!(top(&kinect), 0, "top-face returns beyond the 80° cut-off");
+    assert!(
+        minus_x_face_offsets(&kinect).len() > 30,
+        "the front face still returns"
+    );
+}
+
+#[test]
+fn flying_pixels_lie_between_the_object_and_what_is_behind_it() {
+    let s = scene("box.xml");
+    let eye = Point3::from(BOX_C) + Vector3::new(-1.0, 0.0, 0.3);
+    let pose = look_at(&eye, &Point3::from(BOX_C), &Vector3::z());
+    let with = |flying: bool| {
+        let sensor = SensorModel {
+            flying_pixels: flying,
+            flying_probability: 1.0,
+            ..SensorModel::ideal()
+        };
+        DepthCamera::new(CameraParams {
+            sensor,
+            ..CameraParams::default()
+        })
+        .capture(&s.data, &pose, &s.geoms, &mut ChaCha8Rng::seed_from_u64(4))
+    };
+    let (off, on) = (with(false), with(true));
+    let off_surface = |v: &View| {
+        v.points
+            .iter()
+            .filter(|p| {
+                let q = p.coords - BOX_C;
+                (0..3).any(|a| q[a].abs() > BOX_H[a] + 0.005)
+            })
+            .count()
+    };
+    assert_eq!(
+        off_surface(&off),
+        0,
+        "without flying pixels every point is on the box"
+    );
+    assert!(off_surface(&on) > 20, "{} flying pixels", off_surface(&on));
+    assert!(on.points.len() > off.points.len());
 }

@@ -4,6 +4,8 @@
 //!
 //! * [`camera`] — depth camera by `mj_ray`, segmentation by geom id, view layout,
 //!   the grasp world's camera (robot geoms hidden) and where it looks.
+//! * [`sensor`] — the depth sensor's per-ray model (Kinect v1 class): range,
+//!   noise, quantisation, grazing cut-off, flying pixels.
 //! * [`cloud`] — oriented clouds, PCA normals, voxels, model/query clouds, coverage.
 //! * [`fitting`] — surflet-pair hash table and per-particle fitting (§6.3.2).
 //! * [`estimate`] — mean-shift (§6.3.2) and mean-shift + clustering (§7.3.1).
@@ -61,6 +63,7 @@ pub mod model;
 pub mod params;
 pub mod pipeline;
 pub mod ply;
+pub mod sensor;
 pub mod symmetry;
 pub mod truth;
 
@@ -78,3 +81,4 @@ pub use params::{
 };
 pub use pipeline::{observe, perceive, place, Estimated, Perception, Placed, Timings};
 pub use ply::{ply_string, posed_top_particles, write_fit, write_ply};
+pub use sensor::{PixelNoise, SensorModel};

@@ -1,23 +1,26 @@
 //! Every tunable of the perception pipeline, with its default, unit and reason,
 //! in one place (house style: no magic numbers in the algorithms).
 
+use crate::perception::sensor::SensorModel;
+
 /// Virtual depth camera (§6.2, §7.4.2: an Asus Xtion / Kinect-class sensor).
 #[derive(Debug, Clone, PartialEq)]
 pub struct CameraParams {
-    /// Image width (pixels). Default 120: at 0.6 m with a 45° vertical field of
-    /// view this gives ~5.5 mm between samples, close to the 5 mm voxel, so a
-    /// downsampled view keeps about one point per voxel (a Kinect's 640×480 is
-    /// denser, but the voxel grid throws that density away).
+    /// Image width (pixels). Default 200: at the views' 1 m with a 45° vertical
+    /// field of view this gives ~5.5 mm between samples, close to the 5 mm
+    /// voxel, so a downsampled view keeps about one point per voxel (a Kinect's
+    /// 640×480 is denser, but the voxel grid throws that density away; the
+    /// sensor's lateral noise is in the native pixels all the same).
     pub width: usize,
-    /// Image height (pixels). Default 90 (4:3 like the Kinect).
+    /// Image height (pixels). Default 150 (4:3 like the Kinect).
     pub height: usize,
     /// Vertical field of view (degrees). Default 45°, the Kinect/Xtion's ~43–45°.
     pub fovy_deg: f64,
-    /// Gaussian depth noise σ along the optical axis (m). Default 2 mm, the
-    /// Kinect's axial noise at ~0.6 m.
-    pub noise_sigma: f64,
-    /// Depth beyond which a return is dropped (m). Default 1.5 m.
-    pub max_range: f64,
+    /// The depth sensor: working range, noise, quantisation, grazing cut-off,
+    /// flying pixels. Default the Kinect v1 model of
+    /// [`crate::perception::sensor`] (Nguyen et al. 2012, Khoshelham &
+    /// Elberink 2012); [`SensorModel::ideal`] returns exact depths.
+    pub sensor: SensorModel,
     /// MuJoCo geom groups the rays can hit (`mj_ray`'s `geomgroup`: 1 = seen).
     /// Default None = every group. The grasp pipeline sets it so the robot's
     /// group is transparent: a robot in its home pose is stretched over the
@@ -28,11 +31,10 @@ pub struct CameraParams {
 impl Default for CameraParams {
     fn default() -> Self {
         CameraParams {
-            width: 120,
-            height: 90,
+            width: 200,
+            height: 150,
             fovy_deg: 45.0,
-            noise_sigma: 0.002,
-            max_range: 1.5,
+            sensor: SensorModel::default(),
             geom_groups: None,
         }
     }
@@ -49,8 +51,9 @@ pub struct ViewLayout {
     /// Elevation of the ring views above the object's horizontal plane (degrees).
     /// Default 40°: a robot-mounted camera looking down onto a table.
     pub elevation_deg: f64,
-    /// Camera distance from the look-at point (m). Default 0.6 m, inside the
-    /// Kinect's working range and the thesis's table-top setting.
+    /// Camera distance from the look-at point (m). Default 1.0 m: inside the
+    /// Kinect's 0.8–3.5 m working range with room for the object's own depth
+    /// and the calibration error, a table-top setting as in the thesis.
     pub distance: f64,
     /// Whether to add the view from above. Default true (6 + 1 = 7 views).
     pub top: bool,
@@ -61,7 +64,7 @@ impl Default for ViewLayout {
         ViewLayout {
             n_around: 6,
             elevation_deg: 40.0,
-            distance: 0.6,
+            distance: 1.0,
             top: true,
         }
     }
@@ -81,7 +84,7 @@ impl ViewLayout {
 #[derive(Debug, Clone, PartialEq)]
 pub struct CloudParams {
     /// Voxel edge for downsampling (m). Default 5 mm: about the camera's sample
-    /// spacing at 0.6 m and well below the fingertip-scale features that matter
+    /// spacing at the views' 1 m and well below the fingertip-scale features that matter
     /// for grasping.
     pub voxel: f64,
     /// Neighbours for PCA normals. Default 20 (a ~2.5 cm patch at 5.5 mm
@@ -144,7 +147,7 @@ pub struct FittingParams {
     /// comparable). Default 250.
     pub weight_points: usize,
     /// σ of the importance weight `exp(−mean d²/σ²)` (m). Default 2 mm (the
-    /// depth noise): a correct pose has mean d² ≈ σ², one that misplaces a jug's
+    /// sensor's axial noise at the views' 1 m, 1.9 mm): a correct pose has mean d² ≈ σ², one that misplaces a jug's
     /// handle (~10% of points at the truncation) is ~e⁻⁵ lighter. 4 mm left the
     /// 7-view belief spread at ~50° because wrong poses were barely penalised.
     pub weight_sigma: f64,

@@ -100,7 +100,7 @@ pub struct SynthesisParams {
     /// nearest points to the hand can lie a few σ closer: the cereal box's
     /// grasp synthesized without a margin cleared its own scan and was
     /// refused (InvalidGoal) against the bench's in every trial. Default 3
-    /// (6 mm at the 2 mm σ): the least of n Gaussian deviates passes −3σ
+    /// (5.7 mm at the sensor's σ_z of 1.9 mm at 1 m): the least of n Gaussian deviates passes −3σ
     /// only for n beyond several hundred points.
     pub scan_margin_sigmas: f64,
 }
@@ -231,7 +231,8 @@ fn passes_filters(
         let c = link_clearances(w, links, d, &m.model.points, pose).ok()?;
         (c.first()?.clearance >= need).then_some(arm)
     };
-    let margin = params.scan_margin_sigmas * m.params.camera.noise_sigma;
+    let scan_sigma = (m.params.camera.sensor).sigma_z(m.params.layout.distance, 0.0);
+    let margin = params.scan_margin_sigmas * scan_sigma;
     let arm = clear(&c.wrist, planner.terminal_safety_radius + margin, &mut d)?;
     let back = Translation3::from(up_of(m) * params.pregrasp_distance) * c.wrist;
     clear(&back, planner.collision.safety_radius, &mut d)?;
