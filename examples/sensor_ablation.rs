@@ -31,9 +31,7 @@ use anyhow::Result;
 use rayon::prelude::*;
 use spamplan::belief::observation::{ObservationParams, CONTACT_OBSERVATION, SMOOTH_OBSERVATION};
 use spamplan::belief::update::FREE_SPACE_DEPTH;
-use spamplan::bench::grasp::{
-    converged, model_seed, trial_seed, GRASP_TOLERANCE_DEG, GRASP_TOLERANCE_M,
-};
+use spamplan::bench::grasp::{model_seed, trial_seed, GRASP_TOLERANCE_DEG, GRASP_TOLERANCE_M};
 use spamplan::bench::paired::{mcnemar_exact, paired_proportion_diff_ci95, sign_test};
 use spamplan::grasp::episode::run_strategy;
 use spamplan::grasp::scenario::{ObjectModel, Scenario};
@@ -98,7 +96,7 @@ struct Run {
 fn run_of(o: &StrategyOutcome) -> Run {
     let updated: Vec<_> = o.iterations.iter().filter(|i| i.updated).collect();
     Run {
-        success: o.success && converged(o),
+        success: o.thesis_success(),
         lifted: o.success,
         iterations: o.n_iterations() as f64,
         final_error: o.final_error.trans,

@@ -239,3 +239,38 @@ fn replan_from_safe_withdraws_to_the_start_and_current_goes_on_from_the_contact(
     assert!(len(&safe, 1) > 0.6 * len(&safe, 0));
     assert!(len(&current, 1) < 0.5 * len(&current, 0));
 }
+
+/// A lift away from the target grasp is not the thesis's success: the jug
+/// seen from one view (seed 3) is estimated 139° off about its axis, and
+/// ELEMENTARY lifts it by the rim 15 cm from the target grasp.
+#[test]
+fn a_lift_away_from_the_target_grasp_is_reported_as_a_failure() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = common::spamplan(dir.path())
+        .args([
+            "grasp",
+            "--object",
+            "jug",
+            "--views",
+            "1",
+            "--strategy",
+            "elementary",
+        ])
+        .args(["--seed", "3", "--out", "pics"])
+        .output()
+        .unwrap();
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let line = text
+        .lines()
+        .find(|l| l.starts_with("ELEMENTARY "))
+        .unwrap_or_else(|| panic!("no summary line in {text}"));
+    assert!(
+        line.contains("FAILURE (lifted, but not at the target grasp: tolerance 20 mm / 10°)"),
+        "{line}"
+    );
+}

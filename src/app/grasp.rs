@@ -10,7 +10,7 @@ use anyhow::{bail, Context as _, Result};
 use crate::cli::GraspArgs;
 use crate::grasp::planning::planner::goal_config;
 use crate::grasp::scenario::{ObjectModel, Scenario};
-use crate::grasp::scoring::fmt_error;
+use crate::grasp::scoring::{fmt_error, GRASP_TOLERANCE_DEG, GRASP_TOLERANCE_M};
 use crate::grasp::strategy::{Iteration, ReplanFrom, Strategy, StrategyOutcome, StrategyParams};
 use crate::grasp::trial::{run_trial, GraspTrial, TrialCondition};
 use crate::perception::calibration::Calibration;
@@ -130,12 +130,23 @@ fn print_iteration(st: Strategy, it: &Iteration) {
     );
 }
 
-/// The summary line of one strategy.
+/// The summary line of one strategy: SUCCESS is the thesis's (converged to
+/// the target grasp within 2 cm / 10° and lifted, as the bench's `success`);
+/// a lift elsewhere says so.
 fn print_outcome(o: &StrategyOutcome) {
+    let verdict = match (o.success, o.converged()) {
+        (true, true) => "SUCCESS".to_string(),
+        (true, false) => format!(
+            "FAILURE (lifted, but not at the target grasp: tolerance {:.0} mm / {:.0}°)",
+            GRASP_TOLERANCE_M * 1e3,
+            GRASP_TOLERANCE_DEG
+        ),
+        (false, _) => "FAILURE".to_string(),
+    };
     println!(
         "{:<10} {}: {} iteration(s); error initial {} final {}; grasp error {:.1} mm / {:.1}°; quality {}; plan {:.2} s; total {:.2} s{}",
         o.strategy.label(),
-        if o.success { "SUCCESS" } else { "FAILURE" },
+        verdict,
         o.iterations.len(),
         fmt_error(&o.initial_error),
         fmt_error(&o.final_error),

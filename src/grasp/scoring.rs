@@ -7,6 +7,19 @@ use nalgebra::{Isometry3, UnitQuaternion};
 use crate::grasp::scenario::Scenario;
 use crate::perception::PoseError;
 
+/// Success tolerance (§7.3.6, a user-defined threshold in the thesis): the
+/// reached grasp's wrist within 2 cm and 10° of the target grasp on the true
+/// object.
+pub const GRASP_TOLERANCE_M: f64 = 0.02;
+pub const GRASP_TOLERANCE_DEG: f64 = 10.0;
+
+/// The hand converged to the target grasp: a grasp-configuration error
+/// ([`grasp_error`]) of `linear_m` (m) and `deg` (degrees) within
+/// [`GRASP_TOLERANCE_M`] and [`GRASP_TOLERANCE_DEG`].
+pub fn converged(linear_m: f64, deg: f64) -> bool {
+    linear_m <= GRASP_TOLERANCE_M && deg <= GRASP_TOLERANCE_DEG
+}
+
 /// The grasp-configuration error (§7.3.6): wrist of the target grasp at
 /// `est` vs at `truth`, translation (m) and rotation (degrees), taking the
 /// best over the object's symmetries: every discrete turn

@@ -377,8 +377,11 @@ pub struct StrategyOutcome {
     pub strategy: Strategy,
     pub replan_from: ReplanFrom,
     pub status: RunStatus,
+    /// The object was lifted and held (the executor's verdict); the thesis's
+    /// success also needs [`StrategyOutcome::converged`]
+    /// ([`StrategyOutcome::thesis_success`]).
     pub success: bool,
-    /// Success with a single iteration.
+    /// Lifted with a single iteration.
     pub first_attempt: bool,
     pub iterations: Vec<Iteration>,
     /// Estimate error against the ground truth at the start and at the end
@@ -398,6 +401,17 @@ pub struct StrategyOutcome {
 }
 
 impl StrategyOutcome {
+    /// The hand reached the target grasp on the true object (§7.3.6):
+    /// [`crate::grasp::scoring::converged`] on the grasp error.
+    pub fn converged(&self) -> bool {
+        crate::grasp::scoring::converged(self.grasp_error_linear, self.grasp_error_deg)
+    }
+
+    /// The thesis's success: converged to the target grasp and lifted.
+    pub fn thesis_success(&self) -> bool {
+        self.success && self.converged()
+    }
+
     pub fn n_iterations(&self) -> usize {
         self.iterations.len()
     }

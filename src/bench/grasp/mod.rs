@@ -60,10 +60,7 @@ pub const DEFAULT_VIEWS: [usize; 4] = [1, 3, 5, 7];
 /// The calibration conditions: an exact calibration, and the thesis's
 /// regime (Table 6.1's estimates start 5.3–6.4 cm off the truth).
 pub const DEFAULT_POSE_ERRORS: [f64; 2] = [0.0, 6.0];
-/// Success tolerance (§7.3.6): the reached grasp's wrist within 2 cm and 10°
-/// of the target grasp on the true object.
-pub const GRASP_TOLERANCE_M: f64 = 0.02;
-pub const GRASP_TOLERANCE_DEG: f64 = 10.0;
+pub use crate::grasp::scoring::{GRASP_TOLERANCE_DEG, GRASP_TOLERANCE_M};
 
 /// Trials per object and view condition.
 pub struct GraspSize;

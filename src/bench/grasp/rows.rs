@@ -167,15 +167,9 @@ pub(crate) fn iteration_row(job: &Job, st: Strategy, it: &Iteration) -> GraspIte
         time_s: it.time,
     }
 }
-/// The hand reached the target grasp on the true object: the wrist within
-/// [`GRASP_TOLERANCE_M`] and [`GRASP_TOLERANCE_DEG`] (§7.3.6). Success is
-/// this and a lift ([`StrategyOutcome::success`]).
-pub fn converged(o: &StrategyOutcome) -> bool {
-    o.grasp_error_linear <= GRASP_TOLERANCE_M && o.grasp_error_deg <= GRASP_TOLERANCE_DEG
-}
 pub(crate) fn run_row(job: &Job, trial: &GraspTrial, o: &StrategyOutcome) -> GraspRunRow {
     let (i, f) = (pe(&o.initial_error), pe(&o.final_error));
-    let converged = converged(o);
+    let converged = o.converged();
     GraspRunRow {
         object: job.object.clone(),
         views: job.views,
