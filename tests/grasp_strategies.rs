@@ -259,12 +259,7 @@ fn a_lift_away_from_the_target_grasp_is_reported_as_a_failure() {
         .args(["--seed", "3", "--out", "pics"])
         .output()
         .unwrap();
-    let text = String::from_utf8_lossy(&out.stdout);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    let text = common::stdout_of(&out);
     let line = text
         .lines()
         .find(|l| l.starts_with("ELEMENTARY "))
