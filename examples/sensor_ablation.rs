@@ -24,6 +24,9 @@
 //! `cargo run --release --example sensor_ablation -- 10 6 1 jug,coke_bottle,stapler,spray_bottle free-space`
 //! runs the other study: MYCROFT and IR3ne with the update's free-space
 //! test (`FREE_SPACE_DEPTH`) and without it (the default: §6.4.1's distance model alone).
+//! `… 10 6 1 jug,coke_bottle,stapler,spray_bottle kernel` runs MYCROFT with
+//! the defaults and with the resampling kernel built per mode
+//! (`UpdateParams::kernel_mode_deg` = 30°).
 
 use std::path::Path;
 
@@ -31,6 +34,10 @@ use anyhow::Result;
 use rayon::prelude::*;
 use spamplan::belief::observation::{ObservationParams, CONTACT_OBSERVATION, SMOOTH_OBSERVATION};
 use spamplan::belief::update::FREE_SPACE_DEPTH;
+
+/// The kernel study's mode (degrees): twice the estimator's 15° merge
+/// threshold, so one mode holds what the estimator would call one heading.
+const KERNEL_MODE_DEG: f64 = 30.0;
 use spamplan::bench::grasp::{model_seed, trial_seed, GRASP_TOLERANCE_DEG, GRASP_TOLERANCE_M};
 use spamplan::bench::paired::{mcnemar_exact, paired_proportion_diff_ci95, sign_test};
 use spamplan::grasp::episode::run_strategy;
@@ -45,6 +52,19 @@ fn variants(study: &str) -> Vec<(&'static str, Strategy, StrategyParams)> {
     let mut split = StrategyParams::default();
     split.planner.observation = SMOOTH_OBSERVATION;
     split.observation = CONTACT_OBSERVATION;
+    if study == "kernel" {
+        // the current defaults (one contact model), with one kernel or a kernel per mode
+        let (mut mode, global) = (StrategyParams::default(), StrategyParams::default());
+        assert!(
+            global.update.kernel_mode_deg.is_infinite(),
+            "default: one kernel"
+        );
+        mode.update.kernel_mode_deg = KERNEL_MODE_DEG;
+        return vec![
+            ("MYCROFT, one kernel", Strategy::MYCROFT, global),
+            ("MYCROFT, kernel per mode", Strategy::MYCROFT, mode),
+        ];
+    }
     if study == "free-space" {
         let (mut on, mut off) = (split, split);
         on.update.free_space_depth = FREE_SPACE_DEPTH;
@@ -114,8 +134,8 @@ fn main() -> Result<()> {
     let cm: f64 = a.get(2).map_or(Ok(6.0), |s| s.parse())?;
     let views: usize = a.get(3).map_or(Ok(1), |s| s.parse())?;
     let study = a.get(5).map_or("model", |s| s.as_str());
-    if study != "model" && study != "free-space" {
-        anyhow::bail!("unknown study {study:?}: model or free-space");
+    if !["model", "free-space", "kernel"].contains(&study) {
+        anyhow::bail!("unknown study {study:?}: model, free-space or kernel");
     }
     let objects: Vec<String> = a
         .get(4)

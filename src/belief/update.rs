@@ -55,6 +55,8 @@
 //! Gaussian of covariance h²· the weighted posterior's, at least σ_p = 2 mm
 //! and σ_r = 0.01 rad ≈ 0.6° per axis) so the copies of one particle stay
 //! distinct and keep the posterior's shape and spread.
+//! [`UpdateParams::kernel_mode_deg`] builds each copy's kernel from its
+//! parent's mode only ([`mode_kernel`]), for beliefs with several headings.
 //! Seeded RNG.
 //!
 //! **Recovery (thesis Fig. 7.14: the truth outside the belief).** If no
@@ -107,6 +109,12 @@ pub struct UpdateParams {
     /// the default, turns the test off (§6.4.1's distance model alone).
     /// [`FREE_SPACE_DEPTH`] is the measured alternative.
     pub free_space_depth: f64,
+    /// The resampling kernel's mode (degrees): each copy's kernel is built
+    /// from the particles whose rotation lies within this angle of its
+    /// parent's ([`mode_kernel`]), so a belief with several headings is not
+    /// smeared across them. `f64::INFINITY` is one kernel from the whole
+    /// belief ([`regularised_kernel`]).
+    pub kernel_mode_deg: f64,
 }
 
 impl Default for UpdateParams {
@@ -119,6 +127,7 @@ impl Default for UpdateParams {
             consistent_distance: 0.02,
             max_recovery_shift: 0.10,
             free_space_depth: f64::INFINITY,
+            kernel_mode_deg: f64::INFINITY,
         }
     }
 }
@@ -312,6 +321,17 @@ impl Kernel {
 /// Systematic resampling to the same count, uniform weights, then one draw
 /// of `kernel` per copy.
 pub fn resample(belief: &mut Belief, kernel: &Kernel, rng: &mut impl Rng) {
+    resample_with(belief, |_, _| *kernel, rng);
+}
+
+/// Systematic resampling to the same count, uniform weights, then one draw
+/// per copy of `kernel_of(belief, parent index)`, computed once per parent
+/// (in ascending parent order, so the draws do not depend on caching).
+pub fn resample_with(
+    belief: &mut Belief,
+    mut kernel_of: impl FnMut(&Belief, usize) -> Kernel,
+    rng: &mut impl Rng,
+) {
     let n = belief.len();
     if n == 0 {
         return;
@@ -321,13 +341,20 @@ pub fn resample(belief: &mut Belief, kernel: &Kernel, rng: &mut impl Rng) {
     let mut u = rng.gen::<f64>() * step;
     let (mut i, mut cum) = (0usize, b.particles[0].weight);
     let mut out = Vec::with_capacity(n);
+    let mut kernel: Option<(usize, Kernel)> = None;
     for _ in 0..n {
         while u > cum && i + 1 < n {
             i += 1;
             cum += b.particles[i].weight;
         }
+        // parents come in ascending order: one kernel per run of copies
+        let k = match kernel {
+            Some((j, k)) if j == i => k,
+            _ => kernel_of(&b, i),
+        };
+        kernel = Some((i, k));
         out.push(Particle {
-            pose: kernel.apply(&b.particles[i].pose, rng),
+            pose: k.apply(&b.particles[i].pose, rng),
             weight: step,
         });
         u += step;
@@ -421,22 +448,66 @@ pub fn gate(belief: &mut Belief, center: &Isometry3<f64>, radius: f64) -> usize 
 /// covariance by 1 + h² (h ≈ 0.5 for 500 particles: +25 %), so a run of
 /// uninformative contacts lets the belief diffuse away from the truth.
 pub fn regularised_kernel(belief: &Belief, params: &UpdateParams) -> Kernel {
+    match belief.best().map(|b| b.pose) {
+        Some(best) => kernel_about(belief, &best, belief.len(), params),
+        None => Kernel::isotropic(params.jitter_pos, params.jitter_rot),
+    }
+}
+
+/// The regularised kernel of [`regularised_kernel`] for the copies of
+/// particle `parent`, built from its *mode*: the particles whose rotation is
+/// within `mode_deg` of the parent's, weighted (position moments in the world
+/// frame, rotation vectors about the parent in the object frame), with the
+/// same h, shrinkage and floor.
+///
+/// Why: a one-view belief of the jug, handle hidden, spreads its weight over
+/// headings up to 180° apart. One Gaussian over all of them had a rotation σ
+/// of 15–47° on the first six 6 cm jug scenarios
+/// (`examples/kernel_spread.rs`), so every update turned each copy by tens
+/// of degrees, and its shrinkage pulled the headings towards their
+/// meaningless mean. Contacts on a body of revolution cannot pull the
+/// heading back, so the estimate's heading drifted with every update (the
+/// jug's median rotation error before MYCROFT's plans grew from 6.5° to 49°
+/// by the sixth in `results/grasp_6cm_40` at commit 3562806). Within one
+/// mode the kernel keeps that mode's shape.
+pub fn mode_kernel(belief: &Belief, parent: usize, mode_deg: f64, params: &UpdateParams) -> Kernel {
     let floor = Kernel::isotropic(params.jitter_pos, params.jitter_rot);
-    let Some(best) = belief.best().map(|b| b.pose) else {
+    let Some(centre) = belief.particles.get(parent).map(|p| p.pose) else {
         return floor;
     };
-    let n = belief.len().max(1) as f64;
+    let limit = mode_deg.to_radians();
+    let mode = Belief {
+        particles: belief
+            .particles
+            .iter()
+            .filter(|p| p.pose.rotation.angle_to(&centre.rotation) <= limit)
+            .copied()
+            .collect(),
+    };
+    kernel_about(&mode, &centre, belief.len(), params)
+}
+
+/// The regularised kernel from the weighted moments of `particles`, rotation
+/// vectors about `reference`, h from the belief's size `n`.
+fn kernel_about(
+    particles: &Belief,
+    reference: &Isometry3<f64>,
+    n: usize,
+    params: &UpdateParams,
+) -> Kernel {
+    let floor = Kernel::isotropic(params.jitter_pos, params.jitter_rot);
+    let n = n.max(1) as f64;
     let d = 6.0;
     let h = (4.0 / (n * (d + 2.0))).powf(1.0 / (d + 4.0));
-    let rv = |p: &Particle| (best.rotation.inverse() * p.pose.rotation).scaled_axis();
+    let rv = |p: &Particle| (reference.rotation.inverse() * p.pose.rotation).scaled_axis();
     let factor = |c: Matrix3<f64>, sigma_floor: f64| {
         let m = c * (h * h) + Matrix3::identity() * (sigma_floor * sigma_floor);
         m.cholesky()
             .map_or(Matrix3::identity() * sigma_floor, |l| l.l())
     };
     let (Some((mean_pos, cov_pos)), Some((mean_rot, cov_rot))) = (
-        belief.moments(|p| p.pose.translation.vector),
-        belief.moments(rv),
+        particles.moments(|p| p.pose.translation.vector),
+        particles.moments(rv),
     ) else {
         return floor;
     };
@@ -446,7 +517,7 @@ pub fn regularised_kernel(belief: &Belief, params: &UpdateParams) -> Kernel {
         shrink: Some(Shrink {
             a: (1.0 - h * h).max(0.0).sqrt(),
             mean_pos,
-            reference: best.rotation,
+            reference: reference.rotation,
             mean_rot,
         }),
     }
@@ -503,7 +574,108 @@ pub fn update(
     }
     report.path_readings = weigh(belief, model, obs, params);
     report.ess = effective_sample_size(belief);
-    let kernel = regularised_kernel(belief, params);
-    resample(belief, &kernel, rng);
+    if params.kernel_mode_deg.is_finite() {
+        let mode = params.kernel_mode_deg;
+        resample_with(belief, |b, i| mode_kernel(b, i, mode, params), rng);
+    } else {
+        let kernel = regularised_kernel(belief, params);
+        resample(belief, &kernel, rng);
+    }
     report
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::SeedableRng;
+    use rand_chacha::ChaCha8Rng;
+
+    /// 200 particles at two headings 150° apart about z, each ±2°, 1 cm apart.
+    fn two_headings() -> Belief {
+        let mut rng = ChaCha8Rng::seed_from_u64(1);
+        let particles = (0..200)
+            .map(|i| {
+                let base = if i % 2 == 0 { 0.0 } else { 150f64.to_radians() };
+                let yaw = base + 2f64.to_radians() * rng.sample::<f64, _>(StandardNormal);
+                let x = 0.01 * rng.sample::<f64, _>(StandardNormal);
+                Particle {
+                    pose: Isometry3::from_parts(
+                        Translation3::new(x, 0.0, 0.0),
+                        UnitQuaternion::from_axis_angle(&Vector3::z_axis(), yaw),
+                    ),
+                    weight: 1.0,
+                }
+            })
+            .collect();
+        Belief::new(particles)
+    }
+
+    fn rot_sigma_deg(k: &Kernel) -> f64 {
+        (k.rot * k.rot.transpose())
+            .symmetric_eigenvalues()
+            .max()
+            .sqrt()
+            .to_degrees()
+    }
+
+    /// Degrees from the nearer of the two headings.
+    fn off_mode_deg(p: &Particle) -> f64 {
+        [0.0f64, 150.0]
+            .iter()
+            .map(|&y| {
+                let m = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), y.to_radians());
+                p.pose.rotation.angle_to(&m).to_degrees()
+            })
+            .fold(f64::INFINITY, f64::min)
+    }
+
+    #[test]
+    fn a_kernel_per_mode_keeps_two_headings_apart() {
+        let (b, params) = (two_headings(), UpdateParams::default());
+        let global = regularised_kernel(&b, &params);
+        assert!(
+            rot_sigma_deg(&global) > 30.0,
+            "one kernel: {}°",
+            rot_sigma_deg(&global)
+        );
+        for i in [0, 1] {
+            let k = mode_kernel(&b, i, 30.0, &params);
+            assert!(
+                rot_sigma_deg(&k) < 3.0,
+                "mode kernel: {}°",
+                rot_sigma_deg(&k)
+            );
+        }
+        let smeared = |mut b: Belief, per_mode: bool| {
+            let mut rng = ChaCha8Rng::seed_from_u64(2);
+            if per_mode {
+                resample_with(&mut b, |b, i| mode_kernel(b, i, 30.0, &params), &mut rng);
+            } else {
+                resample(&mut b, &global, &mut rng);
+            }
+            b.particles
+                .iter()
+                .filter(|p| off_mode_deg(p) > 10.0)
+                .count()
+        };
+        assert_eq!(
+            smeared(b.clone(), true),
+            0,
+            "per mode: copies left their heading"
+        );
+        assert!(
+            smeared(b, false) > 50,
+            "one kernel should smear the headings"
+        );
+    }
+
+    #[test]
+    fn an_infinite_mode_is_the_one_kernel() {
+        let b = two_headings();
+        let params = UpdateParams::default();
+        let best = b.best().unwrap().pose;
+        let idx = b.particles.iter().position(|p| p.pose == best).unwrap();
+        let all = mode_kernel(&b, idx, f64::INFINITY, &params);
+        assert_eq!(all, regularised_kernel(&b, &params));
+    }
 }
