@@ -108,6 +108,8 @@ struct Run {
     iterations: f64,
     /// Linear error (m) of the last estimate.
     final_error: f64,
+    /// Rotation error (degrees) of the last estimate.
+    final_rot_deg: f64,
     /// Contact updates, and how many brought the estimate closer.
     updates: usize,
     closer: usize,
@@ -120,6 +122,7 @@ fn run_of(o: &StrategyOutcome) -> Run {
         lifted: o.success,
         iterations: o.n_iterations() as f64,
         final_error: o.final_error.trans,
+        final_rot_deg: o.final_error.rot_deg,
         updates: updated.len(),
         closer: updated
             .iter()
@@ -187,6 +190,8 @@ fn report(
         println!(
             "# Contact observation model: IR3ne with three model pairs, MYCROFT beside them\n"
         );
+    } else if study == "kernel" {
+        println!("# The resampling kernel: one for the belief, or one per heading mode\n");
     } else {
         println!("# Free space in the belief update: MYCROFT and IR3ne with and without it\n");
     }
@@ -197,7 +202,7 @@ fn report(
         GRASP_TOLERANCE_M * 100.0,
         GRASP_TOLERANCE_DEG
     );
-    println!("| variant | IG cost model | update model | free space | success | lifted | mean iterations | median final error | updates closer | vs first: success | vs first: iterations |");
+    println!("| variant | IG cost model | update model | free space | success | lifted | mean iterations | median final error (cm / °) | updates closer | vs first: success | vs first: iterations |");
     println!("|---|---|---|---|---|---|---|---|---|---|---|");
     for (k, (name, st, p)) in variants.iter().enumerate() {
         let col: Vec<Run> = rows.iter().map(|(_, r)| r[k]).collect();
@@ -234,7 +239,7 @@ fn report(
             )
         };
         println!(
-            "| {name} | {} | {} | {} | {ok}/{n} | {lifted}/{n} | {:.2} | {:.1} cm | {closer}/{upd} | {vs_s} | {vs_i} |",
+            "| {name} | {} | {} | {} | {ok}/{n} | {lifted}/{n} | {:.2} | {:.1} / {:.1} | {closer}/{upd} | {vs_s} | {vs_i} |",
             if *st == Strategy::MYCROFT {
                 "– (plain cost)".to_string()
             } else {
@@ -244,6 +249,7 @@ fn report(
             free_space_text(p),
             its.iter().sum::<f64>() / n.max(1) as f64,
             100.0 * median(col.iter().map(|r| r.final_error).collect()),
+            median(col.iter().map(|r| r.final_rot_deg).collect()),
         );
     }
     let mycroft = variants.iter().position(|v| v.1 == Strategy::MYCROFT);
