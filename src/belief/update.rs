@@ -460,16 +460,18 @@ pub fn regularised_kernel(belief: &Belief, params: &UpdateParams) -> Kernel {
 /// frame, rotation vectors about the parent in the object frame), with the
 /// same h, shrinkage and floor.
 ///
-/// Why: a one-view belief of the jug, handle hidden, spreads its weight over
-/// headings up to 180° apart. One Gaussian over all of them had a rotation σ
-/// of 15–47° on the first six 6 cm jug scenarios
-/// (`examples/kernel_spread.rs`), so every update turned each copy by tens
-/// of degrees, and its shrinkage pulled the headings towards their
-/// meaningless mean. Contacts on a body of revolution cannot pull the
-/// heading back, so the estimate's heading drifted with every update (the
-/// jug's median rotation error before MYCROFT's plans grew from 6.5° to 49°
-/// by the sixth in `results/grasp_6cm_40` at commit 3562806). Within one
-/// mode the kernel keeps that mode's shape.
+/// Why it was tried: a one-view belief of the jug, handle hidden, spreads
+/// its weight over headings up to 180° apart. One Gaussian over all of them
+/// had a rotation σ of 15–47° on the first six 6 cm jug scenarios
+/// (`examples/kernel_spread.rs`), so every update turns each copy by tens of
+/// degrees, and its shrinkage pulls the headings towards their mean. The
+/// jug's median rotation error before MYCROFT's plans grows from 7° at the
+/// first to 20–27° by the fourth to eighth (`results/grasp_6cm_40`).
+/// Measured (`results/kernel_ablation.md`, 30 jug scenarios at 6 cm): it
+/// does not stop that drift (median final rotation error 22.7° per mode
+/// against 11.9° with one kernel; success 3/30 against 4/30, McNemar
+/// p = 1.0), so the drift is not the kernel's doing, and the default stays
+/// one kernel.
 pub fn mode_kernel(belief: &Belief, parent: usize, mode_deg: f64, params: &UpdateParams) -> Kernel {
     let floor = Kernel::isotropic(params.jitter_pos, params.jitter_rot);
     let Some(centre) = belief.particles.get(parent).map(|p| p.pose) else {
