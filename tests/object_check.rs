@@ -249,14 +249,11 @@ fn synthesis_finds_a_grasp_that_lifts_the_stapler_without_its_grasp_file() {
     use spamplan::world::object::GraspSpec;
     let mjcf = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("mjcf");
     let m = ObjectModel::new("stapler", &mjcf, 1).unwrap();
-    // a small search: 8 surface points × 8 headings × 1 depth, one finalist
+    // the default candidates (40 surface points × 12 headings × 3 depths),
+    // few lift tests, one finalist: 8 × 8 × 1 candidates found none that
+    // lifts on the sensor model's scan (commit a6ddb65), the default set does
     let params = SynthesisParams {
-        candidates: CandidateParams {
-            points: 8,
-            headings: 8,
-            depths: vec![0.025],
-            ..Default::default()
-        },
+        candidates: CandidateParams::default(),
         shortlist: 3,
         first_placements: 2,
         finalists: 1,
@@ -265,7 +262,17 @@ fn synthesis_finds_a_grasp_that_lifts_the_stapler_without_its_grasp_file() {
         ..Default::default()
     };
     let syn = synthesize(&m, &params, 5).unwrap();
-    assert_eq!(syn.generated, 64);
+    // per depth, points × headings: the first round's depths, and the second
+    // round's too when none of the first round's shortlist lifted
+    let c = &params.candidates;
+    let per_depth = c.points * c.headings;
+    let first = per_depth * c.depths.len();
+    let rounds = [first, first + per_depth * params.deeper.len()];
+    assert!(
+        rounds.contains(&syn.generated),
+        "{} candidates",
+        syn.generated
+    );
     assert!(syn.closed >= 1 && syn.filtered >= syn.closed);
     assert!(
         syn.scores.lifts >= 2,
