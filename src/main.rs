@@ -5,6 +5,10 @@ use clap::Parser;
 fn main() -> ExitCode {
     // A bug must still end in one line, not a backtrace.
     std::panic::set_hook(Box::new(|info| {
+        // A KD-tree build that is caught and redone in another frame.
+        if spamplan::perception::cloud::building_index() {
+            return;
+        }
         let msg = info
             .payload()
             .downcast_ref::<&str>()

@@ -268,3 +268,25 @@ fn symmetric_error_ignores_spin_and_yaw_modes_find_two_peaks() {
     );
     assert!((yaw_mass_off(&belief, &truth, 30.0) - 0.4).abs() < 1e-9);
 }
+
+/// The sensor model's disparity levels give the bowl's view from above
+/// hundreds of points at one world z, which kiddo 4.2 cannot index as they
+/// are: perception must still run, silently, to an estimate.
+#[test]
+fn a_view_from_above_at_one_depth_level_is_perceived() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = spamplan(dir.path())
+        .args([
+            "perceive", "--object", "bowl", "--views", "7", "--seed", "1",
+        ])
+        .args(["--particles", "40", "--out", "res"])
+        .output()
+        .unwrap();
+    let text = common::stdout_of(&out);
+    assert!(
+        text.contains("estimate     mean-shift + clustering"),
+        "{text}"
+    );
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!err.contains("internal error"), "{err}");
+}

@@ -5,7 +5,7 @@ use std::collections::BTreeMap;
 
 use kiddo::immutable::float::kdtree::ImmutableKdTree;
 use kiddo::SquaredEuclidean;
-use nalgebra::{Isometry3, Matrix3, Point3, SymmetricEigen, Vector3};
+use nalgebra::{Isometry3, Matrix3, Point3, SymmetricEigen, UnitQuaternion, Vector3};
 use rand::seq::index::sample;
 use rand::Rng;
 
@@ -22,26 +22,65 @@ pub struct Cloud {
 }
 
 /// Immutable KD-tree over a fixed point set; items are point indices.
+///
+/// kiddo 4.2's immutable tree can panic while building ("mid > len") when
+/// many points share one value on an axis. The sensor model's disparity
+/// quantisation makes that real: a view from straight above returns a flat
+/// face at one depth level, so hundreds of points share their world z
+/// exactly. [`PointIndex::new`] builds the tree over the points as they are
+/// and, only if that build panics, over the points in a fixed generic
+/// rotation, where no coordinate repeats; distances are rotation invariant,
+/// so queries rotate the query point the same way. A set that builds as it
+/// is is indexed exactly as before, and the same set always takes the same
+/// path.
 pub struct PointIndex {
     tree: ImmutableKdTree<f64, u32, 3, 32>,
+    frame: Option<UnitQuaternion<f64>>,
 }
 
 fn arr(p: &Point3<f64>) -> [f64; 3] {
     [p.x, p.y, p.z]
 }
 
+thread_local! {
+    static BUILDING: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
+}
+
+/// True while this thread builds a [`PointIndex`] tree whose panic is caught
+/// and answered by the rotated build: a panic hook may stay silent then.
+pub fn building_index() -> bool {
+    BUILDING.with(|b| b.get())
+}
+
 impl PointIndex {
     pub fn new(points: &[Point3<f64>]) -> PointIndex {
         let pts: Vec<[f64; 3]> = points.iter().map(arr).collect();
+        BUILDING.with(|b| b.set(true));
+        let raw = std::panic::catch_unwind(|| ImmutableKdTree::new_from_slice(&pts));
+        BUILDING.with(|b| b.set(false));
+        if let Ok(tree) = raw {
+            return PointIndex { tree, frame: None };
+        }
+        let r = UnitQuaternion::from_euler_angles(0.3137, 0.6923, 1.1093);
+        let rotated: Vec<[f64; 3]> = points.iter().map(|p| arr(&(r * p))).collect();
         PointIndex {
-            tree: ImmutableKdTree::new_from_slice(&pts),
+            tree: ImmutableKdTree::new_from_slice(&rotated),
+            frame: Some(r),
+        }
+    }
+
+    /// Query coordinates in the tree's frame.
+    fn key(&self, q: &Point3<f64>) -> [f64; 3] {
+        match &self.frame {
+            Some(r) => arr(&(r * q)),
+            None => arr(q),
         }
     }
 
     /// The `k` nearest points as (index, squared distance m²), nearest first.
     pub fn nearest_k(&self, q: &Point3<f64>, k: usize) -> Vec<(usize, f64)> {
         self.tree
-            .nearest_n::<SquaredEuclidean>(&arr(q), k)
+            .nearest_n::<SquaredEuclidean>(&self.key(q), k)
             .into_iter()
             .map(|n| (n.item as usize, n.distance))
             .collect()
@@ -49,14 +88,14 @@ impl PointIndex {
 
     /// Nearest point as (index, squared distance m²). The tree must not be empty.
     pub fn nearest(&self, q: &Point3<f64>) -> (usize, f64) {
-        let n = self.tree.nearest_one::<SquaredEuclidean>(&arr(q));
+        let n = self.tree.nearest_one::<SquaredEuclidean>(&self.key(q));
         (n.item as usize, n.distance)
     }
 
     /// Points within `radius` (m, not squared — squared here for kiddo), sorted by distance.
     pub fn within(&self, q: &Point3<f64>, radius: f64) -> Vec<(usize, f64)> {
         self.tree
-            .within::<SquaredEuclidean>(&arr(q), radius * radius)
+            .within::<SquaredEuclidean>(&self.key(q), radius * radius)
             .into_iter()
             .map(|n| (n.item as usize, n.distance))
             .collect()
@@ -343,4 +382,51 @@ pub fn coverage(model: &Cloud, query: &Cloud, truth: &Isometry3<f64>, radius: f6
         .filter(|p| index.nearest(p).1 <= radius * radius)
         .count();
     covered as f64 / model.len() as f64
+}
+
+#[cfg(test)]
+mod index_tests {
+    use super::*;
+    use rand::SeedableRng;
+    use rand_chacha::ChaCha8Rng;
+
+    /// `n_plane` points sharing z = 0.5 exactly, among `n_other` random ones.
+    fn plane_and_noise(n_plane: usize, n_other: usize, seed: u64) -> Vec<Point3<f64>> {
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        let mut pts: Vec<Point3<f64>> = (0..n_plane)
+            .map(|_| Point3::new(rng.gen::<f64>(), rng.gen::<f64>(), 0.5))
+            .collect();
+        pts.extend((0..n_other).map(|_| Point3::new(rng.gen(), rng.gen(), rng.gen())));
+        pts
+    }
+
+    #[test]
+    fn a_plane_at_one_depth_level_is_indexed_and_queried_exactly() {
+        for n_plane in [20, 40, 600] {
+            let pts = plane_and_noise(n_plane, 300, n_plane as u64);
+            let index = PointIndex::new(&pts);
+            assert_eq!(index.len(), pts.len());
+            // kiddo 4.2 cannot build 600 equal z among 300 others as they are
+            assert_eq!(
+                index.frame.is_some(),
+                n_plane == 600,
+                "{n_plane} on the plane"
+            );
+            let mut rng = ChaCha8Rng::seed_from_u64(9);
+            for _ in 0..100 {
+                let q = Point3::new(rng.gen(), rng.gen(), 0.4 + 0.2 * rng.gen::<f64>());
+                let brute = (0..pts.len())
+                    .map(|i| (pts[i] - q).norm_squared())
+                    .fold(f64::INFINITY, f64::min);
+                let (i, d) = index.nearest(&q);
+                assert!(
+                    (d - brute).abs() < 1e-12
+                        && ((pts[i] - q).norm_squared() - brute).abs() < 1e-12
+                );
+                let r = 0.1;
+                let n = pts.iter().filter(|p| (*p - q).norm() <= r).count();
+                assert_eq!(index.within(&q, r).len(), n);
+            }
+        }
+    }
 }
