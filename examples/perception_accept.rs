@@ -73,7 +73,10 @@ fn mean(v: impl IntoIterator<Item = f64>) -> f64 {
 /// Camera elevation of the handle study (degrees). From the default 40° ring
 /// the jug's handle is never hidden: its top bar (z 0.142–0.158 m) shows over
 /// the far rim (z 0.17 m) in ~10 points even from the opposite side. At 15° the
-/// opposite views hide it completely, as in the thesis's Fig. 7.13.
+/// opposite views of the old camera (0.6 m) hid it completely, as in the
+/// thesis's Fig. 7.13 (15 of 160 trials); from the sensor model's 1 m they
+/// do not (0 of 160 in results/perception_accept.md), so the hidden-handle
+/// row is empty until the study's views are chosen again.
 const HANDLE_STUDY_ELEVATION: f64 = 15.0;
 
 fn trial(
