@@ -99,7 +99,8 @@ pub struct CloudParams {
     /// grasp world 3 random views of the jug already covered 96 % of its model
     /// and 5 views 97 %, because a point on the outside of a 3 mm wall also
     /// "covers" the unseen inside. One voxel spreads the thesis's coverage axis
-    /// (jug: ~41 / 82 / 92 / 99 % for 1 / 3 / 5 / 7 views, examples/perception_accept.rs).
+    /// (jug: ~40 / 75 / 91 / 97 % for 1 / 3 / 5 / 7 views with the sensor model,
+    /// examples/perception_accept.rs).
     pub coverage_radius: f64,
 }
 
