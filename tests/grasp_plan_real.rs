@@ -192,7 +192,7 @@ fn cli_plan_writes_png_and_rejects_bad_inputs() {
 /// trajectory at a path length within 1.5× the plain one. Whether the IG
 /// plan gathers more expected information Σ(1−J) is an empirical question,
 /// judged over 20 seeds in results/grasp_plan_accept.txt, not by one seed
-/// here: with the one contact model's 3 cm range it did in 2 of 20 (README,
+/// here: with the one contact model's 3 cm range it did in 3 of 20 (README,
 /// "One contact model"), and with the Kinect sensor model's perception the
 /// first differing seed gathers less (printed below).
 #[test]
