@@ -113,12 +113,15 @@ impl CloudTree {
 /// Object-frame point → KD-tree coordinates (a fixed generic rotation, see
 /// [`CloudTree::new`]).
 fn tree_coords(p: &Point3<f64>) -> [f64; 3] {
-    let r = tree_frame();
+    let r = generic_frame();
     let q = r * p;
     [q.x, q.y, q.z]
 }
 
-fn tree_frame() -> &'static nalgebra::UnitQuaternion<f64> {
+/// The fixed generic rotation in which kiddo's trees index point sets with
+/// repeated coordinates (axis-aligned faces, quantised depths): no axis of
+/// it lines up with a face of the world or object frame.
+pub fn generic_frame() -> &'static nalgebra::UnitQuaternion<f64> {
     static FRAME: std::sync::OnceLock<nalgebra::UnitQuaternion<f64>> = std::sync::OnceLock::new();
     FRAME.get_or_init(|| nalgebra::UnitQuaternion::from_euler_angles(0.3137, 0.6923, 1.1093))
 }

@@ -5,10 +5,11 @@ use std::collections::BTreeMap;
 
 use kiddo::immutable::float::kdtree::ImmutableKdTree;
 use kiddo::SquaredEuclidean;
-use nalgebra::{Isometry3, Matrix3, Point3, SymmetricEigen, UnitQuaternion, Vector3};
+use nalgebra::{Isometry3, Matrix3, Point3, SymmetricEigen, Vector3};
 use rand::seq::index::sample;
 use rand::Rng;
 
+use crate::geometry::cloud_tree::generic_frame;
 use crate::mujoco::Data;
 use crate::perception::camera::{DepthCamera, View};
 use crate::perception::params::{CloudParams, ViewLayout};
@@ -28,14 +29,15 @@ pub struct Cloud {
 /// quantisation makes that real: a view from straight above returns a flat
 /// face at one depth level, so hundreds of points share their world z
 /// exactly. [`PointIndex::new`] builds the tree over the points as they are
-/// and, only if that build panics, over the points in a fixed generic
-/// rotation, where no coordinate repeats; distances are rotation invariant,
+/// and, only if that build panics, over the points in [`generic_frame`] (as
+/// [`crate::geometry::CloudTree`] always does), where no coordinate repeats; distances are rotation invariant,
 /// so queries rotate the query point the same way. A set that builds as it
 /// is is indexed exactly as before, and the same set always takes the same
 /// path.
 pub struct PointIndex {
     tree: ImmutableKdTree<f64, u32, 3, 32>,
-    frame: Option<UnitQuaternion<f64>>,
+    /// The tree indexes the points in [`generic_frame`].
+    rotated: bool,
 }
 
 fn arr(p: &Point3<f64>) -> [f64; 3] {
@@ -59,21 +61,25 @@ impl PointIndex {
         let raw = std::panic::catch_unwind(|| ImmutableKdTree::new_from_slice(&pts));
         BUILDING.with(|b| b.set(false));
         if let Ok(tree) = raw {
-            return PointIndex { tree, frame: None };
+            return PointIndex {
+                tree,
+                rotated: false,
+            };
         }
-        let r = UnitQuaternion::from_euler_angles(0.3137, 0.6923, 1.1093);
+        let r = generic_frame();
         let rotated: Vec<[f64; 3]> = points.iter().map(|p| arr(&(r * p))).collect();
         PointIndex {
             tree: ImmutableKdTree::new_from_slice(&rotated),
-            frame: Some(r),
+            rotated: true,
         }
     }
 
     /// Query coordinates in the tree's frame.
     fn key(&self, q: &Point3<f64>) -> [f64; 3] {
-        match &self.frame {
-            Some(r) => arr(&(r * q)),
-            None => arr(q),
+        if self.rotated {
+            arr(&(generic_frame() * q))
+        } else {
+            arr(q)
         }
     }
 
@@ -407,11 +413,7 @@ mod index_tests {
             let index = PointIndex::new(&pts);
             assert_eq!(index.len(), pts.len());
             // kiddo 4.2 cannot build 600 equal z among 300 others as they are
-            assert_eq!(
-                index.frame.is_some(),
-                n_plane == 600,
-                "{n_plane} on the plane"
-            );
+            assert_eq!(index.rotated, n_plane == 600, "{n_plane} on the plane");
             let mut rng = ChaCha8Rng::seed_from_u64(9);
             for _ in 0..100 {
                 let q = Point3::new(rng.gen(), rng.gen(), 0.4 + 0.2 * rng.gen::<f64>());
