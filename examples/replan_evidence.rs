@@ -1,0 +1,96 @@
+//! Why the re-planning strategies miss at a calibration condition, from a
+//! grasp bench directory's CSVs: per object, a strategy's median estimate
+//! error (linear cm, rotation °) before each plan, its runs that lifted
+//! without converging (median final estimate and grasp errors), and the
+//! (re)plan time of the re-planning strategies.
+//!
+//! `cargo run --release --example replan_evidence -- DIR [STRATEGY]`
+//! (e.g. `results/grasp_6cm_40 mycroft`; default mycroft).
+
+use std::collections::BTreeMap;
+
+use anyhow::{Context, Result};
+
+type Row = BTreeMap<String, String>;
+
+fn read(path: &str) -> Result<Vec<Row>> {
+    let mut r = csv::Reader::from_path(path).with_context(|| path.to_string())?;
+    r.deserialize().map(|x| x.map_err(Into::into)).collect()
+}
+
+fn num(r: &Row, k: &str) -> f64 {
+    r.get(k).and_then(|v| v.parse().ok()).unwrap_or(f64::NAN)
+}
+
+fn median(mut v: Vec<f64>) -> f64 {
+    v.retain(|x| x.is_finite());
+    v.sort_by(f64::total_cmp);
+    v.get(v.len() / 2).copied().unwrap_or(f64::NAN)
+}
+
+fn main() -> Result<()> {
+    let a: Vec<String> = std::env::args().collect();
+    let dir = a.get(1).context("usage: replan_evidence DIR [STRATEGY]")?;
+    let strategy = a.get(2).map_or("mycroft", |s| s.as_str());
+    let runs = read(&format!("{dir}/grasp_runs.csv"))?;
+    let its = read(&format!("{dir}/grasp_iterations.csv"))?;
+    let mut objects: Vec<&str> = runs.iter().map(|r| r["object"].as_str()).collect();
+    objects.dedup();
+    for o in objects {
+        let mine = |r: &&Row| r["object"] == o && r["strategy"] == strategy;
+        let rs: Vec<&Row> = runs.iter().filter(mine).collect();
+        let success = rs.iter().filter(|r| r["success"] == "true").count();
+        let lifted = rs.iter().filter(|r| r["lifted"] == "true").count();
+        println!(
+            "{o}: {strategy} success {success}/{}, lifted {lifted}",
+            rs.len()
+        );
+        let mut by: BTreeMap<usize, Vec<&Row>> = BTreeMap::new();
+        for i in its.iter().filter(mine) {
+            by.entry(i["iteration"].parse()?).or_default().push(i);
+        }
+        let before: Vec<String> = by
+            .iter()
+            .map(|(k, v)| {
+                let lin = median(
+                    v.iter()
+                        .map(|i| 100.0 * num(i, "error_before_linear_m"))
+                        .collect(),
+                );
+                let rot = median(v.iter().map(|i| num(i, "error_before_deg")).collect());
+                format!("{k}: {lin:.1} cm / {rot:.1}° ({})", v.len())
+            })
+            .collect();
+        println!("  median error before plan (runs): {}", before.join(", "));
+        let lnc: Vec<&&Row> = rs
+            .iter()
+            .filter(|r| r["lifted"] == "true" && r["success"] == "false")
+            .collect();
+        let m = |k: &str, scale: f64| median(lnc.iter().map(|r| scale * num(r, k)).collect());
+        println!(
+            "  lifted, not converged: {}; final estimate {:.1} cm / {:.1}°, grasp {:.1} cm / {:.1}°",
+            lnc.len(),
+            m("final_error_linear_m", 100.0),
+            m("final_error_deg", 1.0),
+            m("grasp_error_linear_m", 100.0),
+            m("grasp_error_deg", 1.0)
+        );
+    }
+    let plans: Vec<f64> = its
+        .iter()
+        .filter(|i| i["strategy"] != "elementary" && !i["plan_status"].is_empty())
+        .map(|i| num(i, "plan_time_s"))
+        .collect();
+    let replanning = runs
+        .iter()
+        .filter(|r| r["strategy"] != "elementary")
+        .count();
+    println!(
+        "(re)plans of the re-planning strategies: {}, mean {:.2} s, median {:.2} s, {:.1} per run",
+        plans.len(),
+        plans.iter().sum::<f64>() / plans.len().max(1) as f64,
+        median(plans.clone()),
+        plans.len() as f64 / replanning.max(1) as f64
+    );
+    Ok(())
+}
