@@ -1,5 +1,6 @@
 //! Why the re-planning strategies miss at a calibration condition, from a
-//! grasp bench directory's CSVs: per object, a strategy's median estimate
+//! grasp bench directory's CSVs: per object, the perception (median initial
+//! error, truth in the belief, least coverage), a strategy's median estimate
 //! error (linear cm, rotation °) before each plan, its runs that lifted
 //! without converging (median final estimate and grasp errors), and the
 //! (re)plan time of the re-planning strategies.
@@ -43,6 +44,16 @@ fn main() -> Result<()> {
         let lifted = rs.iter().filter(|r| r["lifted"] == "true").count();
         println!(
             "{o}: {strategy} success {success}/{}, lifted {lifted}",
+            rs.len()
+        );
+        let truth_in = rs.iter().filter(|r| r["truth_in_belief"] == "true").count();
+        let coverage = rs
+            .iter()
+            .map(|r| num(r, "coverage_pct"))
+            .fold(f64::INFINITY, f64::min);
+        println!(
+            "  perception: median initial error {:.2} cm, truth in belief {truth_in}/{}, least coverage {coverage:.1} %",
+            median(rs.iter().map(|r| 100.0 * num(r, "initial_error_linear_m")).collect()),
             rs.len()
         );
         let mut by: BTreeMap<usize, Vec<&Row>> = BTreeMap::new();
