@@ -155,6 +155,7 @@ fn main() -> Result<()> {
         let tip_z: [f64; 5] = std::array::from_fn(|f| tips[f].translation.z);
         let (on_object, touched) = classify_detection(&x, &tip_z, 0.0, 0.015);
         let obs = ContactObservation {
+            fingers: Vec::new(),
             tips,
             contact: on_object.to_vec(),
             touched,

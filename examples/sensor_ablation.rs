@@ -27,17 +27,21 @@
 //! `… 10 6 1 jug,coke_bottle,stapler,spray_bottle kernel` runs MYCROFT with
 //! the defaults and with the resampling kernel built per mode
 //! (`UpdateParams::kernel_mode_deg` = 30°).
+//! `… moves` runs MYCROFT and IR3ne with the sequential filter and with
+//! resample-move (`UpdateParams::moves` = 5 sweeps).
 
 use std::path::Path;
 
 use anyhow::Result;
 use rayon::prelude::*;
 use spamplan::belief::observation::{ObservationParams, CONTACT_OBSERVATION, SMOOTH_OBSERVATION};
-use spamplan::belief::update::FREE_SPACE_DEPTH;
+use spamplan::belief::update::{ContactModel, FREE_SPACE_DEPTH};
 
 /// The kernel study's mode (degrees): twice the estimator's 15° merge
 /// threshold, so one mode holds what the estimator would call one heading.
 const KERNEL_MODE_DEG: f64 = 30.0;
+/// The moves study's sweeps per update.
+const MOVE_SWEEPS: usize = 5;
 use spamplan::bench::grasp::{model_seed, trial_seed, GRASP_TOLERANCE_DEG, GRASP_TOLERANCE_M};
 use spamplan::bench::paired::{mcnemar_exact, paired_proportion_diff_ci95, sign_test};
 use spamplan::grasp::episode::run_strategy;
@@ -63,6 +67,29 @@ fn variants(study: &str) -> Vec<(&'static str, Strategy, StrategyParams)> {
         return vec![
             ("MYCROFT, one kernel", Strategy::MYCROFT, global),
             ("MYCROFT, kernel per mode", Strategy::MYCROFT, mode),
+        ];
+    }
+    if study == "moves" {
+        // the sequential filter against resample-move (prior × every reading)
+        let seq = StrategyParams::default();
+        let (mut seq_f, mut rm, mut rm_f) = (seq, seq, seq);
+        seq_f.update.contact_model = ContactModel::FingerLinks;
+        rm.update.moves = MOVE_SWEEPS;
+        rm_f.update.moves = MOVE_SWEEPS;
+        rm_f.update.contact_model = ContactModel::FingerLinks;
+        return vec![
+            ("MYCROFT, fingertip, sequential", Strategy::MYCROFT, seq),
+            (
+                "MYCROFT, finger links, sequential",
+                Strategy::MYCROFT,
+                seq_f,
+            ),
+            ("MYCROFT, fingertip, resample-move", Strategy::MYCROFT, rm),
+            (
+                "MYCROFT, finger links, resample-move",
+                Strategy::MYCROFT,
+                rm_f,
+            ),
         ];
     }
     if study == "free-space" {
@@ -137,8 +164,8 @@ fn main() -> Result<()> {
     let cm: f64 = a.get(2).map_or(Ok(6.0), |s| s.parse())?;
     let views: usize = a.get(3).map_or(Ok(1), |s| s.parse())?;
     let study = a.get(5).map_or("model", |s| s.as_str());
-    if !["model", "free-space", "kernel"].contains(&study) {
-        anyhow::bail!("unknown study {study:?}: model, free-space or kernel");
+    if !["model", "free-space", "kernel", "moves"].contains(&study) {
+        anyhow::bail!("unknown study {study:?}: model, free-space, kernel or moves");
     }
     let objects: Vec<String> = a
         .get(4)
@@ -190,6 +217,8 @@ fn report(
         println!(
             "# Contact observation model: IR3ne with three model pairs, MYCROFT beside them\n"
         );
+    } else if study == "moves" {
+        println!("# The belief update: the sequential filter, or resample-move against the prior and every reading\n");
     } else if study == "kernel" {
         println!("# The resampling kernel: one for the belief, or one per heading mode\n");
     } else {

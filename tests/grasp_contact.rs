@@ -201,6 +201,7 @@ fn tip(p: Vector3<f64>, n: Vector3<f64>) -> Isometry3<f64> {
 /// A fingertip path that felt nothing, ending at its last pose.
 fn quiet(path: Vec<Vec<Isometry3<f64>>>) -> ContactObservation {
     ContactObservation {
+        fingers: Vec::new(),
         tips: path.last().unwrap().clone(),
         contact: vec![false],
         touched: Touched::Object,
@@ -224,6 +225,7 @@ fn two(a: Isometry3<f64>, b: Isometry3<f64>) -> Belief {
 /// One tip touching the cube-at-origin's −x face from outside (pad normal +x).
 fn side_touch() -> ContactObservation {
     ContactObservation {
+        fingers: Vec::new(),
         tips: vec![tip(Vector3::new(-0.05, 0.0, 0.05), Vector3::x())],
         contact: vec![true],
         touched: Touched::Object,
@@ -475,4 +477,66 @@ fn table_contact_is_ground_truth_environment_and_classified_so_from_tip_heights(
     let tip_z = free.tip_z[det.step];
     let (_, t) = classify_detection(&det, &tip_z, 0.0, 0.015);
     assert_eq!(t, Touched::Environment, "tips {tip_z:?}");
+}
+
+#[test]
+fn resample_move_pulls_particles_onto_the_contact_and_keeps_them_on_the_table() {
+    use spamplan::belief::history::ObservationHistory;
+    use spamplan::belief::moves::rejuvenate;
+    use spamplan::belief::prior::PosePrior;
+    let m = cube_model();
+    let centre = Point3::new(0.0, 0.0, 0.05);
+    // Camera fit at the truth (origin); prior σ 4 cm / 0.2 rad.
+    let fitted = Belief::new(vec![Particle {
+        pose: Isometry3::identity(),
+        weight: 1.0,
+    }]);
+    let prior = PosePrior::new(&fitted, &centre, 0.04, 0.2).unwrap();
+    let params = UpdateParams {
+        moves: 15,
+        ..UpdateParams::default()
+    };
+    let mut history = ObservationHistory::new(&m, &centre);
+    history.push(&side_touch(), &params);
+    // Particles on a 2 cm grid, ±6 cm about the truth: most miss the tip.
+    let mut b = Belief::new(
+        (-3..=3)
+            .flat_map(|i| (-3..=3).map(move |j| (i, j)))
+            .map(|(i, j)| Particle {
+                pose: at(0.02 * i as f64, 0.02 * j as f64, 0.0),
+                weight: 1.0,
+            })
+            .collect(),
+    );
+    let target = |b: &Belief| {
+        b.particles
+            .iter()
+            .map(|p| prior.log_density(&p.pose) + history.log_likelihood(&m, &p.pose, &params))
+            .sum::<f64>()
+            / b.len() as f64
+    };
+    let mean_abs_x = |b: &Belief| {
+        b.particles
+            .iter()
+            .map(|p| p.pose.translation.x.abs())
+            .sum::<f64>()
+            / b.len() as f64
+    };
+    let (t0, x0) = (target(&b), mean_abs_x(&b));
+    let mut rng = ChaCha8Rng::seed_from_u64(7);
+    let r = rejuvenate(&mut b, &prior, &history, &m, &params, &mut rng);
+    let (t1, x1) = (target(&b), mean_abs_x(&b));
+    eprintln!(
+        "target {t0:.2} → {t1:.2}, mean |x| {x0:.4} → {x1:.4} m, acceptance {:.2}",
+        r.acceptance()
+    );
+    assert_eq!(r.proposed, 2 * 15 * 49);
+    assert!(r.accepted > 0);
+    assert!(t1 > t0 + 1.0, "the moves raise the posterior: {t0} → {t1}");
+    assert!(x1 < 0.5 * x0, "x pinned by the touched face: {x0} → {x1}");
+    for p in &b.particles {
+        assert!(p.pose.translation.z.abs() < 1e-12, "height kept");
+        let up = p.pose.rotation * Vector3::z();
+        assert!((up.z - 1.0).abs() < 1e-12, "upright kept");
+    }
 }

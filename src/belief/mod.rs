@@ -8,10 +8,16 @@
 //! * [`observation`]: the contact likelihood shared by planner and filter.
 //! * [`update`]: the particle-filter update from a contact reading.
 //! * [`table`]: the table as a constraint: hypotheses rest on it.
+//! * [`prior`]: what perception said, as a density over poses at rest.
+//! * [`history`]: every reading the belief was updated with.
+//! * [`moves`]: the resample-move step, target prior × history.
 
+pub mod history;
 pub mod hypotheses;
+pub mod moves;
 pub mod observation;
 pub mod particles;
+pub mod prior;
 pub mod table;
 pub mod update;
 

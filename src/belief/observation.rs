@@ -15,7 +15,7 @@
 
 use std::sync::Arc;
 
-use nalgebra::{Isometry3, Vector3};
+use nalgebra::{Isometry3, Point3, Vector3};
 
 use crate::geometry::CloudTree;
 
@@ -134,6 +134,38 @@ impl ObservationModel {
         let depth = (self.cloud.points()[i] - q).dot(&normal).max(0.0);
         let pad = tip.rotation * Vector3::z();
         (self.likelihood(d, &pad, &(pose.rotation * normal)), depth)
+    }
+
+    /// The finger-link contact model of the update: the likelihood that a
+    /// finger whose links are covered by `spheres` (world centre, radius m)
+    /// touches the object at `pose`, from the finger's gap to the cloud,
+    /// `g = min_k (d_k − r_k)`: `η·exp(−λ·max(g, 0))` if `g ≤ d_max`, else 0.
+    /// No facing condition: the hand senses contact by joint torque, on any
+    /// link and either side of it (see [`crate::belief::update`]).
+    pub fn finger_likelihood(&self, spheres: &[(Point3<f64>, f64)], pose: &Isometry3<f64>) -> f64 {
+        let gap = self.finger_gap(spheres, pose).0;
+        if gap <= self.params.d_max {
+            self.params.eta * (-self.params.lambda * gap.max(0.0)).exp()
+        } else {
+            0.0
+        }
+    }
+
+    /// The finger's gap (m) to the cloud at `pose` and which sphere and
+    /// cloud point (index) realise it; `(∞, 0, 0)` for no spheres.
+    pub fn finger_gap(
+        &self,
+        spheres: &[(Point3<f64>, f64)],
+        pose: &Isometry3<f64>,
+    ) -> (f64, usize, usize) {
+        let mut best = (f64::INFINITY, 0, 0);
+        for (k, (c, r)) in spheres.iter().enumerate() {
+            let (i, d) = self.cloud.nearest(&pose.inverse_transform_point(c));
+            if d - r < best.0 {
+                best = (d - r, k, i);
+            }
+        }
+        best
     }
 
     /// `h(x, p)`: the likelihoods of every fingertip, stacked.

@@ -72,7 +72,30 @@
 //! [`UpdateParams::max_recovery_shift`] (10 cm, about the objects' size) is
 //! not this object (a false detection, or something else in the way) and is
 //! skipped, as environment contacts are.
+//!
+//! **Finger links (opt-in, [`ContactModel::FingerLinks`]).** The hand's
+//! torque detector fires on any link of a finger, proximal links included,
+//! not only on the pad. This model reads each finger as spheres along its
+//! links ([`crate::belief::observation::ObservationModel::finger_likelihood`]):
+//! contact likelihood from the gap between the nearest sphere and the
+//! posed model cloud, no facing condition.
+//!
+//! **Resample-move (opt-in, [`UpdateParams::moves`] > 0).** Systematic
+//! resampling without the kernel, then Metropolis–Hastings moves of every
+//! copy against the prior and *every* reading so far
+//! ([`crate::belief::moves`], [`crate::belief::history`]): the belief
+//! targets the posterior of the whole contact history, not the last
+//! update's reweighting of a jittered cloud.
+//!
+//! Measured at the 6 cm condition (`examples/sensor_ablation.rs`, study
+//! `moves`: MYCROFT, jug and stapler, 10 trials each, 20 paired scenarios):
+//! fingertip + sequential 5/20, finger links 1/20 (McNemar p = 0.125),
+//! resample-move 4/20 (p = 1.0), both 2/20 (p = 0.375). Neither helps, so the
+//! defaults stay §6.4.1's fingertip model and the sequential filter. Most
+//! failures there end with the hand closed and held while the estimate is
+//! still 2–5 cm off: the terminal condition, not the update, ends them.
 
+use crate::geometry::Spheres;
 use nalgebra::{Isometry3, Matrix3, Translation3, UnitQuaternion, Vector3};
 use rand::Rng;
 use rand_distr::StandardNormal;
@@ -115,6 +138,25 @@ pub struct UpdateParams {
     /// smeared across them. `f64::INFINITY` is one kernel from the whole
     /// belief ([`regularised_kernel`]).
     pub kernel_mode_deg: f64,
+    /// Resample-move sweeps after each update ([`crate::belief::moves`]):
+    /// 0 is the sequential filter with its regularisation kernel; more
+    /// resamples without the kernel and moves every copy this many times
+    /// against the prior and every reading so far (where the caller has a
+    /// prior; without one the kernel stays).
+    pub moves: usize,
+    /// Which model the readings at an observation use (module docs).
+    pub contact_model: ContactModel,
+}
+
+/// The model of the readings at an observation (the path's readings are
+/// always the fingertips').
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ContactModel {
+    /// §6.4.1: the fingertip pad's distance and facing.
+    Fingertip,
+    /// The whole finger's gap, any link, either side
+    /// ([`ObservationModel::finger_likelihood`]).
+    FingerLinks,
 }
 
 impl Default for UpdateParams {
@@ -128,6 +170,8 @@ impl Default for UpdateParams {
             max_recovery_shift: 0.10,
             free_space_depth: f64::INFINITY,
             kernel_mode_deg: f64::INFINITY,
+            moves: 0,
+            contact_model: ContactModel::Fingertip,
         }
     }
 }
@@ -145,6 +189,67 @@ pub struct ContactObservation {
     /// Fingertip poses along the executed path before the observation, oldest
     /// first, each the same length as `tips`; all read y = 0.
     pub path: Vec<Vec<Isometry3<f64>>>,
+    /// Each finger's links as spheres (world centre, radius m), same order
+    /// as `contact`: the readings at the observation then use the
+    /// finger-link model ([`ObservationModel::finger_likelihood`]; module
+    /// docs). Empty: the fingertip model of §6.4.1 at `tips`.
+    pub fingers: Vec<Spheres>,
+}
+
+impl ContactObservation {
+    /// Whether the readings at the observation use the finger-link model.
+    pub fn has_fingers(&self) -> bool {
+        !self.fingers.is_empty() && self.fingers.len() == self.contact.len()
+    }
+
+    /// `Pr(y_j = 1 | pose)` of reading `j` at the observation.
+    pub fn reading_likelihood(
+        &self,
+        model: &ObservationModel,
+        j: usize,
+        pose: &Isometry3<f64>,
+    ) -> f64 {
+        if self.has_fingers() {
+            model.finger_likelihood(&self.fingers[j], pose)
+        } else {
+            model.contact_likelihood(&self.tips[j], pose)
+        }
+    }
+}
+
+/// ln Pr(y | pose) of the readings at the observation (not its path): the
+/// finger-link model where the observation has the fingers' shapes, else
+/// [`log_likelihood`] at the fingertips.
+pub fn observation_log_likelihood(
+    model: &ObservationModel,
+    obs: &ContactObservation,
+    pose: &Isometry3<f64>,
+    params: &UpdateParams,
+) -> f64 {
+    if !obs.has_fingers() {
+        return log_likelihood(model, &obs.tips, &obs.contact, pose, params);
+    }
+    finger_log_likelihood(model, &obs.fingers, &obs.contact, pose, params)
+}
+
+/// ln Π_j Pr(y_j | pose) of finger readings by the finger-link model, each clamped to [ε, 1 − ε].
+pub fn finger_log_likelihood(
+    model: &ObservationModel,
+    fingers: &[Spheres],
+    contact: &[bool],
+    pose: &Isometry3<f64>,
+    params: &UpdateParams,
+) -> f64 {
+    let eps = params.epsilon;
+    fingers
+        .iter()
+        .zip(contact)
+        .map(|(f, &y)| {
+            let h = model.finger_likelihood(f, pose);
+            let p = if y { h } else { 1.0 - h };
+            p.clamp(eps, 1.0 - eps).ln()
+        })
+        .sum()
 }
 
 /// What [`update`] did.
@@ -243,7 +348,7 @@ pub fn weigh(
         .iter()
         .map(|p| {
             p.weight.max(f64::MIN_POSITIVE).ln()
-                + log_likelihood(model, &obs.tips, &obs.contact, &p.pose, params)
+                + observation_log_likelihood(model, obs, &p.pose, params)
                 + log_likelihood(model, &path, &no, &p.pose, params)
         })
         .collect();
@@ -372,11 +477,9 @@ pub fn explains_contact(
     let op = &model.params;
     let floor = op.eta * (-op.lambda * params.consistent_distance).exp();
     belief.particles.iter().any(|p| {
-        obs.tips
-            .iter()
-            .zip(&obs.contact)
-            .filter(|(_, &y)| y)
-            .all(|(t, _)| model.contact_likelihood(t, &p.pose) >= floor)
+        (0..obs.contact.len())
+            .filter(|&j| obs.contact[j])
+            .all(|j| obs.reading_likelihood(model, j, &p.pose) >= floor)
     })
 }
 
@@ -388,6 +491,27 @@ pub fn shift_to_contact(
 ) -> Isometry3<f64> {
     let cloud = model.cloud();
     let (mut sum, mut n) = (Vector3::zeros(), 0);
+    if obs.has_fingers() {
+        // the finger's nearest sphere onto the nearest surface point
+        for (f, _) in obs.fingers.iter().zip(&obs.contact).filter(|(_, &y)| y) {
+            let (gap, k, i) = model.finger_gap(f, pose);
+            if !gap.is_finite() {
+                continue;
+            }
+            let (c, r) = f[k];
+            let surface = pose * cloud.points()[i];
+            let out = (c - surface)
+                .try_normalize(1e-12)
+                .unwrap_or_else(Vector3::z);
+            sum += (c - out * r) - surface;
+            n += 1;
+        }
+        return if n == 0 {
+            *pose
+        } else {
+            Translation3::from(sum / n as f64) * pose
+        };
+    }
     for (t, _) in obs.tips.iter().zip(&obs.contact).filter(|(_, &y)| y) {
         let q = pose.inverse_transform_point(&t.translation.vector.into());
         let (i, _) = cloud.nearest(&q);
@@ -576,7 +700,10 @@ pub fn update(
     }
     report.path_readings = weigh(belief, model, obs, params);
     report.ess = effective_sample_size(belief);
-    if params.kernel_mode_deg.is_finite() {
+    if params.moves > 0 {
+        // the moves diversify the copies (crate::belief::moves)
+        resample(belief, &Kernel::isotropic(0.0, 0.0), rng);
+    } else if params.kernel_mode_deg.is_finite() {
         let mode = params.kernel_mode_deg;
         resample_with(belief, |b, i| mode_kernel(b, i, mode, params), rng);
     } else {

@@ -7,6 +7,9 @@ pub mod sampling;
 pub mod se3;
 
 pub use cloud_tree::CloudTree;
+
+/// Spheres (world centre, radius m) covering a body, e.g. one finger's links.
+pub type Spheres = Vec<(nalgebra::Point3<f64>, f64)>;
 pub use pose::{
     quaternion_distance, rot_angle, rot_angle_dot, rot_distance, trans_distance, GoalError,
     PoseError, PoseMetric, Satisfied,

@@ -33,10 +33,12 @@ use nalgebra::Isometry3;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
+use crate::belief::history::ObservationHistory;
 use crate::belief::hypotheses::Hypotheses;
+use crate::belief::moves::rejuvenate;
 use crate::belief::observation::ObservationModel;
 use crate::belief::observation::Touched;
-use crate::belief::update::{gate, update, ContactObservation};
+use crate::belief::update::{gate, update, ContactModel, ContactObservation, UpdateParams};
 use crate::belief::Belief;
 use crate::grasp::execution::backoff::{backoff_path, executed_prefix};
 use crate::grasp::execution::contact::{classify_detection, ContactDetector, Detection};
@@ -121,6 +123,9 @@ struct Episode<'a> {
     seed: u64,
     rng: ChaCha8Rng,
     belief: Belief,
+    /// Every reading the belief was updated with (the resample-move
+    /// target's likelihood; empty without a prior or moves).
+    history: Option<ObservationHistory>,
     robot: GraspRobot,
     data: Data,
     om: ObservationModel,
@@ -191,6 +196,11 @@ impl<'a> Episode<'a> {
             seed,
             rng,
             belief,
+            history: s
+                .prior
+                .as_ref()
+                .filter(|_| params.update.moves > 0)
+                .map(|p| ObservationHistory::new(&om, &p.centre())),
             robot,
             data,
             om,
@@ -390,6 +400,7 @@ impl<'a> Episode<'a> {
                     contact: on_object.to_vec(),
                     touched,
                     path,
+                    fingers: self.finger_shapes(),
                 })
             }
             _ if !self.strategy.replans() => {
@@ -411,10 +422,24 @@ impl<'a> Episode<'a> {
                         contact: sensed.to_vec(),
                         touched: Touched::Object,
                         path,
+                        fingers: self.finger_shapes(),
                     })
                 }
             }
         }
+    }
+
+    /// The fingers' link spheres for the finger-link contact model (empty
+    /// with the fingertip model, or when the pose cannot be read).
+    fn finger_shapes(&self) -> Vec<Vec<(nalgebra::Point3<f64>, f64)>> {
+        if self.params.update.contact_model != ContactModel::FingerLinks {
+            return Vec::new();
+        }
+        self.s
+            .world
+            .finger_spheres(&self.data)
+            .map(|f| f.to_vec())
+            .unwrap_or_default()
     }
 
     /// The belief update on an observation (§6.4.4), gated around the
@@ -428,15 +453,34 @@ impl<'a> Episode<'a> {
         let (s, params) = (self.s, self.params);
         let before = params.keep_beliefs.then(|| self.belief.poses());
         gate(&mut self.belief, est, params.update.max_recovery_shift);
+        let update_params = UpdateParams {
+            moves: if self.history.is_some() {
+                params.update.moves
+            } else {
+                0
+            },
+            ..params.update
+        };
         let report = update(
             &mut self.belief,
             &self.om,
             obs,
-            &params.update,
+            &update_params,
             &mut self.rng,
         );
         if !report.skipped {
             self.belief = s.rest.project(&self.belief);
+            if let (Some(history), Some(prior)) = (self.history.as_mut(), s.prior.as_ref()) {
+                history.push(obs, &update_params);
+                rejuvenate(
+                    &mut self.belief,
+                    prior,
+                    history,
+                    &self.om,
+                    &update_params,
+                    &mut self.rng,
+                );
+            }
         }
         it.updated = !report.skipped;
         it.recovered = report.recovered;

@@ -16,6 +16,7 @@ use nalgebra::{Isometry3, Unit, Vector3};
 use rand_chacha::ChaCha8Rng;
 
 use crate::belief::hypotheses::{Hypotheses, DEFAULT_K};
+use crate::belief::prior::PosePrior;
 use crate::belief::table::TableRest;
 use crate::belief::{Belief, Particle};
 use crate::geometry::CloudTree;
@@ -41,6 +42,9 @@ pub struct Scenario {
     /// The full particle belief (one particle at the truth for
     /// [`Scenario::truth_only`]), every particle at rest on the table.
     pub belief: Belief,
+    /// The belief's perception prior as a density (None for perfect
+    /// perception): the target of the resample-move step with the contacts.
+    pub prior: Option<PosePrior>,
     /// The table constraint the belief keeps after every update.
     pub rest: TableRest,
     /// The k = 5 planning hypotheses (p¹ = estimate).
@@ -109,6 +113,7 @@ impl Scenario {
                 pose: placed.truth,
                 weight: 1.0,
             }]),
+            prior: None,
             hypotheses: Hypotheses::from_poses(vec![placed.truth]),
             views: 0,
             coverage: 1.0,
@@ -133,6 +138,7 @@ impl Scenario {
         Ok(Scenario {
             truth_in_belief: truth_in_belief(&seen.belief, &placed.truth),
             belief: seen.belief,
+            prior: seen.prior,
             hypotheses,
             views,
             coverage: seen.coverage,

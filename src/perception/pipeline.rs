@@ -26,6 +26,7 @@ use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
 use crate::belief::particles::{Belief, Spread};
+use crate::belief::prior::PosePrior;
 use crate::geometry::PoseError;
 use crate::mujoco::{Data, ObjKind, State};
 use crate::perception::calibration::Calibration;
@@ -138,6 +139,9 @@ pub struct Perception {
     /// The belief: fitted to `query`, spread by the calibration's
     /// distribution, every particle at rest on the table.
     pub belief: Belief,
+    /// The belief as a density ([`PosePrior`]): the fitted particles at
+    /// rest convolved with the calibration's distribution.
+    pub prior: Option<PosePrior>,
     /// The calibration condition and its draw `E` (believed = E · true).
     pub calibration: Calibration,
     pub calibration_error: Isometry3<f64>,
@@ -199,6 +203,12 @@ pub fn observe(
     let belief = model
         .rest
         .project(&calibration.spread(&fitted, &model.centre, &mut cal_rng));
+    let prior = PosePrior::new(
+        &model.rest.project(&fitted),
+        &model.centre,
+        calibration.sigma_m(),
+        calibration.sigma_rad(),
+    );
     let belief_ms = t.elapsed().as_secs_f64() * 1e3;
     Ok(Perception {
         world: placed.world.clone(),
@@ -215,6 +225,7 @@ pub fn observe(
         ),
         query: believed,
         belief,
+        prior,
         calibration,
         calibration_error: error,
         rng,

@@ -16,7 +16,7 @@ use std::path::{Component, Path, PathBuf};
 use std::sync::Arc;
 
 use anyhow::{bail, Context, Result};
-use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
+use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
 use rand::Rng;
 use rand_chacha::ChaCha8Rng;
 
@@ -42,7 +42,17 @@ pub struct RobotIds {
     pub robot_geoms: Vec<usize>,
     /// Geoms of each finger's distal link, order of [`FINGERS`].
     pub tip_geoms: [usize; 5],
+    /// Each finger's link capsules (proximal, middle, distal), order of [`FINGERS`].
+    pub finger_geoms: [[usize; 3]; 5],
 }
+
+/// Spheres covering one finger's links.
+pub type FingerSpheres = crate::geometry::Spheres;
+
+/// Largest spacing (m) of [`GraspWorld::finger_spheres`] along a link's axis:
+/// half the links' ~1 cm radius, so the spheres' union is within 1.3 mm of
+/// the capsule's surface.
+pub const FINGER_SPHERE_SPACING: f64 = 0.005;
 
 /// Where objects are placed: object-frame origin in this table rectangle (m, world
 /// frame) with a uniform random yaw. Centre 0.6 m in front of the arm's A1 axis,
@@ -158,6 +168,12 @@ impl RobotIds {
             hand_base_body,
             robot_geoms,
             tip_geoms: ids(m, ObjKind::Geom, FINGERS.map(|f| format!("{f}_dist_geom")))?,
+            finger_geoms: {
+                let link =
+                    |l: &str| ids(m, ObjKind::Geom, FINGERS.map(|f| format!("{f}_{l}_geom")));
+                let (prox, mid, dist) = (link("prox")?, link("mid")?, link("dist")?);
+                std::array::from_fn(|f| [prox[f], mid[f], dist[f]])
+            },
         })
     }
 }
@@ -404,6 +420,29 @@ impl GraspWorld {
         let mut out = [Isometry3::identity(); 5];
         for (o, &s) in out.iter_mut().zip(rb.tip_sites.iter()) {
             *o = data.site_pose(s)?;
+        }
+        Ok(out)
+    }
+
+    /// Each finger's links as spheres along the capsules' axes, at most
+    /// [`FINGER_SPHERE_SPACING`] apart, ends included (world centre, radius
+    /// m), order of [`FINGERS`]: the shape the finger-link contact model
+    /// measures gaps from.
+    /// Valid after `forward`.
+    pub fn finger_spheres(&self, data: &Data) -> Result<[FingerSpheres; 5]> {
+        let rb = self.robot()?;
+        let size = self.model.geom_size();
+        let mut out: [FingerSpheres; 5] = Default::default();
+        for (o, geoms) in out.iter_mut().zip(rb.finger_geoms.iter()) {
+            for &g in geoms {
+                let pose = data.geom_pose(g)?;
+                let (r, half) = (size[3 * g], size[3 * g + 1]);
+                let n = ((2.0 * half / FINGER_SPHERE_SPACING).ceil() as usize).max(1);
+                for k in 0..=n {
+                    let z = -half + 2.0 * half * k as f64 / n as f64;
+                    o.push((pose * Point3::new(0.0, 0.0, z), r));
+                }
+            }
         }
         Ok(out)
     }
