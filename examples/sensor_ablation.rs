@@ -29,6 +29,9 @@
 //! (`UpdateParams::kernel_mode_deg` = 30°).
 //! `… moves` runs MYCROFT and IR3ne with the sequential filter and with
 //! resample-move (`UpdateParams::moves` = 5 sweeps).
+//! `… terminal` runs MYCROFT and IR3ne lifting whenever the closed hand
+//! holds, and only when the closed fingers also agree with the estimate
+//! (`StrategyParams::grasp_check_m` = 1 cm and 4 mm; thesis §7.3.6).
 
 use std::path::Path;
 
@@ -42,6 +45,10 @@ use spamplan::belief::update::{ContactModel, FREE_SPACE_DEPTH};
 const KERNEL_MODE_DEG: f64 = 30.0;
 /// The moves study's sweeps per update.
 const MOVE_SWEEPS: usize = 5;
+/// The terminal study's tolerance (m) of the closed fingers against the estimate.
+const GRASP_CHECK_M: f64 = 0.01;
+/// Its tighter tolerance (m).
+const GRASP_CHECK_TIGHT_M: f64 = 0.004;
 use spamplan::bench::grasp::{model_seed, trial_seed, GRASP_TOLERANCE_DEG, GRASP_TOLERANCE_M};
 use spamplan::bench::paired::{mcnemar_exact, paired_proportion_diff_ci95, sign_test};
 use spamplan::grasp::episode::run_strategy;
@@ -89,6 +96,39 @@ fn variants(study: &str) -> Vec<(&'static str, Strategy, StrategyParams)> {
                 "MYCROFT, finger links, resample-move",
                 Strategy::MYCROFT,
                 rm_f,
+            ),
+        ];
+    }
+    if study == "terminal" {
+        // lift whenever thumb + a finger hold, or only when the fingers agree with the estimate
+        let off = StrategyParams::default();
+        let (mut on, mut tight, mut tight_f) = (off, off, off);
+        on.grasp_check_m = GRASP_CHECK_M;
+        tight.grasp_check_m = GRASP_CHECK_TIGHT_M;
+        tight_f.grasp_check_m = GRASP_CHECK_TIGHT_M;
+        tight_f.update.contact_model = ContactModel::FingerLinks;
+        return vec![
+            ("MYCROFT, lift when held", Strategy::MYCROFT, off),
+            (
+                "MYCROFT, held and agreeing within 1 cm",
+                Strategy::MYCROFT,
+                on,
+            ),
+            (
+                "MYCROFT, held and agreeing within 4 mm",
+                Strategy::MYCROFT,
+                tight,
+            ),
+            (
+                "MYCROFT, agreeing within 4 mm, finger links",
+                Strategy::MYCROFT,
+                tight_f,
+            ),
+            ("IR3ne, lift when held", Strategy::IR3NE, off),
+            (
+                "IR3ne, held and agreeing within 4 mm",
+                Strategy::IR3NE,
+                tight,
             ),
         ];
     }
@@ -164,8 +204,8 @@ fn main() -> Result<()> {
     let cm: f64 = a.get(2).map_or(Ok(6.0), |s| s.parse())?;
     let views: usize = a.get(3).map_or(Ok(1), |s| s.parse())?;
     let study = a.get(5).map_or("model", |s| s.as_str());
-    if !["model", "free-space", "kernel", "moves"].contains(&study) {
-        anyhow::bail!("unknown study {study:?}: model, free-space, kernel or moves");
+    if !["model", "free-space", "kernel", "moves", "terminal"].contains(&study) {
+        anyhow::bail!("unknown study {study:?}: model, free-space, kernel, moves or terminal");
     }
     let objects: Vec<String> = a
         .get(4)
@@ -219,6 +259,8 @@ fn report(
         );
     } else if study == "moves" {
         println!("# The belief update: the sequential filter, or resample-move against the prior and every reading\n");
+    } else if study == "terminal" {
+        println!("# The terminal condition: lift when thumb + a finger hold, or only when the closed fingers agree with the estimate\n");
     } else if study == "kernel" {
         println!("# The resampling kernel: one for the belief, or one per heading mode\n");
     } else {

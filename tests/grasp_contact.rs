@@ -540,3 +540,22 @@ fn resample_move_pulls_particles_onto_the_contact_and_keeps_them_on_the_table() 
         assert!((up.z - 1.0).abs() < 1e-12, "upright kept");
     }
 }
+
+#[test]
+fn a_fingers_signed_gap_is_negative_inside_the_object() {
+    let m = cube_model();
+    let pose = at(0.0, 0.0, 0.0);
+    // spheres of radius 5 mm along x at z = 5 cm: 2 cm outside the +x face,
+    // touching it, 2 cm inside it
+    let finger = |x: f64| vec![(Point3::new(x, 0.0, 0.05), 0.005)];
+    let out = m.finger_signed_gap(&finger(0.07), &pose);
+    let touch = m.finger_signed_gap(&finger(0.055), &pose);
+    let inside = m.finger_signed_gap(&finger(0.03), &pose);
+    assert!((out - 0.015).abs() < 1e-9, "{out}");
+    assert!(touch.abs() < 1e-9, "{touch}");
+    assert!((inside + 0.025).abs() < 1e-9, "{inside}");
+    // a finger is as close as its closest sphere
+    let both = m.finger_signed_gap(&[finger(0.07)[0], finger(0.03)[0]], &pose);
+    assert_eq!(both, inside);
+    assert_eq!(m.finger_signed_gap(&[], &pose), f64::INFINITY);
+}

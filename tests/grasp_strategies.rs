@@ -56,6 +56,26 @@ fn with_the_true_pose_every_strategy_grasps_and_lifts() {
     }
 }
 
+#[test]
+#[ignore = "slow (minutes): run with --include-ignored, as CI does"]
+fn the_terminal_check_accepts_the_closing_at_the_true_pose() {
+    // §7.3.6's terminal condition at 1 cm: with the true pose known, the
+    // closed fingers agree with the estimate, so no closing is re-planned
+    let params = StrategyParams {
+        grasp_check_m: 0.01,
+        ..StrategyParams::default()
+    };
+    for name in OBJECTS {
+        let m = ObjectModel::new(name, mjcf(), 1).unwrap();
+        let s = Scenario::perceive(&m, None, 3).unwrap();
+        let o = run_strategy(&s, Strategy::MYCROFT, &params, 3);
+        let ends: Vec<&str> = o.iterations.iter().map(|i| i.end.name()).collect();
+        println!("{name}: {:?} {ends:?}", o.status);
+        assert_eq!(o.status, RunStatus::Success, "{name} {ends:?}");
+        assert!(!ends.contains(&"grasp_mismatch"), "{name} {ends:?}");
+    }
+}
+
 /// The scenario of `seed` with its belief replaced by 300 particles around
 /// a pose 3 cm (and 0.1 rad) off the truth, σ 1 cm / 0.05 rad: the truth is
 /// near the belief but not at its estimate.

@@ -168,6 +168,26 @@ impl ObservationModel {
         best
     }
 
+    /// The finger's signed gap (m) to the object at `pose`: the least
+    /// `d − r` over its spheres, with `d` negated where the sphere's centre
+    /// lies behind the nearest model point's outward normal (inside the
+    /// object); ∞ for no spheres. Meaningful for a closed model cloud.
+    pub fn finger_signed_gap(&self, spheres: &[(Point3<f64>, f64)], pose: &Isometry3<f64>) -> f64 {
+        spheres
+            .iter()
+            .map(|(c, r)| {
+                let q = pose.inverse_transform_point(c);
+                let (i, d) = self.cloud.nearest(&q);
+                let outside = (q - self.cloud.points()[i]).dot(&self.cloud.normals()[i]) >= 0.0;
+                if outside {
+                    d - r
+                } else {
+                    -d - r
+                }
+            })
+            .fold(f64::INFINITY, f64::min)
+    }
+
     /// `h(x, p)`: the likelihoods of every fingertip, stacked.
     pub fn h(&self, tips: &[Isometry3<f64>], pose: &Isometry3<f64>) -> Vec<f64> {
         tips.iter()

@@ -91,9 +91,8 @@
 //! `moves`: MYCROFT, jug and stapler, 10 trials each, 20 paired scenarios):
 //! fingertip + sequential 5/20, finger links 1/20 (McNemar p = 0.125),
 //! resample-move 4/20 (p = 1.0), both 2/20 (p = 0.375). Neither helps, so the
-//! defaults stay §6.4.1's fingertip model and the sequential filter. Most
-//! failures there end with the hand closed and held while the estimate is
-//! still 2–5 cm off: the terminal condition, not the update, ends them.
+//! defaults stay §6.4.1's fingertip model and the sequential filter
+//! (`results/moves_ablation.md`).
 
 use crate::geometry::Spheres;
 use nalgebra::{Isometry3, Matrix3, Translation3, UnitQuaternion, Vector3};

@@ -410,12 +410,23 @@ impl<'a> Episode<'a> {
             _ => {
                 let sensed = sensed_fingers(s, &self.data, params.grasp_contact_torque);
                 it.fingers = sensed;
-                if sensed[0] && sensed[1..].iter().any(|&f| f) {
+                let mismatch = || {
+                    let last = it.index >= params.max_iterations.max(1);
+                    if last || !params.grasp_check_m.is_finite() {
+                        return false;
+                    }
+                    self.grasp_mismatch(&sensed, params.grasp_check_m)
+                };
+                if sensed[0] && sensed[1..].iter().any(|&f| f) && !mismatch() {
                     it.end = IterationEnd::GraspReached;
                     it.touched = Some(Touched::Object);
                     None
                 } else {
-                    it.end = IterationEnd::TooFewContacts;
+                    it.end = if sensed[0] && sensed[1..].iter().any(|&f| f) {
+                        IterationEnd::GraspMismatch
+                    } else {
+                        IterationEnd::TooFewContacts
+                    };
                     it.touched = sensed.iter().any(|&f| f).then_some(Touched::Object);
                     Some(ContactObservation {
                         tips: tips(),
@@ -427,6 +438,25 @@ impl<'a> Episode<'a> {
                 }
             }
         }
+    }
+
+    /// Do the closed fingers disagree with the estimate the plan was made
+    /// for ([`StrategyParams::grasp_check_m`]): a sensed finger farther than
+    /// `tol` from the estimated object, or an unsensed one deeper than `tol`
+    /// inside it?
+    fn grasp_mismatch(&self, sensed: &[bool; 5], tol: f64) -> bool {
+        let Ok(fingers) = self.s.world.finger_spheres(&self.data) else {
+            return false;
+        };
+        let est = &self.score.0;
+        fingers.iter().zip(sensed).any(|(f, &touch)| {
+            let gap = self.om.finger_signed_gap(f, est);
+            if touch {
+                gap > tol
+            } else {
+                gap < -tol
+            }
+        })
     }
 
     /// The fingers' link spheres for the finger-link contact model (empty

@@ -197,6 +197,14 @@ pub struct StrategyParams {
     pub grasp_contact_torque: f64,
     /// A detected finger this close to the table top (m) touched the table.
     pub table_margin: f64,
+    /// The terminal condition's tolerance (m; ∞ = off, the default): a
+    /// closed grasp is accepted only if every sensed finger is within this
+    /// gap of the estimated object and no unsensed finger is deeper than
+    /// this inside it (thesis §7.3.6: the grasp is achieved *and* no
+    /// unexpected contact occurred). Otherwise the closing is an
+    /// observation, [`IterationEnd::GraspMismatch`]. The last iteration
+    /// always lifts.
+    pub grasp_check_m: f64,
     /// PRM seeds tried per iteration before it counts as a planning failure.
     pub plan_attempts: usize,
     /// Keep the belief before/after each update (for pictures).
@@ -217,6 +225,7 @@ impl Default for StrategyParams {
             quality: QualityParams::default(),
             grasp_contact_torque: 0.02,
             table_margin: 0.015,
+            grasp_check_m: f64::INFINITY,
             plan_attempts: 2,
             keep_beliefs: false,
         }
@@ -233,6 +242,10 @@ pub enum IterationEnd {
     /// The trajectory completed but too few fingers sense the object: an
     /// unexpected (absent) observation.
     TooFewContacts,
+    /// The trajectory completed and thumb + another finger sense the
+    /// object, but the fingers disagree with the estimate
+    /// ([`StrategyParams::grasp_check_m`]): an observation, not a grasp.
+    GraspMismatch,
     /// Open loop (ELEMENTARY): executed to the end whatever happened.
     OpenLoop,
     /// No plan in `plan_attempts` PRM seeds.
@@ -247,6 +260,7 @@ impl IterationEnd {
             IterationEnd::Contact => "contact",
             IterationEnd::GraspReached => "grasp_reached",
             IterationEnd::TooFewContacts => "too_few_contacts",
+            IterationEnd::GraspMismatch => "grasp_mismatch",
             IterationEnd::OpenLoop => "open_loop",
             IterationEnd::NoPlan => "no_plan",
             IterationEnd::Unstable => "unstable",
