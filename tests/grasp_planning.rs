@@ -382,6 +382,15 @@ fn invalid_start_and_goal_are_statuses() {
     let mut v = validity(&s, s.pose);
     let into = vec![0.0, 1.0, 1.2, 0.2, 0.0, 0.0];
     assert!(!v.valid(&into));
+    // the reason in numbers: which link is in the pillar, and how deep
+    let o = v
+        .overlap(&into)
+        .expect("an invalid configuration has an overlap");
+    eprintln!("{o}");
+    assert_eq!(o.with, "the object");
+    assert!(o.depth_m > 0.01, "{o}");
+    assert!(o.to_string().contains("penetrates the object by"), "{o}");
+    assert_eq!(v.overlap(&s.start), None, "the start is free");
     let p = plan(&s.start, &into, &cost, &mut v, &mut k, &prm_params());
     assert_eq!(p.status, PrmStatus::InvalidGoal);
     assert!(p.trajectory.is_empty());

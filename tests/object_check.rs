@@ -121,6 +121,52 @@ fn plan_says_why_a_goal_is_invalid() {
         out.contains("status    InvalidGoal: the arm cannot reach the grasp's wrist pose"),
         "{out}"
     );
+    // with the closest approach the IK found: how far the wrist stays off
+    let by: f64 = out
+        .split("out of reach by ")
+        .nth(1)
+        .and_then(|r| r.split(" m").next())
+        .and_then(|m| m.parse().ok())
+        .unwrap_or_else(|| panic!("no distance in {out}"));
+    assert!(by > 0.1 && by < 1.0, "{out}");
+}
+
+#[test]
+fn the_bench_stores_and_prints_why_a_trial_had_no_plan() {
+    let dir = tempfile::tempdir().unwrap();
+    let xml = stapler_with_wrist_at(dir.path(), "0.95");
+    let out = spamplan(dir.path())
+        .args([
+            "bench",
+            "--suite",
+            "grasp",
+            "--objects",
+            xml.to_str().unwrap(),
+        ])
+        .args(["--views", "1", "--pose-error", "0", "--trials", "1"])
+        .args(["--out", "res", "--mjcf"])
+        .arg(std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("mjcf"))
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr).to_string();
+    assert!(out.status.success(), "{err}");
+    let why = "no_plan: InvalidGoal: grasp wrist pose out of reach by";
+    assert!(err.contains(why), "progress line: {err}");
+    let mut rd = csv::Reader::from_path(dir.path().join("res/grasp_runs.csv")).unwrap();
+    let col = rd
+        .headers()
+        .unwrap()
+        .iter()
+        .position(|h| h == "status")
+        .unwrap();
+    let statuses: Vec<String> = rd.records().map(|r| r.unwrap()[col].to_string()).collect();
+    assert_eq!(statuses.len(), 3, "{statuses:?}");
+    assert!(statuses.iter().all(|s| s.starts_with(why)), "{statuses:?}");
+    let it = std::fs::read_to_string(dir.path().join("res/grasp_iterations.csv")).unwrap();
+    assert!(
+        it.contains("InvalidGoal: grasp wrist pose out of reach by"),
+        "{it}"
+    );
 }
 
 #[test]
@@ -135,7 +181,12 @@ fn a_strategy_iteration_records_why_its_plan_was_invalid() {
     let s = Scenario::truth_only(xml.to_str().unwrap(), &mjcf, 1).unwrap();
     let o = run_strategy(&s, Strategy::ELEMENTARY, &StrategyParams::default(), 1);
     assert_eq!(o.iterations.len(), 1);
-    assert_eq!(o.iterations[0].plan_why, Some(PlanFailure::GoalUnreachable));
+    let Some(PlanFailure::GoalUnreachable(Some(miss))) = &o.iterations[0].plan_why else {
+        panic!("{:?}", o.iterations[0].plan_why);
+    };
+    // the wrist target is 0.7 m above the reachable one: the arm stretches
+    // towards it and stays tens of centimetres short
+    assert!(miss.position_m > 0.1, "{miss:?}");
 }
 
 #[test]

@@ -99,9 +99,10 @@ fn check_reachable(model: &ObjectModel, params: &StrategyParams, seed: u64) -> R
 /// One line per strategy iteration: the plan, how the episode ended, the
 /// fingers in contact and the estimate's error.
 fn print_iteration(st: Strategy, it: &Iteration) {
-    let plan = match it.plan_why {
-        Some(why) => format!("{:?} ({why}) in {:.2} s", it.plan_status, it.plan_time),
-        None => format!("{:?} in {:.2} s", it.plan_status, it.plan_time),
+    let plan = match (&it.plan_why, it.plan_reason()) {
+        (Some(why), _) => format!("{:?} ({why}) in {:.2} s", it.plan_status, it.plan_time),
+        (None, Some(reason)) => format!("{:?} ({reason}) in {:.2} s", it.plan_status, it.plan_time),
+        (None, None) => format!("{:?} in {:.2} s", it.plan_status, it.plan_time),
     };
     let fingers: Vec<&str> = (0..5)
         .filter(|&f| it.fingers[f])

@@ -35,7 +35,7 @@ pub fn run(a: PlanArgs) -> Result<()> {
     let r = s.plan(kind, &PlannerParams::default(), a.seed);
     let st = &r.stats;
     println!("cost      {kind:?}");
-    match r.why {
+    match &r.why {
         Some(why) => println!("status    {:?}: {why}", r.status),
         None => println!("status    {:?}", r.status),
     }

@@ -299,7 +299,7 @@ impl<'a> Episode<'a> {
             plan_time += r.stats.time;
             samples += r.stats.samples;
             last_status = r.status;
-            last_why = r.why;
+            last_why = r.why.clone();
             if r.status.exact() {
                 plan = Some(r);
                 break;

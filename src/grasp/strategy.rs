@@ -28,6 +28,7 @@ use crate::grasp::planning::cost::CostKind;
 use crate::grasp::planning::planner::{PlanFailure, PlannerParams};
 use crate::grasp::planning::space::PrmStatus;
 use crate::perception::PoseError;
+use crate::planner_status::PlannerStatus;
 
 /// A grasping strategy of §7.4: a named combination of the A* cost it plans
 /// with and its re-planning rule. Where re-planning starts is a run-wide
@@ -323,6 +324,30 @@ pub struct Iteration {
 }
 
 impl Iteration {
+    /// Why this iteration's plan failed, as one clause with its numbers;
+    /// None when it planned.
+    pub fn plan_reason(&self) -> Option<String> {
+        if self.plan_status.exact() {
+            return None;
+        }
+        Some(match &self.plan_why {
+            Some(why) => why.short(),
+            None => format!(
+                "no roadmap path to the grasp in {} samples",
+                self.plan_samples
+            ),
+        })
+    }
+
+    /// The plan's status with its reason, e.g. `InvalidGoal: grasp wrist
+    /// pose out of reach by 0.310 m and 12.0°` (CSVs).
+    pub fn plan_status_text(&self) -> String {
+        match self.plan_reason() {
+            Some(r) => format!("{:?}: {r}", self.plan_status),
+            None => format!("{:?}", self.plan_status),
+        }
+    }
+
     /// Iteration `index` after planning, before anything is executed.
     pub fn planned(
         index: usize,
@@ -415,6 +440,19 @@ pub struct StrategyOutcome {
 }
 
 impl StrategyOutcome {
+    /// The run's status name, a `no_plan` followed by its last plan's
+    /// reason (`no_plan: InvalidStart: start collides: …`).
+    pub fn status_text(&self) -> String {
+        let reason = (self.status == RunStatus::NoPlan)
+            .then(|| self.iterations.last())
+            .flatten()
+            .filter(|it| !it.plan_status.exact());
+        match reason {
+            Some(it) => format!("{}: {}", self.status.name(), it.plan_status_text()),
+            None => self.status.name().to_string(),
+        }
+    }
+
     /// The hand reached the target grasp on the true object (§7.3.6):
     /// [`crate::grasp::scoring::converged`] on the grasp error.
     pub fn converged(&self) -> bool {

@@ -58,7 +58,7 @@ pub struct GraspRunRow {
     pub plan_time_per_iteration_s: f64,
     pub plan_time_s: f64,
     pub total_time_s: f64,
-    /// success | lift_failed | iteration_limit | no_plan | unstable |
+    /// success | lift_failed | iteration_limit | no_plan: why | unstable |
     /// perception_error: … | panic: …
     pub status: String,
 }
@@ -79,7 +79,9 @@ pub struct GraspIterationRow {
     pub iteration: usize,
     /// contact | grasp_reached | too_few_contacts | open_loop | no_plan | unstable
     pub end: String,
-    /// Exact | Approximate | NoPath | InvalidGoal | InvalidStart
+    /// Exact | Approximate | NoPath | InvalidGoal | InvalidStart, a failure
+    /// followed by its reason (`InvalidGoal: grasp wrist pose out of reach
+    /// by 0.310 m and 12.0°`).
     pub plan_status: String,
     /// The detector stopped the approach (end = contact).
     pub contact: bool,
@@ -142,7 +144,7 @@ pub(crate) fn iteration_row(job: &Job, st: Strategy, it: &Iteration) -> GraspIte
         strategy: st.name().into(),
         iteration: it.index,
         end: it.end.name().into(),
-        plan_status: format!("{:?}", it.plan_status),
+        plan_status: it.plan_status_text(),
         contact: it.end == IterationEnd::Contact,
         fingers: fingers_text(&it.fingers),
         touched: it
@@ -203,7 +205,7 @@ pub(crate) fn run_row(job: &Job, trial: &GraspTrial, o: &StrategyOutcome) -> Gra
         plan_time_per_iteration_s: o.plan_time_per_iteration(),
         plan_time_s: o.plan_time,
         total_time_s: o.total_time,
-        status: o.status.name().into(),
+        status: o.status_text(),
     }
 }
 /// Rows of a trial that could not run (perception failed, or a panic): one

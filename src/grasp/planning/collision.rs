@@ -23,7 +23,7 @@ use nalgebra::{Isometry3, Point3, Vector3};
 use crate::geometry::cloud_tree::QUERY_SLACK;
 use crate::geometry::CloudTree;
 use crate::grasp::planning::shapes::{ConvexPolyhedron, ShapeError, DEFAULT_PRISM_SIDES};
-use crate::mujoco::{Data, MjResult, Model};
+use crate::mujoco::{Data, MjResult, Model, ObjKind};
 
 /// Default safety radius ρ around each cloud point (m). Golem's rim grasps
 /// need the thumb a few millimetres from the surface; 5 mm keeps planned
@@ -421,6 +421,73 @@ impl MujocoRobot {
     }
 }
 
+impl MujocoRobot {
+    /// The deepest penetrating contact [`Self::mujoco_collides`] counts at
+    /// `q`: (robot geom, other geom, depth m); None if there is none.
+    pub fn deepest_contact(&mut self, q: &[f64]) -> Option<(usize, usize, f64)> {
+        if self.write(q).is_err() || self.data.collision().is_err() {
+            let _ = self.data.reset();
+            return None;
+        }
+        self.data
+            .contacts()
+            .iter()
+            .filter(|c| {
+                c.dist < 0.0
+                    && (self.is_robot_geom[c.geom1] || self.is_robot_geom[c.geom2])
+                    && !self.ignored[c.geom1]
+                    && !self.ignored[c.geom2]
+            })
+            .map(|c| {
+                let (r, o) = if self.is_robot_geom[c.geom1] {
+                    (c.geom1, c.geom2)
+                } else {
+                    (c.geom2, c.geom1)
+                };
+                (r, o, -c.dist)
+            })
+            .max_by(|a, b| a.2.total_cmp(&b.2))
+    }
+}
+
+/// Why a configuration is invalid, in numbers: the robot link that overlaps
+/// most, what it overlaps and by how much.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Overlap {
+    /// The robot geom's name.
+    pub link: String,
+    /// The other geom's name, or "the object" (its point cloud at the estimate).
+    pub with: String,
+    /// Penetration depth (m); for the object, negative when the link is
+    /// outside it but inside the safety margin.
+    pub depth_m: f64,
+    /// The safety margin ρ of the check (m; object only).
+    pub margin_m: f64,
+}
+
+impl std::fmt::Display for Overlap {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        if self.depth_m > 0.0 {
+            write!(
+                f,
+                "{} penetrates {} by {:.1} mm",
+                self.link,
+                self.with,
+                self.depth_m * 1e3
+            )
+        } else {
+            write!(
+                f,
+                "{} is {:.1} mm from {}, inside the {:.1} mm safety margin",
+                self.link,
+                -self.depth_m * 1e3,
+                self.with,
+                self.margin_m * 1e3
+            )
+        }
+    }
+}
+
 /// The validity checker of the real system: MuJoCo table/self collision plus
 /// the point-cloud check against the object at its mean pose (§7.3.5: only
 /// the mean pose is used for collision).
@@ -452,6 +519,45 @@ impl MujocoValidity {
             cloud,
             checks: 0,
             link_slots,
+        })
+    }
+}
+
+impl MujocoValidity {
+    /// What makes `q` invalid: the deepest MuJoCo contact (table, self) or,
+    /// without one, the link deepest in the object's cloud; None if `q` is
+    /// valid (or its kinematics fail).
+    pub fn overlap(&mut self, q: &[f64]) -> Option<Overlap> {
+        let name = |robot: &MujocoRobot, g: usize| {
+            robot
+                .data()
+                .model()
+                .name(ObjKind::Geom, g)
+                .map_or_else(|| format!("geom {g}"), String::from)
+        };
+        if let Some((r, o, depth)) = self.robot.deepest_contact(q) {
+            return Some(Overlap {
+                link: name(&self.robot, r),
+                with: name(&self.robot, o),
+                depth_m: depth,
+                margin_m: 0.0,
+            });
+        }
+        let (cc, pose) = self.cloud.as_ref()?;
+        self.robot.set_config(q).ok()?;
+        let all = self.robot.geom_poses();
+        let poses: Vec<Isometry3<f64>> = self.link_slots.iter().map(|&s| all[s]).collect();
+        let (k, c) = cc
+            .link_contacts_brute_force(&poses, pose)
+            .into_iter()
+            .enumerate()
+            .filter(|(_, c)| c.points > 0)
+            .max_by(|a, b| a.1.max_penetration.total_cmp(&b.1.max_penetration))?;
+        Some(Overlap {
+            link: name(&self.robot, cc.links()[k].geom),
+            with: "the object".to_string(),
+            depth_m: c.max_penetration,
+            margin_m: cc.rho,
         })
     }
 }

@@ -5,7 +5,7 @@
 use anyhow::{bail, Result};
 use nalgebra::{DMatrix, DVector, Isometry3, Vector6};
 
-use crate::mujoco::Data;
+use crate::mujoco::{Data, ObjKind};
 use crate::world::grasp_world::GraspWorld;
 use crate::world::joints::NUM_ARM;
 
@@ -35,6 +35,33 @@ impl Default for IkOptions {
     }
 }
 
+/// How close the arm came to a wrist target it could not reach: the
+/// residual of the best iterate, and the arm joints at a limit there.
+#[derive(Debug, Clone, PartialEq)]
+pub struct IkMiss {
+    /// Wrist position error (m).
+    pub position_m: f64,
+    /// Wrist orientation error (rad).
+    pub rotation_rad: f64,
+    /// Names of the arm joints at a limit of their range.
+    pub at_limit: Vec<String>,
+}
+
+impl std::fmt::Display for IkMiss {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "out of reach by {:.3} m and {:.1}°",
+            self.position_m,
+            self.rotation_rad.to_degrees()
+        )?;
+        if !self.at_limit.is_empty() {
+            write!(f, " ({} at its limit)", self.at_limit.join(", "))?;
+        }
+        Ok(())
+    }
+}
+
 /// Arm angles (rad) that put hand_base at `target` (world), starting from `seed`.
 /// Works on a scratch copy of `data` (hand joints and object as in `data`); joint
 /// limits are respected by clamping. Errors if the tolerance is not reached.
@@ -45,12 +72,29 @@ pub fn solve(
     seed: &[f64; NUM_ARM],
     opt: &IkOptions,
 ) -> Result<[f64; NUM_ARM]> {
+    match solve_or_miss(world, data, target, seed, opt)? {
+        Ok(q) => Ok(q),
+        Err(_) => bail!("IK did not converge for wrist target {target}"),
+    }
+}
+
+/// [`solve`], with the closest approach when the tolerance is not reached
+/// (the inner error); the outer error is MuJoCo's.
+pub fn solve_or_miss(
+    world: &GraspWorld,
+    data: &Data,
+    target: &Isometry3<f64>,
+    seed: &[f64; NUM_ARM],
+    opt: &IkOptions,
+) -> Result<std::result::Result<[f64; NUM_ARM], IkMiss>> {
     let rb = world.robot()?;
     let m = &world.model;
     let mut d = data.clone();
     let mut q = *seed;
     let dofs = rb.arm_joints.map(|j| m.jnt_dofadr()[j] as usize);
     let range = m.jnt_range();
+    // the iterate with the smallest position error: (error m, error rad, q)
+    let mut best = (f64::INFINITY, f64::INFINITY, q);
     for _ in 0..opt.max_iters {
         world.set_arm(&mut d, &q)?;
         d.kinematics()?;
@@ -58,7 +102,10 @@ pub fn solve(
         let ep = target.translation.vector - cur.translation.vector;
         let er = (target.rotation * cur.rotation.inverse()).scaled_axis();
         if ep.norm() < opt.pos_tol && er.norm() < opt.rot_tol {
-            return Ok(q);
+            return Ok(Ok(q));
+        }
+        if (ep.norm(), er.norm()) < (best.0, best.1) {
+            best = (ep.norm(), er.norm(), q);
         }
         let (jp, jr) = d.jac_body(rb.hand_base_body)?;
         let mut j = DMatrix::zeros(6, NUM_ARM);
@@ -80,7 +127,23 @@ pub fn solve(
             *qi = (*qi + scale * dq[i]).clamp(range[2 * jid], range[2 * jid + 1]);
         }
     }
-    bail!("IK did not converge for wrist target {target}")
+    const AT_LIMIT: f64 = 1e-6;
+    let at_limit = (0..NUM_ARM)
+        .filter(|&i| {
+            let jid = rb.arm_joints[i];
+            let (lo, hi) = (range[2 * jid], range[2 * jid + 1]);
+            lo < hi && (best.2[i] - lo < AT_LIMIT || hi - best.2[i] < AT_LIMIT)
+        })
+        .map(|i| {
+            m.name(ObjKind::Joint, rb.arm_joints[i])
+                .map_or_else(|| format!("arm joint {}", i + 1), String::from)
+        })
+        .collect();
+    Ok(Err(IkMiss {
+        position_m: best.0,
+        rotation_rad: best.1,
+        at_limit,
+    }))
 }
 
 /// [`solve`] from several seeds (the given one, then A6 turned by ±π, and the
@@ -92,6 +155,19 @@ pub fn solve_multi(
     seed: &[f64; NUM_ARM],
     opt: &IkOptions,
 ) -> Result<[f64; NUM_ARM]> {
+    solve_multi_or_miss(world, data, target, seed, opt)?
+        .map_err(|_| anyhow::anyhow!("IK found no solution for wrist target {target}"))
+}
+
+/// [`solve_multi`], with the closest approach over every seed (smallest
+/// position error) when none reaches the tolerance.
+pub fn solve_multi_or_miss(
+    world: &GraspWorld,
+    data: &Data,
+    target: &Isometry3<f64>,
+    seed: &[f64; NUM_ARM],
+    opt: &IkOptions,
+) -> Result<std::result::Result<[f64; NUM_ARM], IkMiss>> {
     use std::f64::consts::PI;
     let mut seeds = vec![*seed];
     for base in [*seed, crate::world::joints::ARM_READY] {
@@ -109,12 +185,25 @@ pub fn solve_multi(
             .sum()
     };
     let mut best: Option<[f64; NUM_ARM]> = None;
+    let mut miss: Option<IkMiss> = None;
     for s in &seeds {
-        if let Ok(q) = solve(world, data, target, s, opt) {
-            if best.as_ref().map_or(true, |b| dist(&q) < dist(b)) {
-                best = Some(q);
+        match solve_or_miss(world, data, target, s, opt) {
+            Ok(Ok(q)) => {
+                if best.as_ref().map_or(true, |b| dist(&q) < dist(b)) {
+                    best = Some(q);
+                }
             }
+            Ok(Err(m)) => {
+                if miss.as_ref().map_or(true, |b| m.position_m < b.position_m) {
+                    miss = Some(m);
+                }
+            }
+            Err(_) => {}
         }
     }
-    best.ok_or_else(|| anyhow::anyhow!("IK found no solution for wrist target {target}"))
+    match (best, miss) {
+        (Some(q), _) => Ok(Ok(q)),
+        (None, Some(m)) => Ok(Err(m)),
+        (None, None) => bail!("IK failed from every seed for wrist target {target}"),
+    }
 }

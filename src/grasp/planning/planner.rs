@@ -69,7 +69,7 @@ use crate::belief::observation::ObservationModel;
 use crate::geometry::CloudTree;
 use crate::grasp::planning::collision::{CollisionParams, MujocoKinematics, MujocoValidity};
 use crate::grasp::planning::cost::{Cost, CostKind, CostParams};
-use crate::grasp::planning::ik::{solve_multi, IkOptions};
+use crate::grasp::planning::ik::{solve_multi_or_miss, IkMiss, IkOptions};
 use crate::grasp::planning::prm::{densify, plan_with_approaches, Plan, PrmParams};
 use crate::grasp::planning::robot::{config, GraspRobot};
 use crate::grasp::planning::space::{PrmStatus, RobotFeatures, ValidityChecker};
@@ -93,8 +93,23 @@ pub fn arm_ik(
     seed: &[f64; NUM_ARM],
     opt: &IkOptions,
 ) -> Option<[f64; NUM_ARM]> {
-    let data = world.new_data().ok()?;
-    solve_multi(world, &data, wrist, seed, opt).ok()
+    arm_ik_or_miss(world, wrist, seed, opt).ok()
+}
+
+/// [`arm_ik`], with the closest approach when unreachable (None when
+/// MuJoCo failed instead).
+pub fn arm_ik_or_miss(
+    world: &GraspWorld,
+    wrist: &Isometry3<f64>,
+    seed: &[f64; NUM_ARM],
+    opt: &IkOptions,
+) -> Result<[f64; NUM_ARM], Option<IkMiss>> {
+    let data = world.new_data().map_err(|_| None)?;
+    match solve_multi_or_miss(world, &data, wrist, seed, opt) {
+        Ok(Ok(q)) => Ok(q),
+        Ok(Err(miss)) => Err(Some(miss)),
+        Err(_) => Err(None),
+    }
 }
 
 /// x̂_goal for the grasp of `object` at pose `p` (world): IK of
@@ -105,13 +120,23 @@ pub fn goal_config(
     p: &Isometry3<f64>,
     opt: &IkOptions,
 ) -> Option<Vec<f64>> {
-    let arm = arm_ik(world, &(p * object.grasp.wrist_pose()), &ARM_READY, opt)?;
-    Some(config(&arm, &object.grasp.grasp.joints.to_array()))
+    goal_config_or_miss(world, object, p, opt).ok()
+}
+
+/// [`goal_config`], with the IK's closest approach when unreachable.
+fn goal_config_or_miss(
+    world: &GraspWorld,
+    object: &ObjectSpec,
+    p: &Isometry3<f64>,
+    opt: &IkOptions,
+) -> Result<Vec<f64>, Option<IkMiss>> {
+    let arm = arm_ik_or_miss(world, &(p * object.grasp.wrist_pose()), &ARM_READY, opt)?;
+    Ok(config(&arm, &object.grasp.grasp.joints.to_array()))
 }
 
 fn failed(why: PlanFailure, goal: Option<Vec<f64>>, t0: Instant, checks: usize) -> PlanResult {
     let status = match why {
-        PlanFailure::StartInCollision | PlanFailure::RobotSetup => PrmStatus::InvalidStart,
+        PlanFailure::StartInCollision(_) | PlanFailure::RobotSetup => PrmStatus::InvalidStart,
         _ => PrmStatus::InvalidGoal,
     };
     PlanResult {
@@ -337,7 +362,7 @@ fn roadmap_result(p: Plan, pres: &[(usize, Vec<f64>)], at: GraspGoal) -> PlanRes
         trajectory: Vec::new(),
         closing_index: None,
         goal: Some(at.goal.clone()),
-        why: (p.status == PrmStatus::InvalidStart).then_some(PlanFailure::StartInCollision),
+        why: (p.status == PrmStatus::InvalidStart).then_some(PlanFailure::StartInCollision(None)),
         stats: PlanResultStats {
             samples: p.stats.samples,
             edges: p.stats.edges,
@@ -396,20 +421,25 @@ pub fn plan_reach_to_grasp_from(
     };
     let res = params.prm.edge_resolution;
     // x̂_goal: IK of the grasp at p¹
-    let Some(goal) = goal_config(problem.world, problem.object, &p1, &params.ik) else {
-        return failed(
-            PlanFailure::GoalUnreachable,
-            None,
-            t0,
-            chk.validity.checks(),
-        );
+    let goal = match goal_config_or_miss(problem.world, problem.object, &p1, &params.ik) {
+        Ok(goal) => goal,
+        Err(miss) => {
+            return failed(
+                PlanFailure::GoalUnreachable(miss),
+                None,
+                t0,
+                chk.validity.checks(),
+            )
+        }
     };
     let arm: [f64; NUM_ARM] = std::array::from_fn(|i| goal[i]);
     let touch_steps = params.touch_steps;
     let Some((open, touch)) = open_and_touch(problem.object, &arm, &mut chk.terminal, touch_steps)
     else {
+        let hand_pre = problem.object.grasp.pregrasp.joints.to_array();
+        let overlap = chk.terminal.overlap(&config(&arm, &hand_pre));
         return failed(
-            PlanFailure::GoalInCollision,
+            PlanFailure::GoalInCollision(overlap),
             Some(goal),
             t0,
             chk.terminal.checks(),
@@ -445,6 +475,11 @@ pub fn plan_reach_to_grasp_from(
         &prm,
     );
     let mut out = roadmap_result(p, &pres, at);
+    if out.status == PrmStatus::InvalidStart {
+        out.why = Some(PlanFailure::StartInCollision(
+            chk.validity.overlap(problem.start),
+        ));
+    }
     out.stats.path_length = path_length(&out.trajectory);
     if cost.has_information() && !out.trajectory.is_empty() {
         out.stats.information = information(&out.trajectory, &cost, &mut chk, res);

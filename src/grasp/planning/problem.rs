@@ -7,9 +7,9 @@ use std::sync::Arc;
 use crate::belief::hypotheses::Hypotheses;
 use crate::belief::observation::ObservationParams;
 use crate::geometry::CloudTree;
-use crate::grasp::planning::collision::CollisionParams;
+use crate::grasp::planning::collision::{CollisionParams, Overlap};
 use crate::grasp::planning::cost::{CostKind, CostParams};
-use crate::grasp::planning::ik::IkOptions;
+use crate::grasp::planning::ik::{IkMiss, IkOptions};
 use crate::grasp::planning::prm::PrmParams;
 use crate::grasp::planning::space::PrmStatus;
 use crate::world::grasp_world::GraspWorld;
@@ -127,21 +127,78 @@ pub struct PlanResult {
     pub stats: PlanResultStats,
 }
 
-/// What made a query invalid, in words a user can act on.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, thiserror::Error)]
+/// What made a query invalid, in words and numbers a user can act on.
+#[derive(Debug, Clone, PartialEq)]
 pub enum PlanFailure {
-    #[error("no hypothesis to plan for (empty belief)")]
+    /// The belief is empty.
     NoHypothesis,
-    #[error("the world's robot could not be set up for collision checking (its arm or hand joints, or its link shapes)")]
+    /// The world's robot could not be set up for collision checking.
     RobotSetup,
-    #[error("the robot's start configuration collides with the object at the estimate or with the table")]
-    StartInCollision,
-    #[error("the arm cannot reach the grasp's wrist pose at the estimated object pose (IK failed); `spamplan object check` shows where the grasp is reachable")]
-    GoalUnreachable,
-    #[error("with the hand open at the grasp's wrist pose a link is inside the object beyond ρ_term; `spamplan object check` lists the links and their clearances")]
-    GoalInCollision,
-    #[error("no approach line into the grasp is free: every approach start collides or touches the object first")]
+    /// The start configuration collides (with the link that overlaps most).
+    StartInCollision(Option<Overlap>),
+    /// IK found no arm configuration for the grasp's wrist pose (with the
+    /// closest approach).
+    GoalUnreachable(Option<IkMiss>),
+    /// With the hand open at the grasp's wrist pose a link is inside the
+    /// object beyond ρ_term, or hits the table (with the deepest link).
+    GoalInCollision(Option<Overlap>),
+    /// Every approach start collides or touches the object first.
     NoFreeApproach,
+}
+
+impl std::fmt::Display for PlanFailure {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let detail = |d: Option<String>| d.map_or_else(String::new, |d| format!(": {d}"));
+        match self {
+            PlanFailure::NoHypothesis => write!(f, "no hypothesis to plan for (empty belief)"),
+            PlanFailure::RobotSetup => write!(f, "the world's robot could not be set up for collision checking (its arm or hand joints, or its link shapes)"),
+            PlanFailure::StartInCollision(o) => write!(
+                f,
+                "the robot's start configuration collides with the object at the estimate or with the table{}",
+                detail(o.as_ref().map(|o| o.to_string()))
+            ),
+            PlanFailure::GoalUnreachable(m) => write!(
+                f,
+                "the arm cannot reach the grasp's wrist pose at the estimated object pose{}; `spamplan object check` shows where the grasp is reachable",
+                detail(m.as_ref().map(|m| m.to_string()))
+            ),
+            PlanFailure::GoalInCollision(o) => write!(
+                f,
+                "the open hand at the grasp's wrist pose collides{}; `spamplan object check` lists the links and their clearances",
+                detail(o.as_ref().map(|o| o.to_string()))
+            ),
+            PlanFailure::NoFreeApproach => write!(f, "no approach line into the grasp is free: every approach start collides or touches the object first"),
+        }
+    }
+}
+
+impl std::error::Error for PlanFailure {}
+
+impl PlanFailure {
+    /// The reason as one short clause with its numbers (CSV status,
+    /// progress lines).
+    pub fn short(&self) -> String {
+        let with = |head: &str, d: Option<String>| match d {
+            Some(d) => format!("{head}: {d}"),
+            None => head.to_string(),
+        };
+        match self {
+            PlanFailure::NoHypothesis => "empty belief".into(),
+            PlanFailure::RobotSetup => "robot not set up for collision checking".into(),
+            PlanFailure::StartInCollision(o) => {
+                with("start collides", o.as_ref().map(|o| o.to_string()))
+            }
+            PlanFailure::GoalUnreachable(m) => match m {
+                Some(m) => format!("grasp wrist pose {m}"),
+                None => "grasp wrist pose out of reach".into(),
+            },
+            PlanFailure::GoalInCollision(o) => with(
+                "open hand at the grasp collides",
+                o.as_ref().map(|o| o.to_string()),
+            ),
+            PlanFailure::NoFreeApproach => "no free approach line into the grasp".into(),
+        }
+    }
 }
 
 /// One reach-to-grasp query, in the spirit of OMPL's `ProblemDefinition`:
