@@ -72,6 +72,9 @@ pub struct ObjectGraspArgs {
 pub struct ObjectCheckArgs {
     /// Object: a name in mjcf/objects or a path to NAME.xml with NAME.grasp.toml beside it.
     pub object: String,
+    /// Directory for check_OBJECT.png (the hand at the target grasp).
+    #[arg(long, default_value = "results")]
+    pub out: PathBuf,
     /// Directory holding the MJCF scenes.
     #[arg(long, default_value = "mjcf")]
     pub mjcf: PathBuf,

@@ -234,6 +234,67 @@ fn an_open_hand_inside_the_object_is_a_named_problem() {
             && out.contains("mm inside the object (the guarded approach allows 2.0 mm)"),
         "{out}"
     );
+    // the picture of the hand at the grasp is written, and says where
+    let png = dir.path().join("results/check_my_stapler.png");
+    assert!(
+        out.contains("picture      results/check_my_stapler.png"),
+        "{out}"
+    );
+    let bytes = std::fs::read(&png).unwrap();
+    assert!(
+        bytes.starts_with(b"\x89PNG") && bytes.len() > 10_000,
+        "{png:?}"
+    );
+}
+
+#[test]
+fn the_check_scene_shows_the_colliding_link_inside_the_object() {
+    use spamplan::grasp::check::check_object;
+    use spamplan::grasp::planning::problem::PlannerParams;
+    use spamplan::perception::model::ObjectModel;
+    let dir = tempfile::tempdir().unwrap();
+    let xml = copy_stapler(dir.path(), |t| {
+        t.replace(
+            "wrist_pos = [0.02, -0.0305, 0.25]",
+            "wrist_pos = [0.02, 0.0, 0.25]",
+        )
+    });
+    let mjcf = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("mjcf");
+    let m = ObjectModel::new(xml.to_str().unwrap(), &mjcf, 1).unwrap();
+    let c = check_object(&m, &PlannerParams::default()).unwrap();
+    let scene = c
+        .scene
+        .as_ref()
+        .expect("reachable at the central placement");
+    assert_eq!(scene.open.len(), scene.closed.len());
+    // the report's nearest link is the scene's deepest, drawn inside the object
+    let worst = &c.clearances[0];
+    let (drawn, corners) = scene
+        .open
+        .iter()
+        .find(|(l, _)| l.link == worst.link)
+        .unwrap();
+    assert_eq!(drawn.clearance, worst.clearance);
+    assert!(drawn.clearance < c.terminal_radius, "{drawn:?}");
+    // its corners surround object points (it is where the picture puts it)
+    let (lo, hi) = corners.iter().fold(
+        ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]),
+        |(mut lo, mut hi), p| {
+            for k in 0..3 {
+                lo[k] = lo[k].min(p[k]);
+                hi[k] = hi[k].max(p[k]);
+            }
+            (lo, hi)
+        },
+    );
+    assert!(
+        scene
+            .object
+            .iter()
+            .any(|p| (0..3).all(|k| p[k] > lo[k] && p[k] < hi[k])),
+        "no object point inside {}'s box",
+        worst.link
+    );
 }
 
 #[test]

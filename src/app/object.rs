@@ -13,6 +13,7 @@ use crate::grasp::synthesis::grasp_file::{grasp_file_text, scores_line};
 use crate::grasp::synthesis::{full_scores, synthesize, SynthesisParams};
 use crate::perception::model::ObjectModel;
 use crate::perception::params::PerceptionParams;
+use crate::plot::hand_check::draw_hand_check;
 use crate::world::joints::FINGERS;
 use crate::world::joints::NUM_HAND;
 use crate::world::object::{Grasp, GraspSpec, HandJoints, ObjectSpec, PreGrasp};
@@ -113,6 +114,7 @@ fn check(a: ObjectCheckArgs) -> Result<()> {
     );
     let c = check_object(&m, &PlannerParams::default())?;
     report(&c);
+    picture(&c, &a.out);
     let problems = c.problems();
     if problems.is_empty() {
         println!("verdict      no problem found");
@@ -126,6 +128,22 @@ fn check(a: ObjectCheckArgs) -> Result<()> {
         c.name,
         problems.len()
     )
+}
+
+/// Draws the hand at the target grasp into `out` and says where (or why
+/// not: the report stands without it).
+fn picture(c: &ObjectCheck, out: &std::path::Path) {
+    let path = out.join(format!("check_{}.png", c.name));
+    let drawn = std::fs::create_dir_all(out)
+        .map_err(|e| anyhow::anyhow!("cannot create {}: {e}", out.display()))
+        .and_then(|_| draw_hand_check(&path, c));
+    match drawn {
+        Ok(true) => println!("picture      {}", path.display()),
+        Ok(false) => {
+            println!("picture      none: the target grasp is unreachable at the central placement")
+        }
+        Err(e) => println!("picture      not drawn: {e:#}"),
+    }
 }
 
 fn mm(x: f64) -> String {

@@ -85,6 +85,21 @@ pub struct ObjectCheck {
     /// Fingertip sites' distance from the model surface at the grasp (m),
     /// order of [`FINGERS`].
     pub fingertip_gaps: [f64; 5],
+    /// The hand at the target grasp, for a picture; None when unreachable.
+    pub scene: Option<HandScene>,
+}
+
+/// The central placement's object and the hand at the target grasp, in
+/// world coordinates (m): what `object check`'s picture draws.
+#[derive(Debug, Clone, PartialEq)]
+pub struct HandScene {
+    /// The model cloud at the central placement.
+    pub object: Vec<Point3<f64>>,
+    /// Every robot link's bound corners with the pre-grasp hand at the
+    /// target wrist pose (x_open), and the link's clearance (m).
+    pub open: Vec<(Clearance, Vec<Point3<f64>>)>,
+    /// The same links with the fingers at the grasp's joints.
+    pub closed: Vec<Vec<Point3<f64>>>,
 }
 
 impl ObjectCheck {
@@ -190,9 +205,9 @@ pub fn check_grasp(
         None => Vec::new(),
     };
     let at_grasp = at_target(m, grasp, &links, &mut data, &pose, ik)?;
-    let (clearances, closed_contacts, fingertip_gaps) = match at_grasp {
-        Some(t) => t,
-        None => (Vec::new(), Vec::new(), [f64::NAN; 5]),
+    let (clearances, closed_contacts, fingertip_gaps, scene) = match at_grasp {
+        Some((c, closed, gaps, scene)) => (c, closed, gaps, Some(scene)),
+        None => (Vec::new(), Vec::new(), [f64::NAN; 5], None),
     };
     Ok(ObjectCheck {
         name: m.spec.name.clone(),
@@ -205,6 +220,7 @@ pub fn check_grasp(
         terminal_radius: params.terminal_safety_radius,
         closed_contacts,
         fingertip_gaps,
+        scene,
     })
 }
 
@@ -217,7 +233,7 @@ fn deepest(contacts: Vec<crate::mujoco::Contact>) -> Option<f64> {
         .fold(None, |a: Option<f64>, d| Some(a.map_or(d, |a| a.max(d))))
 }
 
-type AtTarget = (Vec<Clearance>, Vec<Clearance>, [f64; 5]);
+type AtTarget = (Vec<Clearance>, Vec<Clearance>, [f64; 5], HandScene);
 
 /// Clearances with the hand open, contacts and fingertip gaps with the hand
 /// at the grasp, the object at `pose`; None when the grasp is unreachable.
@@ -237,8 +253,26 @@ fn at_target(
     world.set_hand(data, &grasp.pregrasp.joints.to_array())?;
     data.forward()?;
     let clearances = link_clearances(world, links, data, &m.model.points, pose)?;
+    let open = links
+        .iter()
+        .map(|l| {
+            let name = geom_name(world, l.geom);
+            let c = clearances.iter().find(|c| c.link == name).cloned();
+            Ok((
+                c.unwrap_or(Clearance {
+                    link: name,
+                    clearance: f64::INFINITY,
+                }),
+                link_corners(l, data)?,
+            ))
+        })
+        .collect::<Result<Vec<_>>>()?;
     world.set_hand(data, &grasp.grasp.joints.to_array())?;
     data.forward()?;
+    let closed_links = links
+        .iter()
+        .map(|l| link_corners(l, data))
+        .collect::<Result<Vec<_>>>()?;
     let mut closed: Vec<Clearance> = Vec::new();
     for c in world.robot_object_contacts(data)? {
         let g = if world.object_geoms.contains(&c.geom1) {
@@ -263,7 +297,18 @@ fn at_target(
             .nearest(&(inv * Point3::from(t.translation.vector)))
             .1
     });
-    Ok(Some((clearances, closed, gaps)))
+    let scene = HandScene {
+        object: m.model.points.iter().map(|p| pose * p).collect(),
+        open,
+        closed: closed_links,
+    };
+    Ok(Some((clearances, closed, gaps, scene)))
+}
+
+/// The corners of `link`'s bound posed by `data` (world).
+fn link_corners(link: &LinkShape, data: &Data) -> Result<Vec<Point3<f64>>> {
+    let pose = data.geom_pose(link.geom)?;
+    Ok(link.shape.vertices().iter().map(|v| pose * v).collect())
 }
 
 /// The planner's convex bound of every robot link of `world` (built once

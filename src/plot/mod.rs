@@ -6,8 +6,10 @@
 //! * [`perception`]: `spamplan perceive`'s clouds and estimate.
 //! * [`belief`]: the grasp belief before and after an update.
 //! * [`plan`]: `spamplan plan`'s planned paths.
+//! * [`hand_check`]: `spamplan object check`'s hand at the target grasp.
 
 pub mod belief;
+pub mod hand_check;
 pub mod perception;
 pub mod plan;
 pub mod push_trial;
