@@ -73,7 +73,11 @@ fn shards_merge_and_resume_reproduce_the_single_run() {
     );
     let runs = runs_without_timing(&single);
     assert_eq!(runs.len(), 4, "4 configurations × 1 trial");
-    for png in ["push_fig5_1.png", "push_fig5_2.png"] {
+    for png in [
+        "push_fig5_1.png",
+        "push_fig5_2.png",
+        "push_replan_budget.png",
+    ] {
         assert!(single.join(png).exists(), "{png}");
     }
     // push_meta.json: the planner's steps/s next to mujoco-testspeed's.

@@ -7,8 +7,9 @@
 //! Outputs (appended and flushed trial by trial, so an interrupted run keeps
 //! every finished trial): `push_runs.csv`, `push_nodes.csv`, `push_meta.json`,
 //! and the charts `push_fig5_1.png` (translational and rotational error vs
-//! nodes in the solution path) and `push_fig5_2.png` (combined cost and
-//! computation time vs nodes).
+//! nodes in the solution path), `push_fig5_2.png` (combined cost and
+//! computation time vs nodes) and `push_replan_budget.png` (executed success
+//! against the re-plan budget).
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
@@ -152,7 +153,7 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<bool> {
     if let Some(tasks) = dirs.iter().map(|d| d.join(TASKS_CSV)).find(|p| p.exists()) {
         std::fs::copy(tasks, out.join(TASKS_CSV))?;
     }
-    charts(out, &nodes)?;
+    charts(out, &runs, &nodes)?;
     Ok(true)
 }
 
@@ -162,6 +163,11 @@ pub fn replot(dir: &Path) -> Result<bool> {
         return Ok(false);
     }
     let nodes: Vec<PushNodeRow> = read_rows(&dir.join(NODES_CSV))?;
-    charts(dir, &nodes)?;
+    let runs: Vec<PushRunRow> = if dir.join(RUNS_CSV).exists() {
+        read_rows(&dir.join(RUNS_CSV))?
+    } else {
+        Vec::new()
+    };
+    charts(dir, &runs, &nodes)?;
     Ok(true)
 }

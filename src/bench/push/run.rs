@@ -165,7 +165,7 @@ pub fn run(ctx: &Context, opts: &PushOptions) -> Result<()> {
     drop(csvs);
     let all_runs: Vec<PushRunRow> = read_rows(&runs_path)?;
     let all_nodes: Vec<PushNodeRow> = read_rows(&nodes_path)?;
-    charts(&ctx.out, &all_nodes)?;
+    charts(&ctx.out, &all_runs, &all_nodes)?;
     summary_line(&all_runs);
     let speed = baseline.report(ctx, opts, &all_runs);
     eprintln!("{}", speed.line());
