@@ -376,6 +376,13 @@ fn grasp_sweep_is_reproducible_shardable_and_resumable() {
         std::fs::read_to_string(single.join("summary.md")).unwrap(),
         before
     );
+    // and keeps the run's record in meta.json, noting the redraw beside it
+    let meta: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(single.join("meta.json")).unwrap())
+            .unwrap();
+    assert_eq!(meta["written_by"], "bench", "{meta}");
+    assert!(meta["run"]["seed"].is_u64(), "{meta}");
+    assert_eq!(meta["redrawn_by"]["command"], "plot", "{meta}");
     let o = spamplan(tmp.path())
         .args(["plot", merged.to_str().unwrap()])
         .output()

@@ -74,7 +74,9 @@ pub const SUITE_META: [(&str, &str); 2] =
 
 /// Writes `dir/meta.json`: what wrote it (`command`, and the run's meta for
 /// `bench`), the commit, MuJoCo version and host, and every suite's
-/// `*_meta.json` found in `dir` (seed, parameters, its own run meta).
+/// `*_meta.json` found in `dir` (seed, parameters, its own run meta). `plot`
+/// over a `meta.json` that records a run keeps that record and notes itself
+/// in `redrawn_by`.
 pub fn write_combined(
     dir: &std::path::Path,
     command: &str,
@@ -96,7 +98,8 @@ pub fn write_combined(
             serde_json::json!({ "csv": "physics.csv", "note": "seed, MuJoCo version, host cores and commit are columns of every row" }),
         );
     }
-    let v = serde_json::json!({
+    let p = dir.join("meta.json");
+    let mut v = serde_json::json!({
         "written_by": command,
         "run": run,
         "git_commit": run.map_or_else(git_commit, |r| r.git_commit.clone()),
@@ -104,7 +107,27 @@ pub fn write_combined(
         "host_cores": std::thread::available_parallelism().map_or(1, |n| n.get()),
         "suites": suites,
     });
-    let p = dir.join("meta.json");
+    // `plot` redraws what a run wrote: the run's own record stays, and the
+    // redraw is noted beside it
+    if run.is_none() && command == "plot" {
+        let earlier: Option<serde_json::Value> = std::fs::read_to_string(&p)
+            .ok()
+            .and_then(|t| serde_json::from_str(&t).ok());
+        if let Some(e) = earlier.filter(|e| !e["run"].is_null()) {
+            let redrawn =
+                serde_json::json!({ "command": command, "git_commit": v["git_commit"].clone() });
+            for key in [
+                "written_by",
+                "run",
+                "git_commit",
+                "mujoco_version",
+                "host_cores",
+            ] {
+                v[key] = e[key].clone();
+            }
+            v["redrawn_by"] = redrawn;
+        }
+    }
     std::fs::write(&p, serde_json::to_string_pretty(&v)?)
         .with_context(|| format!("cannot write {}", p.display()))?;
     Ok(())
