@@ -78,14 +78,18 @@ fn main() -> Result<()> {
             .filter(|r| r["lifted"] == "true" && r["success"] == "false")
             .collect();
         let m = |k: &str, scale: f64| median(lnc.iter().map(|r| scale * num(r, k)).collect());
-        println!(
-            "  lifted, not converged: {}; final estimate {:.1} cm / {:.1}°, grasp {:.1} cm / {:.1}°",
-            lnc.len(),
-            m("final_error_linear_m", 100.0),
-            m("final_error_deg", 1.0),
-            m("grasp_error_linear_m", 100.0),
-            m("grasp_error_deg", 1.0)
-        );
+        if lnc.is_empty() {
+            println!("  lifted, not converged: 0");
+        } else {
+            println!(
+                "  lifted, not converged: {}; final estimate {:.1} cm / {:.1}°, grasp {:.1} cm / {:.1}°",
+                lnc.len(),
+                m("final_error_linear_m", 100.0),
+                m("final_error_deg", 1.0),
+                m("grasp_error_linear_m", 100.0),
+                m("grasp_error_deg", 1.0)
+            );
+        }
     }
     let plans: Vec<f64> = its
         .iter()
