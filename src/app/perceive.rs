@@ -121,17 +121,25 @@ fn report(m: &ObjectModel, p: &Perception, e: &Estimated) {
         p.coverage * 100.0,
         params.cloud.coverage_radius * 1e3
     );
+    // the error that counts is modulo the object's symmetries (as in the
+    // bench); the raw rotation error follows it for a symmetric object
+    let symmetric = m.symmetry.is_some() || !m.turns.is_empty();
     println!(
-        "estimate     {}: error {:.1} mm, {:.2}° (quaternion distance {:.5})",
+        "estimate     {}: error {:.1} mm, {:.2}° (quaternion distance {:.5}){}",
         estimator_name(e.estimator),
-        e.error.trans * 1e3,
-        e.error.rot_deg,
-        e.error.quaternion
+        e.error_sym.trans * 1e3,
+        e.error_sym.rot_deg,
+        e.error_sym.quaternion,
+        if symmetric {
+            " modulo the object's symmetries"
+        } else {
+            ""
+        }
     );
-    if m.symmetry.is_some() || !m.turns.is_empty() {
+    if symmetric {
         println!(
-            "             modulo the object's symmetries: {:.2}° (quaternion distance {:.5})",
-            e.error_sym.rot_deg, e.error_sym.quaternion
+            "             without its symmetries: {:.2}° (quaternion distance {:.5})",
+            e.error.rot_deg, e.error.quaternion
         );
     }
     let modes: Vec<String> = if m.symmetry.is_some() {
