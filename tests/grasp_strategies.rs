@@ -17,7 +17,7 @@ use spamplan::belief::hypotheses::Hypotheses;
 use spamplan::belief::{Belief, Particle};
 use spamplan::grasp::episode::run_strategy;
 use spamplan::grasp::scenario::{ObjectModel, Scenario};
-use spamplan::grasp::strategy::{IterationEnd, RunStatus, Strategy, StrategyParams};
+use spamplan::grasp::strategy::{IterationEnd, RunStatus, Strategy, StrategyParams, GRASP_CHECK_M};
 
 fn mjcf() -> &'static Path {
     Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/mjcf"))
@@ -59,12 +59,11 @@ fn with_the_true_pose_every_strategy_grasps_and_lifts() {
 #[test]
 #[ignore = "slow (minutes): run with --include-ignored, as CI does"]
 fn the_terminal_check_accepts_the_closing_at_the_true_pose() {
-    // §7.3.6's terminal condition at 1 cm: with the true pose known, the
-    // closed fingers agree with the estimate, so no closing is re-planned
-    let params = StrategyParams {
-        grasp_check_m: 0.01,
-        ..StrategyParams::default()
-    };
+    // §7.3.6's terminal condition at its default tolerance (4 mm): with the
+    // true pose known, the closed fingers agree with the estimate, so no
+    // closing is re-planned
+    let params = StrategyParams::default();
+    assert_eq!(params.grasp_check_m, GRASP_CHECK_M);
     for name in OBJECTS {
         let m = ObjectModel::new(name, mjcf(), 1).unwrap();
         let s = Scenario::perceive(&m, None, 3).unwrap();

@@ -378,8 +378,7 @@ fn grasp_sweep_is_reproducible_shardable_and_resumable() {
     );
     // and keeps the run's record in meta.json, noting the redraw beside it
     let meta: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(single.join("meta.json")).unwrap())
-            .unwrap();
+        serde_json::from_str(&std::fs::read_to_string(single.join("meta.json")).unwrap()).unwrap();
     assert_eq!(meta["written_by"], "bench", "{meta}");
     assert!(meta["run"]["seed"].is_u64(), "{meta}");
     assert_eq!(meta["redrawn_by"]["command"], "plot", "{meta}");
