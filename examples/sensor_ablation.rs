@@ -101,8 +101,10 @@ fn variants(study: &str) -> Vec<(&'static str, Strategy, StrategyParams)> {
     }
     if study == "terminal" {
         // lift whenever thumb + a finger hold, or only when the fingers agree with the estimate
-        let mut off = StrategyParams::default();
-        off.grasp_check_m = f64::INFINITY;
+        let off = StrategyParams {
+            grasp_check_m: f64::INFINITY,
+            ..StrategyParams::default()
+        };
         let (mut on, mut tight, mut tight_f) = (off, off, off);
         on.grasp_check_m = GRASP_CHECK_M;
         tight.grasp_check_m = GRASP_CHECK_TIGHT_M;
