@@ -266,6 +266,16 @@ fn task_set_name(s: &str) -> Result<TaskSet, String> {
     s.parse()
 }
 
+/// `--grasp-check MM`: a tolerance in (0, 100] millimetres.
+fn grasp_check_mm(s: &str) -> Result<f64, String> {
+    let v: f64 = s.parse().map_err(|_| format!("'{s}' is not a number"))?;
+    if v > 0.0 && v <= 100.0 {
+        Ok(v)
+    } else {
+        Err(format!("'{s}' must lie in (0, 100] mm"))
+    }
+}
+
 fn perturbation(s: &str) -> Result<f64, String> {
     let v: f64 = s.parse().map_err(|_| format!("'{s}' is not a number"))?;
     if v > -1.0 && v < 10.0 {
@@ -353,6 +363,9 @@ pub struct BenchArgs {
     /// Push suite: cap on the RRT nodes of all plans of a trial together (status node_limit when hit).
     #[arg(long, value_parser = clap::value_parser!(u32).range(2..), allow_hyphen_values = true)]
     pub max_total_nodes: Option<u32>,
+    /// Grasp suite: the terminal check of §7.3.6 at this tolerance (mm): a closing whose fingers disagree with the estimate is an observation and the robot re-plans (off when omitted).
+    #[arg(long, value_parser = grasp_check_mm, allow_hyphen_values = true)]
+    pub grasp_check: Option<f64>,
     /// Continue a sweep from the CSVs already in --out (no trial is repeated or duplicated).
     #[arg(long)]
     pub resume: bool,

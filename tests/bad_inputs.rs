@@ -260,6 +260,18 @@ fn flags(dir: &Path, obj: &Path) -> Vec<(Vec<String>, String)> {
             ]),
             s("--perturb"),
         ),
+        (
+            cmd(&[
+                "bench",
+                "--suite",
+                "grasp",
+                "--grasp-check",
+                "0",
+                "--out",
+                "{OUT}",
+            ]),
+            s("--grasp-check"),
+        ),
         (cmd(&["push", "--n", "0", "--out", "{OUT}"]), s("--n")),
         (
             cmd(&["push", "--goal", "nan,0,0", "--out", "{OUT}"]),

@@ -59,12 +59,18 @@ fn with_the_true_pose_every_strategy_grasps_and_lifts() {
 #[test]
 #[ignore = "slow (minutes): run with --include-ignored, as CI does"]
 fn the_terminal_check_accepts_the_closing_at_the_true_pose() {
-    // §7.3.6's terminal condition at its default tolerance (4 mm): with the
-    // true pose known, the closed fingers agree with the estimate, so no
-    // closing is re-planned
-    let params = StrategyParams::default();
-    assert_eq!(params.grasp_check_m, GRASP_CHECK_M);
-    for name in OBJECTS {
+    // §7.3.6's terminal condition at its measured tolerance (4 mm, `bench
+    // --grasp-check 4`): with the true pose known, the closed fingers agree
+    // with the estimate, so no closing is re-planned. Not the jug: its
+    // model cloud has no inner wall, so fingers in its mouth read as inside
+    // the object (GRASP_CHECK_M's doc), which is why the check is off by
+    // default.
+    let params = StrategyParams {
+        grasp_check_m: GRASP_CHECK_M,
+        ..StrategyParams::default()
+    };
+    assert!(StrategyParams::default().grasp_check_m.is_infinite());
+    for name in ["coke_bottle", "stapler", "spray_bottle"] {
         let m = ObjectModel::new(name, mjcf(), 1).unwrap();
         let s = Scenario::perceive(&m, None, 3).unwrap();
         let o = run_strategy(&s, Strategy::MYCROFT, &params, 3);

@@ -6,6 +6,7 @@ use anyhow::{Context as _, Result};
 
 use crate::bench::{self, grasp, push, sweep, RunMeta, Suite};
 use crate::cli::{BenchArgs, SuiteName};
+use crate::grasp::strategy::StrategyParams;
 use crate::push::task_set::{TaskSet, HARD};
 use crate::push::trial::Config;
 use crate::world::scenes;
@@ -107,6 +108,16 @@ fn grasp_options(a: &BenchArgs, shard: sweep::Shard) -> grasp::GraspOptions {
             a.views.clone().map(|v| v.0),
             grasp_trials,
         )
+    };
+    let grasp = match a.grasp_check {
+        Some(mm) => grasp::GraspOptions {
+            params: StrategyParams {
+                grasp_check_m: mm * 1e-3,
+                ..grasp.params
+            },
+            ..grasp
+        },
+        None => grasp,
     };
     let grasp = match &a.pose_error {
         Some(p) => grasp::GraspOptions {

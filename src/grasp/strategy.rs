@@ -198,8 +198,8 @@ pub struct StrategyParams {
     pub grasp_contact_torque: f64,
     /// A detected finger this close to the table top (m) touched the table.
     pub table_margin: f64,
-    /// The terminal condition's tolerance (m; [`GRASP_CHECK_M`] by default,
-    /// ∞ = off): a closed grasp is accepted only if every sensed finger is
+    /// The terminal condition's tolerance (m; ∞ = off, the default;
+    /// [`GRASP_CHECK_M`] is the measured one): a closed grasp is accepted only if every sensed finger is
     /// within this gap of the estimated object and no unsensed finger is
     /// deeper than this inside it (thesis §7.3.6: the grasp is achieved
     /// *and* no unexpected contact occurred). Otherwise the closing is an
@@ -212,18 +212,23 @@ pub struct StrategyParams {
     pub keep_beliefs: bool,
 }
 
-/// The terminal condition's default tolerance (m), 4 mm: less than the
-/// depth a finger closed to its target (first contact + 0.04–0.2 rad) would
-/// reach inside the object had it met nothing, so a finger that missed the
-/// estimated object is caught, and more than the pad's compliance.
+/// The terminal condition's measured tolerance (m), 4 mm (`bench
+/// --grasp-check 4`; the default is off): less than the depth a finger
+/// closed to its target (first contact + 0.04–0.2 rad) would reach inside
+/// the object had it met nothing, and more than the pad's compliance.
 /// Measured at the 6 cm condition (`examples/sensor_ablation.rs`, study
 /// `terminal`, `results/terminal_ablation.md`, 40 paired scenarios over the
 /// four objects): MYCROFT 23/40 with it against 12/40 lifting whenever
-/// thumb + a finger hold (McNemar p = 0.003), 21/40 with 1 cm. It helps
-/// where a closing that holds can still be off the target (coke bottle,
-/// spray bottle: 19/20 against 7/20) and not on the jug and the stapler
-/// (4/20 against 5/20). The cost: more iterations, 5.25 against 3.80 per
-/// trial.
+/// thumb + a finger hold (McNemar p = 0.003), 21/40 with 1 cm; on the
+/// coke bottle and the spray bottle 19/20 against 7/20, on the jug and the
+/// stapler 4/20 against 5/20. It is off by default because it rejects the
+/// jug's closings at or near the true pose (`spamplan grasp --object jug
+/// --views 0 --strategy mycroft --seed 3` re-plans a true-pose closing; at
+/// 0 cm, 1 view, 4/10 against 7/10 at both 4 mm and 1 cm): fingers in the
+/// jug's mouth read as 17–36 mm inside the estimated object, because the
+/// nearest model-cloud point's normal, on a cloud seen from outside, is
+/// the outer wall's. A check against the object's geometry rather than its
+/// model cloud would not be fooled.
 pub const GRASP_CHECK_M: f64 = 0.004;
 
 impl Default for StrategyParams {
@@ -240,7 +245,7 @@ impl Default for StrategyParams {
             quality: QualityParams::default(),
             grasp_contact_torque: 0.02,
             table_margin: 0.015,
-            grasp_check_m: GRASP_CHECK_M,
+            grasp_check_m: f64::INFINITY,
             plan_attempts: 2,
             keep_beliefs: false,
         }
