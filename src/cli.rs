@@ -145,6 +145,9 @@ pub struct GraspArgs {
     /// Where re-planning starts after a contact: current (Ch. 7, MYCROFT/IR3ne) or safe (Ch. 6, ReGrasp: withdraw to the start first).
     #[arg(long, default_value = "current")]
     pub replan_from: String,
+    /// The terminal check of §7.3.6 at this tolerance (mm): a closing whose fingers disagree with the estimate is an observation and the robot re-plans (off when omitted).
+    #[arg(long, value_parser = grasp_check_mm, allow_hyphen_values = true)]
+    pub grasp_check: Option<f64>,
     /// Glue the object to the table (the Chapter 6 assumption that touching does not move it).
     #[arg(long)]
     pub glued: bool,

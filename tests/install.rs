@@ -6,13 +6,24 @@ mod common;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
+/// Linux's errno for "text file busy".
+const ETXTBSY: i32 = 26;
+
 /// Runs `bin` in `cwd` (no `mjcf/` there) with `args`; its stderr on failure.
 fn run(bin: &Path, cwd: &Path, args: &[&str]) -> String {
-    let o = Command::new(bin)
-        .current_dir(cwd)
-        .args(args)
-        .output()
-        .unwrap();
+    // A binary copied just now can be "busy" for a moment: a process the
+    // other test forks meanwhile holds the copy's write descriptor until it
+    // execs (Linux ETXTBSY), so retry that error briefly.
+    let mut tries = 0;
+    let o = loop {
+        match Command::new(bin).current_dir(cwd).args(args).output() {
+            Err(e) if e.raw_os_error() == Some(ETXTBSY) && tries < 50 => {
+                tries += 1;
+                std::thread::sleep(std::time::Duration::from_millis(100));
+            }
+            r => break r.unwrap(),
+        }
+    };
     assert!(
         o.status.success(),
         "{bin:?} {args:?} failed:\n{}",

@@ -30,6 +30,9 @@ fn params_of(a: &GraspArgs) -> Result<(Vec<Strategy>, StrategyParams)> {
         ..StrategyParams::default()
     };
     p.exec.glued = a.glued;
+    if let Some(mm) = a.grasp_check {
+        p.grasp_check_m = mm * 1e-3;
+    }
     Ok((strategies, p))
 }
 

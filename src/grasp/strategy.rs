@@ -223,7 +223,8 @@ pub struct StrategyParams {
 /// coke bottle and the spray bottle 19/20 against 7/20, on the jug and the
 /// stapler 4/20 against 5/20. It is off by default because it rejects the
 /// jug's closings at or near the true pose (`spamplan grasp --object jug
-/// --views 0 --strategy mycroft --seed 3` re-plans a true-pose closing; at
+/// --views 0 --strategy mycroft --seed 3 --grasp-check 4` rejects a
+/// closing at an estimate 5.9 mm off; at
 /// 0 cm, 1 view, 4/10 against 7/10 at both 4 mm and 1 cm): fingers in the
 /// jug's mouth read as 17–36 mm inside the estimated object, because the
 /// nearest model-cloud point's normal, on a cloud seen from outside, is
