@@ -45,15 +45,14 @@ use spamplan::belief::update::{ContactModel, FREE_SPACE_DEPTH};
 const KERNEL_MODE_DEG: f64 = 30.0;
 /// The moves study's sweeps per update.
 const MOVE_SWEEPS: usize = 5;
-/// The terminal study's tolerance (m) of the closed fingers against the estimate.
-const GRASP_CHECK_M: f64 = 0.01;
-/// Its tighter tolerance (m).
-const GRASP_CHECK_TIGHT_M: f64 = 0.004;
+/// The terminal study's looser tolerance (m) of the closed fingers against
+/// the estimate; the tighter one is the library's `GRASP_CHECK_M` (4 mm).
+const GRASP_CHECK_LOOSE_M: f64 = 0.01;
 use spamplan::bench::grasp::{model_seed, trial_seed, GRASP_TOLERANCE_DEG, GRASP_TOLERANCE_M};
 use spamplan::bench::paired::{mcnemar_exact, paired_proportion_diff_ci95, sign_test};
 use spamplan::grasp::episode::run_strategy;
 use spamplan::grasp::scenario::{ObjectModel, Scenario};
-use spamplan::grasp::strategy::{Strategy, StrategyOutcome, StrategyParams};
+use spamplan::grasp::strategy::{Strategy, StrategyOutcome, StrategyParams, GRASP_CHECK_M};
 use spamplan::perception::calibration::Calibration;
 
 /// One variant: its name, strategy and parameters (built from the two
@@ -106,9 +105,9 @@ fn variants(study: &str) -> Vec<(&'static str, Strategy, StrategyParams)> {
             ..StrategyParams::default()
         };
         let (mut on, mut tight, mut tight_f) = (off, off, off);
-        on.grasp_check_m = GRASP_CHECK_M;
-        tight.grasp_check_m = GRASP_CHECK_TIGHT_M;
-        tight_f.grasp_check_m = GRASP_CHECK_TIGHT_M;
+        on.grasp_check_m = GRASP_CHECK_LOOSE_M;
+        tight.grasp_check_m = GRASP_CHECK_M;
+        tight_f.grasp_check_m = GRASP_CHECK_M;
         tight_f.update.contact_model = ContactModel::FingerLinks;
         return vec![
             ("MYCROFT, lift when held", Strategy::MYCROFT, off),
