@@ -171,7 +171,10 @@ impl ObservationModel {
     /// The finger's signed gap (m) to the object at `pose`: the least
     /// `d − r` over its spheres, with `d` negated where the sphere's centre
     /// lies behind the nearest model point's outward normal (inside the
-    /// object); ∞ for no spheres. Meaningful for a closed model cloud.
+    /// object); ∞ for no spheres. Meaningful for a closed model cloud: in a
+    /// hollow object's mouth, seen only from outside, the nearest point is
+    /// the outer wall's and a free finger reads as inside
+    /// ([`crate::grasp::strategy::GRASP_CHECK_M`]'s doc).
     pub fn finger_signed_gap(&self, spheres: &[(Point3<f64>, f64)], pose: &Isometry3<f64>) -> f64 {
         spheres
             .iter()
