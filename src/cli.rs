@@ -148,6 +148,9 @@ pub struct GraspArgs {
     /// The terminal check of §7.3.6 at this tolerance (mm): a closing whose fingers disagree with the estimate is an observation and the robot re-plans (off when omitted).
     #[arg(long, value_parser = grasp_check_mm, allow_hyphen_values = true)]
     pub grasp_check: Option<f64>,
+    /// Lift whenever the thumb and a finger hold, without the terminal finger test of §7.3.6 (by default a closing that misses a finger the target grasp holds the object with is an observation and the robot re-plans).
+    #[arg(long)]
+    pub no_holding_check: bool,
     /// Glue the object to the table (the Chapter 6 assumption that touching does not move it).
     #[arg(long)]
     pub glued: bool,
@@ -369,6 +372,9 @@ pub struct BenchArgs {
     /// Grasp suite: the terminal check of §7.3.6 at this tolerance (mm): a closing whose fingers disagree with the estimate is an observation and the robot re-plans (off when omitted).
     #[arg(long, value_parser = grasp_check_mm, allow_hyphen_values = true)]
     pub grasp_check: Option<f64>,
+    /// Grasp suite: lift whenever the thumb and a finger hold, without the terminal finger test of §7.3.6 (by default a closing that misses a finger the target grasp holds the object with is an observation and the robot re-plans).
+    #[arg(long)]
+    pub no_holding_check: bool,
     /// Continue a sweep from the CSVs already in --out (no trial is repeated or duplicated).
     #[arg(long)]
     pub resume: bool,

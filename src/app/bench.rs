@@ -119,6 +119,13 @@ fn grasp_options(a: &BenchArgs, shard: sweep::Shard) -> grasp::GraspOptions {
         },
         None => grasp,
     };
+    let grasp = grasp::GraspOptions {
+        params: StrategyParams {
+            check_holding: !a.no_holding_check,
+            ..grasp.params
+        },
+        ..grasp
+    };
     let grasp = match &a.pose_error {
         Some(p) => grasp::GraspOptions {
             pose_errors: p.0.clone(),

@@ -8,6 +8,7 @@ use std::path::PathBuf;
 use anyhow::{bail, Context as _, Result};
 
 use crate::cli::GraspArgs;
+use crate::grasp::holding;
 use crate::grasp::planning::planner::goal_config;
 use crate::grasp::scenario::{ObjectModel, Scenario};
 use crate::grasp::scoring::{fmt_error, GRASP_TOLERANCE_DEG, GRASP_TOLERANCE_M};
@@ -33,12 +34,16 @@ fn params_of(a: &GraspArgs) -> Result<(Vec<Strategy>, StrategyParams)> {
     if let Some(mm) = a.grasp_check {
         p.grasp_check_m = mm * 1e-3;
     }
+    p.check_holding = !a.no_holding_check;
     Ok((strategies, p))
 }
 
 pub fn run(a: GraspArgs) -> Result<()> {
     let (strategies, params) = params_of(&a)?;
-    let model = ObjectModel::new(&a.object, &a.mjcf, a.seed)?;
+    let mut model = ObjectModel::new(&a.object, &a.mjcf, a.seed)?;
+    if let Some(h) = holding::prepare(&mut model, &params, a.seed)? {
+        println!("holding   {}", holding::log_line(&model.spec.name, &h));
+    }
     let views = (a.views > 0).then_some(a.views as usize);
     check_reachable(&model, &params, a.seed)?;
     std::fs::create_dir_all(&a.out).with_context(|| format!("creating {}", a.out.display()))?;

@@ -44,6 +44,7 @@ fn stand_in() -> GraspSpec {
             wrist_offset: [0.0, 0.0, 0.1],
             joints: open,
         },
+        holding: None,
     }
 }
 

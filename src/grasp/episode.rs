@@ -411,11 +411,15 @@ impl<'a> Episode<'a> {
                 let sensed = sensed_fingers(s, &self.data, params.grasp_contact_torque);
                 it.fingers = sensed;
                 let mismatch = || {
-                    let last = it.index >= params.max_iterations.max(1);
-                    if last || !params.grasp_check_m.is_finite() {
-                        return false;
+                    if it.index >= params.max_iterations.max(1) {
+                        return false; // the last iteration lifts
                     }
-                    self.grasp_mismatch(&sensed, params.grasp_check_m)
+                    let holding = s.object.grasp.holding.filter(|_| params.check_holding);
+                    let missing =
+                        |h: [bool; 5]| h.iter().zip(&sensed).any(|(&need, &has)| need && !has);
+                    holding.is_some_and(missing)
+                        || (params.grasp_check_m.is_finite()
+                            && self.grasp_mismatch(&sensed, params.grasp_check_m))
                 };
                 if sensed[0] && sensed[1..].iter().any(|&f| f) && !mismatch() {
                     it.end = IterationEnd::GraspReached;

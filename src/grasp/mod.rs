@@ -10,10 +10,13 @@
 //! * [`scenario`]: one placed object, its perception and the planning inputs.
 //! * [`episode`]: the plan → execute → sense → update loop (Alg. 5).
 //! * [`trial`]: every strategy on one scenario.
+//! * [`holding`]: the fingers a target grasp holds its object with
+//!   (the terminal condition's finger test).
 //! * [`check`]: what `spamplan object check` measures of a new object.
 pub mod check;
 pub mod episode;
 pub mod execution;
+pub mod holding;
 pub mod planning;
 pub mod scenario;
 pub mod scoring;

@@ -206,6 +206,14 @@ pub struct StrategyParams {
     /// observation, [`IterationEnd::GraspMismatch`]. The last iteration
     /// always lifts.
     pub grasp_check_m: f64,
+    /// The terminal condition's finger test (on by default; thesis §7.3.6,
+    /// the target grasp achieved): a closed grasp is accepted only if every
+    /// finger the target grasp holds the object with
+    /// ([`crate::grasp::holding`], the scenario's `object.grasp.holding`)
+    /// senses it; otherwise the closing is an observation,
+    /// [`IterationEnd::GraspMismatch`]. No test where the holding fingers
+    /// were not measured. The last iteration always lifts.
+    pub check_holding: bool,
     /// PRM seeds tried per iteration before it counts as a planning failure.
     pub plan_attempts: usize,
     /// Keep the belief before/after each update (for pictures).
@@ -228,8 +236,11 @@ pub struct StrategyParams {
 /// 0 cm, 1 view, 4/10 against 7/10 at both 4 mm and 1 cm): fingers in the
 /// jug's mouth read as 17–36 mm inside the estimated object, because the
 /// nearest model-cloud point's normal, on a cloud seen from outside, is
-/// the outer wall's. A check against the object's geometry rather than its
-/// model cloud would not be fooled.
+/// the outer wall's. Measuring the fingers against the object's MJCF
+/// geometry instead does not cure it: the rim closing itself pushes the jug
+/// (by up to ~17 mm at the true pose), so its sensed fingers end up to
+/// ~8 mm from the surface at the estimate. The default terminal test is the
+/// finger test, [`StrategyParams::check_holding`], which needs no tolerance.
 pub const GRASP_CHECK_M: f64 = 0.004;
 
 impl Default for StrategyParams {
@@ -247,6 +258,7 @@ impl Default for StrategyParams {
             grasp_contact_torque: 0.02,
             table_margin: 0.015,
             grasp_check_m: f64::INFINITY,
+            check_holding: true,
             plan_attempts: 2,
             keep_beliefs: false,
         }
@@ -264,8 +276,10 @@ pub enum IterationEnd {
     /// unexpected (absent) observation.
     TooFewContacts,
     /// The trajectory completed and thumb + another finger sense the
-    /// object, but the fingers disagree with the estimate
-    /// ([`StrategyParams::grasp_check_m`]): an observation, not a grasp.
+    /// object, but not with every finger the target grasp holds it with
+    /// ([`StrategyParams::check_holding`]), or the fingers disagree with the
+    /// estimate ([`StrategyParams::grasp_check_m`]): an observation, not a
+    /// grasp.
     GraspMismatch,
     /// Open loop (ELEMENTARY): executed to the end whatever happened.
     OpenLoop,

@@ -113,6 +113,12 @@ pub struct GraspSpec {
     pub model_views: u32,
     pub grasp: Grasp,
     pub pregrasp: PreGrasp,
+    /// The fingers the target grasp holds the object with (order of
+    /// [`crate::world::joints::FINGERS`]), measured in MuJoCo at run time
+    /// (`crate::grasp::holding`), never read from the file; None until
+    /// measured.
+    #[serde(skip)]
+    pub holding: Option<[bool; 5]>,
 }
 
 impl GraspSpec {

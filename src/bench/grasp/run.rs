@@ -3,6 +3,7 @@
 //! at the end.
 
 use super::*;
+use crate::grasp::holding;
 
 /// Runs one trial; every failure becomes rows with a status.
 pub(crate) fn run_job(
@@ -211,7 +212,7 @@ fn build_models(
         .filter(|(n, _)| pending.iter().any(|j| &j.object == n))
         .collect();
     let t_models = Instant::now();
-    let models: BTreeMap<String, ObjectModel> = pool.install(|| {
+    let mut models: BTreeMap<String, ObjectModel> = pool.install(|| {
         needed
             .par_iter()
             .map(|(name, arg)| {
@@ -221,6 +222,12 @@ fn build_models(
             })
             .collect::<Result<BTreeMap<_, _>>>()
     })?;
+    for (name, m) in models.iter_mut() {
+        let seed = model_seed(ctx.seed, name);
+        if let Some(h) = pool.install(|| holding::prepare(m, &opts.params, seed))? {
+            eprintln!("grasp {}", holding::log_line(name, &h));
+        }
+    }
     if !models.is_empty() {
         eprintln!(
             "grasp built {} object model(s) in {:.1} s",

@@ -208,6 +208,7 @@ pub fn grasp_spec(
             wrist_offset: off.into(),
             joints: HandJoints::from_array(&[0.0; NUM_HAND]),
         },
+        holding: None,
     }
 }
 
