@@ -16,6 +16,7 @@ use rand_distr::{Distribution, Normal};
 use spamplan::belief::hypotheses::Hypotheses;
 use spamplan::belief::{Belief, Particle};
 use spamplan::grasp::episode::run_strategy;
+use spamplan::grasp::holding;
 use spamplan::grasp::scenario::{ObjectModel, Scenario};
 use spamplan::grasp::strategy::{IterationEnd, RunStatus, Strategy, StrategyParams, GRASP_CHECK_M};
 
@@ -293,4 +294,59 @@ fn a_lift_away_from_the_target_grasp_is_reported_as_a_failure() {
         line.contains("FAILURE (lifted, but not at the target grasp: tolerance 20 mm / 10°)"),
         "{line}"
     );
+}
+
+#[test]
+#[ignore = "slow (minutes): run with --include-ignored, as CI does"]
+fn the_finger_test_accepts_true_pose_closings_and_re_plans_one_missing_a_holding_finger() {
+    // §7.3.6's terminal condition as the bench runs it by default: each
+    // object's holding fingers are measured at true-pose placements, and a
+    // closing at the true pose holds with all of them, so none is re-planned.
+    let params = StrategyParams::default();
+    assert!(params.check_holding);
+    for name in OBJECTS {
+        let mut m = ObjectModel::new(name, mjcf(), 1).unwrap();
+        let h = holding::prepare(&mut m, &params, 1).unwrap().unwrap();
+        println!("{}", holding::log_line(name, &h));
+        assert!(
+            h.fingers[0] && h.fingers[1..].iter().any(|&f| f),
+            "{name}: {h:?}"
+        );
+        assert!(
+            h.closings >= holding::HOLDING_PLACEMENTS / 2,
+            "{name}: {h:?}"
+        );
+        assert_eq!(m.spec.grasp.holding, Some(h.fingers));
+        let s = Scenario::perceive(&m, None, 3).unwrap();
+        assert_eq!(s.object.grasp.holding, Some(h.fingers));
+        let o = run_strategy(&s, Strategy::MYCROFT, &params, 3);
+        let ends: Vec<&str> = o.iterations.iter().map(|i| i.end.name()).collect();
+        println!("{name}: {:?} {ends:?}", o.status);
+        assert_eq!(o.status, RunStatus::Success, "{name} {ends:?}");
+        assert!(!ends.contains(&"grasp_mismatch"), "{name} {ends:?}");
+        if name != "coke_bottle" {
+            continue;
+        }
+        // its top grasp leaves the index beside the bottle (the grasp file)
+        assert!(!h.fingers[1], "{h:?}");
+        // demand the index too: the true-pose closing misses it, so it is an
+        // observation the belief is updated on, not a grasp to lift
+        let mut s = Scenario::perceive(&m, None, 3).unwrap();
+        s.object.grasp.holding = Some([true; 5]);
+        let p = StrategyParams {
+            max_iterations: 3,
+            ..params
+        };
+        let o = run_strategy(&s, Strategy::MYCROFT, &p, 3);
+        let ends: Vec<&str> = o.iterations.iter().map(|i| i.end.name()).collect();
+        println!("{name}, index demanded: {:?} {ends:?}", o.status);
+        assert_eq!(o.iterations.len(), 3, "{ends:?}");
+        for it in &o.iterations[..2] {
+            assert_ne!(it.end, IterationEnd::GraspReached, "{ends:?}");
+            if it.end == IterationEnd::GraspMismatch {
+                assert!(!it.fingers[1] && it.updated, "{ends:?}");
+            }
+        }
+        assert_eq!(o.iterations[0].end, IterationEnd::GraspMismatch, "{ends:?}");
+    }
 }

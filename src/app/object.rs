@@ -8,6 +8,7 @@ use anyhow::{bail, Result};
 
 use crate::cli::{ObjectCheckArgs, ObjectCommand, ObjectGraspArgs};
 use crate::grasp::check::{check_object, ObjectCheck, HEADINGS_DEG};
+use crate::grasp::holding;
 use crate::grasp::planning::problem::PlannerParams;
 use crate::grasp::synthesis::grasp_file::{grasp_file_text, scores_line};
 use crate::grasp::synthesis::{full_scores, synthesize, SynthesisParams};
@@ -116,7 +117,15 @@ fn check(a: ObjectCheckArgs) -> Result<()> {
     let c = check_object(&m, &PlannerParams::default())?;
     report(&c);
     picture(&c, &a.out);
-    let problems = c.problems();
+    let mut problems = c.problems();
+    // the terminal finger test's holding fingers, as the bench measures them
+    match holding::measure_holding(&m, 1) {
+        Ok(h) => println!(
+            "holding      {}: a re-planning trial re-plans a closing that misses one of them",
+            holding::log_line(&m.spec.name, &h)
+        ),
+        Err(e) => problems.push(format!("{e:#}")),
+    }
     if problems.is_empty() {
         println!("verdict      no problem found");
         return Ok(());

@@ -1,0 +1,95 @@
+//! Two grasp bench runs on the same scenarios (same seed, objects, views,
+//! pose errors and trials; e.g. one with an option and one without),
+//! compared trial by trial: per strategy, success in each, the discordant
+//! pairs with the exact McNemar test and a 95 % interval on the difference,
+//! mean iterations with the sign test, and success per object.
+//!
+//! `cargo run --release --example grasp_runs_paired -- DIR_A DIR_B`
+//! (e.g. `results/grasp_6cm_40 results/grasp_6cm_40_no_holding`).
+
+use std::collections::BTreeMap;
+
+use anyhow::{bail, Context, Result};
+use spamplan::bench::paired::{mcnemar_exact, paired_proportion_diff_ci95, sign_test};
+
+type Row = BTreeMap<String, String>;
+
+fn read(dir: &str) -> Result<Vec<Row>> {
+    let path = format!("{dir}/grasp_runs.csv");
+    let mut r = csv::Reader::from_path(&path).with_context(|| path.clone())?;
+    r.deserialize()
+        .map(|x| x.map_err(Into::into))
+        .collect::<Result<Vec<Row>>>()
+        .with_context(|| path)
+}
+
+/// A trial's scenario and strategy: what pairs two runs' rows.
+fn key(r: &Row) -> (String, String, String, String, String, String) {
+    let k = |c: &str| r.get(c).cloned().unwrap_or_default();
+    (
+        k("object"),
+        k("views"),
+        k("pose_error_cm"),
+        k("estimator"),
+        k("trial"),
+        k("strategy"),
+    )
+}
+
+fn main() -> Result<()> {
+    let a: Vec<String> = std::env::args().collect();
+    let (Some(da), Some(db)) = (a.get(1), a.get(2)) else {
+        bail!("usage: grasp_runs_paired DIR_A DIR_B");
+    };
+    let (ra, rb) = (read(da)?, read(db)?);
+    let b_of: BTreeMap<_, &Row> = rb.iter().map(|r| (key(r), r)).collect();
+    let mut strategies: Vec<String> = ra.iter().map(|r| r["strategy"].clone()).collect();
+    strategies.sort();
+    strategies.dedup();
+    println!("A = {da}, B = {db}; pairs matched by object, views, pose error, estimator and trial");
+    for st in strategies {
+        let pairs: Vec<(&Row, &Row)> = ra
+            .iter()
+            .filter(|r| r["strategy"] == st)
+            .filter_map(|r| b_of.get(&key(r)).map(|b| (r, *b)))
+            .collect();
+        if pairs.is_empty() {
+            continue;
+        }
+        let ok = |r: &Row| r["success"] == "true";
+        let n = pairs.len();
+        let (sa, sb) = (
+            pairs.iter().filter(|p| ok(p.0)).count(),
+            pairs.iter().filter(|p| ok(p.1)).count(),
+        );
+        let b = pairs.iter().filter(|p| ok(p.0) && !ok(p.1)).count();
+        let c = pairs.iter().filter(|p| !ok(p.0) && ok(p.1)).count();
+        let (d, lo, hi) = paired_proportion_diff_ci95(n, b, c);
+        let it = |r: &Row| r["iterations"].parse::<f64>().unwrap_or(f64::NAN);
+        let (ia, ib): (Vec<f64>, Vec<f64>) = pairs.iter().map(|p| (it(p.0), it(p.1))).unzip();
+        let s = sign_test(&ia, &ib);
+        let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len() as f64;
+        println!(
+            "{st}: success A {sa}/{n}, B {sb}/{n}; discordant {b} vs {c}, {:+.0} pp [{:+.0}, {:+.0}], McNemar p = {:.4}; mean iterations A {:.2}, B {:.2}, sign test p = {:.3}",
+            d * 100.0,
+            lo * 100.0,
+            hi * 100.0,
+            mcnemar_exact(b, c),
+            mean(&ia),
+            mean(&ib),
+            s.p_value
+        );
+        let mut objects: Vec<&str> = pairs.iter().map(|p| p.0["object"].as_str()).collect();
+        objects.dedup();
+        for o in objects {
+            let of: Vec<&(&Row, &Row)> = pairs.iter().filter(|p| p.0["object"] == o).collect();
+            println!(
+                "  {o}: A {}/{n}, B {}/{n}",
+                of.iter().filter(|p| ok(p.0)).count(),
+                of.iter().filter(|p| ok(p.1)).count(),
+                n = of.len()
+            );
+        }
+    }
+    Ok(())
+}
