@@ -4,8 +4,10 @@
 //! pairs with the exact McNemar test and a 95 % interval on the difference,
 //! mean iterations with the sign test, and success per object.
 //!
-//! `cargo run --release --example grasp_runs_paired -- DIR_A DIR_B`
-//! (e.g. `results/grasp_6cm_40 results/grasp_6cm_40_no_holding`).
+//! `cargo run --release --example grasp_runs_paired -- DIR_A DIR_B [FIRST_TRIAL]`
+//! (e.g. `results/grasp_6cm_40 results/grasp_6cm_40_no_holding`); with
+//! FIRST_TRIAL only the trials numbered from it on are paired (e.g. 10:
+//! leave out the first 10 per object, those a study was designed on).
 
 use std::collections::BTreeMap;
 
@@ -39,18 +41,25 @@ fn key(r: &Row) -> (String, String, String, String, String, String) {
 fn main() -> Result<()> {
     let a: Vec<String> = std::env::args().collect();
     let (Some(da), Some(db)) = (a.get(1), a.get(2)) else {
-        bail!("usage: grasp_runs_paired DIR_A DIR_B");
+        bail!("usage: grasp_runs_paired DIR_A DIR_B [FIRST_TRIAL]");
     };
+    let first: usize = match a.get(3) {
+        Some(k) => k
+            .parse()
+            .with_context(|| format!("FIRST_TRIAL {k:?} is not a trial number"))?,
+        None => 0,
+    };
+    let from = |r: &Row| r["trial"].parse::<usize>().is_ok_and(|t| t >= first);
     let (ra, rb) = (read(da)?, read(db)?);
     let b_of: BTreeMap<_, &Row> = rb.iter().map(|r| (key(r), r)).collect();
     let mut strategies: Vec<String> = ra.iter().map(|r| r["strategy"].clone()).collect();
     strategies.sort();
     strategies.dedup();
-    println!("A = {da}, B = {db}; pairs matched by object, views, pose error, estimator and trial");
+    println!("A = {da}, B = {db}; pairs matched by object, views, pose error, estimator and trial; trials from {first} on");
     for st in strategies {
         let pairs: Vec<(&Row, &Row)> = ra
             .iter()
-            .filter(|r| r["strategy"] == st)
+            .filter(|r| r["strategy"] == st && from(r))
             .filter_map(|r| b_of.get(&key(r)).map(|b| (r, *b)))
             .collect();
         if pairs.is_empty() {

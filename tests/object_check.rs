@@ -152,6 +152,12 @@ fn the_bench_stores_and_prints_why_a_trial_had_no_plan() {
     assert!(out.status.success(), "{err}");
     let why = "no_plan: InvalidGoal: grasp wrist pose out of reach by";
     assert!(err.contains(why), "progress line: {err}");
+    // a grasp that never closes has no holding fingers to test, and says so
+    assert!(
+        err.contains("in none of 8 true-pose placements")
+            && err.contains("its trials run without the finger test"),
+        "{err}"
+    );
     let mut rd = csv::Reader::from_path(dir.path().join("res/grasp_runs.csv")).unwrap();
     let col = rd
         .headers()

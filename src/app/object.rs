@@ -118,13 +118,17 @@ fn check(a: ObjectCheckArgs) -> Result<()> {
     report(&c);
     picture(&c, &a.out);
     let mut problems = c.problems();
-    // the terminal finger test's holding fingers, as the bench measures them
-    match holding::measure_holding(&m, 1) {
-        Ok(h) => println!(
-            "holding      {}: a re-planning trial re-plans a closing that misses one of them",
-            holding::log_line(&m.spec.name, &h)
-        ),
-        Err(e) => problems.push(format!("{e:#}")),
+    // the terminal finger test's holding fingers, as the bench measures
+    // them: only for a grasp with no problem so far (a named problem is the
+    // cause when it never closes)
+    if problems.is_empty() {
+        match holding::measure_holding(&m, 1) {
+            Ok(h) => println!(
+                "holding      {}: a re-planning trial re-plans a closing that misses one of them",
+                holding::log_line(&m.spec.name, &h)
+            ),
+            Err(e) => problems.push(format!("{e:#}")),
+        }
     }
     if problems.is_empty() {
         println!("verdict      no problem found");

@@ -105,14 +105,20 @@ pub fn measure_holding(m: &ObjectModel, seed: u64) -> Result<Holding> {
 
 /// Measures `m`'s holding fingers from `seed` and stores them in its grasp
 /// (`m.spec.grasp.holding`, which every scenario of `m` copies) when
-/// `params` tests them; the measurement, or None when it does not.
-pub fn prepare(m: &mut ObjectModel, params: &StrategyParams, seed: u64) -> Result<Option<Holding>> {
+/// `params` tests them; the log line of what was found (None when it does
+/// not test them). A grasp that never closed keeps no holding fingers: its
+/// trials run without the finger test, and the line says so.
+pub fn prepare(m: &mut ObjectModel, params: &StrategyParams, seed: u64) -> Option<String> {
     if !params.check_holding {
-        return Ok(None);
+        return None;
     }
-    let h = measure_holding(m, seed)?;
-    m.spec.grasp.holding = Some(h.fingers);
-    Ok(Some(h))
+    Some(match measure_holding(m, seed) {
+        Ok(h) => {
+            m.spec.grasp.holding = Some(h.fingers);
+            log_line(&m.spec.name, &h)
+        }
+        Err(e) => format!("warning: {e:#}; its trials run without the finger test"),
+    })
 }
 
 /// The log line of a measurement: "coke_bottle holds with thumb+middle+ring+little (8 of 8 closings; …)".
