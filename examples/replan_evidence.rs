@@ -2,8 +2,10 @@
 //! grasp bench directory's CSVs: per object, the perception (median initial
 //! error, truth in the belief, least coverage), a strategy's median estimate
 //! error (linear cm, rotation °) before each plan, its runs that lifted
-//! without converging (median final estimate and grasp errors), and the
-//! (re)plan time of the re-planning strategies.
+//! without converging (median final estimate and grasp errors), the sensed
+//! fingers of the closings its failed and unconverged lifts came from, how
+//! the iterations of its runs that ran out of them ended, and the (re)plan
+//! time of the re-planning strategies.
 //!
 //! `cargo run --release --example replan_evidence -- DIR [STRATEGY]`
 //! (e.g. `results/grasp_6cm_40 mycroft`; default mycroft).
@@ -88,6 +90,61 @@ fn main() -> Result<()> {
                 m("final_error_deg", 1.0),
                 m("grasp_error_linear_m", 100.0),
                 m("grasp_error_deg", 1.0)
+            );
+        }
+        // the closing each lifted run lifted from, and the iterations of the
+        // runs that ran out of them
+        let trial_its = |r: &Row| -> Vec<&Row> {
+            its.iter()
+                .filter(|i| mine(i) && i["trial"] == r["trial"])
+                .collect()
+        };
+        for (what, status, lifted) in [
+            ("failed lifts", "lift_failed", "false"),
+            ("lifted, not converged", "success", "true"),
+        ] {
+            let mut fingers: BTreeMap<String, Vec<f64>> = BTreeMap::new();
+            for r in rs.iter().filter(|r| {
+                r["status"] == status && r["lifted"] == lifted && r["success"] == "false"
+            }) {
+                if let Some(i) = trial_its(r)
+                    .into_iter()
+                    .rfind(|i| i["end"] == "grasp_reached")
+                {
+                    fingers
+                        .entry(i["fingers"].clone())
+                        .or_default()
+                        .push(100.0 * num(i, "error_before_linear_m"));
+                }
+            }
+            let parts: Vec<String> = fingers
+                .iter()
+                .map(|(f, e)| {
+                    let lo = e.iter().copied().fold(f64::INFINITY, f64::min);
+                    let hi = e.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+                    format!("{f} {} (estimate {lo:.1}–{hi:.1} cm off)", e.len())
+                })
+                .collect();
+            if !parts.is_empty() {
+                println!("  {what}, fingers of the closing: {}", parts.join(", "));
+            }
+        }
+        let limit: Vec<&&Row> = rs
+            .iter()
+            .filter(|r| r["status"] == "iteration_limit")
+            .collect();
+        if !limit.is_empty() {
+            let mut ends: BTreeMap<String, usize> = BTreeMap::new();
+            for r in &limit {
+                for i in trial_its(r) {
+                    *ends.entry(i["end"].clone()).or_default() += 1;
+                }
+            }
+            let e: Vec<String> = ends.iter().map(|(k, n)| format!("{k} {n}")).collect();
+            println!(
+                "  out of iterations: {} runs; their iterations ended: {}",
+                limit.len(),
+                e.join(", ")
             );
         }
     }

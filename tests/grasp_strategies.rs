@@ -306,8 +306,8 @@ fn the_finger_test_accepts_true_pose_closings_and_re_plans_one_missing_a_holding
     assert!(params.check_holding);
     for name in OBJECTS {
         let mut m = ObjectModel::new(name, mjcf(), 1).unwrap();
-        println!("{}", holding::prepare(&mut m, &params, 1).unwrap());
-        let h = holding::measure_holding(&m, 1).unwrap();
+        let h = holding::prepare(&mut m, &params, 1).unwrap().unwrap();
+        println!("{}", holding::log_line(name, &h));
         assert!(
             h.fingers[0] && h.fingers[1..].iter().any(|&f| f),
             "{name}: {h:?}"

@@ -41,8 +41,8 @@ fn params_of(a: &GraspArgs) -> Result<(Vec<Strategy>, StrategyParams)> {
 pub fn run(a: GraspArgs) -> Result<()> {
     let (strategies, params) = params_of(&a)?;
     let mut model = ObjectModel::new(&a.object, &a.mjcf, a.seed)?;
-    if let Some(line) = holding::prepare(&mut model, &params, a.seed) {
-        println!("holding   {line}");
+    if let Some(r) = holding::prepare(&mut model, &params, a.seed) {
+        println!("holding   {}", holding::report(&model.spec.name, &r));
     }
     let views = (a.views > 0).then_some(a.views as usize);
     check_reachable(&model, &params, a.seed)?;

@@ -414,10 +414,7 @@ impl<'a> Episode<'a> {
                     if it.index >= params.max_iterations.max(1) {
                         return false; // the last iteration lifts
                     }
-                    let holding = s.object.grasp.holding.filter(|_| params.check_holding);
-                    let missing =
-                        |h: [bool; 5]| h.iter().zip(&sensed).any(|(&need, &has)| need && !has);
-                    holding.is_some_and(missing)
+                    (params.check_holding && !s.object.grasp.held_by(&sensed))
                         || (params.grasp_check_m.is_finite()
                             && self.grasp_mismatch(&sensed, params.grasp_check_m))
                 };

@@ -52,14 +52,6 @@ impl Holding {
             .collect();
         n.join("+")
     }
-
-    /// Does a closing that sensed `sensed` hold with every holding finger?
-    pub fn held_by(&self, sensed: &[bool; 5]) -> bool {
-        self.fingers
-            .iter()
-            .zip(sensed)
-            .all(|(&need, &has)| !need || has)
-    }
 }
 
 /// The placement seeds of the measurement under `seed`.
@@ -105,20 +97,26 @@ pub fn measure_holding(m: &ObjectModel, seed: u64) -> Result<Holding> {
 
 /// Measures `m`'s holding fingers from `seed` and stores them in its grasp
 /// (`m.spec.grasp.holding`, which every scenario of `m` copies) when
-/// `params` tests them; the log line of what was found (None when it does
-/// not test them). A grasp that never closed keeps no holding fingers: its
-/// trials run without the finger test, and the line says so.
-pub fn prepare(m: &mut ObjectModel, params: &StrategyParams, seed: u64) -> Option<String> {
+/// `params` tests them; the measurement (None when it does not test them).
+/// A grasp that never closed keeps no holding fingers: its trials run
+/// without the finger test ([`report`] says so).
+pub fn prepare(m: &mut ObjectModel, params: &StrategyParams, seed: u64) -> Option<Result<Holding>> {
     if !params.check_holding {
         return None;
     }
-    Some(match measure_holding(m, seed) {
-        Ok(h) => {
-            m.spec.grasp.holding = Some(h.fingers);
-            log_line(&m.spec.name, &h)
-        }
+    let r = measure_holding(m, seed);
+    if let Ok(h) = &r {
+        m.spec.grasp.holding = Some(h.fingers);
+    }
+    Some(r)
+}
+
+/// The log line of [`prepare`]'s measurement of object `name`.
+pub fn report(name: &str, r: &Result<Holding>) -> String {
+    match r {
+        Ok(h) => log_line(name, h),
         Err(e) => format!("warning: {e:#}; its trials run without the finger test"),
-    })
+    }
 }
 
 /// The log line of a measurement: "coke_bottle holds with thumb+middle+ring+little (8 of 8 closings; …)".

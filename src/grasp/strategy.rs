@@ -237,10 +237,10 @@ pub struct StrategyParams {
 /// jug's mouth read as 17–36 mm inside the estimated object, because the
 /// nearest model-cloud point's normal, on a cloud seen from outside, is
 /// the outer wall's. Measuring the fingers against the object's MJCF
-/// geometry instead does not cure it: the rim closing itself pushes the jug
-/// (by up to ~17 mm at the true pose), so its sensed fingers end up to
-/// ~8 mm from the surface at the estimate. The default terminal test is the
-/// finger test, [`StrategyParams::check_holding`], which needs no tolerance.
+/// geometry instead (tried, not kept) did not cure it: the rim closing
+/// itself pushes the jug, so its sensed fingers end up millimetres from the
+/// surface at the estimate. The default terminal test is the finger test,
+/// [`StrategyParams::check_holding`], which needs no tolerance.
 pub const GRASP_CHECK_M: f64 = 0.004;
 
 impl Default for StrategyParams {

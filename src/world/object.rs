@@ -189,6 +189,15 @@ impl GraspSpec {
         out
     }
 
+    /// Does a closing that sensed `sensed` (order of
+    /// [`crate::world::joints::FINGERS`]) hold with every holding finger?
+    /// True when none were measured.
+    pub fn held_by(&self, sensed: &[bool; 5]) -> bool {
+        self.holding.map_or(true, |h| {
+            h.iter().zip(sensed).all(|(&need, &has)| !need || has)
+        })
+    }
+
     /// Wrist (hand_base) pose in the object frame at the grasp.
     pub fn wrist_pose(&self) -> Isometry3<f64> {
         let [x, y, z] = self.grasp.wrist_pos;

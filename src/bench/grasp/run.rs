@@ -224,8 +224,8 @@ fn build_models(
     })?;
     for (name, m) in models.iter_mut() {
         let seed = model_seed(ctx.seed, name);
-        if let Some(line) = pool.install(|| holding::prepare(m, &opts.params, seed)) {
-            eprintln!("grasp {line}");
+        if let Some(r) = pool.install(|| holding::prepare(m, &opts.params, seed)) {
+            eprintln!("grasp {}", holding::report(name, &r));
         }
     }
     if !models.is_empty() {
