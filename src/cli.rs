@@ -145,12 +145,8 @@ pub struct GraspArgs {
     /// Where re-planning starts after a contact: current (Ch. 7, MYCROFT/IR3ne) or safe (Ch. 6, ReGrasp: withdraw to the start first).
     #[arg(long, default_value = "current")]
     pub replan_from: String,
-    /// The terminal check of §7.3.6 at this tolerance (mm): a closing whose fingers disagree with the estimate is an observation and the robot re-plans (off when omitted).
-    #[arg(long, value_parser = grasp_check_mm, allow_hyphen_values = true)]
-    pub grasp_check: Option<f64>,
-    /// Lift whenever the thumb and a finger hold, without the terminal finger test of §7.3.6 (by default a closing that misses a finger the target grasp holds the object with is an observation and the robot re-plans).
-    #[arg(long)]
-    pub no_holding_check: bool,
+    #[command(flatten)]
+    pub terminal: TerminalArgs,
     /// Glue the object to the table (the Chapter 6 assumption that touching does not move it).
     #[arg(long)]
     pub glued: bool,
@@ -272,6 +268,17 @@ fn task_set_name(s: &str) -> Result<TaskSet, String> {
     s.parse()
 }
 
+/// The grasp loop's terminal condition (§7.3.6), as `grasp` and `bench` take it.
+#[derive(Debug, Clone, Copy, clap::Args)]
+pub struct TerminalArgs {
+    /// The terminal check of §7.3.6 at this tolerance (mm): a closing whose fingers disagree with the estimate is an observation and the robot re-plans (off when omitted).
+    #[arg(long, value_parser = grasp_check_mm, allow_hyphen_values = true)]
+    pub grasp_check: Option<f64>,
+    /// Lift whenever the thumb and a finger hold, without the terminal finger test of §7.3.6 (by default a closing that misses a finger the target grasp holds the object with is an observation and the robot re-plans).
+    #[arg(long)]
+    pub no_holding_check: bool,
+}
+
 /// `--grasp-check MM`: a tolerance in (0, 100] millimetres.
 fn grasp_check_mm(s: &str) -> Result<f64, String> {
     let v: f64 = s.parse().map_err(|_| format!("'{s}' is not a number"))?;
@@ -369,12 +376,9 @@ pub struct BenchArgs {
     /// Push suite: cap on the RRT nodes of all plans of a trial together (status node_limit when hit).
     #[arg(long, value_parser = clap::value_parser!(u32).range(2..), allow_hyphen_values = true)]
     pub max_total_nodes: Option<u32>,
-    /// Grasp suite: the terminal check of §7.3.6 at this tolerance (mm): a closing whose fingers disagree with the estimate is an observation and the robot re-plans (off when omitted).
-    #[arg(long, value_parser = grasp_check_mm, allow_hyphen_values = true)]
-    pub grasp_check: Option<f64>,
-    /// Grasp suite: lift whenever the thumb and a finger hold, without the terminal finger test of §7.3.6 (by default a closing that misses a finger the target grasp holds the object with is an observation and the robot re-plans).
-    #[arg(long)]
-    pub no_holding_check: bool,
+    /// Grasp suite: the terminal condition.
+    #[command(flatten)]
+    pub terminal: TerminalArgs,
     /// Continue a sweep from the CSVs already in --out (no trial is repeated or duplicated).
     #[arg(long)]
     pub resume: bool,

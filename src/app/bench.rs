@@ -6,7 +6,6 @@ use anyhow::{Context as _, Result};
 
 use crate::bench::{self, grasp, push, sweep, RunMeta, Suite};
 use crate::cli::{BenchArgs, SuiteName};
-use crate::grasp::strategy::StrategyParams;
 use crate::push::task_set::{TaskSet, HARD};
 use crate::push::trial::Config;
 use crate::world::scenes;
@@ -109,23 +108,9 @@ fn grasp_options(a: &BenchArgs, shard: sweep::Shard) -> grasp::GraspOptions {
             grasp_trials,
         )
     };
-    let grasp = match a.grasp_check {
-        Some(mm) => grasp::GraspOptions {
-            params: StrategyParams {
-                grasp_check_m: mm * 1e-3,
-                ..grasp.params
-            },
-            ..grasp
-        },
-        None => grasp,
-    };
-    let grasp = grasp::GraspOptions {
-        params: StrategyParams {
-            check_holding: !a.no_holding_check,
-            ..grasp.params
-        },
-        ..grasp
-    };
+    let mut params = grasp.params;
+    super::grasp::terminal(&mut params, &a.terminal);
+    let grasp = grasp::GraspOptions { params, ..grasp };
     let grasp = match &a.pose_error {
         Some(p) => grasp::GraspOptions {
             pose_errors: p.0.clone(),

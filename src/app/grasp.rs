@@ -7,7 +7,7 @@ use std::path::PathBuf;
 
 use anyhow::{bail, Context as _, Result};
 
-use crate::cli::GraspArgs;
+use crate::cli::{GraspArgs, TerminalArgs};
 use crate::grasp::holding;
 use crate::grasp::planning::planner::goal_config;
 use crate::grasp::scenario::{ObjectModel, Scenario};
@@ -31,11 +31,16 @@ fn params_of(a: &GraspArgs) -> Result<(Vec<Strategy>, StrategyParams)> {
         ..StrategyParams::default()
     };
     p.exec.glued = a.glued;
-    if let Some(mm) = a.grasp_check {
+    terminal(&mut p, &a.terminal);
+    Ok((strategies, p))
+}
+
+/// `--grasp-check MM` and `--no-holding-check` onto `p` (`grasp` and `bench`).
+pub(super) fn terminal(p: &mut StrategyParams, t: &TerminalArgs) {
+    if let Some(mm) = t.grasp_check {
         p.grasp_check_m = mm * 1e-3;
     }
-    p.check_holding = !a.no_holding_check;
-    Ok((strategies, p))
+    p.check_holding = !t.no_holding_check;
 }
 
 pub fn run(a: GraspArgs) -> Result<()> {
