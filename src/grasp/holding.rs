@@ -36,9 +36,8 @@ pub struct Holding {
     pub fingers: [bool; 5],
     /// Closings each finger was sensed in.
     pub counts: [usize; 5],
-    /// Placements whose true-pose run reached a closing.
+    /// Placements (of [`HOLDING_PLACEMENTS`]) whose true-pose run reached a closing.
     pub closings: usize,
-    pub placements: usize,
 }
 
 impl Holding {
@@ -91,7 +90,6 @@ pub fn measure_holding(m: &ObjectModel, seed: u64) -> Result<Holding> {
         fingers: counts.map(|c| c == closings.len()),
         counts,
         closings: closings.len(),
-        placements: HOLDING_PLACEMENTS,
     })
 }
 
@@ -127,10 +125,9 @@ pub fn log_line(name: &str, h: &Holding) -> String {
         .map(|(f, c)| format!("{f} {c}"))
         .collect();
     format!(
-        "{name} holds with {} ({} of {} true-pose placements closed; sensed: {})",
+        "{name} holds with {} ({} of {HOLDING_PLACEMENTS} true-pose placements closed; sensed: {})",
         h.names(),
         h.closings,
-        h.placements,
         counts.join(", ")
     )
 }
