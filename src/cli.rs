@@ -376,6 +376,9 @@ pub struct BenchArgs {
     /// Push suite: cap on the RRT nodes of all plans of a trial together (status node_limit when hit).
     #[arg(long, value_parser = clap::value_parser!(u32).range(2..), allow_hyphen_values = true)]
     pub max_total_nodes: Option<u32>,
+    /// Push suite: what runs side by side, trials (one per thread, each planning on one thread) or candidates (one trial at a time, its N pushes on every thread); the rows are the same, timing aside.
+    #[arg(long, value_enum, default_value_t = ParallelName::Trials)]
+    pub parallel: ParallelName,
     /// Grasp suite: the terminal condition.
     #[command(flatten)]
     pub terminal: TerminalArgs,
@@ -391,6 +394,13 @@ pub struct BenchArgs {
     /// Stop with an error after this many grasp trials are written (tests `--resume`).
     #[arg(long, hide = true, value_parser = clap::value_parser!(u32).range(1..), allow_hyphen_values = true)]
     pub stop_after_trials: Option<u32>,
+}
+
+/// `--parallel`: what a push sweep runs side by side.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum ParallelName {
+    Trials,
+    Candidates,
 }
 
 /// `--objects a,b,…`.

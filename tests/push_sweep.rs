@@ -133,14 +133,33 @@ fn shards_merge_and_resume_reproduce_the_single_run() {
     assert_eq!(labels, ["N=4", "N=8", "nRRT"]);
 
     // Shards on two threads + merge = the single run on one thread: the
-    // rows depend neither on sharding nor on the thread count.
+    // rows depend neither on sharding, nor on the thread count, nor on what
+    // runs side by side (two trials, or one trial's candidates).
     let (s0, s1, merged) = (
         tmp.path().join("s0"),
         tmp.path().join("s1"),
         tmp.path().join("merged"),
     );
     bench(&s0, &["--shard", "0/2", "--threads", "2"]);
-    bench(&s1, &["--shard", "1/2", "--threads", "2"]);
+    bench(
+        &s1,
+        &[
+            "--shard",
+            "1/2",
+            "--threads",
+            "2",
+            "--parallel",
+            "candidates",
+        ],
+    );
+    let speed = |dir: &Path| -> serde_json::Value {
+        let meta: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(dir.join("push_meta.json")).unwrap())
+                .unwrap();
+        meta["speed"].clone()
+    };
+    assert_eq!(speed(&s0)["trial_threads"], 1, "{}", speed(&s0));
+    assert_eq!(speed(&s1)["trial_threads"], 2, "{}", speed(&s1));
     assert_eq!(
         runs_without_timing(&s0).len() + runs_without_timing(&s1).len(),
         4
@@ -170,14 +189,12 @@ fn shards_merge_and_resume_reproduce_the_single_run() {
     runs_csv.push_str("N=8,0,12"); // an interrupted write
     std::fs::write(resumed.join("push_runs.csv"), runs_csv).unwrap();
     bench(&resumed, &["--resume"]);
-    let mut got = runs_without_timing(&resumed);
-    let mut want = runs.clone();
-    got.sort();
-    want.sort();
     assert_eq!(
-        got, want,
-        "resume completes the sweep with no repeats or duplicates"
+        runs_without_timing(&resumed),
+        runs,
+        "resume completes the sweep in the single run's order, with no repeats or duplicates"
     );
+    assert_eq!(node_keys(&resumed), node_keys(&single));
 
     // `plot` redraws from the CSVs alone.
     std::fs::remove_file(merged.join("push_fig5_1.png")).unwrap();

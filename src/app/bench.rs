@@ -5,7 +5,7 @@ use std::path::PathBuf;
 use anyhow::{Context as _, Result};
 
 use crate::bench::{self, grasp, push, sweep, RunMeta, Suite};
-use crate::cli::{BenchArgs, SuiteName};
+use crate::cli::{BenchArgs, ParallelName, SuiteName};
 use crate::push::task_set::{TaskSet, HARD};
 use crate::push::trial::Config;
 use crate::world::scenes;
@@ -66,6 +66,10 @@ pub fn context(a: &BenchArgs) -> Result<bench::Context> {
             resume: a.resume,
             shard,
             ompl_log: ompl_log(a, "push"),
+            parallel: match a.parallel {
+                ParallelName::Trials => push::Parallelism::Trials,
+                ParallelName::Candidates => push::Parallelism::Candidates,
+            },
         },
         grasp,
     })

@@ -17,6 +17,7 @@ pub mod record;
 pub mod stats;
 pub mod summary;
 pub mod sweep;
+pub mod workers;
 
 use std::path::PathBuf;
 

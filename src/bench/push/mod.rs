@@ -90,6 +90,40 @@ pub struct PushOptions {
     pub shard: Shard,
     /// Also write the runs as an OMPL benchmark log.
     pub ompl_log: Option<PathBuf>,
+    /// What runs side by side (`--parallel`).
+    pub parallel: Parallelism,
+}
+
+/// What a push sweep runs in parallel on its `--threads` workers. Neither
+/// changes a row outside the timing columns: a trial's result depends only
+/// on its seed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Parallelism {
+    /// One trial per worker, each planning on one thread: no worker waits
+    /// for the slowest of a batch of N candidates, so the sweep finishes
+    /// sooner; `planning_time_s` is then a one-thread time.
+    #[default]
+    Trials,
+    /// One trial at a time, its N candidate pushes spread over every worker
+    /// (`spamplan push`'s way; the planner's own multi-thread speed).
+    Candidates,
+}
+
+impl Parallelism {
+    pub fn name(self) -> &'static str {
+        match self {
+            Parallelism::Trials => "trials",
+            Parallelism::Candidates => "candidates",
+        }
+    }
+
+    /// Worker threads of each trial's planner on `threads` workers.
+    pub fn trial_threads(self, threads: usize) -> usize {
+        match self {
+            Parallelism::Trials => 1,
+            Parallelism::Candidates => threads,
+        }
+    }
 }
 
 impl PushOptions {
@@ -124,6 +158,17 @@ pub const RUNS_CSV: &str = "push_runs.csv";
 pub const NODES_CSV: &str = "push_nodes.csv";
 pub const TASKS_CSV: &str = "push_tasks.csv";
 
+/// The rows in the order a one-trial-at-a-time run writes them:
+/// configuration (thesis order), trial; nodes by plan and node.
+pub(crate) fn canonical(
+    mut runs: Vec<PushRunRow>,
+    mut nodes: Vec<PushNodeRow>,
+) -> (Vec<PushRunRow>, Vec<PushNodeRow>) {
+    runs.sort_by_key(|r| (config_rank(&r.config), r.trial));
+    nodes.sort_by_key(|n| (config_rank(&n.config), n.trial, n.plan, n.node));
+    (runs, nodes)
+}
+
 /// `spamplan merge` for the push suite: shard outputs → one results set in the
 /// order a single run writes (configuration, trial; nodes by plan and node).
 pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<bool> {
@@ -137,8 +182,7 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<bool> {
     runs.retain(|r| seen.insert((r.config.clone(), r.trial)));
     let mut seen_nodes = BTreeSet::new();
     nodes.retain(|n| seen_nodes.insert((n.config.clone(), n.trial, n.plan, n.node)));
-    runs.sort_by_key(|r| (config_rank(&r.config), r.trial));
-    nodes.sort_by_key(|n| (config_rank(&n.config), n.trial, n.plan, n.node));
+    let (runs, nodes) = canonical(runs, nodes);
     std::fs::create_dir_all(out).with_context(|| format!("cannot create {}", out.display()))?;
     crate::bench::record::write_csv(&out.join(RUNS_CSV), &runs)?;
     crate::bench::record::write_csv(&out.join(NODES_CSV), &nodes)?;

@@ -6,23 +6,33 @@ use super::*;
 /// The planner's simulated steps per second against `mujoco-testspeed` on the
 /// same scene and thread count (the `speed` object of `push_meta.json`).
 ///
-/// `planner_steps_per_s` = Σ sim_steps / Σ planning_time over the trials
-/// planned on `threads` workers. It splits into `mj_step_share` (the share of
-/// the workers' planning time spent inside `mj_step`) times
-/// `stepping_steps_per_s` (the rate of the `mj_step` calls alone): the first
-/// is what the planner's own code costs, the second what the physics of the
+/// The trials counted are those planned on `trial_threads` workers each, with
+/// `threads / trial_threads` trials side by side (`--parallel`).
+/// `planner_steps_per_s` = (threads / trial_threads) · Σ sim_steps / Σ
+/// planning_time: what the machine plans per second while every worker is
+/// busy. It splits into `mj_step_share` (the share of the workers' planning
+/// time spent inside `mj_step`) times `stepping_steps_per_s` (the rate of the
+/// `mj_step` calls alone, summed over the `threads` workers): the first is
+/// what the planner's own code costs, the second what the physics of the
 /// pushes costs per step (contact-rich pushing needs more solver iterations
-/// than `mujoco-testspeed`'s resting scene).
+/// than `mujoco-testspeed`'s resting scene). `sweep_steps_per_s` is the
+/// whole sweep's throughput: the steps of the trials this invocation ran over
+/// its wall time, idle workers at the end and execution included.
 #[derive(Debug, Clone, Serialize)]
 pub struct SpeedReport {
     pub scene: String,
     pub threads: usize,
+    /// Worker threads of each trial's planner.
+    pub trial_threads: usize,
     pub trials: usize,
     pub sim_steps: usize,
     pub planning_time_s: f64,
     pub planner_steps_per_s: f64,
     pub mj_step_share: f64,
     pub stepping_steps_per_s: f64,
+    /// Steps per wall second over the trials this invocation ran (None when
+    /// it ran none, e.g. a resume of a finished sweep).
+    pub sweep_steps_per_s: Option<f64>,
     /// Best of the `mujoco-testspeed` runs before and after the sweep (steps/s
     /// summed over threads, as `physics.csv`); None if it is not installed.
     pub testspeed_steps_per_s: Option<f64>,
@@ -30,44 +40,66 @@ pub struct SpeedReport {
     pub ratio_vs_testspeed: Option<f64>,
     /// stepping_steps_per_s / testspeed_steps_per_s.
     pub stepping_ratio_vs_testspeed: Option<f64>,
+    /// sweep_steps_per_s / testspeed_steps_per_s.
+    pub sweep_ratio_vs_testspeed: Option<f64>,
     /// 1-minute load average before and after the sweep (the host is shared).
     pub load_average: [Option<f64>; 2],
 }
+
+/// What the speed report is computed from besides the rows.
+#[derive(Debug, Clone, Copy)]
+pub struct SpeedInputs {
+    pub threads: usize,
+    pub trial_threads: usize,
+    pub testspeed: Option<f64>,
+    pub load_average: [Option<f64>; 2],
+    /// (steps, wall seconds) of the trials this invocation ran.
+    pub sweep: Option<(usize, f64)>,
+}
+
 impl SpeedReport {
-    /// Aggregates the runs planned on `threads` workers.
-    pub fn new(
-        scene: &str,
-        threads: usize,
-        runs: &[PushRunRow],
-        testspeed: Option<f64>,
-        load_average: [Option<f64>; 2],
-    ) -> SpeedReport {
+    /// Aggregates the runs planned on `trial_threads` workers.
+    pub fn new(scene: &str, runs: &[PushRunRow], inputs: SpeedInputs) -> SpeedReport {
+        let SpeedInputs {
+            threads,
+            trial_threads,
+            testspeed,
+            load_average,
+            sweep,
+        } = inputs;
+        let trial_threads = trial_threads.max(1);
+        let side_by_side = (threads / trial_threads).max(1) as f64;
         let runs: Vec<&PushRunRow> = runs
             .iter()
-            .filter(|r| r.threads == threads && r.sim_steps > 0)
+            .filter(|r| r.threads == trial_threads && r.sim_steps > 0)
             .collect();
         let steps: usize = runs.iter().map(|r| r.sim_steps).sum();
         let time: f64 = runs.iter().map(|r| r.planning_time_s).sum();
-        // Σ step time = Σ share · threads · planning time.
+        // Σ step time = Σ share · trial threads · planning time.
         let step_time: f64 = runs
             .iter()
-            .map(|r| r.mj_step_share * threads as f64 * r.planning_time_s)
+            .map(|r| r.mj_step_share * trial_threads as f64 * r.planning_time_s)
             .sum();
-        let rate = steps as f64 / time.max(1e-9);
-        let stepping = (threads * steps) as f64 / step_time.max(1e-9);
+        let rate = side_by_side * steps as f64 / time.max(1e-9);
+        let stepping = (side_by_side * (trial_threads * steps) as f64) / step_time.max(1e-9);
+        let swept = sweep.map(|(s, t)| (s as f64 / t.max(1e-9)).round());
         let round3 = |x: f64| (x * 1000.0).round() / 1000.0;
+        let vs = |x: Option<f64>| x.zip(testspeed).map(|(x, t)| round3(x / t));
         SpeedReport {
             scene: scene.into(),
             threads,
+            trial_threads,
             trials: runs.len(),
             sim_steps: steps,
             planning_time_s: time,
             planner_steps_per_s: rate.round(),
-            mj_step_share: round3(step_time / (threads as f64 * time.max(1e-9))),
+            mj_step_share: round3(step_time / (trial_threads as f64 * time.max(1e-9))),
             stepping_steps_per_s: stepping.round(),
+            sweep_steps_per_s: swept,
             testspeed_steps_per_s: testspeed.map(f64::round),
-            ratio_vs_testspeed: testspeed.map(|t| round3(rate / t)),
-            stepping_ratio_vs_testspeed: testspeed.map(|t| round3(stepping / t)),
+            ratio_vs_testspeed: vs(Some(rate)),
+            stepping_ratio_vs_testspeed: vs(Some(stepping)),
+            sweep_ratio_vs_testspeed: vs(swept),
             load_average,
         }
     }
@@ -76,16 +108,20 @@ impl SpeedReport {
     pub fn line(&self) -> String {
         let vs = |r: Option<f64>| r.map_or("-".to_string(), |r| format!("{r:.2}×"));
         format!(
-            "push  speed on {} thread(s): planner {:.0} steps/s, mj_step {:.0} % of worker time \
-             (stepping alone {:.0} steps/s); mujoco-testspeed {} → {} (stepping alone {}); load {}",
+            "push  speed on {} thread(s), {} per trial: planner {:.0} steps/s, mj_step {:.0} % of worker time \
+             (stepping alone {:.0} steps/s), sweep {}; mujoco-testspeed {} → {} (stepping alone {}, sweep {}); load {}",
             self.threads,
+            self.trial_threads,
             self.planner_steps_per_s,
             self.mj_step_share * 100.0,
             self.stepping_steps_per_s,
+            self.sweep_steps_per_s
+                .map_or("-".to_string(), |s| format!("{s:.0} steps/s")),
             self.testspeed_steps_per_s
                 .map_or("not installed".to_string(), |t| format!("{t:.0} steps/s")),
             vs(self.ratio_vs_testspeed),
             vs(self.stepping_ratio_vs_testspeed),
+            vs(self.sweep_ratio_vs_testspeed),
             self.load_average
                 .iter()
                 .map(|l| l.map_or("?".to_string(), |l| format!("{l:.2}")))
@@ -132,6 +168,7 @@ pub fn run(ctx: &Context, opts: &PushOptions) -> Result<()> {
         "max_iterations": opts.size.max_iterations,
         "perturb": opts.perturb,
         "replan": opts.replan.name(),
+        "parallel": opts.parallel.name(),
         "tasks": opts.tasks.name(),
         "max_total_nodes": opts.max_total_nodes,
         "configs": configs_json(&opts.selected()),
@@ -147,6 +184,7 @@ pub fn run(ctx: &Context, opts: &PushOptions) -> Result<()> {
     write_tasks(&ctx.out.join(TASKS_CSV), opts.tasks, &tasks)?;
     let clock = std::time::Instant::now();
     let mut job = 0;
+    let mut specs = Vec::new();
     // `c` stays the thesis index, so a selection changes no seed.
     for (c, config) in Config::thesis().into_iter().enumerate() {
         if !opts.is_selected(&config) {
@@ -154,20 +192,42 @@ pub fn run(ctx: &Context, opts: &PushOptions) -> Result<()> {
         }
         for (t, task) in tasks.iter().enumerate() {
             job += 1;
-            if !opts.shard.takes(job - 1) || done.contains(&(config.label.clone(), t)) {
-                continue;
+            if opts.shard.takes(job - 1) && !done.contains(&(config.label.clone(), t)) {
+                specs.push(trial_spec(ctx, opts, c, &config, t, task));
             }
-            let spec = trial_spec(ctx, opts, c, &config, t, task);
-            let (run, nodes) = run_one(&setup, &pool, &spec, ctx.threads);
-            csvs.push(&run, &nodes)?;
         }
     }
+    let trial_threads = opts.parallel.trial_threads(ctx.threads);
+    let mut sweep_steps = 0;
+    let mut write = |(run, nodes): (PushRunRow, Vec<PushNodeRow>)| {
+        sweep_steps += run.sim_steps;
+        csvs.push(&run, &nodes).map(|()| true)
+    };
+    match opts.parallel {
+        Parallelism::Candidates => {
+            for spec in &specs {
+                write(pool.install(|| run_one(&setup, spec, trial_threads)))?;
+            }
+        }
+        Parallelism::Trials => crate::bench::workers::run_jobs(
+            &specs,
+            ctx.threads,
+            |spec| run_one(&setup, spec, trial_threads),
+            write,
+        )?,
+    }
+    let sweep_time = clock.elapsed().as_secs_f64();
     drop(csvs);
+    // Canonical order on disk (trials side by side finish in any order).
+    let (all_runs, all_nodes) = canonical(read_rows(&runs_path)?, read_rows(&nodes_path)?);
+    crate::bench::record::write_csv(&nodes_path, &all_nodes)?;
+    crate::bench::record::write_csv(&runs_path, &all_runs)?;
     let all_runs: Vec<PushRunRow> = read_rows(&runs_path)?;
     let all_nodes: Vec<PushNodeRow> = read_rows(&nodes_path)?;
     charts(&ctx.out, &all_runs, &all_nodes)?;
     summary_line(&all_runs);
-    let speed = baseline.report(ctx, opts, &all_runs);
+    let sweep = (!specs.is_empty()).then_some((sweep_steps, sweep_time));
+    let speed = baseline.report(ctx, opts, &all_runs, sweep);
     eprintln!("{}", speed.line());
     meta["speed"] = serde_json::to_value(&speed)?;
     // A resumed run may add configurations to those already in the CSVs:
@@ -282,18 +342,25 @@ impl SpeedBaseline {
 
     /// Planner steps/s against mujoco-testspeed on the same scene and threads
     /// (the best of the runs before and after the sweep).
-    fn report(&self, ctx: &Context, opts: &PushOptions, runs: &[PushRunRow]) -> SpeedReport {
+    fn report(
+        &self,
+        ctx: &Context,
+        opts: &PushOptions,
+        runs: &[PushRunRow],
+        sweep: Option<(usize, f64)>,
+    ) -> SpeedReport {
         let testspeed_after = best_testspeed(&self.scene, ctx.threads, self.steps, self.repeats);
-        SpeedReport::new(
-            opts.robot.scene(),
-            ctx.threads,
-            runs,
-            [self.testspeed, testspeed_after]
+        let inputs = SpeedInputs {
+            threads: ctx.threads,
+            trial_threads: opts.parallel.trial_threads(ctx.threads),
+            testspeed: [self.testspeed, testspeed_after]
                 .into_iter()
                 .flatten()
                 .reduce(f64::max),
-            [self.load, load_average()],
-        )
+            load_average: [self.load, load_average()],
+            sweep,
+        };
+        SpeedReport::new(opts.robot.scene(), runs, inputs)
     }
 }
 
@@ -332,15 +399,10 @@ fn trial_spec(
     }
 }
 
-/// One trial on `pool`, its rows (an error row if it failed) and its log line.
-fn run_one(
-    setup: &Setup,
-    pool: &rayon::ThreadPool,
-    spec: &TrialSpec,
-    threads: usize,
-) -> (PushRunRow, Vec<PushNodeRow>) {
-    let result = pool.install(|| run_trial(setup, spec, &mut |_, _| {}));
-    let (run, nodes, why) = match result {
+/// One trial on the current rayon pool (`threads` workers), its rows (an
+/// error row if it failed) after its log line.
+fn run_one(setup: &Setup, spec: &TrialSpec, threads: usize) -> (PushRunRow, Vec<PushNodeRow>) {
+    let (run, nodes, why) = match run_trial(setup, spec, &mut |_, _| {}) {
         Ok(report) => {
             let (run, nodes) = rows(spec, setup, &report, threads);
             (run, nodes, replan_tally(&report.replan_reasons))
