@@ -55,7 +55,6 @@ pub(crate) struct Sink {
     runs: Appender,
     iters: Appender,
     finished: usize,
-    error: Option<anyhow::Error>,
 }
 impl Sink {
     /// Iteration rows first, then the run rows that mark the trial as done.
@@ -166,7 +165,6 @@ pub fn run(ctx: &Context, opts: &GraspOptions) -> Result<()> {
         runs: runs_w,
         iters: iters_w,
         finished: 0,
-        error: None,
     };
     run_pending(ctx, opts, &pending, &models, sink, clock)?;
 
@@ -263,112 +261,46 @@ fn announce(ctx: &Context, opts: &GraspOptions, pending: usize, done: usize) {
     );
 }
 
-/// Workers pull jobs in canonical order; each has its own one-thread rayon
-/// pool so nested parallel code inside a trial stays on its worker and
-/// `--threads` bounds the CPU use. The first error (or `--stop-after`) stops
-/// every worker after its current trial.
+/// The pending trials on `--threads` workers ([`crate::bench::workers`]),
+/// each finished trial's rows appended as it ends. The first error (or
+/// `--stop-after`) stops every worker after its current trial.
 fn run_pending(
     ctx: &Context,
     opts: &GraspOptions,
     pending: &[Job],
     models: &BTreeMap<String, ObjectModel>,
-    sink: Sink,
+    mut sink: Sink,
     clock: Instant,
 ) -> Result<()> {
-    let workers = Workers {
-        opts,
-        pending,
-        models,
-        next: AtomicUsize::new(0),
-        sink: Mutex::new(sink),
-        clock,
-        count: ctx.threads.min(pending.len()),
+    let workers = ctx.threads.min(pending.len());
+    let run = |job: &Job| {
+        let t0 = Instant::now();
+        let (runs, iters) = run_job(&models[&job.object], job, &opts.params);
+        (runs, iters, t0.elapsed().as_secs_f64())
     };
-    std::thread::scope(|scope| {
-        for _ in 0..workers.count {
-            scope.spawn(|| workers.work());
-        }
-    });
-    let Sink {
-        runs, iters, error, ..
-    } = workers.sink.into_inner().unwrap();
-    drop((runs, iters));
-    match error {
-        Some(e) => Err(e),
-        None => Ok(()),
-    }
-}
-
-/// What the sweep's workers share.
-struct Workers<'a> {
-    opts: &'a GraspOptions,
-    pending: &'a [Job],
-    models: &'a BTreeMap<String, ObjectModel>,
-    /// The next job to take.
-    next: AtomicUsize,
-    sink: Mutex<Sink>,
-    clock: Instant,
-    /// Number of workers.
-    count: usize,
-}
-
-impl Workers<'_> {
-    /// One worker: jobs until none is left or an error stops the sweep.
-    fn work(&self) {
-        let local = match Context::pool(1) {
-            Ok(p) => p,
-            Err(e) => {
-                self.sink.lock().unwrap().error.get_or_insert(e);
-                return;
-            }
-        };
-        loop {
-            if self.sink.lock().unwrap().error.is_some() {
-                return;
-            }
-            let i = self.next.fetch_add(1, Ordering::SeqCst);
-            let Some(job) = self.pending.get(i) else {
-                return;
-            };
-            let t0 = Instant::now();
-            let (runs, iters) =
-                local.install(|| run_job(&self.models[&job.object], job, &self.opts.params));
-            if !self.finish(&runs, &iters, t0) {
-                return;
-            }
-        }
-    }
-
-    /// Writes a finished trial's rows and logs the progress; false when the
-    /// sweep is to stop.
-    fn finish(&self, runs: &[GraspRunRow], iters: &[GraspIterationRow], t0: Instant) -> bool {
-        let mut s = self.sink.lock().unwrap();
-        if let Err(e) = s.write(runs, iters) {
-            s.error.get_or_insert(e);
-            return false;
-        }
-        s.finished += 1;
-        let n = s.finished;
-        if self.opts.stop_after == Some(n) {
-            s.error
-                .get_or_insert(anyhow::anyhow!("stopped after {n} trial(s) as asked"));
-            return false;
-        }
+    let finish = |(runs, iters, secs): (Vec<GraspRunRow>, Vec<GraspIterationRow>, f64)| {
+        sink.write(&runs, &iters)?;
+        sink.finished += 1;
+        let n = sink.finished;
+        anyhow::ensure!(
+            opts.stop_after != Some(n),
+            "stopped after {n} trial(s) as asked"
+        );
         // Throughput so far; meaningless until every worker finished one.
-        let eta = if n < self.count {
+        let eta = if n < workers {
             "–".to_string()
         } else {
-            let per = self.clock.elapsed().as_secs_f64() / n as f64;
-            fmt_duration(per * (self.pending.len() - n) as f64)
+            let per = clock.elapsed().as_secs_f64() / n as f64;
+            fmt_duration(per * (pending.len() - n) as f64)
         };
         eprintln!(
-            "grasp {n}/{} trials, ETA {eta}  {}; {:.1} s",
-            self.pending.len(),
-            progress_line(runs),
-            t0.elapsed().as_secs_f64()
+            "grasp {n}/{} trials, ETA {eta}  {}; {secs:.1} s",
+            pending.len(),
+            progress_line(&runs),
         );
-        true
-    }
+        Ok(true)
+    };
+    crate::bench::workers::run_jobs(pending, workers, run, finish)
 }
 
 /// What decides the grasp rows (see [`crate::bench::identity`]): the seed,

@@ -4,8 +4,12 @@
 //! in the nominal scene and executes in a perturbed one, re-planning when the
 //! two disagree.
 //!
-//! Outputs (appended and flushed trial by trial, so an interrupted run keeps
-//! every finished trial): `push_runs.csv`, `push_nodes.csv`, `push_meta.json`,
+//! Trials run side by side, one per worker ([`Parallelism::Trials`]), or one
+//! at a time with their candidates in parallel; a trial's rows depend only
+//! on its seed either way.
+//!
+//! Outputs (appended and flushed as trials finish, so an interrupted run keeps
+//! every finished trial, and rewritten in canonical order at the end): `push_runs.csv`, `push_nodes.csv`, `push_meta.json`,
 //! and the charts `push_fig5_1.png` (translational and rotational error vs
 //! nodes in the solution path), `push_fig5_2.png` (combined cost and
 //! computation time vs nodes) and `push_replan_budget.png` (executed success
