@@ -38,6 +38,15 @@ pub(crate) fn push_section(s: &mut String, push: &[PushRunRow]) {
             .map(|r| r.nodes as f64)
             .collect()
     };
+    let mut threads: Vec<usize> = push.iter().map(|r| r.threads).collect();
+    threads.sort_unstable();
+    threads.dedup();
+    let threads: Vec<String> = threads.iter().map(|t| t.to_string()).collect();
+    let _ = writeln!(
+        s,
+        "\nPlanning times are wall seconds of each trial's planner on {} thread(s) (`threads` in `push_runs.csv`; one with `--parallel trials`, where trials run side by side).",
+        threads.join(" or ")
+    );
     let _ = writeln!(s);
     if let (Some(rrt), Some(naive)) = (mean(&nodes(false)), mean(&nodes(true))) {
         let _ = writeln!(
