@@ -101,7 +101,7 @@ say "one-node cluster up: $HOST, $CPUS CPU(s)"
 
 # --- the sweeps: 4 shards each on Slurm, and one single-process run ----------
 GRASP_EXTRA="--objects stapler,jug --views 1 --pose-error 0 --trials 2"
-PUSH_EXTRA="--robot finger --configs N=4,nRRT --trials 2"
+PUSH_EXTRA="--robot finger --configs N=4,nRRT --trials 2 --quick"
 cd "$WORK"
 mkdir -p shards
 submit() { # SUITE EXTRA OUT
