@@ -140,18 +140,11 @@ fn shards_merge_and_resume_reproduce_the_single_run() {
         tmp.path().join("s1"),
         tmp.path().join("merged"),
     );
-    bench(&s0, &["--shard", "0/2", "--threads", "2"]);
     bench(
-        &s1,
-        &[
-            "--shard",
-            "1/2",
-            "--threads",
-            "2",
-            "--parallel",
-            "candidates",
-        ],
+        &s0,
+        &["--shard", "0/2", "--threads", "2", "--parallel", "trials"],
     );
+    bench(&s1, &["--shard", "1/2", "--threads", "2"]);
     let speed = |dir: &Path| -> serde_json::Value {
         let meta: serde_json::Value =
             serde_json::from_str(&std::fs::read_to_string(dir.join("push_meta.json")).unwrap())

@@ -4,8 +4,8 @@
 //! in the nominal scene and executes in a perturbed one, re-planning when the
 //! two disagree.
 //!
-//! Trials run side by side, one per worker ([`Parallelism::Trials`]), or one
-//! at a time with their candidates in parallel; a trial's rows depend only
+//! Trials run one at a time with their candidates in parallel, or side by
+//! side, one per worker ([`Parallelism::Trials`]); a trial's rows depend only
 //! on its seed either way.
 //!
 //! Outputs (appended and flushed as trials finish, so an interrupted run keeps
@@ -104,12 +104,14 @@ pub struct PushOptions {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum Parallelism {
     /// One trial per worker, each planning on one thread: no worker waits
-    /// for the slowest of a batch of N candidates, so the sweep finishes
-    /// sooner; `planning_time_s` is then a one-thread time.
-    #[default]
+    /// for the slowest of a batch of N candidates, so a sweep of many trials
+    /// finishes sooner; but the longest trial runs alone on one thread at the
+    /// end, so a sweep of few trials can take longer. `planning_time_s` is
+    /// then a one-thread time.
     Trials,
     /// One trial at a time, its N candidate pushes spread over every worker
     /// (`spamplan push`'s way; the planner's own multi-thread speed).
+    #[default]
     Candidates,
 }
 
