@@ -14,14 +14,14 @@ use anyhow::Result;
 use crate::bench::Context;
 
 /// Runs `run` on every job on `count` workers and hands each result to
-/// `finish` (one at a time, in the order they complete). `finish` returns
-/// `Ok(false)` to stop the sweep after the trials already running; its first
-/// error (or a worker pool that cannot start) stops it too and is returned.
+/// `finish` (one at a time, in the order they complete). The first error of
+/// `finish` (or a worker pool that cannot start) stops the sweep after the
+/// trials already running and is returned.
 pub fn run_jobs<J, R>(
     jobs: &[J],
     count: usize,
     run: impl Fn(&J) -> R + Sync,
-    finish: impl FnMut(R) -> Result<bool> + Send,
+    finish: impl FnMut(R) -> Result<()> + Send,
 ) -> Result<()>
 where
     J: Sync,
@@ -57,13 +57,9 @@ where
             };
             let result = local.install(|| run(job));
             let mut s = shared.lock().unwrap();
-            match (s.finish)(result) {
-                Ok(true) => {}
-                Ok(false) => s.stop = true,
-                Err(e) => {
-                    s.stop = true;
-                    s.error.get_or_insert(e);
-                }
+            if let Err(e) = (s.finish)(result) {
+                s.stop = true;
+                s.error.get_or_insert(e);
             }
         }
     };
@@ -92,7 +88,7 @@ mod tests {
             |&j| (j, rayon::current_num_threads()),
             |r| {
                 seen.push(r);
-                Ok(true)
+                Ok(())
             },
         )
         .unwrap();
@@ -111,7 +107,7 @@ mod tests {
             |j| {
                 done += 1;
                 anyhow::ensure!(j != 5, "job {j} failed");
-                Ok(true)
+                Ok(())
             },
         )
         .unwrap_err();

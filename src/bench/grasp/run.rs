@@ -298,7 +298,7 @@ fn run_pending(
             pending.len(),
             progress_line(&runs),
         );
-        Ok(true)
+        Ok(())
     };
     crate::bench::workers::run_jobs(pending, workers, run, finish)
 }

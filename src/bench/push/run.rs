@@ -201,7 +201,7 @@ pub fn run(ctx: &Context, opts: &PushOptions) -> Result<()> {
     let mut sweep_steps = 0;
     let mut write = |(run, nodes): (PushRunRow, Vec<PushNodeRow>)| {
         sweep_steps += run.sim_steps;
-        csvs.push(&run, &nodes).map(|()| true)
+        csvs.push(&run, &nodes)
     };
     match opts.parallel {
         Parallelism::Candidates => {
