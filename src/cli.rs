@@ -376,7 +376,7 @@ pub struct BenchArgs {
     /// Push suite: cap on the RRT nodes of all plans of a trial together (status node_limit when hit).
     #[arg(long, value_parser = clap::value_parser!(u32).range(2..), allow_hyphen_values = true)]
     pub max_total_nodes: Option<u32>,
-    /// Push suite: what runs side by side, candidates (one trial at a time, its N pushes on every thread) or trials (one per thread, each planning on one thread: faster for many trials); the rows are the same, timing aside.
+    /// Push suite: what runs side by side, candidates (one trial at a time, its N pushes on every thread) or trials (one trial per thread, their candidate pushes sharing every thread); the rows are the same, timing aside.
     #[arg(long, value_enum, default_value_t = ParallelName::Candidates)]
     pub parallel: ParallelName,
     /// Grasp suite: the terminal condition.

@@ -151,8 +151,8 @@ fn shards_merge_and_resume_reproduce_the_single_run() {
                 .unwrap();
         meta["speed"].clone()
     };
-    assert_eq!(speed(&s0)["trial_threads"], 1, "{}", speed(&s0));
-    assert_eq!(speed(&s1)["trial_threads"], 2, "{}", speed(&s1));
+    assert_eq!(speed(&s0)["trials_side_by_side"], 2, "{}", speed(&s0));
+    assert_eq!(speed(&s1)["trials_side_by_side"], 1, "{}", speed(&s1));
     assert_eq!(
         runs_without_timing(&s0).len() + runs_without_timing(&s1).len(),
         4

@@ -233,15 +233,17 @@ pub fn sample_random_actions(
     params: &PushParams,
     seed: u64,
 ) -> MjResult<Vec<Push>> {
-    let found: Vec<MjResult<Option<Push>>> = (0..n)
-        .into_par_iter()
-        .map(|i| {
-            world.with_data(|scratch| {
-                let mut rng = derive_rng(seed, &[i as u64]);
-                sample_random_action(world, pusher, scratch, state, params, &mut rng)
-            })?
-        })
-        .collect();
+    let found: Vec<MjResult<Option<Push>>> = crate::push::batches::run(|| {
+        (0..n)
+            .into_par_iter()
+            .map(|i| {
+                world.with_data(|scratch| {
+                    let mut rng = derive_rng(seed, &[i as u64]);
+                    sample_random_action(world, pusher, scratch, state, params, &mut rng)
+                })?
+            })
+            .collect()
+    });
     let mut out = Vec::with_capacity(n);
     for r in found {
         if let Some(p) = r? {

@@ -78,13 +78,16 @@ pub fn select_action(
     rho_now: f64,
     params: &PushParams,
 ) -> MjResult<Selection> {
-    let outcomes: Vec<MjResult<SimOutcome>> = candidates
-        .par_iter()
-        .map(|push| {
-            world
-                .with_data(|data| simulate_action(world, pusher, data, state, push, x_rand, params))
-        })
-        .collect();
+    let outcomes: Vec<MjResult<SimOutcome>> = crate::push::batches::run(|| {
+        candidates
+            .par_iter()
+            .map(|push| {
+                world.with_data(|data| {
+                    simulate_action(world, pusher, data, state, push, x_rand, params)
+                })
+            })
+            .collect()
+    });
     let outcomes: Vec<SimOutcome> = outcomes.into_iter().collect::<MjResult<_>>()?;
     Ok(select_best(candidates.to_vec(), outcomes, rho_now))
 }
@@ -122,21 +125,23 @@ pub(crate) fn sample_and_select(
     params: &PushParams,
     seed: u64,
 ) -> MjResult<Selection> {
-    let slots: Vec<MjResult<Option<(Push, SimOutcome)>>> = (0..params.n)
-        .into_par_iter()
-        .map(|i| {
-            world.with_data(|data| {
-                let mut rng = derive_rng(seed, &[i as u64]);
-                let Some(push) =
-                    sample_random_action(world, pusher, data, state, params, &mut rng)?
-                else {
-                    return Ok(None);
-                };
-                let out = simulate_action(world, pusher, data, state, &push, x_rand, params);
-                Ok(Some((push, out)))
-            })?
-        })
-        .collect();
+    let slots: Vec<MjResult<Option<(Push, SimOutcome)>>> = crate::push::batches::run(|| {
+        (0..params.n)
+            .into_par_iter()
+            .map(|i| {
+                world.with_data(|data| {
+                    let mut rng = derive_rng(seed, &[i as u64]);
+                    let Some(push) =
+                        sample_random_action(world, pusher, data, state, params, &mut rng)?
+                    else {
+                        return Ok(None);
+                    };
+                    let out = simulate_action(world, pusher, data, state, &push, x_rand, params);
+                    Ok(Some((push, out)))
+                })?
+            })
+            .collect()
+    });
     let (mut candidates, mut outcomes) = (Vec::new(), Vec::new());
     for slot in slots {
         if let Some((push, out)) = slot? {

@@ -7,6 +7,7 @@
 //! * [`actions`] — SAMPLE_RANDOM_ACTIONS (§5.3.2);
 //! * [`simulate`] — SIMULATE_ACTION (Alg. 4);
 //! * [`local`] — LOCAL_PUSH_PLANNER and SELECT_ACTION (Alg. 2–3);
+//! * [`batches`] — where the candidate batches run (a shared pool for trials side by side);
 //! * [`rrt`] — BUILD_RRT (Alg. 1);
 //! * [`execute`], [`tracking`] — execution with re-planning in a perturbed world;
 //! * [`task`] — start/goal tasks: the Fig. 5.3 example and random ones (§5.4);
@@ -15,6 +16,7 @@
 //! * [`params`] — every tunable, with its default and source.
 
 pub mod actions;
+pub mod batches;
 pub mod execute;
 pub mod graft;
 pub mod katana;

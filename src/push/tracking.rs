@@ -131,10 +131,12 @@ pub fn track(
             step_time: Duration::ZERO,
         }));
     }
-    let (own, sel) = rayon::join(
-        || own_candidates(world, pusher, state, target, planned, &observed, params),
-        || sample_and_select(world, pusher, state, target, rho_now, params, seed),
-    );
+    let (own, sel) = crate::push::batches::run(|| {
+        rayon::join(
+            || own_candidates(world, pusher, state, target, planned, &observed, params),
+            || sample_and_select(world, pusher, state, target, rho_now, params, seed),
+        )
+    });
     let (own, sel) = (own?, sel?);
     let sim_steps = own.iter().map(|o| o.2.steps).sum::<usize>() + sel.steps;
     let step_time = own.iter().map(|o| o.2.step_time).sum::<Duration>() + sel.step_time;

@@ -300,7 +300,8 @@ fn run_pending(
         );
         Ok(())
     };
-    crate::bench::workers::run_jobs(pending, workers, run, finish)
+    use crate::bench::workers::{run_jobs, Workers};
+    run_jobs(pending, workers, Workers::OneThreadPools, run, finish)
 }
 
 /// What decides the grasp rows (see [`crate::bench::identity`]): the seed,

@@ -103,11 +103,12 @@ pub struct PushOptions {
 /// on its seed.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum Parallelism {
-    /// One trial per worker, each planning on one thread: no worker waits
-    /// for the slowest of a batch of N candidates, so a sweep of many trials
-    /// finishes sooner; but the longest trial runs alone on one thread at the
-    /// end, so a sweep of few trials can take longer. `planning_time_s` is
-    /// then a one-thread time.
+    /// As many trials side by side as there are workers, each on its own
+    /// thread, their candidate batches sharing the one pool of workers
+    /// ([`crate::push::batches`]): while one trial waits for the slowest
+    /// candidate of its batch, the workers run the other trials' candidates,
+    /// and when the last trials run alone their batches get every worker.
+    /// `planning_time_s` is then a wall time shared with the trials beside it.
     Trials,
     /// One trial at a time, its N candidate pushes spread over every worker
     /// (`spamplan push`'s way; the planner's own multi-thread speed).
@@ -123,11 +124,11 @@ impl Parallelism {
         }
     }
 
-    /// Worker threads of each trial's planner on `threads` workers.
-    pub fn trial_threads(self, threads: usize) -> usize {
+    /// Trials planning at once on `threads` workers.
+    pub fn side_by_side(self, threads: usize) -> usize {
         match self {
-            Parallelism::Trials => 1,
-            Parallelism::Candidates => threads,
+            Parallelism::Trials => threads.max(1),
+            Parallelism::Candidates => 1,
         }
     }
 }

@@ -6,11 +6,13 @@ use super::*;
 /// The planner's simulated steps per second against `mujoco-testspeed` on the
 /// same scene and thread count (the `speed` object of `push_meta.json`).
 ///
-/// The trials counted are those planned on `trial_threads` workers each, with
-/// `threads / trial_threads` trials side by side (`--parallel`).
-/// `planner_steps_per_s` = (threads / trial_threads) · Σ sim_steps / Σ
-/// planning_time: what the machine plans per second while every worker is
-/// busy. It splits into `mj_step_share` (the share of the workers' planning
+/// The trials counted are those planned on the sweep's `threads` workers,
+/// `side_by_side` at a time (`--parallel`: 1, or one per worker).
+/// `planner_steps_per_s` = side_by_side · Σ sim_steps / Σ planning_time:
+/// what the machine plans per second while every worker is busy (with
+/// trials side by side, a trial that ends the sweep alone on every worker
+/// is counted as if it still shared them, so the figure is then an upper
+/// estimate and `sweep_steps_per_s` the lower one). It splits into `mj_step_share` (the share of the workers' planning
 /// time spent inside `mj_step`) times `stepping_steps_per_s` (the rate of the
 /// `mj_step` calls alone, summed over the `threads` workers): the first is
 /// what the planner's own code costs, the second what the physics of the
@@ -22,8 +24,8 @@ use super::*;
 pub struct SpeedReport {
     pub scene: String,
     pub threads: usize,
-    /// Worker threads of each trial's planner.
-    pub trial_threads: usize,
+    /// Trials planning at once on the `threads` workers.
+    pub trials_side_by_side: usize,
     pub trials: usize,
     pub sim_steps: usize,
     pub planning_time_s: f64,
@@ -50,7 +52,7 @@ pub struct SpeedReport {
 #[derive(Debug, Clone, Copy)]
 pub struct SpeedInputs {
     pub threads: usize,
-    pub trial_threads: usize,
+    pub side_by_side: usize,
     pub testspeed: Option<f64>,
     pub load_average: [Option<f64>; 2],
     /// (steps, wall seconds) of the trials this invocation ran.
@@ -58,42 +60,44 @@ pub struct SpeedInputs {
 }
 
 impl SpeedReport {
-    /// Aggregates the runs planned on `trial_threads` workers.
+    /// Aggregates the runs planned on the `threads` workers.
     pub fn new(scene: &str, runs: &[PushRunRow], inputs: SpeedInputs) -> SpeedReport {
         let SpeedInputs {
             threads,
-            trial_threads,
+            side_by_side,
             testspeed,
             load_average,
             sweep,
         } = inputs;
-        let trial_threads = trial_threads.max(1);
-        let side_by_side = (threads / trial_threads).max(1) as f64;
+        let side_by_side = side_by_side.max(1);
         let runs: Vec<&PushRunRow> = runs
             .iter()
-            .filter(|r| r.threads == trial_threads && r.sim_steps > 0)
+            .filter(|r| r.threads == threads && r.sim_steps > 0)
             .collect();
         let steps: usize = runs.iter().map(|r| r.sim_steps).sum();
         let time: f64 = runs.iter().map(|r| r.planning_time_s).sum();
-        // Σ step time = Σ share · trial threads · planning time.
+        // Σ step time = Σ share · threads · planning time (the rows' share).
         let step_time: f64 = runs
             .iter()
-            .map(|r| r.mj_step_share * trial_threads as f64 * r.planning_time_s)
+            .map(|r| r.mj_step_share * threads as f64 * r.planning_time_s)
             .sum();
-        let rate = side_by_side * steps as f64 / time.max(1e-9);
-        let stepping = (side_by_side * (trial_threads * steps) as f64) / step_time.max(1e-9);
+        let rate = side_by_side as f64 * steps as f64 / time.max(1e-9);
+        // Worker seconds the counted trials had: their planning time, each
+        // trial holding threads / side_by_side workers.
+        let worker_time = time * threads as f64 / side_by_side as f64;
+        let stepping = (threads * steps) as f64 / step_time.max(1e-9);
         let swept = sweep.map(|(s, t)| (s as f64 / t.max(1e-9)).round());
         let round3 = |x: f64| (x * 1000.0).round() / 1000.0;
         let vs = |x: Option<f64>| x.zip(testspeed).map(|(x, t)| round3(x / t));
         SpeedReport {
             scene: scene.into(),
             threads,
-            trial_threads,
+            trials_side_by_side: side_by_side,
             trials: runs.len(),
             sim_steps: steps,
             planning_time_s: time,
             planner_steps_per_s: rate.round(),
-            mj_step_share: round3(step_time / (trial_threads as f64 * time.max(1e-9))),
+            mj_step_share: round3(step_time / worker_time.max(1e-9)),
             stepping_steps_per_s: stepping.round(),
             sweep_steps_per_s: swept,
             testspeed_steps_per_s: testspeed.map(f64::round),
@@ -108,10 +112,10 @@ impl SpeedReport {
     pub fn line(&self) -> String {
         let vs = |r: Option<f64>| r.map_or("-".to_string(), |r| format!("{r:.2}×"));
         format!(
-            "push  speed on {} thread(s), {} per trial: planner {:.0} steps/s, mj_step {:.0} % of worker time \
+            "push  speed on {} thread(s), {} trial(s) at once: planner {:.0} steps/s, mj_step {:.0} % of worker time \
              (stepping alone {:.0} steps/s), sweep {}; mujoco-testspeed {} → {} (stepping alone {}, sweep {}); load {}",
             self.threads,
-            self.trial_threads,
+            self.trials_side_by_side,
             self.planner_steps_per_s,
             self.mj_step_share * 100.0,
             self.stepping_steps_per_s,
@@ -197,7 +201,7 @@ pub fn run(ctx: &Context, opts: &PushOptions) -> Result<()> {
             }
         }
     }
-    let trial_threads = opts.parallel.trial_threads(ctx.threads);
+    let threads = ctx.threads;
     let mut sweep_steps = 0;
     let mut write = |(run, nodes): (PushRunRow, Vec<PushNodeRow>)| {
         sweep_steps += run.sim_steps;
@@ -206,15 +210,20 @@ pub fn run(ctx: &Context, opts: &PushOptions) -> Result<()> {
     match opts.parallel {
         Parallelism::Candidates => {
             for spec in &specs {
-                write(pool.install(|| run_one(&setup, spec, trial_threads)))?;
+                write(pool.install(|| run_one(&setup, spec, threads)))?;
             }
         }
-        Parallelism::Trials => crate::bench::workers::run_jobs(
-            &specs,
-            ctx.threads,
-            |spec| run_one(&setup, spec, trial_threads),
-            write,
-        )?,
+        Parallelism::Trials => {
+            use crate::bench::workers::{run_jobs, Workers};
+            let pool = std::sync::Arc::new(pool);
+            run_jobs(
+                &specs,
+                opts.parallel.side_by_side(threads),
+                Workers::Plain,
+                |spec| crate::push::batches::on_pool(&pool, || run_one(&setup, spec, threads)),
+                write,
+            )?
+        }
     }
     let sweep_time = clock.elapsed().as_secs_f64();
     drop(csvs);
@@ -352,7 +361,7 @@ impl SpeedBaseline {
         let testspeed_after = best_testspeed(&self.scene, ctx.threads, self.steps, self.repeats);
         let inputs = SpeedInputs {
             threads: ctx.threads,
-            trial_threads: opts.parallel.trial_threads(ctx.threads),
+            side_by_side: opts.parallel.side_by_side(ctx.threads),
             testspeed: [self.testspeed, testspeed_after]
                 .into_iter()
                 .flatten()

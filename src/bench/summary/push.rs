@@ -44,7 +44,7 @@ pub(crate) fn push_section(s: &mut String, push: &[PushRunRow]) {
     let threads: Vec<String> = threads.iter().map(|t| t.to_string()).collect();
     let _ = writeln!(
         s,
-        "\nPlanning times are wall seconds of each trial's planner on {} thread(s) (`threads` in `push_runs.csv`; one with `--parallel trials`, where trials run side by side).",
+        "\nPlanning times are wall seconds of each trial's planner on {} thread(s) (`threads` in `push_runs.csv`; with `--parallel trials` the trials beside it shared those threads, `push_meta.json`'s `speed.trials_side_by_side`).",
         threads.join(" or ")
     );
     let _ = writeln!(s);
