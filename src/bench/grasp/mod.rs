@@ -40,6 +40,7 @@ mod ompl;
 mod rows;
 mod run;
 mod table;
+pub mod upside_down;
 
 pub use charts::*;
 pub use ompl::*;
