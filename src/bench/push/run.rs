@@ -12,8 +12,9 @@ use super::*;
 /// what the machine plans per second while every worker is busy (with
 /// trials side by side, a trial that ends the sweep alone on every worker
 /// is counted as if it still shared them, so the figure is then an upper
-/// estimate and `sweep_steps_per_s` the lower one). It splits into `mj_step_share` (the share of the workers' planning
-/// time spent inside `mj_step`) times `stepping_steps_per_s` (the rate of the
+/// estimate and `sweep_steps_per_s` the lower one). It splits into
+/// `mj_step_share` (the share of the workers' planning time spent inside
+/// `mj_step`) times `stepping_steps_per_s` (the rate of the
 /// `mj_step` calls alone, summed over the `threads` workers): the first is
 /// what the planner's own code costs, the second what the physics of the
 /// pushes costs per step (contact-rich pushing needs more solver iterations
