@@ -32,9 +32,35 @@ fn run(bin: &Path, cwd: &Path, args: &[&str]) -> String {
     String::from_utf8_lossy(&o.stdout).to_string() + &String::from_utf8_lossy(&o.stderr)
 }
 
-/// The physics suite over every shipped scene and a true-pose grasp trial of
-/// the shipped stapler, from a directory without `mjcf/`.
-fn works_without_a_checkout(bin: &Path) {
+/// A true-pose ELEMENTARY trial on the shipped stapler, and what its log says.
+const GRASP_TRIAL: (&[&str], &str) = (
+    &[
+        "grasp",
+        "--object",
+        "stapler",
+        "--views",
+        "0",
+        "--strategy",
+        "elementary",
+        "--out",
+        "out",
+    ],
+    "ELEMENTARY",
+);
+
+/// One view of the shipped stapler, perceived, and what its log says.
+const PERCEIVE_STAPLER: (&[&str], &str) = (
+    &[
+        "perceive", "--object", "stapler", "--views", "1", "--out", "out",
+    ],
+    "stapler (model:",
+);
+
+/// What a binary needs to run from a directory without `mjcf/`: the physics
+/// suite over every shipped scene, then `object_command` on the shipped
+/// stapler (its model and grasp files), and `--mjcf` still overriding the
+/// shipped tree.
+fn works_without_a_checkout(bin: &Path, (object_command, expect): (&[&str], &str)) {
     let cwd = tempfile::tempdir().unwrap();
     assert!(!cwd.path().join("mjcf").exists());
     run(
@@ -50,22 +76,11 @@ fn works_without_a_checkout(bin: &Path) {
     ] {
         assert!(csv.contains(scene), "physics.csv lacks {scene}:\n{csv}");
     }
-    let log = run(
-        bin,
-        cwd.path(),
-        &[
-            "grasp",
-            "--object",
-            "stapler",
-            "--views",
-            "0",
-            "--strategy",
-            "elementary",
-            "--out",
-            "out",
-        ],
+    let log = run(bin, cwd.path(), object_command);
+    assert!(
+        log.contains(expect),
+        "{object_command:?} printed no {expect:?}:\n{log}"
     );
-    assert!(log.contains("ELEMENTARY"), "{log}");
     // --mjcf still overrides the shipped tree
     let o = Command::new(bin)
         .current_dir(cwd.path())
@@ -89,7 +104,7 @@ fn the_binary_runs_from_anywhere_on_its_shipped_scenes() {
     let bin_dir = tempfile::tempdir().unwrap();
     let bin = bin_dir.path().join("spamplan");
     std::fs::copy(assert_cmd::cargo::cargo_bin("spamplan"), &bin).unwrap();
-    works_without_a_checkout(&bin);
+    works_without_a_checkout(&bin, GRASP_TRIAL);
 }
 
 /// Copies the crate's sources (not `target/` or `results/`) to `to`.
@@ -137,5 +152,7 @@ fn cargo_install_gives_a_binary_that_outlives_its_checkout() {
         .unwrap();
     assert!(status.success(), "cargo install failed");
     std::fs::remove_dir_all(&src).unwrap();
-    works_without_a_checkout(&root.join("bin/spamplan"));
+    // a debug build: a grasp trial takes minutes there (the release binary
+    // above runs one); perceiving the stapler loads the same shipped files
+    works_without_a_checkout(&root.join("bin/spamplan"), PERCEIVE_STAPLER);
 }
