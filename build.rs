@@ -94,29 +94,33 @@ fn fail(msg: &str) -> ! {
 
 /// `SPAMPLAN_GIT_COMMIT`: the commit the binary is built from ("unknown"
 /// outside a git checkout), recorded in every results meta. Rebuilt when HEAD
-/// moves.
+/// moves: the files git keeps HEAD and its branch in are found by asking git
+/// (`.git` is a file in a worktree, and a branch lives in `refs/heads/…` or
+/// in `packed-refs`), and each one that exists is watched.
 fn bake_git_commit() {
-    let git = std::path::Path::new(".git");
-    if git.is_dir() {
-        println!("cargo:rerun-if-changed=.git/HEAD");
-        if let Ok(head) = std::fs::read_to_string(git.join("HEAD")) {
-            if let Some(r) = head.strip_prefix("ref: ") {
-                if git.join(r.trim()).exists() {
-                    println!("cargo:rerun-if-changed=.git/{}", r.trim());
-                }
-            }
+    let git = |args: &[&str]| {
+        std::process::Command::new("git")
+            .args(args)
+            .output()
+            .ok()
+            .filter(|o| o.status.success())
+            .map(|o| String::from_utf8_lossy(&o.stdout).trim().to_string())
+            .filter(|s| !s.is_empty())
+    };
+    let dirs = git(&["rev-parse", "--git-dir"]).zip(git(&["rev-parse", "--git-common-dir"]));
+    if let Some((own, common)) = dirs {
+        let (own, common) = (
+            std::path::PathBuf::from(own),
+            std::path::PathBuf::from(common),
+        );
+        let mut watched = vec![own.join("HEAD"), common.join("packed-refs")];
+        if let Some(branch) = git(&["symbolic-ref", "-q", "HEAD"]) {
+            watched.push(common.join(branch));
         }
-        if git.join("packed-refs").exists() {
-            println!("cargo:rerun-if-changed=.git/packed-refs");
+        for f in watched.iter().filter(|f| f.exists()) {
+            println!("cargo:rerun-if-changed={}", f.display());
         }
     }
-    let commit = std::process::Command::new("git")
-        .args(["rev-parse", "--short=12", "HEAD"])
-        .output()
-        .ok()
-        .filter(|o| o.status.success())
-        .map(|o| String::from_utf8_lossy(&o.stdout).trim().to_string())
-        .filter(|c| !c.is_empty())
-        .unwrap_or_else(|| "unknown".into());
+    let commit = git(&["rev-parse", "--short=12", "HEAD"]).unwrap_or_else(|| "unknown".into());
     println!("cargo:rustc-env=SPAMPLAN_GIT_COMMIT={commit}");
 }
