@@ -277,6 +277,9 @@ pub struct TerminalArgs {
     /// Lift whenever the thumb and a finger hold, without the terminal finger test of §7.3.6 (by default a closing that misses a finger the target grasp holds the object with is an observation and the robot re-plans).
     #[arg(long)]
     pub no_holding_check: bool,
+    /// A contact on the approach with the wrist already within the grasp tolerance (2 cm, 10°) of the planned grasp does not stop the motion: the hand closes there and the terminal tests judge it (by default every contact before the closing stops the approach and the robot re-plans, thesis Alg. 5; §6.3.4 names this case as the limitation).
+    #[arg(long)]
+    pub close_near_grasp: bool,
 }
 
 /// `--grasp-check MM`: a tolerance in (0, 100] millimetres.

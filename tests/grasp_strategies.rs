@@ -350,3 +350,36 @@ fn the_finger_test_accepts_true_pose_closings_and_re_plans_one_missing_a_holding
         assert_eq!(o.iterations[0].end, IterationEnd::GraspMismatch, "{ends:?}");
     }
 }
+
+#[test]
+#[ignore = "slow (minutes): run with --include-ignored, as CI does"]
+fn a_contact_near_the_grasp_closes_the_hand_only_when_asked_to() {
+    let m = ObjectModel::new("stapler", mjcf(), 1).unwrap();
+    let s = offset_scenario(&m, 11, 1.0);
+    let first =
+        |p: &StrategyParams| run_strategy(&s, Strategy::MYCROFT, p, 11).iterations[0].clone();
+    let default = first(&StrategyParams::default());
+    assert_eq!(
+        default.end,
+        IterationEnd::Contact,
+        "the fixture's first approach must meet the object"
+    );
+    // a tolerance nothing is within: the same iteration as by default
+    let tight = first(&StrategyParams {
+        close_near_grasp: Some((1e-4, 0.01)),
+        ..StrategyParams::default()
+    });
+    assert_eq!(tight.end, IterationEnd::Contact);
+    assert_eq!(tight.exec_steps, default.exec_steps);
+    // a tolerance every pose is within: the hand touches, goes on and closes
+    let loose = first(&StrategyParams {
+        close_near_grasp: Some((1.0, 180.0)),
+        ..StrategyParams::default()
+    });
+    assert!(
+        loose.truth_contact,
+        "the object was touched on the approach"
+    );
+    assert_ne!(loose.end, IterationEnd::Contact, "{:?}", loose.end);
+    assert!(loose.exec_steps > default.exec_steps);
+}

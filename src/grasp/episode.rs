@@ -326,12 +326,24 @@ impl<'a> Episode<'a> {
         let mut detection: Option<Detection> = None;
         let exec = if self.strategy.replans() {
             let world = &s.world;
+            let grasp_wrist = self.score.0 * s.object.grasp.wrist_pose();
+            let near_grasp = |data: &Data| {
+                params.close_near_grasp.is_some_and(|(m, deg)| {
+                    world.hand_base_pose(data).is_ok_and(|w| {
+                        (w.translation.vector - grasp_wrist.translation.vector).norm() <= m
+                            && w.rotation.angle_to(&grasp_wrist.rotation).to_degrees() <= deg
+                    })
+                })
+            };
             let mut monitor = |st: &StepInfo| -> Verdict {
                 let d = detector.push(&st.torques);
                 if st.progress > closing {
                     return Verdict::Continue; // closing: contact is expected
                 }
                 if let Some(d) = d {
+                    if near_grasp(st.data) {
+                        return Verdict::Continue; // at the grasp already: close
+                    }
                     detection = Some(d);
                     return Verdict::Stop;
                 }

@@ -214,6 +214,20 @@ pub struct StrategyParams {
     /// [`IterationEnd::GraspMismatch`]. No test where the holding fingers
     /// were not measured. The last iteration always lifts.
     pub check_holding: bool,
+    /// A contact on the approach with the wrist already this close to the
+    /// planned grasp's wrist pose, (m, degrees), does not stop the motion:
+    /// the hand goes on to the grasp and closes, and the terminal tests
+    /// judge the closing (None = off, the default: every detection before
+    /// the closing waypoint stops, thesis Alg. 5). The thesis names the
+    /// case as its re-planning's limitation (§6.3.4: a contact "at the very
+    /// last step of the trajectory", where "it is still possible to achieve
+    /// the target grasp", still triggers re-planning). `--close-near-grasp`
+    /// sets it to the grasp tolerance ([`crate::grasp::scoring::GRASP_TOLERANCE_M`],
+    /// [`crate::grasp::scoring::GRASP_TOLERANCE_DEG`]). Measured at the 6 cm
+    /// condition on the bench's first 20 scenarios per object
+    /// (`results/grasp_6cm_20_close_near_grasp`, paired with
+    /// `results/grasp_6cm_40`): no detectable difference, so it stays off.
+    pub close_near_grasp: Option<(f64, f64)>,
     /// PRM seeds tried per iteration before it counts as a planning failure.
     pub plan_attempts: usize,
     /// Keep the belief before/after each update (for pictures).
@@ -259,6 +273,7 @@ impl Default for StrategyParams {
             table_margin: 0.015,
             grasp_check_m: f64::INFINITY,
             check_holding: true,
+            close_near_grasp: None,
             plan_attempts: 2,
             keep_beliefs: false,
         }
