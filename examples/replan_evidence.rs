@@ -4,15 +4,19 @@
 //! error (linear cm, rotation °) before each plan, its runs that lifted
 //! without converging (median final estimate and grasp errors), the sensed
 //! fingers of the closings its failed and unconverged lifts came from, how
-//! the iterations of its runs that ran out of them ended, and the (re)plan
-//! time of the re-planning strategies.
+//! the iterations of its runs that ran out of them ended (and how many of
+//! those runs had an approach stopped by a contact with the estimate already
+//! within the grasp tolerance), how the iterations whose approach touched
+//! the object ended, and the (re)plan time of the re-planning strategies.
 //!
-//! `cargo run --release --example replan_evidence -- DIR [STRATEGY]`
-//! (e.g. `results/grasp_6cm_40 mycroft`; default mycroft).
+//! `cargo run --release --example replan_evidence -- DIR [STRATEGY [TRIALS]]`
+//! (e.g. `results/grasp_6cm_40 mycroft`; default mycroft); with TRIALS only
+//! the trials numbered below it (e.g. 20: the first 20 per object).
 
 use std::collections::BTreeMap;
 
 use anyhow::{Context, Result};
+use spamplan::grasp::scoring::{GRASP_TOLERANCE_DEG, GRASP_TOLERANCE_M};
 
 type Row = BTreeMap<String, String>;
 
@@ -33,10 +37,25 @@ fn median(mut v: Vec<f64>) -> f64 {
 
 fn main() -> Result<()> {
     let a: Vec<String> = std::env::args().collect();
-    let dir = a.get(1).context("usage: replan_evidence DIR [STRATEGY]")?;
+    let dir = a
+        .get(1)
+        .context("usage: replan_evidence DIR [STRATEGY [TRIALS]]")?;
     let strategy = a.get(2).map_or("mycroft", |s| s.as_str());
-    let runs = read(&format!("{dir}/grasp_runs.csv"))?;
-    let its = read(&format!("{dir}/grasp_iterations.csv"))?;
+    let below: usize = match a.get(3) {
+        Some(k) => k
+            .parse()
+            .with_context(|| format!("TRIALS {k:?} is not a count"))?,
+        None => usize::MAX,
+    };
+    let first = |r: &Row| r["trial"].parse::<usize>().is_ok_and(|t| t < below);
+    let runs: Vec<Row> = read(&format!("{dir}/grasp_runs.csv"))?
+        .into_iter()
+        .filter(first)
+        .collect();
+    let its: Vec<Row> = read(&format!("{dir}/grasp_iterations.csv"))?
+        .into_iter()
+        .filter(first)
+        .collect();
     let mut objects: Vec<&str> = runs.iter().map(|r| r["object"].as_str()).collect();
     objects.dedup();
     for o in objects {
@@ -146,7 +165,39 @@ fn main() -> Result<()> {
                 limit.len(),
                 e.join(", ")
             );
+            // stopped by a contact with the estimate already within the
+            // tolerance: the case `--close-near-grasp` lets through
+            let within = |i: &Row| {
+                num(i, "error_before_linear_m") <= GRASP_TOLERANCE_M
+                    && num(i, "error_before_deg") <= GRASP_TOLERANCE_DEG
+            };
+            let near = limit
+                .iter()
+                .filter(|r| {
+                    trial_its(r)
+                        .iter()
+                        .any(|i| i["end"] == "contact" && within(i))
+                })
+                .count();
+            println!(
+                "  out of iterations with an approach contact while the estimate was within {} cm / {}°: {near}",
+                GRASP_TOLERANCE_M * 100.0,
+                GRASP_TOLERANCE_DEG
+            );
         }
+        let mut touched: BTreeMap<String, usize> = BTreeMap::new();
+        for i in its
+            .iter()
+            .filter(mine)
+            .filter(|i| i["truth_contact"] == "true")
+        {
+            *touched.entry(i["end"].clone()).or_default() += 1;
+        }
+        let t: Vec<String> = touched.iter().map(|(k, n)| format!("{k} {n}")).collect();
+        println!(
+            "  iterations whose approach touched the object (truth_contact), by end: {}",
+            t.join(", ")
+        );
     }
     let plans: Vec<f64> = its
         .iter()
