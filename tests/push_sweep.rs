@@ -6,13 +6,28 @@ use std::path::Path;
 
 use assert_cmd::Command;
 
-/// Runs `spamplan bench --suite push --quick --robot finger --trials 1` with extra args.
+/// Runs `spamplan bench --suite push --quick --robot finger --trials 1` with
+/// extra args. Each trial stops at 30 nodes over all its plans (status
+/// `node_limit`, after 4 re-plans): the sweep's bookkeeping is under test
+/// here, not whether the planner reaches the goal, and the cap halves the
+/// test's time.
 fn bench(out: &Path, extra: &[&str]) {
     let mut c = Command::cargo_bin("spamplan").unwrap();
     let o = c
         .args([
-            "bench", "--suite", "push", "--quick", "--robot", "finger", "--trials", "1", "--seed",
-            "3", "--out",
+            "bench",
+            "--suite",
+            "push",
+            "--quick",
+            "--robot",
+            "finger",
+            "--trials",
+            "1",
+            "--seed",
+            "3",
+            "--max-total-nodes",
+            "30",
+            "--out",
         ])
         .arg(out)
         .args(extra)
