@@ -37,7 +37,9 @@ use std::path::Path;
 
 use anyhow::Result;
 use rayon::prelude::*;
-use spamplan::belief::observation::{ObservationParams, CONTACT_OBSERVATION, SMOOTH_OBSERVATION};
+use spamplan::belief::observation::{
+    ObservationParams, CONTACT_OBSERVATION, FITTED_FINGER_OBSERVATION, SMOOTH_OBSERVATION,
+};
 use spamplan::belief::update::{ContactModel, FREE_SPACE_DEPTH};
 
 /// The kernel study's mode (degrees): twice the estimator's 15° merge
@@ -134,6 +136,23 @@ fn variants(study: &str) -> Vec<(&'static str, Strategy, StrategyParams)> {
             ),
         ];
     }
+    if study == "fitted" {
+        // the fingertip model (defaults) against the finger-link model fitted to the detector
+        let tips = StrategyParams::default();
+        let mut links = tips;
+        links.update.contact_model = ContactModel::FingerLinks;
+        links.observation = FITTED_FINGER_OBSERVATION;
+        return vec![
+            ("MYCROFT, fingertip model", Strategy::MYCROFT, tips),
+            (
+                "MYCROFT, fitted finger-link model",
+                Strategy::MYCROFT,
+                links,
+            ),
+            ("IR3ne, fingertip model", Strategy::IR3NE, tips),
+            ("IR3ne, fitted finger-link model", Strategy::IR3NE, links),
+        ];
+    }
     if study == "free-space" {
         let (mut on, mut off) = (split, split);
         on.update.free_space_depth = FREE_SPACE_DEPTH;
@@ -166,7 +185,16 @@ fn free_space_text(p: &StrategyParams) -> String {
 }
 
 fn model_text(o: &ObservationParams) -> String {
-    format!("λ = {} /m, d_max = {} cm", o.lambda, o.d_max * 100.0)
+    if o.eta == 1.0 {
+        format!("λ = {} /m, d_max = {} cm", o.lambda, o.d_max * 100.0)
+    } else {
+        format!(
+            "η = {}, λ = {} /m, d_max = {} cm",
+            o.eta,
+            o.lambda,
+            o.d_max * 100.0
+        )
+    }
 }
 
 /// What one run measured.
@@ -206,8 +234,19 @@ fn main() -> Result<()> {
     let cm: f64 = a.get(2).map_or(Ok(6.0), |s| s.parse())?;
     let views: usize = a.get(3).map_or(Ok(1), |s| s.parse())?;
     let study = a.get(5).map_or("model", |s| s.as_str());
-    if !["model", "free-space", "kernel", "moves", "terminal"].contains(&study) {
-        anyhow::bail!("unknown study {study:?}: model, free-space, kernel, moves or terminal");
+    if ![
+        "model",
+        "free-space",
+        "kernel",
+        "moves",
+        "terminal",
+        "fitted",
+    ]
+    .contains(&study)
+    {
+        anyhow::bail!(
+            "unknown study {study:?}: model, free-space, kernel, moves, terminal or fitted"
+        );
     }
     let objects: Vec<String> = a
         .get(4)
@@ -265,6 +304,8 @@ fn report(
         println!("# The terminal condition: lift when thumb + a finger hold, or only when the closed fingers agree with the estimate\n");
     } else if study == "kernel" {
         println!("# The resampling kernel: one for the belief, or one per heading mode\n");
+    } else if study == "fitted" {
+        println!("# The update's contact model: the fingertip pad (§6.4.1), or the finger links fitted to the detector\n");
     } else {
         println!("# Free space in the belief update: MYCROFT and IR3ne with and without it\n");
     }
@@ -279,13 +320,15 @@ fn report(
     println!("|---|---|---|---|---|---|---|---|---|---|---|");
     for (k, (name, st, p)) in variants.iter().enumerate() {
         let col: Vec<Run> = rows.iter().map(|(_, r)| r[k]).collect();
-        let base: Vec<Run> = rows.iter().map(|(_, r)| r[0]).collect();
+        // the fitted study pairs each strategy's two models; the others compare with the first row
+        let b0 = if study == "fitted" { k - k % 2 } else { 0 };
+        let base: Vec<Run> = rows.iter().map(|(_, r)| r[b0]).collect();
         let ok = col.iter().filter(|r| r.success).count();
         let lifted = col.iter().filter(|r| r.lifted).count();
         let its: Vec<f64> = col.iter().map(|r| r.iterations).collect();
         let upd: usize = col.iter().map(|r| r.updates).sum();
         let closer: usize = col.iter().map(|r| r.closer).sum();
-        let (vs_s, vs_i) = if k == 0 {
+        let (vs_s, vs_i) = if k == b0 {
             ("–".to_string(), "–".to_string())
         } else {
             let ab = (0..n)

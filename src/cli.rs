@@ -147,6 +147,8 @@ pub struct GraspArgs {
     pub replan_from: String,
     #[command(flatten)]
     pub terminal: TerminalArgs,
+    #[command(flatten)]
+    pub sensing: SensingArgs,
     /// Glue the object to the table (the Chapter 6 assumption that touching does not move it).
     #[arg(long)]
     pub glued: bool,
@@ -282,6 +284,21 @@ pub struct TerminalArgs {
     pub close_near_grasp: bool,
 }
 
+/// The belief update's contact model, as `grasp` and `bench` take it.
+#[derive(Debug, Clone, Copy, clap::Args)]
+pub struct SensingArgs {
+    /// The belief update's contact model: fingertip (§6.4.1: each fingertip pad's distance and facing, λ = 200 /m, d_max = 3 cm) or links (each finger's links, fitted to the simulated torque detector: η = 0.75, λ = 500 /m, d_max = 1 cm; examples/contact_model_fit.rs). The information-gain cost keeps the fingertip model.
+    #[arg(long, value_enum, default_value_t = ContactModelName::Fingertip)]
+    pub contact_model: ContactModelName,
+}
+
+/// `--contact-model`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum ContactModelName {
+    Fingertip,
+    Links,
+}
+
 /// `--grasp-check MM`: a tolerance in (0, 100] millimetres.
 fn grasp_check_mm(s: &str) -> Result<f64, String> {
     let v: f64 = s.parse().map_err(|_| format!("'{s}' is not a number"))?;
@@ -385,6 +402,9 @@ pub struct BenchArgs {
     /// Grasp suite: the terminal condition.
     #[command(flatten)]
     pub terminal: TerminalArgs,
+    /// Grasp suite: the contact model of the belief update.
+    #[command(flatten)]
+    pub sensing: SensingArgs,
     /// Continue a sweep from the CSVs already in --out (no trial is repeated or duplicated).
     #[arg(long)]
     pub resume: bool,

@@ -114,6 +114,7 @@ fn grasp_options(a: &BenchArgs, shard: sweep::Shard) -> grasp::GraspOptions {
     };
     let mut params = grasp.params;
     super::grasp::terminal(&mut params, &a.terminal);
+    super::grasp::sensing(&mut params, &a.sensing);
     let grasp = grasp::GraspOptions { params, ..grasp };
     let grasp = match &a.pose_error {
         Some(p) => grasp::GraspOptions {

@@ -7,7 +7,9 @@ use std::path::PathBuf;
 
 use anyhow::{bail, Context as _, Result};
 
-use crate::cli::{GraspArgs, TerminalArgs};
+use crate::belief::observation::FITTED_FINGER_OBSERVATION;
+use crate::belief::update::ContactModel;
+use crate::cli::{ContactModelName, GraspArgs, SensingArgs, TerminalArgs};
 use crate::grasp::holding;
 use crate::grasp::planning::planner::goal_config;
 use crate::grasp::scenario::{ObjectModel, Scenario};
@@ -32,6 +34,7 @@ fn params_of(a: &GraspArgs) -> Result<(Vec<Strategy>, StrategyParams)> {
     };
     p.exec.glued = a.glued;
     terminal(&mut p, &a.terminal);
+    sensing(&mut p, &a.sensing);
     Ok((strategies, p))
 }
 
@@ -44,6 +47,15 @@ pub(super) fn terminal(p: &mut StrategyParams, t: &TerminalArgs) {
     p.check_holding = !t.no_holding_check;
     if t.close_near_grasp {
         p.close_near_grasp = Some((GRASP_TOLERANCE_M, GRASP_TOLERANCE_DEG));
+    }
+}
+
+/// `--contact-model` onto `p` (`grasp` and `bench`): the finger-link model
+/// takes its fitted parameters; the information-gain cost is untouched.
+pub(super) fn sensing(p: &mut StrategyParams, s: &SensingArgs) {
+    if s.contact_model == ContactModelName::Links {
+        p.update.contact_model = ContactModel::FingerLinks;
+        p.observation = FITTED_FINGER_OBSERVATION;
     }
 }
 

@@ -60,6 +60,19 @@ pub const SMOOTH_OBSERVATION: ObservationParams = ObservationParams {
     d_max: 0.10,
 };
 
+/// The finger-link model's parameters fitted to the simulated hand's torque
+/// detector: η = 0.75, λ = 500 /m, d_max = 1 cm, the maximum-likelihood
+/// grid point over the readings at 1720 finger observations of MYCROFT runs
+/// at 6 cm (scenarios the bench does not use; `examples/contact_model_fit.rs`).
+/// A finger in contact with the true object reads contact in 3 of 4
+/// observations: the motion stops at the first detection, before the other
+/// touching fingers' filters respond.
+pub const FITTED_FINGER_OBSERVATION: ObservationParams = ObservationParams {
+    eta: 0.75,
+    lambda: 500.0,
+    d_max: 0.01,
+};
+
 impl Default for ObservationParams {
     /// [`CONTACT_OBSERVATION`].
     fn default() -> Self {

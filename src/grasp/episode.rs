@@ -541,6 +541,11 @@ impl<'a> Episode<'a> {
                 truth: truth_now,
                 tips: obs.tips.clone(),
                 contact: obs.contact.clone(),
+                fingers: s
+                    .world
+                    .finger_spheres(&self.data)
+                    .map(|f| f.to_vec())
+                    .unwrap_or_default(),
             });
         }
         est_after

@@ -329,6 +329,9 @@ pub struct BeliefSnapshot {
     /// Fingertip pads at the observation and which ones read contact.
     pub tips: Vec<Isometry3<f64>>,
     pub contact: Vec<bool>,
+    /// Each finger's links as spheres (world centre, radius m) at the
+    /// observation, same order as `contact`.
+    pub fingers: Vec<crate::geometry::Spheres>,
 }
 
 /// One plan + execution (+ belief update) of a strategy.
