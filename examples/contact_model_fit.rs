@@ -1,7 +1,8 @@
 //! Fits the contact observation model to the simulated hand's detector.
 //!
 //! Runs MYCROFT at the 6 cm condition (1 view) on scenarios the bench never
-//! uses (trial indices from 1000 on, `--seed 1`), and at every contact
+//! uses (trial indices from 1000 on, `--seed 1`), with the fingertip model
+//! in the update (the data the committed fit was made on), and at every contact
 //! observation records, for each finger, whether the detector read contact
 //! (y) and, against the *true* object pose and the robot's model cloud:
 //! - the finger's gap, the least distance from its link spheres to the cloud
@@ -25,6 +26,7 @@ use rayon::prelude::*;
 use spamplan::belief::observation::{
     ObservationModel, ObservationParams, CONTACT_OBSERVATION, FITTED_FINGER_OBSERVATION,
 };
+use spamplan::belief::update::ContactModel;
 use spamplan::bench::grasp::{model_seed, trial_seed};
 use spamplan::grasp::episode::run_strategy;
 use spamplan::grasp::scenario::{ObjectModel, Scenario};
@@ -100,7 +102,7 @@ fn main() -> Result<()> {
     let calibration = Calibration { pose_error_cm: 6.0 };
     let params = StrategyParams {
         keep_beliefs: true,
-        ..StrategyParams::default()
+        ..StrategyParams::default().with_contact_model(ContactModel::Fingertip)
     };
     let mut readings = Vec::new();
     for name in OBJECTS {

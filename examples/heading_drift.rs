@@ -7,6 +7,9 @@
 //! stays while the estimate's error grows means the estimate picks another
 //! mode.
 //!
+//! The runs use the fingertip contact model, the default when the README's
+//! figures were taken.
+//!
 //! `cargo run --release --example heading_drift -- OBJECT TRIALS CM`
 //! (defaults jug, 10, 6).
 
@@ -15,6 +18,7 @@ use std::path::Path;
 use anyhow::Result;
 use nalgebra::Isometry3;
 use rayon::prelude::*;
+use spamplan::belief::update::ContactModel;
 use spamplan::bench::grasp::{model_seed, trial_seed};
 use spamplan::grasp::episode::run_strategy;
 use spamplan::grasp::scenario::{ObjectModel, Scenario};
@@ -39,7 +43,7 @@ fn main() -> Result<()> {
     let calibration = Calibration { pose_error_cm: cm };
     let params = StrategyParams {
         keep_beliefs: true,
-        ..StrategyParams::default()
+        ..StrategyParams::default().with_contact_model(ContactModel::Fingertip)
     };
     let lines: Vec<Vec<String>> = (0..trials)
         .into_par_iter()

@@ -37,9 +37,7 @@ use std::path::Path;
 
 use anyhow::Result;
 use rayon::prelude::*;
-use spamplan::belief::observation::{
-    ObservationParams, CONTACT_OBSERVATION, FITTED_FINGER_OBSERVATION, SMOOTH_OBSERVATION,
-};
+use spamplan::belief::observation::{ObservationParams, CONTACT_OBSERVATION, SMOOTH_OBSERVATION};
 use spamplan::belief::update::{ContactModel, FREE_SPACE_DEPTH};
 
 /// The kernel study's mode (degrees): twice the estimator's 15° merge
@@ -61,12 +59,15 @@ use spamplan::perception::calibration::Calibration;
 /// models explicitly, so the variants do not move with the defaults). The
 /// first is the one the others are compared with.
 fn variants(study: &str) -> Vec<(&'static str, Strategy, StrategyParams)> {
-    let mut split = StrategyParams::default();
+    // every study but `fitted` was measured with the fingertip model, the
+    // default until that study
+    let tips = StrategyParams::default().with_contact_model(ContactModel::Fingertip);
+    let mut split = tips;
     split.planner.observation = SMOOTH_OBSERVATION;
     split.observation = CONTACT_OBSERVATION;
     if study == "kernel" {
         // the current defaults (one contact model), with one kernel or a kernel per mode
-        let (mut mode, global) = (StrategyParams::default(), StrategyParams::default());
+        let (mut mode, global) = (tips, tips);
         assert!(
             global.update.kernel_mode_deg.is_infinite(),
             "default: one kernel"
@@ -79,7 +80,7 @@ fn variants(study: &str) -> Vec<(&'static str, Strategy, StrategyParams)> {
     }
     if study == "moves" {
         // the sequential filter against resample-move (prior × every reading)
-        let seq = StrategyParams::default();
+        let seq = tips;
         let (mut seq_f, mut rm, mut rm_f) = (seq, seq, seq);
         seq_f.update.contact_model = ContactModel::FingerLinks;
         rm.update.moves = MOVE_SWEEPS;
@@ -104,7 +105,7 @@ fn variants(study: &str) -> Vec<(&'static str, Strategy, StrategyParams)> {
         // lift whenever thumb + a finger hold, or only when the fingers agree with the estimate
         let off = StrategyParams {
             grasp_check_m: f64::INFINITY,
-            ..StrategyParams::default()
+            ..tips
         };
         let (mut on, mut tight, mut tight_f) = (off, off, off);
         on.grasp_check_m = GRASP_CHECK_LOOSE_M;
@@ -138,10 +139,7 @@ fn variants(study: &str) -> Vec<(&'static str, Strategy, StrategyParams)> {
     }
     if study == "fitted" {
         // the fingertip model (defaults) against the finger-link model fitted to the detector
-        let tips = StrategyParams::default();
-        let mut links = tips;
-        links.update.contact_model = ContactModel::FingerLinks;
-        links.observation = FITTED_FINGER_OBSERVATION;
+        let links = tips.with_contact_model(ContactModel::FingerLinks);
         return vec![
             ("MYCROFT, fingertip model", Strategy::MYCROFT, tips),
             (

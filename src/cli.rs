@@ -287,8 +287,8 @@ pub struct TerminalArgs {
 /// The belief update's contact model, as `grasp` and `bench` take it.
 #[derive(Debug, Clone, Copy, clap::Args)]
 pub struct SensingArgs {
-    /// The belief update's contact model: fingertip (§6.4.1: each fingertip pad's distance and facing, λ = 200 /m, d_max = 3 cm) or links (each finger's links, fitted to the simulated torque detector: η = 0.75, λ = 500 /m, d_max = 1 cm; examples/contact_model_fit.rs). The information-gain cost keeps the fingertip model.
-    #[arg(long, value_enum, default_value_t = ContactModelName::Fingertip)]
+    /// The belief update's contact model: links (each finger's links, fitted to the simulated torque detector: η = 0.75, λ = 500 /m, d_max = 1 cm; examples/contact_model_fit.rs) or fingertip (§6.4.1: each fingertip pad's distance and facing, λ = 200 /m, d_max = 3 cm). The information-gain cost keeps the fingertip model.
+    #[arg(long, value_enum, default_value_t = ContactModelName::Links)]
     pub contact_model: ContactModelName,
 }
 

@@ -7,7 +7,6 @@ use std::path::PathBuf;
 
 use anyhow::{bail, Context as _, Result};
 
-use crate::belief::observation::FITTED_FINGER_OBSERVATION;
 use crate::belief::update::ContactModel;
 use crate::cli::{ContactModelName, GraspArgs, SensingArgs, TerminalArgs};
 use crate::grasp::holding;
@@ -50,13 +49,14 @@ pub(super) fn terminal(p: &mut StrategyParams, t: &TerminalArgs) {
     }
 }
 
-/// `--contact-model` onto `p` (`grasp` and `bench`): the finger-link model
-/// takes its fitted parameters; the information-gain cost is untouched.
+/// `--contact-model` onto `p` (`grasp` and `bench`), with the model's own
+/// parameters; the information-gain cost is untouched.
 pub(super) fn sensing(p: &mut StrategyParams, s: &SensingArgs) {
-    if s.contact_model == ContactModelName::Links {
-        p.update.contact_model = ContactModel::FingerLinks;
-        p.observation = FITTED_FINGER_OBSERVATION;
-    }
+    let model = match s.contact_model {
+        ContactModelName::Fingertip => ContactModel::Fingertip,
+        ContactModelName::Links => ContactModel::FingerLinks,
+    };
+    *p = p.with_contact_model(model);
 }
 
 pub fn run(a: GraspArgs) -> Result<()> {

@@ -17,9 +17,11 @@ use std::str::FromStr;
 
 use nalgebra::Isometry3;
 
-use crate::belief::observation::ObservationParams;
 use crate::belief::observation::Touched;
-use crate::belief::update::UpdateParams;
+use crate::belief::observation::{
+    ObservationParams, CONTACT_OBSERVATION, FITTED_FINGER_OBSERVATION,
+};
+use crate::belief::update::{ContactModel, UpdateParams};
 use crate::grasp::execution::contact::DetectorParams;
 use crate::grasp::execution::execute::ExecParams;
 use crate::grasp::execution::lift::{LiftParams, LiftResult};
@@ -185,9 +187,13 @@ pub struct StrategyParams {
     pub planner: PlannerParams,
     pub exec: ExecParams,
     pub detector: DetectorParams,
+    /// The belief update; by default with the finger-link contact model
+    /// ([`StrategyParams::with_contact_model`]).
     pub update: UpdateParams,
-    /// The observation model of the belief update (the one contact model,
-    /// [`crate::belief::observation::CONTACT_OBSERVATION`], as the planner's).
+    /// The observation model's parameters in the belief update: by default
+    /// [`FITTED_FINGER_OBSERVATION`], fitted to the simulated detector for
+    /// the finger-link model (the information-gain cost keeps its own,
+    /// `planner.observation`, the fingertip model of §6.4.1).
     pub observation: ObservationParams,
     pub lift: LiftParams,
     pub quality: QualityParams,
@@ -265,8 +271,11 @@ impl Default for StrategyParams {
             planner: PlannerParams::default(),
             exec: ExecParams::default(),
             detector: DetectorParams::default(),
-            update: UpdateParams::default(),
-            observation: ObservationParams::default(),
+            update: UpdateParams {
+                contact_model: ContactModel::FingerLinks,
+                ..UpdateParams::default()
+            },
+            observation: FITTED_FINGER_OBSERVATION,
             lift: LiftParams::default(),
             quality: QualityParams::default(),
             grasp_contact_torque: 0.02,
@@ -277,6 +286,34 @@ impl Default for StrategyParams {
             plan_attempts: 2,
             keep_beliefs: false,
         }
+    }
+}
+
+impl StrategyParams {
+    /// These parameters with the belief update's contact model `model` and
+    /// its parameters: §6.4.1's fingertip pads with [`CONTACT_OBSERVATION`]
+    /// (the IG cost's model), or each finger's links with
+    /// [`FITTED_FINGER_OBSERVATION`] (the default).
+    ///
+    /// Why the links by default: the hand's torque detector fires on
+    /// contact anywhere on a finger, and at the observation a quarter of
+    /// the fingers touching the object have not fired yet. At the true pose
+    /// the fingertip model judged the readings of 1720 finger observations
+    /// with log-likelihood −1456, the fitted link model with −521
+    /// (`examples/contact_model_fit.rs`); under the fingertip model a
+    /// touching finger that has not fired costs the true pose the clamp
+    /// ε = 10⁻³. On the bench's 160 scenarios at 6 cm MYCROFT succeeded in
+    /// 82 against 67 (discordant 23 vs 8, McNemar p = 0.011) and IR3ne in
+    /// 71 against 66 (p = 0.47), both with fewer iterations (sign test
+    /// p = 0.048 and 0.033; `results/grasp_6cm_40` against
+    /// `results/grasp_6cm_40_fingertip`).
+    pub fn with_contact_model(mut self, model: ContactModel) -> Self {
+        self.update.contact_model = model;
+        self.observation = match model {
+            ContactModel::Fingertip => CONTACT_OBSERVATION,
+            ContactModel::FingerLinks => FITTED_FINGER_OBSERVATION,
+        };
+        self
     }
 }
 
