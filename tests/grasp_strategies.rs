@@ -14,6 +14,10 @@ use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, Normal};
 use spamplan::belief::hypotheses::Hypotheses;
+use spamplan::belief::observation::{
+    ObservationModel, CONTACT_OBSERVATION, FITTED_FINGER_OBSERVATION,
+};
+use spamplan::belief::update::{finger_log_likelihood, log_likelihood};
 use spamplan::belief::{Belief, Particle};
 use spamplan::grasp::episode::run_strategy;
 use spamplan::grasp::holding;
@@ -382,4 +386,46 @@ fn a_contact_near_the_grasp_closes_the_hand_only_when_asked_to() {
     );
     assert_ne!(loose.end, IterationEnd::Contact, "{:?}", loose.end);
     assert!(loose.exec_steps > default.exec_steps);
+}
+
+#[test]
+#[ignore = "slow (minutes): run with --include-ignored, as CI does"]
+fn the_fitted_finger_link_model_explains_the_detector_better_than_the_fingertip_model() {
+    // the readings of real MuJoCo contact observations, judged at the true
+    // pose: the model fitted to the detector must make them likelier than
+    // the fingertip model of §6.4.1 does (examples/contact_model_fit.rs)
+    let m = ObjectModel::new("stapler", mjcf(), 1).unwrap();
+    let params = StrategyParams {
+        keep_beliefs: true,
+        ..StrategyParams::default()
+    };
+    let tips = ObservationModel::new(m.cloud.clone(), CONTACT_OBSERVATION).unwrap();
+    let links = ObservationModel::new(m.cloud.clone(), FITTED_FINGER_OBSERVATION).unwrap();
+    let (mut ll_tips, mut ll_links, mut readings) = (0.0, 0.0, 0);
+    for (k, seed) in [11u64, 12].into_iter().enumerate() {
+        let s = offset_scenario(&m, seed, 1.0 + 2.0 * k as f64);
+        let o = run_strategy(&s, Strategy::MYCROFT, &params, seed);
+        for b in o
+            .iterations
+            .iter()
+            .filter(|i| i.updated)
+            .filter_map(|i| i.snapshot.as_ref())
+        {
+            assert_eq!(
+                b.fingers.len(),
+                b.contact.len(),
+                "one sphere set per finger"
+            );
+            ll_tips += log_likelihood(&tips, &b.tips, &b.contact, &b.truth, &params.update);
+            ll_links +=
+                finger_log_likelihood(&links, &b.fingers, &b.contact, &b.truth, &params.update);
+            readings += b.contact.len();
+        }
+    }
+    println!("{readings} readings at the truth: ln L fingertip {ll_tips:.1}, fitted finger links {ll_links:.1}");
+    assert!(readings > 0, "no contact observation to judge");
+    assert!(
+        ll_links > ll_tips,
+        "fitted links {ll_links:.1} vs fingertip {ll_tips:.1}"
+    );
 }

@@ -31,12 +31,13 @@ pub struct ObservationParams {
     pub d_max: f64,
 }
 
-/// The one contact model, of the information-gain cost (§6.4.2) and of the
-/// belief update (§6.4.4) alike: λ = 200 /m, d_max = 3 cm, a 5 mm decay,
-/// about the fingertip's radius. A fingertip reads contact where it touches
-/// the surface, not 2 cm away.
+/// The fingertip model's parameters, of the information-gain cost (§6.4.2)
+/// and of the fingertip update (§6.4.4): λ = 200 /m, d_max = 3 cm, a 5 mm
+/// decay, about the fingertip's radius. A fingertip reads contact where it
+/// touches the surface, not 2 cm away. The strategies' update uses the
+/// finger-link model with [`FITTED_FINGER_OBSERVATION`] instead.
 ///
-/// Why one, and why this one: with a smooth model for the cost
+/// Why this one for both steps of the fingertip model: with a smooth model for the cost
 /// ([`SMOOTH_OBSERVATION`]) and this one for the update, IR3ne succeeded in
 /// 7 of 40 paired 6 cm scenarios, with this one for both in 11 (McNemar
 /// p = 0.125), and with the smooth one for both in 4, where only 107 of 242

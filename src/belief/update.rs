@@ -40,9 +40,11 @@
 //! (`HandGeoms::truth` in `tests/common/contact_record.rs`), from the detected finger's
 //! height over the table in the real loop ([`crate::grasp::execution::contact::classify_detection`]).
 //!
-//! **Which observation parameters.** The one contact model
+//! **Which observation parameters.** For the fingertip model
 //! [`crate::belief::observation::CONTACT_OBSERVATION`] (λ = 200 /m,
-//! d_max = 3 cm), the information-gain cost's too. Measured with
+//! d_max = 3 cm), the information-gain cost's too; for the finger links
+//! the fit to the detector,
+//! [`crate::belief::observation::FITTED_FINGER_OBSERVATION`]. Measured with
 //! `examples/contact_update.rs` (20 seeded trials per object, belief σ 2 cm
 //! / 0.15 rad around a pose 3 cm off, stop on the first detection, one
 //! update): mean linear error 30 → 11–20 mm with it (coke bottle 12, jug 18,
@@ -73,7 +75,9 @@
 //! not this object (a false detection, or something else in the way) and is
 //! skipped, as environment contacts are.
 //!
-//! **Finger links (opt-in, [`ContactModel::FingerLinks`]).** The hand's
+//! **Finger links ([`ContactModel::FingerLinks`]; the strategies' default,
+//! with the parameters fitted to the detector,
+//! [`crate::belief::observation::FITTED_FINGER_OBSERVATION`]).** The hand's
 //! torque detector fires on any link of a finger, proximal links included,
 //! not only on the pad. This model reads each finger as spheres along its
 //! links ([`crate::belief::observation::ObservationModel::finger_likelihood`]):
@@ -90,9 +94,11 @@
 //! Measured at the 6 cm condition (`examples/sensor_ablation.rs`, study
 //! `moves`: MYCROFT, jug and stapler, 10 trials each, 20 paired scenarios):
 //! fingertip + sequential 5/20, finger links 1/20 (McNemar p = 0.125),
-//! resample-move 4/20 (p = 1.0), both 2/20 (p = 0.375). Neither helps, so the
-//! defaults stay §6.4.1's fingertip model and the sequential filter
-//! (`results/moves_ablation.md`).
+//! resample-move 4/20 (p = 1.0), both 2/20 (p = 0.375)
+//! (`results/moves_ablation.md`), so the sequential filter stays. That link
+//! model had the fingertip model's η = 1, λ = 200 /m, d_max = 3 cm; with the
+//! parameters fitted to the detector it is the strategies' default
+//! ([`crate::grasp::strategy::StrategyParams::with_contact_model`]).
 
 use crate::geometry::Spheres;
 use nalgebra::{Isometry3, Matrix3, Translation3, UnitQuaternion, Vector3};
@@ -589,7 +595,8 @@ pub fn regularised_kernel(belief: &Belief, params: &UpdateParams) -> Kernel {
 /// (`examples/kernel_spread.rs`), so every update turns each copy by tens of
 /// degrees, and its shrinkage pulls the headings towards their mean. The
 /// jug's median rotation error before MYCROFT's plans grows from 7° at the
-/// first to 20–27° by the fourth to eighth (`results/grasp_6cm_40`).
+/// first to 20–27° by the fourth to eighth (`results/grasp_6cm_40_fingertip`,
+/// the fingertip contact model).
 /// Measured (`results/kernel_ablation.md`, 30 jug scenarios at 6 cm): it
 /// does not stop that drift (median final rotation error 22.7° per mode
 /// against 11.9° with one kernel; success 3/30 against 4/30, McNemar

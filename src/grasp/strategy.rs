@@ -232,7 +232,8 @@ pub struct StrategyParams {
     /// [`crate::grasp::scoring::GRASP_TOLERANCE_DEG`]). Measured at the 6 cm
     /// condition on the bench's first 20 scenarios per object
     /// (`results/grasp_6cm_20_close_near_grasp`, paired with
-    /// `results/grasp_6cm_40`): no detectable difference, so it stays off.
+    /// `results/grasp_6cm_40_fingertip`, both with the fingertip contact
+    /// model): no detectable difference, so it stays off.
     pub close_near_grasp: Option<(f64, f64)>,
     /// PRM seeds tried per iteration before it counts as a planning failure.
     pub plan_attempts: usize,
