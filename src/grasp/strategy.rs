@@ -300,7 +300,7 @@ impl StrategyParams {
     /// contact anywhere on a finger, and at the observation a quarter of
     /// the fingers touching the object have not fired yet. At the true pose
     /// the fingertip model judged the readings of 1720 finger observations
-    /// with log-likelihood −1456, the fitted link model with −521
+    /// with log-likelihood −1447, the fitted link model with −521
     /// (`examples/contact_model_fit.rs`); under the fingertip model a
     /// touching finger that has not fired costs the true pose the clamp
     /// ε = 10⁻³. On the bench's 160 scenarios at 6 cm MYCROFT succeeded in
