@@ -151,6 +151,21 @@ fn variants(study: &str) -> Vec<(&'static str, Strategy, StrategyParams)> {
             ("IR3ne, fitted finger-link model", Strategy::IR3NE, links),
         ];
     }
+    if study == "ig-model" {
+        // the default update (fitted finger links); the IG cost's fingertip
+        // model with its own parameters or with the update's fitted ones
+        let own = StrategyParams::default();
+        let mut fitted = own;
+        fitted.planner.observation = own.observation;
+        return vec![
+            ("IR3ne, IG fingertip model", Strategy::IR3NE, own),
+            (
+                "IR3ne, IG fingertip model with the fitted parameters",
+                Strategy::IR3NE,
+                fitted,
+            ),
+        ];
+    }
     if study == "free-space" {
         let (mut on, mut off) = (split, split);
         on.update.free_space_depth = FREE_SPACE_DEPTH;
@@ -239,11 +254,12 @@ fn main() -> Result<()> {
         "moves",
         "terminal",
         "fitted",
+        "ig-model",
     ]
     .contains(&study)
     {
         anyhow::bail!(
-            "unknown study {study:?}: model, free-space, kernel, moves, terminal or fitted"
+            "unknown study {study:?}: model, free-space, kernel, moves, terminal, fitted or ig-model"
         );
     }
     let objects: Vec<String> = a
@@ -302,6 +318,8 @@ fn report(
         println!("# The terminal condition: lift when thumb + a finger hold, or only when the closed fingers agree with the estimate\n");
     } else if study == "kernel" {
         println!("# The resampling kernel: one for the belief, or one per heading mode\n");
+    } else if study == "ig-model" {
+        println!("# The IG cost's contact model with the default update: its own parameters, or the update's fitted ones\n");
     } else if study == "fitted" {
         println!("# The update's contact model: the fingertip pad (§6.4.1), or the finger links fitted to the detector\n");
     } else {
