@@ -48,24 +48,15 @@ struct Reading {
     facing: bool,
 }
 
-/// Pr(y = 1) of a model at distance `d` (facing condition already applied).
-fn h(p: &ObservationParams, d: f64) -> f64 {
-    if d <= p.d_max {
-        p.eta * (-p.lambda * d.max(0.0)).exp()
-    } else {
-        0.0
-    }
-}
-
 /// Σ ln Pr(y) over `readings` for the finger-link (`links`) or fingertip model.
 fn log_likelihood(readings: &[Reading], p: &ObservationParams, links: bool, eps: f64) -> f64 {
     readings
         .iter()
         .map(|r| {
             let hit = if links {
-                h(p, r.gap)
+                p.hit_probability(r.gap)
             } else if r.facing {
-                h(p, r.tip)
+                p.hit_probability(r.tip)
             } else {
                 0.0
             };

@@ -74,6 +74,20 @@ pub const FITTED_FINGER_OBSERVATION: ObservationParams = ObservationParams {
     d_max: 0.01,
 };
 
+impl ObservationParams {
+    /// `Pr(y = 1)` at distance `d` (m) from the surface, the facing
+    /// condition aside: `η·exp(−λ·max(d, 0))` if `d ≤ d_max`, else 0 (a
+    /// negative finger gap is a link inside the model cloud).
+    #[inline]
+    pub fn hit_probability(&self, d: f64) -> f64 {
+        if d <= self.d_max {
+            self.eta * (-self.lambda * d.max(0.0)).exp()
+        } else {
+            0.0
+        }
+    }
+}
+
 impl Default for ObservationParams {
     /// [`CONTACT_OBSERVATION`].
     fn default() -> Self {
@@ -115,8 +129,8 @@ impl ObservationModel {
     /// (world frame); the case split of §6.4.1.
     #[inline]
     fn likelihood(&self, d: f64, pad: &Vector3<f64>, surface: &Vector3<f64>) -> f64 {
-        if d <= self.params.d_max && pad.dot(surface) < 0.0 {
-            self.params.eta * (-self.params.lambda * d).exp()
+        if pad.dot(surface) < 0.0 {
+            self.params.hit_probability(d)
         } else {
             0.0
         }
@@ -157,12 +171,8 @@ impl ObservationModel {
     /// No facing condition: the hand senses contact by joint torque, on any
     /// link and either side of it (see [`crate::belief::update`]).
     pub fn finger_likelihood(&self, spheres: &[(Point3<f64>, f64)], pose: &Isometry3<f64>) -> f64 {
-        let gap = self.finger_gap(spheres, pose).0;
-        if gap <= self.params.d_max {
-            self.params.eta * (-self.params.lambda * gap.max(0.0)).exp()
-        } else {
-            0.0
-        }
+        self.params
+            .hit_probability(self.finger_gap(spheres, pose).0)
     }
 
     /// The finger's gap (m) to the cloud at `pose` and which sphere and

@@ -541,11 +541,15 @@ impl<'a> Episode<'a> {
                 truth: truth_now,
                 tips: obs.tips.clone(),
                 contact: obs.contact.clone(),
-                fingers: s
-                    .world
-                    .finger_spheres(&self.data)
-                    .map(|f| f.to_vec())
-                    .unwrap_or_default(),
+                // the finger-link model's own shapes, read once
+                fingers: if obs.has_fingers() {
+                    obs.fingers.clone()
+                } else {
+                    s.world
+                        .finger_spheres(&self.data)
+                        .map(|f| f.to_vec())
+                        .unwrap_or_default()
+                },
             });
         }
         est_after

@@ -272,11 +272,8 @@ impl Default for StrategyParams {
             planner: PlannerParams::default(),
             exec: ExecParams::default(),
             detector: DetectorParams::default(),
-            update: UpdateParams {
-                contact_model: ContactModel::FingerLinks,
-                ..UpdateParams::default()
-            },
-            observation: FITTED_FINGER_OBSERVATION,
+            update: UpdateParams::default(),
+            observation: ObservationParams::default(),
             lift: LiftParams::default(),
             quality: QualityParams::default(),
             grasp_contact_torque: 0.02,
@@ -287,6 +284,7 @@ impl Default for StrategyParams {
             plan_attempts: 2,
             keep_beliefs: false,
         }
+        .with_contact_model(ContactModel::FingerLinks)
     }
 }
 
