@@ -118,6 +118,7 @@ fn prm_plan(c: &mut Criterion) {
                     m.id(ObjKind::Site, "tip_l").unwrap(),
                     m.id(ObjKind::Site, "tip_r").unwrap(),
                 ],
+                finger_links: Vec::new(),
             };
             let p = plan(&start, &goal, &cost, &mut v, &mut k, &prm);
             assert_eq!(p.status, PrmStatus::Exact);

@@ -24,9 +24,9 @@ use anyhow::Result;
 use nalgebra::Vector3;
 use rayon::prelude::*;
 use spamplan::belief::observation::{
-    ObservationModel, ObservationParams, CONTACT_OBSERVATION, FITTED_FINGER_OBSERVATION,
+    ContactModel, ObservationModel, ObservationParams, CONTACT_OBSERVATION,
+    FITTED_FINGER_OBSERVATION,
 };
-use spamplan::belief::update::ContactModel;
 use spamplan::bench::grasp::{model_seed, trial_seed};
 use spamplan::grasp::episode::run_strategy;
 use spamplan::grasp::scenario::{ObjectModel, Scenario};
@@ -93,7 +93,9 @@ fn main() -> Result<()> {
     let calibration = Calibration { pose_error_cm: 6.0 };
     let params = StrategyParams {
         keep_beliefs: true,
-        ..StrategyParams::default().with_contact_model(ContactModel::Fingertip)
+        ..StrategyParams::default()
+            .with_contact_model(ContactModel::Fingertip)
+            .with_information_model(ContactModel::Fingertip)
     };
     let mut readings = Vec::new();
     for name in OBJECTS {

@@ -18,7 +18,7 @@ use std::path::Path;
 use anyhow::Result;
 use nalgebra::Isometry3;
 use rayon::prelude::*;
-use spamplan::belief::update::ContactModel;
+use spamplan::belief::observation::ContactModel;
 use spamplan::bench::grasp::{model_seed, trial_seed};
 use spamplan::grasp::episode::run_strategy;
 use spamplan::grasp::scenario::{ObjectModel, Scenario};
@@ -43,7 +43,9 @@ fn main() -> Result<()> {
     let calibration = Calibration { pose_error_cm: cm };
     let params = StrategyParams {
         keep_beliefs: true,
-        ..StrategyParams::default().with_contact_model(ContactModel::Fingertip)
+        ..StrategyParams::default()
+            .with_contact_model(ContactModel::Fingertip)
+            .with_information_model(ContactModel::Fingertip)
     };
     let lines: Vec<Vec<String>> = (0..trials)
         .into_par_iter()

@@ -37,8 +37,10 @@ use std::path::Path;
 
 use anyhow::Result;
 use rayon::prelude::*;
-use spamplan::belief::observation::{ObservationParams, CONTACT_OBSERVATION, SMOOTH_OBSERVATION};
-use spamplan::belief::update::{ContactModel, FREE_SPACE_DEPTH};
+use spamplan::belief::observation::{
+    ContactModel, ObservationParams, CONTACT_OBSERVATION, SMOOTH_OBSERVATION,
+};
+use spamplan::belief::update::FREE_SPACE_DEPTH;
 
 /// The kernel study's mode (degrees): twice the estimator's 15° merge
 /// threshold, so one mode holds what the estimator would call one heading.
@@ -61,7 +63,9 @@ use spamplan::perception::calibration::Calibration;
 fn variants(study: &str) -> Vec<(&'static str, Strategy, StrategyParams)> {
     // every study but `fitted` was measured with the fingertip model, the
     // default until that study
-    let tips = StrategyParams::default().with_contact_model(ContactModel::Fingertip);
+    let tips = StrategyParams::default()
+        .with_contact_model(ContactModel::Fingertip)
+        .with_information_model(ContactModel::Fingertip);
     let mut split = tips;
     split.planner.observation = SMOOTH_OBSERVATION;
     split.observation = CONTACT_OBSERVATION;
@@ -154,7 +158,7 @@ fn variants(study: &str) -> Vec<(&'static str, Strategy, StrategyParams)> {
     if study == "ig-model" {
         // the default update (fitted finger links); the IG cost's fingertip
         // model with its own parameters or with the update's fitted ones
-        let own = StrategyParams::default();
+        let own = StrategyParams::default().with_information_model(ContactModel::Fingertip);
         let mut fitted = own;
         fitted.planner.observation = own.observation;
         return vec![
@@ -164,6 +168,16 @@ fn variants(study: &str) -> Vec<(&'static str, Strategy, StrategyParams)> {
                 Strategy::IR3NE,
                 fitted,
             ),
+        ];
+    }
+    if study == "ig-links" {
+        // the default update (fitted finger links); the IG cost's fingertip
+        // model, or the update's finger-link model with its fitted parameters
+        let tips_ig = StrategyParams::default().with_information_model(ContactModel::Fingertip);
+        let links_ig = tips_ig.with_information_model(ContactModel::FingerLinks);
+        return vec![
+            ("IR3ne, IG fingertip model", Strategy::IR3NE, tips_ig),
+            ("IR3ne, IG finger-link model", Strategy::IR3NE, links_ig),
         ];
     }
     if study == "free-space" {
@@ -197,12 +211,20 @@ fn free_space_text(p: &StrategyParams) -> String {
     }
 }
 
-fn model_text(o: &ObservationParams) -> String {
+fn model_text(m: ContactModel, o: &ObservationParams) -> String {
+    let what = match m {
+        ContactModel::Fingertip => "fingertips",
+        ContactModel::FingerLinks => "finger links",
+    };
     if o.eta == 1.0 {
-        format!("λ = {} /m, d_max = {} cm", o.lambda, o.d_max * 100.0)
+        format!(
+            "{what}, λ = {} /m, d_max = {} cm",
+            o.lambda,
+            o.d_max * 100.0
+        )
     } else {
         format!(
-            "η = {}, λ = {} /m, d_max = {} cm",
+            "{what}, η = {}, λ = {} /m, d_max = {} cm",
             o.eta,
             o.lambda,
             o.d_max * 100.0
@@ -255,11 +277,12 @@ fn main() -> Result<()> {
         "terminal",
         "fitted",
         "ig-model",
+        "ig-links",
     ]
     .contains(&study)
     {
         anyhow::bail!(
-            "unknown study {study:?}: model, free-space, kernel, moves, terminal, fitted or ig-model"
+            "unknown study {study:?}: model, free-space, kernel, moves, terminal, fitted, ig-model or ig-links"
         );
     }
     let objects: Vec<String> = a
@@ -320,6 +343,8 @@ fn report(
         println!("# The resampling kernel: one for the belief, or one per heading mode\n");
     } else if study == "ig-model" {
         println!("# The IG cost's contact model with the default update: its own parameters, or the update's fitted ones\n");
+    } else if study == "ig-links" {
+        println!("# The IG cost's contact model with the default update: the fingertip pads, or the update's fitted finger links\n");
     } else if study == "fitted" {
         println!("# The update's contact model: the fingertip pad (§6.4.1), or the finger links fitted to the detector\n");
     } else {
@@ -375,9 +400,9 @@ fn report(
             if *st == Strategy::MYCROFT {
                 "– (plain cost)".to_string()
             } else {
-                model_text(&p.planner.observation)
+                model_text(p.planner.cost.contact_model, &p.planner.observation)
             },
-            model_text(&p.observation),
+            model_text(p.update.contact_model, &p.observation),
             free_space_text(p),
             its.iter().sum::<f64>() / n.max(1) as f64,
             100.0 * median(col.iter().map(|r| r.final_error).collect()),

@@ -284,15 +284,19 @@ pub struct TerminalArgs {
     pub close_near_grasp: bool,
 }
 
-/// The belief update's contact model, as `grasp` and `bench` take it.
+/// The contact model of the belief update and of the information-gain
+/// cost, as `grasp` and `bench` take it.
 #[derive(Debug, Clone, Copy, clap::Args)]
 pub struct SensingArgs {
-    /// The belief update's contact model: links (each finger's links, fitted to the simulated torque detector: η = 0.75, λ = 500 /m, d_max = 1 cm; examples/contact_model_fit.rs) or fingertip (§6.4.1: each fingertip pad's distance and facing, λ = 200 /m, d_max = 3 cm). The information-gain cost keeps the fingertip model.
+    /// The contact model of the belief update and of the information-gain cost: links (each finger's links, fitted to the simulated torque detector: η = 0.75, λ = 500 /m, d_max = 1 cm; examples/contact_model_fit.rs) or fingertip (§6.4.1: each fingertip pad's distance and facing, λ = 200 /m, d_max = 3 cm).
     #[arg(long, value_enum, default_value_t = ContactModelName::Links)]
     pub contact_model: ContactModelName,
+    /// The information-gain cost's contact model alone, when it should differ from --contact-model's (an ablation).
+    #[arg(long, value_enum)]
+    pub ig_model: Option<ContactModelName>,
 }
 
-/// `--contact-model`.
+/// `--contact-model`, `--ig-model`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
 pub enum ContactModelName {
     Fingertip,

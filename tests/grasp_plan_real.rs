@@ -232,3 +232,60 @@ fn ig_plans_the_same_query_differently_at_a_bounded_length_where_hypotheses_disa
         plain.stats.path_length
     );
 }
+
+/// The information-gain cost's finger-link model reads the hand as the
+/// belief update does: the planning kinematics' finger spheres are
+/// [`spamplan::world::grasp_world::GraspWorld::finger_spheres`] at the same
+/// configuration, and at the grasp on the true stapler, whose holding
+/// fingers touch it, J tells the truth from a pose 10 cm away, while at
+/// home, far from both, J = 1.
+#[test]
+fn finger_link_ig_cost_reads_the_update_s_finger_spheres() {
+    use spamplan::belief::observation::{
+        ContactModel, ObservationModel, FITTED_FINGER_OBSERVATION,
+    };
+    use spamplan::grasp::planning::cost::{Cost, CostParams};
+    use spamplan::grasp::planning::space::RobotFeatures;
+
+    let s = Scenario::truth_only("stapler", mjcf(), 2).unwrap();
+    let robot = GraspRobot::new(&s.world).unwrap();
+    let g = goal_config(&s.world, &s.object, &s.truth, &IkOptions::default()).unwrap();
+    let mut kin = robot.kinematics(true).unwrap();
+    let f = kin.features(&g).unwrap();
+    let mut d = s.world.new_data().unwrap();
+    robot.write_qpos(&mut d, &g).unwrap();
+    d.kinematics().unwrap();
+    let want = s.world.finger_spheres(&d).unwrap();
+    assert_eq!(f.fingers.len(), 5);
+    for (got, want) in f.fingers.iter().zip(&want) {
+        assert_eq!(got.len(), want.len());
+        for ((a, ra), (b, rb)) in got.iter().zip(want) {
+            assert!((a - b).norm() < 1e-12 && ra == rb, "{a} {ra} vs {b} {rb}");
+        }
+    }
+    assert!(robot
+        .kinematics(false)
+        .unwrap()
+        .features(&g)
+        .unwrap()
+        .fingers
+        .is_empty());
+
+    let obs = ObservationModel::new(s.cloud.clone(), FITTED_FINGER_OBSERVATION).unwrap();
+    let away = Isometry3::translation(0.1, 0.0, 0.0) * s.truth;
+    let cost = Cost::new(
+        CostParams {
+            kind: CostKind::InformationGain,
+            contact_model: ContactModel::FingerLinks,
+            ..CostParams::default()
+        },
+        vec![],
+        Some((Hypotheses::from_poses(vec![s.truth, away]), obs)),
+    );
+    let j_grasp = cost.information(&f);
+    let home = kin.features(&start_config(&s.object)).unwrap();
+    let j_home = cost.information(&home);
+    println!("J at the grasp {j_grasp:.3}, at home {j_home}");
+    assert!(j_grasp < 0.5, "J at the grasp {j_grasp}");
+    assert_eq!(j_home, 1.0);
+}

@@ -45,6 +45,7 @@ fn kinematics(m: &Arc<Model>) -> MujocoKinematics {
             m.id(ObjKind::Site, "tip_l").unwrap(),
             m.id(ObjKind::Site, "tip_r").unwrap(),
         ],
+        finger_links: Vec::new(),
     }
 }
 
@@ -253,6 +254,7 @@ fn information_factor_one_for_identical_hypotheses() {
             Translation3::new(0.0, 0.0, 0.03),
             down,
         )],
+        fingers: Vec::new(),
     };
     let same = Hypotheses::from_poses(vec![Isometry3::identity(); 5]);
     let cost = Cost::new(CostParams::default(), vec![], Some((same, obs.clone())));

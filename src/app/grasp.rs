@@ -7,7 +7,7 @@ use std::path::PathBuf;
 
 use anyhow::{bail, Context as _, Result};
 
-use crate::belief::update::ContactModel;
+use crate::belief::observation::ContactModel;
 use crate::cli::{ContactModelName, GraspArgs, SensingArgs, TerminalArgs};
 use crate::grasp::holding;
 use crate::grasp::planning::planner::goal_config;
@@ -49,14 +49,16 @@ pub(super) fn terminal(p: &mut StrategyParams, t: &TerminalArgs) {
     }
 }
 
-/// `--contact-model` onto `p` (`grasp` and `bench`), with the model's own
-/// parameters; the information-gain cost is untouched.
+/// `--contact-model` and `--ig-model` onto `p` (`grasp` and `bench`), each
+/// model with its own parameters.
 pub(super) fn sensing(p: &mut StrategyParams, s: &SensingArgs) {
-    let model = match s.contact_model {
+    let model = |m: ContactModelName| match m {
         ContactModelName::Fingertip => ContactModel::Fingertip,
         ContactModelName::Links => ContactModel::FingerLinks,
     };
-    *p = p.with_contact_model(model);
+    *p = p
+        .with_contact_model(model(s.contact_model))
+        .with_information_model(model(s.ig_model.unwrap_or(s.contact_model)));
 }
 
 pub fn run(a: GraspArgs) -> Result<()> {

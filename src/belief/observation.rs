@@ -31,11 +31,11 @@ pub struct ObservationParams {
     pub d_max: f64,
 }
 
-/// The fingertip model's parameters, of the information-gain cost (§6.4.2)
-/// and of the fingertip update (§6.4.4): λ = 200 /m, d_max = 3 cm, a 5 mm
-/// decay, about the fingertip's radius. A fingertip reads contact where it
-/// touches the surface, not 2 cm away. The strategies' update uses the
-/// finger-link model with [`FITTED_FINGER_OBSERVATION`] instead.
+/// The fingertip model's parameters, in the information-gain cost (§6.4.2)
+/// and in the update (§6.4.4): λ = 200 /m, d_max = 3 cm, a 5 mm decay,
+/// about the fingertip's radius. A fingertip reads contact where it
+/// touches the surface, not 2 cm away. The strategies use the finger-link
+/// model with [`FITTED_FINGER_OBSERVATION`] for both by default.
 ///
 /// Why this one for both steps of the fingertip model: with a smooth model for the cost
 /// ([`SMOOTH_OBSERVATION`]) and this one for the update, IR3ne succeeded in
@@ -95,6 +95,21 @@ impl Default for ObservationParams {
     }
 }
 
+/// Which part of each finger a contact reading is judged from: in the
+/// belief update, the readings at an observation (the path's readings are
+/// always the fingertips'); in the information-gain cost, the readings the
+/// hypotheses predict.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum ContactModel {
+    /// §6.4.1: the fingertip pad's distance and facing
+    /// ([`ObservationModel::contact_likelihood`]).
+    #[default]
+    Fingertip,
+    /// The whole finger's gap, any link, either side
+    /// ([`ObservationModel::finger_likelihood`]).
+    FingerLinks,
+}
+
 /// Why an observation model could not be built.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum ObservationError {
@@ -107,6 +122,10 @@ pub enum ObservationError {
 pub struct ObservationModel {
     cloud: Arc<CloudTree>,
     pub params: ObservationParams,
+    /// A sphere (object-frame centre, radius m) holding every cloud point:
+    /// a finger farther than d_max from it reads no contact, without a
+    /// nearest-point query.
+    bound: (Point3<f64>, f64),
 }
 
 impl ObservationModel {
@@ -118,7 +137,18 @@ impl ObservationModel {
                 normals: cloud.normals().len(),
             });
         }
-        Ok(ObservationModel { cloud, params })
+        let pts = cloud.points();
+        let centre = if pts.is_empty() {
+            Point3::origin()
+        } else {
+            Point3::from(pts.iter().map(|p| p.coords).sum::<Vector3<f64>>() / pts.len() as f64)
+        };
+        let radius = pts.iter().map(|p| (p - centre).norm()).fold(0.0, f64::max);
+        Ok(ObservationModel {
+            cloud,
+            params,
+            bound: (centre, radius),
+        })
     }
 
     pub fn cloud(&self) -> &Arc<CloudTree> {
@@ -171,6 +201,14 @@ impl ObservationModel {
     /// No facing condition: the hand senses contact by joint torque, on any
     /// link and either side of it (see [`crate::belief::update`]).
     pub fn finger_likelihood(&self, spheres: &[(Point3<f64>, f64)], pose: &Isometry3<f64>) -> f64 {
+        // every sphere's gap is at least its distance to the bounding sphere
+        let (centre, radius) = (pose * self.bound.0, self.bound.1);
+        if spheres
+            .iter()
+            .all(|(c, r)| (c - centre).norm() - radius - r > self.params.d_max)
+        {
+            return 0.0;
+        }
         self.params
             .hit_probability(self.finger_gap(spheres, pose).0)
     }

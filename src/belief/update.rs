@@ -42,9 +42,10 @@
 //!
 //! **Which observation parameters.** For the fingertip model
 //! [`crate::belief::observation::CONTACT_OBSERVATION`] (λ = 200 /m,
-//! d_max = 3 cm), the information-gain cost's too; for the finger links
-//! the fit to the detector,
-//! [`crate::belief::observation::FITTED_FINGER_OBSERVATION`]. Measured with
+//! d_max = 3 cm); for the finger links the fit to the detector,
+//! [`crate::belief::observation::FITTED_FINGER_OBSERVATION`]. The
+//! information-gain cost uses the same model with the same parameters by
+//! default ([`crate::grasp::strategy::StrategyParams::with_information_model`]). Measured with
 //! `examples/contact_update.rs` (20 seeded trials per object, belief σ 2 cm
 //! / 0.15 rad around a pose 3 cm off, stop on the first detection, one
 //! update): mean linear error 30 → 11–20 mm with it (coke bottle 12, jug 18,
@@ -105,7 +106,7 @@ use nalgebra::{Isometry3, Matrix3, Translation3, UnitQuaternion, Vector3};
 use rand::Rng;
 use rand_distr::StandardNormal;
 
-use crate::belief::observation::{ObservationModel, Touched};
+use crate::belief::observation::{ContactModel, ObservationModel, Touched};
 use crate::belief::{Belief, Particle};
 
 /// The free-space depth (m) of the ablation in `results/free_space_ablation.md`
@@ -151,17 +152,6 @@ pub struct UpdateParams {
     pub moves: usize,
     /// Which model the readings at an observation use (module docs).
     pub contact_model: ContactModel,
-}
-
-/// The model of the readings at an observation (the path's readings are
-/// always the fingertips').
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum ContactModel {
-    /// §6.4.1: the fingertip pad's distance and facing.
-    Fingertip,
-    /// The whole finger's gap, any link, either side
-    /// ([`ObservationModel::finger_likelihood`]).
-    FingerLinks,
 }
 
 impl Default for UpdateParams {

@@ -17,11 +17,10 @@ use std::str::FromStr;
 
 use nalgebra::Isometry3;
 
-use crate::belief::observation::Touched;
 use crate::belief::observation::{
-    ObservationParams, CONTACT_OBSERVATION, FITTED_FINGER_OBSERVATION,
+    ContactModel, ObservationParams, Touched, CONTACT_OBSERVATION, FITTED_FINGER_OBSERVATION,
 };
-use crate::belief::update::{ContactModel, UpdateParams};
+use crate::belief::update::UpdateParams;
 use crate::grasp::execution::contact::DetectorParams;
 use crate::grasp::execution::execute::ExecParams;
 use crate::grasp::execution::lift::{LiftParams, LiftResult};
@@ -192,8 +191,9 @@ pub struct StrategyParams {
     pub update: UpdateParams,
     /// The observation model's parameters in the belief update: by default
     /// [`FITTED_FINGER_OBSERVATION`], fitted to the simulated detector for
-    /// the finger-link model (the information-gain cost keeps its own,
-    /// `planner.observation`, the fingertip model of §6.4.1).
+    /// the finger-link model. The information-gain cost's model and
+    /// parameters are `planner.cost.contact_model` and `planner.observation`,
+    /// by default the same ([`StrategyParams::with_information_model`]).
     pub observation: ObservationParams,
     pub lift: LiftParams,
     pub quality: QualityParams,
@@ -285,14 +285,15 @@ impl Default for StrategyParams {
             keep_beliefs: false,
         }
         .with_contact_model(ContactModel::FingerLinks)
+        .with_information_model(ContactModel::FingerLinks)
     }
 }
 
 impl StrategyParams {
     /// These parameters with the belief update's contact model `model` and
-    /// its parameters: §6.4.1's fingertip pads with [`CONTACT_OBSERVATION`]
-    /// (the IG cost's model), or each finger's links with
-    /// [`FITTED_FINGER_OBSERVATION`] (the default).
+    /// its parameters: §6.4.1's fingertip pads with [`CONTACT_OBSERVATION`],
+    /// or each finger's links with [`FITTED_FINGER_OBSERVATION`] (the
+    /// default).
     ///
     /// Why the links by default: the hand's torque detector fires on
     /// contact anywhere on a finger, and at the observation a quarter of
@@ -301,18 +302,39 @@ impl StrategyParams {
     /// with log-likelihood −1447, the fitted link model with −521
     /// (`examples/contact_model_fit.rs`); under the fingertip model a
     /// touching finger that has not fired costs the true pose the clamp
-    /// ε = 10⁻³. On the bench's 160 scenarios at 6 cm MYCROFT succeeded in
-    /// 82 against 67 (discordant 23 vs 8, McNemar p = 0.011) and IR3ne in
-    /// 71 against 66 (p = 0.47), both with fewer iterations (sign test
-    /// p = 0.048 and 0.033; `results/grasp_6cm_40` against
+    /// ε = 10⁻³. On the bench's 160 scenarios at 6 cm (the IG cost on the
+    /// fingertips in both runs) MYCROFT succeeded in 82 against 67
+    /// (discordant 23 vs 8, McNemar p = 0.011) and IR3ne in 71 against 66
+    /// (p = 0.47), both with fewer iterations (sign test p = 0.048 and
+    /// 0.033; `results/grasp_6cm_40_ig_fingertip` against
     /// `results/grasp_6cm_40_fingertip`).
     pub fn with_contact_model(mut self, model: ContactModel) -> Self {
         self.update.contact_model = model;
-        self.observation = match model {
-            ContactModel::Fingertip => CONTACT_OBSERVATION,
-            ContactModel::FingerLinks => FITTED_FINGER_OBSERVATION,
-        };
+        self.observation = model_parameters(model);
         self
+    }
+
+    /// These parameters with the information-gain cost's contact model
+    /// `model` (eq. 6.7's `h`) and its parameters, paired as in
+    /// [`Self::with_contact_model`]. By default the update's model: one
+    /// sensor model for the prediction and the update. On 80 paired 6 cm
+    /// scenarios with the default update, IR3ne with the IG cost on the
+    /// fingertips or on the finger links succeeded in 26 each (discordant
+    /// 2 vs 2; `examples/sensor_ablation.rs`, study `ig-links`): no
+    /// detectable difference, so nothing argues for two models.
+    pub fn with_information_model(mut self, model: ContactModel) -> Self {
+        self.planner.cost.contact_model = model;
+        self.planner.observation = model_parameters(model);
+        self
+    }
+}
+
+/// A contact model's parameters: [`CONTACT_OBSERVATION`] for the fingertip
+/// pads, [`FITTED_FINGER_OBSERVATION`] for the finger links.
+fn model_parameters(model: ContactModel) -> ObservationParams {
+    match model {
+        ContactModel::Fingertip => CONTACT_OBSERVATION,
+        ContactModel::FingerLinks => FITTED_FINGER_OBSERVATION,
     }
 }
 

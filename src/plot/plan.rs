@@ -28,7 +28,7 @@ pub fn trajectory_paths(s: &Scenario, r: &PlanResult) -> Result<Paths> {
     use crate::grasp::planning::space::RobotFeatures;
     let robot = GraspRobot::new(&s.world)?;
     let ranges = robot.ranges()?;
-    let mut kin = robot.kinematics()?;
+    let mut kin = robot.kinematics(false)?;
     let obs = ObservationModel::new(s.cloud.clone(), ObservationParams::default())?;
     let cost = Cost::new(
         CostParams::default(),

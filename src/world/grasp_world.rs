@@ -16,10 +16,11 @@ use std::path::{Component, Path, PathBuf};
 use std::sync::Arc;
 
 use anyhow::{bail, Context, Result};
-use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
+use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 use rand::Rng;
 use rand_chacha::ChaCha8Rng;
 
+use crate::geometry::capsule_spheres;
 use crate::mujoco::{Contact, Data, JointType, Model, ObjKind};
 use crate::world::joints::{ARM_JOINTS, FINGERS, HAND_JOINTS, NUM_ARM, NUM_HAND};
 use crate::world::object::ObjectSpec;
@@ -424,24 +425,26 @@ impl GraspWorld {
         Ok(out)
     }
 
+    /// Each finger's link capsules as `(geom id, radius, half-length)` (m),
+    /// proximal to distal, order of [`FINGERS`].
+    pub fn finger_capsules(&self) -> Result<[[(usize, f64, f64); 3]; 5]> {
+        let rb = self.robot()?;
+        let size = self.model.geom_size();
+        Ok(rb
+            .finger_geoms
+            .map(|geoms| geoms.map(|g| (g, size[3 * g], size[3 * g + 1]))))
+    }
+
     /// Each finger's links as spheres along the capsules' axes, at most
     /// [`FINGER_SPHERE_SPACING`] apart, ends included (world centre, radius
     /// m), order of [`FINGERS`]: the shape the finger-link contact model
     /// measures gaps from.
     /// Valid after `forward`.
     pub fn finger_spheres(&self, data: &Data) -> Result<[FingerSpheres; 5]> {
-        let rb = self.robot()?;
-        let size = self.model.geom_size();
         let mut out: [FingerSpheres; 5] = Default::default();
-        for (o, geoms) in out.iter_mut().zip(rb.finger_geoms.iter()) {
-            for &g in geoms {
-                let pose = data.geom_pose(g)?;
-                let (r, half) = (size[3 * g], size[3 * g + 1]);
-                let n = ((2.0 * half / FINGER_SPHERE_SPACING).ceil() as usize).max(1);
-                for k in 0..=n {
-                    let z = -half + 2.0 * half * k as f64 / n as f64;
-                    o.push((pose * Point3::new(0.0, 0.0, z), r));
-                }
+        for (o, capsules) in out.iter_mut().zip(self.finger_capsules()?) {
+            for (g, r, half) in capsules {
+                capsule_spheres(&data.geom_pose(g)?, r, half, FINGER_SPHERE_SPACING, o);
             }
         }
         Ok(out)

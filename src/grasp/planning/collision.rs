@@ -583,7 +583,8 @@ impl crate::grasp::planning::space::ValidityChecker for MujocoValidity {
     }
 }
 
-/// Wrist and fingertip sites of a [`MujocoRobot`] as the cost's features.
+/// Wrist and fingertip sites of a [`MujocoRobot`] as the cost's features,
+/// and optionally each finger's link capsules as spheres.
 #[derive(Clone)]
 pub struct MujocoKinematics {
     pub robot: MujocoRobot,
@@ -591,6 +592,18 @@ pub struct MujocoKinematics {
     pub wrist_site: usize,
     /// Fingertip sites; each site's z axis is the pad normal.
     pub tip_sites: Vec<usize>,
+    /// Each finger's link capsules, sampled into
+    /// [`crate::grasp::planning::space::Features::fingers`]; empty = none.
+    pub finger_links: Vec<FingerCapsules>,
+}
+
+/// One finger's link capsules as `(geom id, radius, half-length)` (m), and
+/// the largest spacing (m) of the spheres sampled along their axes
+/// ([`crate::geometry::capsule_spheres`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct FingerCapsules {
+    pub capsules: Vec<(usize, f64, f64)>,
+    pub spacing: f64,
 }
 
 impl crate::grasp::planning::space::RobotFeatures for MujocoKinematics {
@@ -602,7 +615,20 @@ impl crate::grasp::planning::space::RobotFeatures for MujocoKinematics {
             .iter()
             .map(|&s| self.robot.site_pose(s).ok())
             .collect::<Option<Vec<_>>>()?;
-        Some(crate::grasp::planning::space::Features { wrist, fingertips })
+        let mut fingers = Vec::with_capacity(self.finger_links.len());
+        for finger in &self.finger_links {
+            let mut spheres = crate::geometry::Spheres::new();
+            for &(g, r, half) in &finger.capsules {
+                let pose = self.robot.data().geom_pose(g).ok()?;
+                crate::geometry::capsule_spheres(&pose, r, half, finger.spacing, &mut spheres);
+            }
+            fingers.push(spheres);
+        }
+        Some(crate::grasp::planning::space::Features {
+            wrist,
+            fingertips,
+            fingers,
+        })
     }
 }
 

@@ -36,7 +36,7 @@
 use nalgebra::{Isometry3, Vector6};
 
 use crate::belief::hypotheses::Hypotheses;
-use crate::belief::observation::{information_factor, ObservationModel};
+use crate::belief::observation::{information_factor, ContactModel, ObservationModel};
 use crate::grasp::planning::space::Features;
 
 /// Plain (MYCROFT, eq. 6.5) or information-gain (IR3ne, eq. 6.6) cost.
@@ -65,6 +65,11 @@ pub struct CostParams {
     pub joint_limit_margin: f64,
     /// Neighbour threshold on d (m), see the module doc.
     pub neighbour_distance: f64,
+    /// Which readings J compares (eq. 6.7's `h`): the fingertip pads of
+    /// §6.4.1 (the default) or each finger's links
+    /// ([`crate::belief::observation::ObservationModel::finger_likelihood`]),
+    /// the belief update's model.
+    pub contact_model: ContactModel,
 }
 
 impl Default for CostParams {
@@ -77,6 +82,7 @@ impl Default for CostParams {
             rotation_weight: 0.1,
             joint_limit_margin: 0.1,
             neighbour_distance: 0.5,
+            contact_model: ContactModel::Fingertip,
         }
     }
 }
@@ -164,12 +170,28 @@ impl Cost {
     }
 
     /// J(x, x', p^{1:k}) of eq. 6.7 with `h_t(x,x',pⁱ) = h(x',pⁱ)` (as the
-    /// thesis implements it): 1 without hypotheses.
+    /// thesis implements it): 1 without hypotheses. `h` stacks the
+    /// fingertips' or the fingers' likelihoods ([`CostParams::contact_model`];
+    /// the finger-link model needs [`Features::fingers`]).
     pub fn information(&self, f: &Features) -> f64 {
         match &self.info {
             None => 1.0,
             Some((hyp, obs)) => {
-                let hs: Vec<Vec<f64>> = hyp.poses.iter().map(|p| obs.h(&f.fingertips, p)).collect();
+                let hs: Vec<Vec<f64>> = match self.params.contact_model {
+                    ContactModel::Fingertip => {
+                        hyp.poses.iter().map(|p| obs.h(&f.fingertips, p)).collect()
+                    }
+                    ContactModel::FingerLinks => hyp
+                        .poses
+                        .iter()
+                        .map(|p| {
+                            f.fingers
+                                .iter()
+                                .map(|s| obs.finger_likelihood(s, p))
+                                .collect()
+                        })
+                        .collect(),
+                };
                 information_factor(&hs)
             }
         }

@@ -17,16 +17,17 @@
 //! | struct                                   | defaults                                                       |
 //! |------------------------------------------|----------------------------------------------------------------|
 //! | [`collision::CollisionParams`]           | ρ = 5 mm, 8-sided prisms for round geoms                       |
-//! | [`crate::belief::observation::ObservationParams`]       | η = 1, λ = 10 /m, d_max = 0.10 m                               |
+//! | [`crate::belief::observation::ObservationParams`]       | η = 1, λ = 200 /m, d_max = 3 cm (the fingertip model's)        |
 //! | [`crate::belief::hypotheses`] constants                 | k = 5, variance floors (1 mm)², (0.01 rad)²                    |
-//! | [`cost::CostParams`]                     | α = 1, β = 1, γ = 0.05, w_r = 0.1 m/rad, margin 10 %, neighbour d ≤ 0.5 |
+//! | [`cost::CostParams`]                     | α = 1, β = 1, γ = 0.05, w_r = 0.1 m/rad, margin 10 %, neighbour d ≤ 0.5, fingertip contact model |
 //! | [`prm::PrmParams`]                       | 600 arm + 400 full samples, k = 15, edge step 0.25 % of range, σ 5 %, 200 shortcuts |
 //! | [`planner::PlannerParams`]               | ρ_term = −2 mm; goal/start bias 20 %/5 %; arm roadmap grown ≤ 3× while unsolved; 7 approaches (grasp file's + 6 tilted 30°) |
 //!
 //! Wiring in the real system: a [`collision::MujocoRobot`] over the grasp
 //! world's arm+hand joints; [`collision::MujocoValidity`] = MuJoCo
 //! table/self collision + [`collision::CloudCollision`] at the estimate p¹;
-//! [`collision::MujocoKinematics`] gives wrist/fingertip sites to
+//! [`collision::MujocoKinematics`] gives wrist/fingertip sites (and, for
+//! the finger-link contact model, each finger's link spheres) to
 //! [`cost::Cost`], built with [`crate::belief::hypotheses::Hypotheses::sample`] and an
 //! [`crate::belief::observation::ObservationModel`] sharing the same [`crate::geometry::CloudTree`];
 //! then [`prm::plan`].

@@ -65,7 +65,7 @@ use std::time::Instant;
 use nalgebra::{Isometry3, Unit, UnitQuaternion, Vector3};
 
 use crate::belief::hypotheses::Hypotheses;
-use crate::belief::observation::ObservationModel;
+use crate::belief::observation::{ContactModel, ObservationModel};
 use crate::geometry::CloudTree;
 use crate::grasp::planning::collision::{CollisionParams, MujocoKinematics, MujocoValidity};
 use crate::grasp::planning::cost::{Cost, CostKind, CostParams};
@@ -218,7 +218,7 @@ impl Checkers {
             robot.ranges(),
             robot.validity(cloud.clone(), p1, &params.collision),
             robot.validity(cloud.clone(), p1, &terminal_params),
-            robot.kinematics(),
+            robot.kinematics(params.cost.contact_model == ContactModel::FingerLinks),
         ) else {
             return None;
         };

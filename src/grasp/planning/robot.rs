@@ -29,11 +29,11 @@ use nalgebra::{Isometry3, Translation3};
 
 use crate::geometry::CloudTree;
 use crate::grasp::planning::collision::{
-    link_shapes_from_model, CloudCollision, CollisionParams, MujocoKinematics, MujocoRobot,
-    MujocoValidity,
+    link_shapes_from_model, CloudCollision, CollisionParams, FingerCapsules, MujocoKinematics,
+    MujocoRobot, MujocoValidity,
 };
 use crate::mujoco::{Contact, Data, ObjKind};
-use crate::world::grasp_world::GraspWorld;
+use crate::world::grasp_world::{GraspWorld, FINGER_SPHERE_SPACING};
 use crate::world::joints::{ARM_JOINTS, HAND_JOINTS, NUM_ARM, NUM_HAND};
 
 /// Planning coordinates: arm + actuated hand joints.
@@ -138,13 +138,28 @@ impl GraspRobot {
     }
 
     /// Forward kinematics for the cost: wrist = `hand_base` site, tips = the
-    /// five pad sites in [`crate::world::joints::FINGERS`] order.
-    pub fn kinematics(&self) -> Result<MujocoKinematics> {
+    /// five pad sites in [`crate::world::joints::FINGERS`] order, and with
+    /// `finger_links` each finger's links as the spheres of
+    /// [`GraspWorld::finger_spheres`] (for the finger-link contact model).
+    pub fn kinematics(&self, finger_links: bool) -> Result<MujocoKinematics> {
         let rb = self.world.robot()?;
+        let finger_links = if finger_links {
+            self.world
+                .finger_capsules()?
+                .iter()
+                .map(|c| FingerCapsules {
+                    capsules: c.to_vec(),
+                    spacing: FINGER_SPHERE_SPACING,
+                })
+                .collect()
+        } else {
+            Vec::new()
+        };
         Ok(MujocoKinematics {
             robot: self.mujoco_robot()?,
             wrist_site: self.world.model.id(ObjKind::Site, "hand_base")?,
             tip_sites: rb.tip_sites.to_vec(),
+            finger_links,
         })
     }
 

@@ -5,6 +5,8 @@
 
 use nalgebra::Isometry3;
 
+use crate::geometry::Spheres;
+
 use crate::planner_status::PlannerStatus;
 
 /// Workspace features of one configuration: what the cost reads.
@@ -14,6 +16,9 @@ pub struct Features {
     pub wrist: Isometry3<f64>,
     /// World poses of the fingertips; z axis = pad normal (§6.4.1).
     pub fingertips: Vec<Isometry3<f64>>,
+    /// Each finger's links as spheres, for the finger-link contact model;
+    /// empty when the kinematics do not sample them.
+    pub fingers: Vec<Spheres>,
 }
 
 /// Answers one question: is configuration `q` collision-free?
