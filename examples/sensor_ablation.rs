@@ -170,6 +170,33 @@ fn variants(study: &str) -> Vec<(&'static str, Strategy, StrategyParams)> {
             ),
         ];
     }
+    if study == "confirm" {
+        // the defaults, lifting after the finger test or only when the belief
+        // updated with the closing keeps the estimate within the grasp tolerance
+        let lift = StrategyParams::default();
+        let confirm = StrategyParams {
+            confirm_grasp: Some((GRASP_TOLERANCE_M, GRASP_TOLERANCE_DEG)),
+            ..lift
+        };
+        return vec![
+            (
+                "MYCROFT, lift after the finger test",
+                Strategy::MYCROFT,
+                lift,
+            ),
+            (
+                "MYCROFT, confirm under the updated belief",
+                Strategy::MYCROFT,
+                confirm,
+            ),
+            ("IR3ne, lift after the finger test", Strategy::IR3NE, lift),
+            (
+                "IR3ne, confirm under the updated belief",
+                Strategy::IR3NE,
+                confirm,
+            ),
+        ];
+    }
     if study == "ig-links" {
         // the default update (fitted finger links); the IG cost's fingertip
         // model, or the update's finger-link model with its fitted parameters
@@ -278,11 +305,12 @@ fn main() -> Result<()> {
         "fitted",
         "ig-model",
         "ig-links",
+        "confirm",
     ]
     .contains(&study)
     {
         anyhow::bail!(
-            "unknown study {study:?}: model, free-space, kernel, moves, terminal, fitted, ig-model or ig-links"
+            "unknown study {study:?}: model, free-space, kernel, moves, terminal, fitted, ig-model, ig-links or confirm"
         );
     }
     let objects: Vec<String> = a
@@ -343,6 +371,8 @@ fn report(
         println!("# The resampling kernel: one for the belief, or one per heading mode\n");
     } else if study == "ig-model" {
         println!("# The IG cost's contact model with the default update: its own parameters, or the update's fitted ones\n");
+    } else if study == "confirm" {
+        println!("# The terminal condition under the updated belief: lift after the finger test, or only when the closing's update keeps the estimate within the grasp tolerance\n");
     } else if study == "ig-links" {
         println!("# The IG cost's contact model with the default update: the fingertip pads, or the update's fitted finger links\n");
     } else if study == "fitted" {
@@ -361,8 +391,12 @@ fn report(
     println!("|---|---|---|---|---|---|---|---|---|---|---|");
     for (k, (name, st, p)) in variants.iter().enumerate() {
         let col: Vec<Run> = rows.iter().map(|(_, r)| r[k]).collect();
-        // the fitted study pairs each strategy's two models; the others compare with the first row
-        let b0 = if study == "fitted" { k - k % 2 } else { 0 };
+        // the fitted and confirm studies pair each strategy's two variants; the others compare with the first row
+        let b0 = if study == "fitted" || study == "confirm" {
+            k - k % 2
+        } else {
+            0
+        };
         let base: Vec<Run> = rows.iter().map(|(_, r)| r[b0]).collect();
         let ok = col.iter().filter(|r| r.success).count();
         let lifted = col.iter().filter(|r| r.lifted).count();

@@ -429,3 +429,58 @@ fn the_fitted_finger_link_model_explains_the_detector_better_than_the_fingertip_
         "fitted links {ll_links:.1} vs fingertip {ll_tips:.1}"
     );
 }
+
+/// `confirm_grasp`: a closing that passes the finger test updates the
+/// belief too, and the robot lifts only if the updated estimate stays
+/// within the tolerance of the one the grasp was planned for; otherwise it
+/// re-plans. On the bench's one-view jug scenarios at 6 cm (the first whose
+/// MYCROFT run re-plans after such a closing), every `EstimateMoved`
+/// iteration moved the estimate beyond the tolerance and was followed by
+/// another iteration, and an accepted closing before the last iteration
+/// kept it within.
+#[test]
+#[ignore = "slow (minutes): run with --include-ignored, as CI does"]
+fn a_confirmed_grasp_replans_when_its_closing_moves_the_estimate() {
+    use spamplan::bench::grasp::{model_seed, trial_seed, GRASP_TOLERANCE_DEG, GRASP_TOLERANCE_M};
+    use spamplan::perception::calibration::Calibration;
+    let tol = (GRASP_TOLERANCE_M, GRASP_TOLERANCE_DEG);
+    let p = StrategyParams {
+        confirm_grasp: Some(tol),
+        keep_beliefs: true,
+        ..StrategyParams::default()
+    };
+    let m = ObjectModel::new("jug", mjcf(), model_seed(1, "jug")).unwrap();
+    let o = (0..10)
+        .find_map(|t| {
+            let seed = trial_seed(1, "jug", 1, t);
+            let s = Scenario::perceive_with(&m, Some(1), &Calibration { pose_error_cm: 6.0 }, seed)
+                .ok()?;
+            let o = run_strategy(&s, Strategy::MYCROFT, &p, seed);
+            println!(
+                "trial {t}: {:?}, ends {:?}",
+                o.status,
+                o.iterations.iter().map(|i| i.end).collect::<Vec<_>>()
+            );
+            o.iterations
+                .iter()
+                .any(|i| i.end == IterationEnd::EstimateMoved)
+                .then_some(o)
+        })
+        .expect("no jug trial 0..10 re-planned after a closing");
+    let moved = |it: &spamplan::grasp::strategy::Iteration| {
+        let s = it.snapshot.as_ref().expect("beliefs kept");
+        let (a, b) = (s.estimate_before, s.estimate_after);
+        (a.translation.vector - b.translation.vector).norm() > tol.0
+            || a.rotation.angle_to(&b.rotation).to_degrees() > tol.1
+    };
+    let n = o.iterations.len();
+    for (k, it) in o.iterations.iter().enumerate() {
+        if it.end == IterationEnd::EstimateMoved {
+            assert!(it.updated && moved(it), "iteration {}", it.index);
+            assert!(k + 1 < n, "an EstimateMoved iteration ended the run");
+        }
+        if it.end == IterationEnd::GraspReached && it.index < p.max_iterations {
+            assert!(it.updated && !moved(it), "iteration {}", it.index);
+        }
+    }
+}

@@ -37,8 +37,9 @@ fn params_of(a: &GraspArgs) -> Result<(Vec<Strategy>, StrategyParams)> {
     Ok((strategies, p))
 }
 
-/// `--grasp-check MM`, `--no-holding-check` and `--close-near-grasp` (at
-/// the bench's grasp tolerance) onto `p` (`grasp` and `bench`).
+/// `--grasp-check MM`, `--no-holding-check`, `--close-near-grasp` and
+/// `--confirm-grasp` (at the bench's grasp tolerance) onto `p` (`grasp` and
+/// `bench`).
 pub(super) fn terminal(p: &mut StrategyParams, t: &TerminalArgs) {
     if let Some(mm) = t.grasp_check {
         p.grasp_check_m = mm * 1e-3;
@@ -46,6 +47,9 @@ pub(super) fn terminal(p: &mut StrategyParams, t: &TerminalArgs) {
     p.check_holding = !t.no_holding_check;
     if t.close_near_grasp {
         p.close_near_grasp = Some((GRASP_TOLERANCE_M, GRASP_TOLERANCE_DEG));
+    }
+    if t.confirm_grasp {
+        p.confirm_grasp = Some((GRASP_TOLERANCE_M, GRASP_TOLERANCE_DEG));
     }
 }
 

@@ -259,6 +259,19 @@ impl<'a> Episode<'a> {
             return Next::Stop;
         };
         let est_after = self.update(&obs, &est, &mut it);
+        if it.end == IterationEnd::GraspReached {
+            // the closing passed the finger test: the target grasp if the
+            // updated estimate is still the one it was planned for
+            let (m, deg) = self.params.confirm_grasp.unwrap_or((f64::INFINITY, 180.0));
+            let moved = (est_after.translation.vector - est.translation.vector).norm() > m
+                || est_after.rotation.angle_to(&est.rotation).to_degrees() > deg;
+            if !moved {
+                self.record(it, ti, observer);
+                self.lift();
+                return Next::Stop;
+            }
+            it.end = IterationEnd::EstimateMoved;
+        }
         if !self.back_off(&plan, &exec, &est_after, &mut it) {
             it.end = IterationEnd::Unstable;
             return self.stop(it, ti, observer, RunStatus::Unstable);
@@ -433,7 +446,15 @@ impl<'a> Episode<'a> {
                 if sensed[0] && sensed[1..].iter().any(|&f| f) && !mismatch() {
                     it.end = IterationEnd::GraspReached;
                     it.touched = Some(Touched::Object);
-                    None
+                    // judged again under the belief updated with this closing
+                    (params.confirm_grasp.is_some() && it.index < params.max_iterations.max(1))
+                        .then(|| ContactObservation {
+                            tips: tips(),
+                            contact: sensed.to_vec(),
+                            touched: Touched::Object,
+                            path,
+                            fingers: self.finger_shapes(),
+                        })
                 } else {
                     it.end = if sensed[0] && sensed[1..].iter().any(|&f| f) {
                         IterationEnd::GraspMismatch

@@ -235,6 +235,18 @@ pub struct StrategyParams {
     /// `results/grasp_6cm_40_fingertip`, both with the fingertip contact
     /// model): no detectable difference, so it stays off.
     pub close_near_grasp: Option<(f64, f64)>,
+    /// The terminal condition judged under the updated belief, (m,
+    /// degrees; None = off, the default): a closing that passes the finger
+    /// test is also an observation; the belief is updated with its
+    /// readings, and the grasp is accepted only if the new estimate lies
+    /// within this distance of the estimate the grasp was planned for.
+    /// Otherwise the robot believes its hand is not at the target grasp
+    /// ([`IterationEnd::EstimateMoved`]) and re-plans (thesis §7.3.6: the
+    /// target grasp achieved, by what the robot knows). The last iteration
+    /// always lifts. `--confirm-grasp` sets it to the grasp tolerance
+    /// ([`crate::grasp::scoring::GRASP_TOLERANCE_M`],
+    /// [`crate::grasp::scoring::GRASP_TOLERANCE_DEG`]).
+    pub confirm_grasp: Option<(f64, f64)>,
     /// PRM seeds tried per iteration before it counts as a planning failure.
     pub plan_attempts: usize,
     /// Keep the belief before/after each update (for pictures).
@@ -281,6 +293,7 @@ impl Default for StrategyParams {
             grasp_check_m: f64::INFINITY,
             check_holding: true,
             close_near_grasp: None,
+            confirm_grasp: None,
             plan_attempts: 2,
             keep_beliefs: false,
         }
@@ -354,6 +367,11 @@ pub enum IterationEnd {
     /// estimate ([`StrategyParams::grasp_check_m`]): an observation, not a
     /// grasp.
     GraspMismatch,
+    /// The closing passed the finger test, but the belief updated with its
+    /// readings puts the estimate farther than
+    /// [`StrategyParams::confirm_grasp`] from the one the grasp was planned
+    /// for: an observation, not the target grasp.
+    EstimateMoved,
     /// Open loop (ELEMENTARY): executed to the end whatever happened.
     OpenLoop,
     /// No plan in `plan_attempts` PRM seeds.
@@ -369,6 +387,7 @@ impl IterationEnd {
             IterationEnd::GraspReached => "grasp_reached",
             IterationEnd::TooFewContacts => "too_few_contacts",
             IterationEnd::GraspMismatch => "grasp_mismatch",
+            IterationEnd::EstimateMoved => "estimate_moved",
             IterationEnd::OpenLoop => "open_loop",
             IterationEnd::NoPlan => "no_plan",
             IterationEnd::Unstable => "unstable",
