@@ -245,7 +245,11 @@ pub struct StrategyParams {
     /// target grasp achieved, by what the robot knows). The last iteration
     /// always lifts. `--confirm-grasp` sets it to the grasp tolerance
     /// ([`crate::grasp::scoring::GRASP_TOLERANCE_M`],
-    /// [`crate::grasp::scoring::GRASP_TOLERANCE_DEG`]).
+    /// [`crate::grasp::scoring::GRASP_TOLERANCE_DEG`]). Measured on 80
+    /// paired 6 cm scenarios (`examples/sensor_ablation.rs`, study
+    /// `confirm`, `results/confirm_ablation.md`): MYCROFT 31 against 26
+    /// (McNemar p = 0.38), IR3ne 23 against 26 (p = 0.68), both with more
+    /// iterations (sign test p < 0.001): no detectable difference, so off.
     pub confirm_grasp: Option<(f64, f64)>,
     /// PRM seeds tried per iteration before it counts as a planning failure.
     pub plan_attempts: usize,
