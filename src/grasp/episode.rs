@@ -36,8 +36,7 @@ use rand_chacha::ChaCha8Rng;
 use crate::belief::history::ObservationHistory;
 use crate::belief::hypotheses::Hypotheses;
 use crate::belief::moves::rejuvenate;
-use crate::belief::observation::Touched;
-use crate::belief::observation::{ContactModel, ObservationModel};
+use crate::belief::observation::{ContactModel, ObservationModel, Touched};
 use crate::belief::update::{gate, update, ContactObservation, UpdateParams};
 use crate::belief::Belief;
 use crate::grasp::execution::backoff::{backoff_path, executed_prefix};
@@ -448,13 +447,7 @@ impl<'a> Episode<'a> {
                     it.touched = Some(Touched::Object);
                     // judged again under the belief updated with this closing
                     (params.confirm_grasp.is_some() && it.index < params.max_iterations.max(1))
-                        .then(|| ContactObservation {
-                            tips: tips(),
-                            contact: sensed.to_vec(),
-                            touched: Touched::Object,
-                            path,
-                            fingers: self.finger_shapes(),
-                        })
+                        .then(|| self.closing_observation(&sensed, path))
                 } else {
                     it.end = if sensed[0] && sensed[1..].iter().any(|&f| f) {
                         IterationEnd::GraspMismatch
@@ -462,15 +455,30 @@ impl<'a> Episode<'a> {
                         IterationEnd::TooFewContacts
                     };
                     it.touched = sensed.iter().any(|&f| f).then_some(Touched::Object);
-                    Some(ContactObservation {
-                        tips: tips(),
-                        contact: sensed.to_vec(),
-                        touched: Touched::Object,
-                        path,
-                        fingers: self.finger_shapes(),
-                    })
+                    Some(self.closing_observation(&sensed, path))
                 }
             }
+        }
+    }
+
+    /// The readings at the end of a completed closing, an observation of
+    /// the object: which fingers sense it, where the fingertips and links are.
+    fn closing_observation(
+        &self,
+        sensed: &[bool; 5],
+        path: Vec<Vec<Isometry3<f64>>>,
+    ) -> ContactObservation {
+        ContactObservation {
+            tips: self
+                .s
+                .world
+                .fingertip_poses(&self.data)
+                .map(|t| t.to_vec())
+                .unwrap_or_default(),
+            contact: sensed.to_vec(),
+            touched: Touched::Object,
+            path,
+            fingers: self.finger_shapes(),
         }
     }
 
