@@ -121,6 +121,26 @@ fn bake_git_commit() {
             println!("cargo:rerun-if-changed={}", f.display());
         }
     }
+    // a binary built from uncommitted changes says so for as long as it
+    // lives, even once they are committed: the sources are watched, so the
+    // commit is baked again whenever they change
+    for watched in ["src", "Cargo.toml", "Cargo.lock"] {
+        println!("cargo:rerun-if-changed={watched}");
+    }
     let commit = git(&["rev-parse", "--short=12", "HEAD"]).unwrap_or_else(|| "unknown".into());
-    println!("cargo:rustc-env=SPAMPLAN_GIT_COMMIT={commit}");
+    let dirty = commit != "unknown"
+        && git(&[
+            "status",
+            "--porcelain",
+            "--untracked-files=no",
+            "--",
+            "src",
+            "Cargo.toml",
+            "Cargo.lock",
+            "build.rs",
+            "mjcf",
+        ])
+        .is_some();
+    let suffix = if dirty { "-dirty" } else { "" };
+    println!("cargo:rustc-env=SPAMPLAN_GIT_COMMIT={commit}{suffix}");
 }

@@ -28,9 +28,10 @@ impl RunMeta {
 }
 
 /// The commit the binary was built from (baked in by `build.rs`), with
-/// "-dirty" when the checkout it was built in still exists, is at that
-/// commit and has uncommitted changes outside `results/`, and with
-/// " (checkout now at C)" when that checkout has moved on since the build.
+/// "-dirty" when its sources had uncommitted changes at the build, or when
+/// the checkout it was built in still exists, is at that commit and has
+/// uncommitted changes outside `results/`, and with " (checkout now at C)"
+/// when that checkout has moved on since the build.
 pub fn git_commit() -> String {
     let built = env!("SPAMPLAN_GIT_COMMIT").to_string();
     let dir = env!("CARGO_MANIFEST_DIR");
@@ -46,8 +47,10 @@ pub fn git_commit() -> String {
     if built == "unknown" || !std::path::Path::new(dir).is_dir() {
         return built;
     }
+    let base = built.strip_suffix("-dirty").unwrap_or(&built);
     match run(&["rev-parse", "--short=12", "HEAD"]) {
-        Some(now) if now != built && !now.is_empty() => format!("{built} (checkout now at {now})"),
+        Some(now) if now != base && !now.is_empty() => format!("{built} (checkout now at {now})"),
+        Some(_) if base != built => built,
         Some(_) => {
             let dirty = run(&[
                 "status",
