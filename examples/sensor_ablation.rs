@@ -32,6 +32,13 @@
 //! `… terminal` runs MYCROFT and IR3ne lifting whenever the closed hand
 //! holds, and only when the closed fingers also agree with the estimate
 //! (`StrategyParams::grasp_check_m` = 1 cm and 4 mm; thesis §7.3.6).
+//! `… fitted` runs both with the update's fingertip model and with the
+//! finger links fitted to the detector; `… ig-model` IR3ne with the IG
+//! cost's fingertip model at its own or the fitted parameters; `… ig-links`
+//! IR3ne with the IG cost on the fingertips or on the fitted finger links
+//! (the update's model, the default); `… confirm` both lifting after the
+//! finger test or only when the closing's update keeps the estimate within
+//! the grasp tolerance (`StrategyParams::confirm_grasp`).
 
 use std::path::Path;
 
