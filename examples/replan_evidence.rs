@@ -7,7 +7,9 @@
 //! the iterations of its runs that ran out of them ended (and how many of
 //! those runs had an approach stopped by a contact with the estimate already
 //! within the grasp tolerance), how the iterations whose approach touched
-//! the object ended, and the (re)plan time of the re-planning strategies.
+//! the object ended, the (re)plan time of the re-planning strategies, and
+//! whether IR3ne's first plans gather more expected information Σ(1−J)
+//! than MYCROFT's on the same scenarios.
 //!
 //! `cargo run --release --example replan_evidence -- DIR [STRATEGY [TRIALS]]`
 //! (e.g. `results/grasp_6cm_40 mycroft`; default mycroft); with TRIALS only
@@ -16,6 +18,7 @@
 use std::collections::BTreeMap;
 
 use anyhow::{Context, Result};
+use spamplan::bench::paired::sign_test;
 use spamplan::grasp::scoring::{GRASP_TOLERANCE_DEG, GRASP_TOLERANCE_M};
 
 type Row = BTreeMap<String, String>;
@@ -215,5 +218,49 @@ fn main() -> Result<()> {
         median(plans.clone()),
         plans.len() as f64 / replanning.max(1) as f64
     );
+    first_plan_information(&its);
     Ok(())
+}
+
+/// IR3ne's first plan against MYCROFT's on the same scenario (same belief,
+/// same start): how often they differ (path length), and where they do,
+/// which gathers more expected information Σ(1−J) by the cost's own
+/// measure (the `information` column), with a sign test.
+fn first_plan_information(its: &[Row]) {
+    let key = |i: &Row| {
+        (
+            i["object"].clone(),
+            i["views"].clone(),
+            i["pose_error_cm"].clone(),
+            i["estimator"].clone(),
+            i["trial"].clone(),
+        )
+    };
+    let first = |strategy: &str| -> BTreeMap<_, (f64, f64)> {
+        its.iter()
+            .filter(|i| i["strategy"] == strategy && i["iteration"] == "1")
+            .filter(|i| i["plan_status"] == "Exact")
+            .map(|i| (key(i), (num(i, "path_length"), num(i, "information"))))
+            .collect()
+    };
+    let (m, r) = (first("mycroft"), first("ir3ne"));
+    let pairs: Vec<((f64, f64), (f64, f64))> = m
+        .iter()
+        .filter_map(|(k, a)| r.get(k).map(|b| (*a, *b)))
+        .collect();
+    let differ: Vec<_> = pairs.iter().filter(|(a, b)| a.0 != b.0).collect();
+    let ir3ne: Vec<f64> = differ.iter().map(|(_, b)| b.1).collect();
+    let mycroft: Vec<f64> = differ.iter().map(|(a, _)| a.1).collect();
+    let s = sign_test(&ir3ne, &mycroft);
+    let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len().max(1) as f64;
+    println!(
+        "first plans, IR3ne against MYCROFT on the same scenario: {} of {} differ; where they do, Σ(1−J) IR3ne {:.2} against MYCROFT {:.2} (mean), IR3ne more in {}, less in {}, sign test p = {:.3}",
+        differ.len(),
+        pairs.len(),
+        mean(&ir3ne),
+        mean(&mycroft),
+        s.n_pos,
+        s.n_neg,
+        s.p_value
+    );
 }
