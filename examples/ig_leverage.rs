@@ -8,12 +8,15 @@
 //! α·d), and the approach the plan took. The discount is the only term
 //! through which information can pay for a different path.
 //!
-//! `cargo run --release --example ig_leverage -- [TRIALS] [POSE_ERROR_CM]`
-//! (defaults 5 trials per object, 6 cm). Prints markdown.
+//! `cargo run --release --example ig_leverage -- [TRIALS] [POSE_ERROR_CM] [mean|least]`
+//! (defaults 5 trials per object, 6 cm, d_A's covariance normalised by the
+//! mean variance, the default; `least` by the least,
+//! [`spamplan::belief::hypotheses::MahalanobisScale`]). Prints markdown.
 
 use std::path::Path;
 
 use anyhow::Result;
+use spamplan::belief::hypotheses::MahalanobisScale;
 use spamplan::belief::observation::ObservationModel;
 use spamplan::bench::grasp::{model_seed, trial_seed};
 use spamplan::grasp::planning::cost::{Cost, CostKind, CostParams};
@@ -59,11 +62,17 @@ fn main() -> Result<()> {
     let a: Vec<String> = std::env::args().collect();
     let trials: usize = a.get(1).map_or(Ok(5), |s| s.parse())?;
     let cm: f64 = a.get(2).map_or(Ok(6.0), |s| s.parse())?;
-    let params = StrategyParams::default().planner;
+    let mut params = StrategyParams::default().planner;
+    let scale = a.get(3).map_or("mean", |s| s.as_str());
+    params.cost.mahalanobis_scale = match scale {
+        "mean" => MahalanobisScale::Mean,
+        "least" => MahalanobisScale::Least,
+        _ => anyhow::bail!("unknown d_A scale {scale:?}: mean or least"),
+    };
     let calibration = Calibration { pose_error_cm: cm };
     println!("# The information-gain cost's leverage on the first plan\n");
     println!(
-        "`cargo run --release --example ig_leverage -- {trials} {cm}`: the grasp bench's first {trials} one-view scenarios per object at {cm} cm; travel and discount in m along each plan.\n"
+        "`cargo run --release --example ig_leverage -- {trials} {cm} {scale}`: the grasp bench's first {trials} one-view scenarios per object at {cm} cm, d_A normalised by the {scale} variance; travel and discount in m along each plan.\n"
     );
     println!("| object | trial | hypotheses | same path | approach plain / IG | travel plain / IG | discount plain / IG | discount / travel, IG |");
     println!("|---|---|---|---|---|---|---|---|");

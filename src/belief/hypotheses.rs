@@ -91,8 +91,21 @@ impl Hypotheses {
     /// A's *shape* says which directions are uncertain while the result keeps
     /// the units of ξ, so β weighs d_A like the plain distance d.
     pub fn mahalanobis_norm(&self, xi: &Vector6<f64>) -> f64 {
-        let pm = (self.variance[0] + self.variance[1] + self.variance[2]) / 3.0;
-        let rm = (self.variance[3] + self.variance[4] + self.variance[5]) / 3.0;
+        self.mahalanobis_norm_by(xi, MahalanobisScale::Mean)
+    }
+
+    /// [`Self::mahalanobis_norm`] with A normalised per block by `scale`:
+    /// the mean variance (the default), or the least, so that no direction
+    /// weighs more than in the plain distance and `d_A ≤ |ξ|`.
+    pub fn mahalanobis_norm_by(&self, xi: &Vector6<f64>, scale: MahalanobisScale) -> f64 {
+        let block = |r: std::ops::Range<usize>| {
+            let v = &self.variance.as_slice()[r];
+            match scale {
+                MahalanobisScale::Mean => v.iter().sum::<f64>() / 3.0,
+                MahalanobisScale::Least => v.iter().copied().fold(f64::INFINITY, f64::min),
+            }
+        };
+        let (pm, rm) = (block(0..3), block(3..6));
         (0..6)
             .map(|j| {
                 let a = self.variance[j] / if j < 3 { pm } else { rm };
@@ -101,6 +114,19 @@ impl Hypotheses {
             .sum::<f64>()
             .sqrt()
     }
+}
+
+/// How [`Hypotheses::mahalanobis_norm_by`] normalises the covariance's blocks.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum MahalanobisScale {
+    /// Unit mean variance per block: directions less uncertain than the
+    /// mean weigh more than in the plain distance (up to ~24× for an object
+    /// at rest, whose height variance is at the 1 mm floor).
+    #[default]
+    Mean,
+    /// Unit least variance per block: every direction weighs at most as in
+    /// the plain distance, the more uncertain ones less.
+    Least,
 }
 
 fn diagonal_variance(poses: &[Isometry3<f64>]) -> Vector6<f64> {
@@ -122,4 +148,35 @@ fn diagonal_variance(poses: &[Isometry3<f64>]) -> Vector6<f64> {
         a + (x - mean).component_mul(&(x - mean))
     }) / n;
     var.sup(&floor)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::{Translation3, UnitQuaternion};
+
+    /// Hypotheses spread 3 cm along x and y, none in z (an object at rest):
+    /// the mean-normalised d_A weighs a height offset far more than the
+    /// plain distance, the least-normalised one never more.
+    #[test]
+    fn least_scaled_mahalanobis_never_exceeds_the_plain_norm() {
+        let at = |x: f64, y: f64| {
+            Isometry3::from_parts(Translation3::new(x, y, 0.0), UnitQuaternion::identity())
+        };
+        let h = Hypotheses::from_poses(vec![
+            at(0.0, 0.0),
+            at(0.03, 0.0),
+            at(-0.03, 0.0),
+            at(0.0, 0.03),
+            at(0.0, -0.03),
+        ]);
+        let up = Vector6::new(0.0, 0.0, 0.01, 0.0, 0.0, 0.0);
+        let mean = h.mahalanobis_norm_by(&up, MahalanobisScale::Mean);
+        let least = h.mahalanobis_norm_by(&up, MahalanobisScale::Least);
+        assert!(mean > 0.1, "1 cm up weighs {mean} m with the mean scale");
+        assert!((least - 0.01).abs() < 1e-12, "{least}");
+        let across = Vector6::new(0.02, 0.0, 0.0, 0.0, 0.0, 0.0);
+        assert!(h.mahalanobis_norm_by(&across, MahalanobisScale::Least) < 0.02 * 0.1);
+        assert_eq!(h.mahalanobis_norm(&up), mean);
+    }
 }

@@ -35,7 +35,7 @@
 
 use nalgebra::{Isometry3, Vector6};
 
-use crate::belief::hypotheses::Hypotheses;
+use crate::belief::hypotheses::{Hypotheses, MahalanobisScale};
 use crate::belief::observation::{information_factor, ContactModel, ObservationModel};
 use crate::grasp::planning::space::Features;
 
@@ -70,6 +70,8 @@ pub struct CostParams {
     /// ([`crate::belief::observation::ObservationModel::finger_likelihood`]),
     /// the belief update's model.
     pub contact_model: ContactModel,
+    /// How d_A normalises the hypotheses' covariance (IG cost only).
+    pub mahalanobis_scale: MahalanobisScale,
 }
 
 impl Default for CostParams {
@@ -83,6 +85,7 @@ impl Default for CostParams {
             joint_limit_margin: 0.1,
             neighbour_distance: 0.5,
             contact_model: ContactModel::Fingertip,
+            mahalanobis_scale: MahalanobisScale::Mean,
         }
     }
 }
@@ -204,7 +207,7 @@ impl Cost {
                 let xi = crate::belief::hypotheses::tangent(&goal.wrist, &f.wrist);
                 let w = self.params.rotation_weight;
                 let xi = Vector6::new(xi[0], xi[1], xi[2], w * xi[3], w * xi[4], w * xi[5]);
-                hyp.mahalanobis_norm(&xi)
+                hyp.mahalanobis_norm_by(&xi, self.params.mahalanobis_scale)
             }
             _ => self.workspace_distance(&f.wrist, &goal.wrist),
         }
