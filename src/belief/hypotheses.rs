@@ -120,8 +120,9 @@ impl Hypotheses {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum MahalanobisScale {
     /// Unit mean variance per block: directions less uncertain than the
-    /// mean weigh more than in the plain distance (up to ~24× for an object
-    /// at rest, whose height variance is at the 1 mm floor).
+    /// mean weigh more than in the plain distance: for an object at rest,
+    /// whose height variance is at the 1 mm floor, with hypotheses spread
+    /// σ = 2–3 cm horizontally, height weighs √(2σ²/3) / 1 mm = 16–24×.
     #[default]
     Mean,
     /// Unit least variance per block: every direction weighs at most as in
