@@ -118,7 +118,7 @@ fn prm_plan(c: &mut Criterion) {
                     m.id(ObjKind::Site, "tip_l").unwrap(),
                     m.id(ObjKind::Site, "tip_r").unwrap(),
                 ],
-                finger_links: Vec::new(),
+                finger_links: None,
             };
             let p = plan(&start, &goal, &cost, &mut v, &mut k, &prm);
             assert_eq!(p.status, PrmStatus::Exact);

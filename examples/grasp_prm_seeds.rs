@@ -63,7 +63,7 @@ fn main() -> anyhow::Result<()> {
                 robot: robot()?,
                 wrist_site: m.id(ObjKind::Site, "wrist")?,
                 tip_sites: vec![m.id(ObjKind::Site, "tip_l")?, m.id(ObjKind::Site, "tip_r")?],
-                finger_links: Vec::new(),
+                finger_links: None,
             };
             let prm = PrmParams {
                 n_arm: 4,

@@ -45,7 +45,7 @@ fn kinematics(m: &Arc<Model>) -> MujocoKinematics {
             m.id(ObjKind::Site, "tip_l").unwrap(),
             m.id(ObjKind::Site, "tip_r").unwrap(),
         ],
-        finger_links: Vec::new(),
+        finger_links: None,
     }
 }
 

@@ -110,6 +110,17 @@ pub enum ContactModel {
     FingerLinks,
 }
 
+impl ContactModel {
+    /// The model's parameters: [`CONTACT_OBSERVATION`] for the fingertip
+    /// pads, [`FITTED_FINGER_OBSERVATION`] for the finger links.
+    pub fn parameters(self) -> ObservationParams {
+        match self {
+            ContactModel::Fingertip => CONTACT_OBSERVATION,
+            ContactModel::FingerLinks => FITTED_FINGER_OBSERVATION,
+        }
+    }
+}
+
 /// Why an observation model could not be built.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum ObservationError {

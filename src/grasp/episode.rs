@@ -258,10 +258,9 @@ impl<'a> Episode<'a> {
             return Next::Stop;
         };
         let est_after = self.update(&obs, &est, &mut it);
-        if it.end == IterationEnd::GraspReached {
+        if let (IterationEnd::GraspReached, Some((m, deg))) = (it.end, self.params.confirm_grasp) {
             // the closing passed the finger test: the target grasp if the
             // updated estimate is still the one it was planned for
-            let (m, deg) = self.params.confirm_grasp.unwrap_or((f64::INFINITY, 180.0));
             let moved = (est_after.translation.vector - est.translation.vector).norm() > m
                 || est_after.rotation.angle_to(&est.rotation).to_degrees() > deg;
             if !moved {

@@ -17,9 +17,7 @@ use std::str::FromStr;
 
 use nalgebra::Isometry3;
 
-use crate::belief::observation::{
-    ContactModel, ObservationParams, Touched, CONTACT_OBSERVATION, FITTED_FINGER_OBSERVATION,
-};
+use crate::belief::observation::{ContactModel, ObservationParams, Touched};
 use crate::belief::update::UpdateParams;
 use crate::grasp::execution::contact::DetectorParams;
 use crate::grasp::execution::execute::ExecParams;
@@ -190,7 +188,7 @@ pub struct StrategyParams {
     /// ([`StrategyParams::with_contact_model`]).
     pub update: UpdateParams,
     /// The observation model's parameters in the belief update: by default
-    /// [`FITTED_FINGER_OBSERVATION`], fitted to the simulated detector for
+    /// [`crate::belief::observation::FITTED_FINGER_OBSERVATION`], fitted to the simulated detector for
     /// the finger-link model. The information-gain cost's model and
     /// parameters are `planner.cost.contact_model` and `planner.observation`,
     /// by default the same ([`StrategyParams::with_information_model`]).
@@ -308,8 +306,8 @@ impl Default for StrategyParams {
 
 impl StrategyParams {
     /// These parameters with the belief update's contact model `model` and
-    /// its parameters: §6.4.1's fingertip pads with [`CONTACT_OBSERVATION`],
-    /// or each finger's links with [`FITTED_FINGER_OBSERVATION`] (the
+    /// its parameters: §6.4.1's fingertip pads with [`crate::belief::observation::CONTACT_OBSERVATION`],
+    /// or each finger's links with [`crate::belief::observation::FITTED_FINGER_OBSERVATION`] (the
     /// default).
     ///
     /// Why the links by default: the hand's torque detector fires on
@@ -327,7 +325,7 @@ impl StrategyParams {
     /// `results/grasp_6cm_40_fingertip`).
     pub fn with_contact_model(mut self, model: ContactModel) -> Self {
         self.update.contact_model = model;
-        self.observation = model_parameters(model);
+        self.observation = model.parameters();
         self
     }
 
@@ -341,17 +339,8 @@ impl StrategyParams {
     /// detectable difference, so nothing argues for two models.
     pub fn with_information_model(mut self, model: ContactModel) -> Self {
         self.planner.cost.contact_model = model;
-        self.planner.observation = model_parameters(model);
+        self.planner.observation = model.parameters();
         self
-    }
-}
-
-/// A contact model's parameters: [`CONTACT_OBSERVATION`] for the fingertip
-/// pads, [`FITTED_FINGER_OBSERVATION`] for the finger links.
-fn model_parameters(model: ContactModel) -> ObservationParams {
-    match model {
-        ContactModel::Fingertip => CONTACT_OBSERVATION,
-        ContactModel::FingerLinks => FITTED_FINGER_OBSERVATION,
     }
 }
 

@@ -592,17 +592,18 @@ pub struct MujocoKinematics {
     pub wrist_site: usize,
     /// Fingertip sites; each site's z axis is the pad normal.
     pub tip_sites: Vec<usize>,
-    /// Each finger's link capsules, sampled into
-    /// [`crate::grasp::planning::space::Features::fingers`]; empty = none.
-    pub finger_links: Vec<FingerCapsules>,
+    /// The fingers' link capsules, sampled into
+    /// [`crate::grasp::planning::space::Features::fingers`] (None = no
+    /// finger spheres).
+    pub finger_links: Option<FingerCapsules>,
 }
 
-/// One finger's link capsules as `(geom id, radius, half-length)` (m), and
+/// Each finger's link capsules as `(geom id, radius, half-length)` (m), and
 /// the largest spacing (m) of the spheres sampled along their axes
 /// ([`crate::geometry::capsule_spheres`]).
 #[derive(Debug, Clone, PartialEq)]
 pub struct FingerCapsules {
-    pub capsules: Vec<(usize, f64, f64)>,
+    pub fingers: Vec<Vec<(usize, f64, f64)>>,
     pub spacing: f64,
 }
 
@@ -615,14 +616,16 @@ impl crate::grasp::planning::space::RobotFeatures for MujocoKinematics {
             .iter()
             .map(|&s| self.robot.site_pose(s).ok())
             .collect::<Option<Vec<_>>>()?;
-        let mut fingers = Vec::with_capacity(self.finger_links.len());
-        for finger in &self.finger_links {
-            let mut spheres = crate::geometry::Spheres::new();
-            for &(g, r, half) in &finger.capsules {
-                let pose = self.robot.data().geom_pose(g).ok()?;
-                crate::geometry::capsule_spheres(&pose, r, half, finger.spacing, &mut spheres);
+        let mut fingers = Vec::new();
+        if let Some(links) = &self.finger_links {
+            for capsules in &links.fingers {
+                let mut spheres = crate::geometry::Spheres::new();
+                for &(g, r, half) in capsules {
+                    let pose = self.robot.data().geom_pose(g).ok()?;
+                    crate::geometry::capsule_spheres(&pose, r, half, links.spacing, &mut spheres);
+                }
+                fingers.push(spheres);
             }
-            fingers.push(spheres);
         }
         Some(crate::grasp::planning::space::Features {
             wrist,

@@ -144,16 +144,12 @@ impl GraspRobot {
     pub fn kinematics(&self, finger_links: bool) -> Result<MujocoKinematics> {
         let rb = self.world.robot()?;
         let finger_links = if finger_links {
-            self.world
-                .finger_capsules()?
-                .iter()
-                .map(|c| FingerCapsules {
-                    capsules: c.to_vec(),
-                    spacing: FINGER_SPHERE_SPACING,
-                })
-                .collect()
+            Some(FingerCapsules {
+                fingers: self.world.finger_capsules()?.map(|c| c.to_vec()).to_vec(),
+                spacing: FINGER_SPHERE_SPACING,
+            })
         } else {
-            Vec::new()
+            None
         };
         Ok(MujocoKinematics {
             robot: self.mujoco_robot()?,
