@@ -28,12 +28,13 @@ use spamplan::grasp::scenario::{ObjectModel, Scenario};
 use spamplan::grasp::strategy::StrategyParams;
 use spamplan::perception::calibration::Calibration;
 
-/// Travel Σd and discount Σ(1−J̄)·d (m) along `plan`'s densified trajectory.
+/// Travel Σd and discount Σ(1−J̄)·d (m) along each plan's densified
+/// trajectory, with one kinematics and one IG cost for all of them.
 fn travel_and_discount(
     s: &Scenario,
     params: &PlannerParams,
-    plan: &PlanResult,
-) -> Result<(f64, f64)> {
+    plans: &[&PlanResult],
+) -> Result<Vec<(f64, f64)>> {
     let robot = GraspRobot::new(&s.world)?;
     let mut kin = robot.kinematics(true)?;
     let ranges = robot.ranges()?;
@@ -46,16 +47,27 @@ fn travel_and_discount(
         ranges.clone(),
         Some((s.hypotheses.clone(), obs)),
     );
-    let qs = densify(&plan.trajectory, &ranges, params.prm.edge_resolution);
-    let fs: Vec<_> = qs.iter().filter_map(|q| kin.features(q)).collect();
-    let (mut travel, mut discount) = (0.0, 0.0);
-    for w in fs.windows(2) {
-        let d = cost.workspace_distance(&w[0].wrist, &w[1].wrist);
-        let j = 0.5 * (cost.information(&w[0]) + cost.information(&w[1]));
-        travel += d;
-        discount += (1.0 - j) * d;
+    let mut out = Vec::with_capacity(plans.len());
+    for plan in plans {
+        let qs = densify(&plan.trajectory, &ranges, params.prm.edge_resolution);
+        // each point's J once, not once per window it is in
+        let fs: Vec<_> = qs
+            .iter()
+            .filter_map(|q| kin.features(q))
+            .map(|f| {
+                let j = cost.information(&f);
+                (f, j)
+            })
+            .collect();
+        let (mut travel, mut discount) = (0.0, 0.0);
+        for w in fs.windows(2) {
+            let d = cost.workspace_distance(&w[0].0.wrist, &w[1].0.wrist);
+            travel += d;
+            discount += (1.0 - 0.5 * (w[0].1 + w[1].1)) * d;
+        }
+        out.push((travel, discount));
     }
-    Ok((travel, discount))
+    Ok(out)
 }
 
 fn main() -> Result<()> {
@@ -95,8 +107,8 @@ fn main() -> Result<()> {
                 );
                 continue;
             }
-            let (tp, dp) = travel_and_discount(&s, &params, &plain)?;
-            let (ti, di) = travel_and_discount(&s, &params, &ig)?;
+            let td = travel_and_discount(&s, &params, &[&plain, &ig])?;
+            let ((tp, dp), (ti, di)) = (td[0], td[1]);
             let same_path = plain.trajectory == ig.trajectory;
             same += usize::from(same_path);
             shares.push(di / ti.max(1e-9));
