@@ -7,11 +7,11 @@
 //! stays while the estimate's error grows means the estimate picks another
 //! mode.
 //!
-//! The runs use the fingertip contact model, the default when the README's
-//! figures were taken.
+//! MODEL is the contact model of both steps: `links` (the strategies'
+//! default) or `fingertip`.
 //!
-//! `cargo run --release --example heading_drift -- OBJECT TRIALS CM`
-//! (defaults jug, 10, 6).
+//! `cargo run --release --example heading_drift -- OBJECT TRIALS CM MODEL`
+//! (defaults jug, 10, 6, links).
 
 use std::path::Path;
 
@@ -41,11 +41,16 @@ fn main() -> Result<()> {
     let cm: f64 = a.get(3).map_or(Ok(6.0), |s| s.parse())?;
     let m = ObjectModel::new(&name, Path::new("mjcf"), model_seed(1, &name))?;
     let calibration = Calibration { pose_error_cm: cm };
+    let model = match a.get(4).map_or("links", |s| s.as_str()) {
+        "links" => ContactModel::FingerLinks,
+        "fingertip" => ContactModel::Fingertip,
+        other => anyhow::bail!("unknown contact model {other:?} (links or fingertip)"),
+    };
     let params = StrategyParams {
         keep_beliefs: true,
         ..StrategyParams::default()
-            .with_contact_model(ContactModel::Fingertip)
-            .with_information_model(ContactModel::Fingertip)
+            .with_contact_model(model)
+            .with_information_model(model)
     };
     let lines: Vec<Vec<String>> = (0..trials)
         .into_par_iter()

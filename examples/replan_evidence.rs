@@ -7,7 +7,10 @@
 //! the iterations of its runs that ran out of them ended (and how many of
 //! those runs had an approach stopped by a contact with the estimate already
 //! within the grasp tolerance), how the iterations whose approach touched
-//! the object ended, the (re)plan time of the re-planning strategies, and
+//! the object ended, where the object was when each run's last plan began
+//! (in place, moved more than the grasp tolerance, knocked over; runs
+//! written with the displacement columns), the (re)plan time of the
+//! re-planning strategies, and
 //! whether IR3ne's first plans gather more expected information Σ(1−J)
 //! than MYCROFT's on the same scenarios.
 //!
@@ -97,6 +100,41 @@ fn main() -> Result<()> {
             })
             .collect();
         println!("  median error before plan (runs): {}", before.join(", "));
+        // the last iteration of each run: where the object was when it began
+        let mut last: BTreeMap<&str, &Row> = BTreeMap::new();
+        for i in its.iter().filter(mine) {
+            let e = last.entry(i["trial"].as_str()).or_insert(i);
+            if num(i, "iteration") > num(e, "iteration") {
+                *e = i;
+            }
+        }
+        if last.values().all(|i| num(i, "object_moved_m").is_finite()) && !last.is_empty() {
+            let mut n = [(0usize, 0usize); 3];
+            for r in &rs {
+                let Some(i) = last.get(r["trial"].as_str()) else {
+                    continue;
+                };
+                let k = if num(i, "object_tilt_deg") > 45.0 {
+                    2
+                } else if num(i, "object_moved_m") > GRASP_TOLERANCE_M {
+                    1
+                } else {
+                    0
+                };
+                n[k].0 += 1;
+                n[k].1 += (r["success"] == "true") as usize;
+            }
+            println!(
+                "  object when the last plan began: in place {} (success {}), moved > {} cm {} (success {}), knocked over {} (success {})",
+                n[0].0,
+                n[0].1,
+                GRASP_TOLERANCE_M * 100.0,
+                n[1].0,
+                n[1].1,
+                n[2].0,
+                n[2].1
+            );
+        }
         let lnc: Vec<&&Row> = rs
             .iter()
             .filter(|r| r["lifted"] == "true" && r["success"] == "false")

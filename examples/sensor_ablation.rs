@@ -38,7 +38,9 @@
 //! IR3ne with the IG cost on the fingertips or on the fitted finger links
 //! (the update's model, the default); `… confirm` both lifting after the
 //! finger test or only when the closing's update keeps the estimate within
-//! the grasp tolerance (`StrategyParams::confirm_grasp`).
+//! the grasp tolerance (`StrategyParams::confirm_grasp`); `… reset` both
+//! with the sequential filter alone and with the prior check
+//! (`UpdateParams::prior_reset`, `spamplan::belief::reset`).
 
 use std::path::Path;
 
@@ -47,7 +49,7 @@ use rayon::prelude::*;
 use spamplan::belief::observation::{
     ContactModel, ObservationParams, CONTACT_OBSERVATION, SMOOTH_OBSERVATION,
 };
-use spamplan::belief::update::FREE_SPACE_DEPTH;
+use spamplan::belief::update::{UpdateParams, FREE_SPACE_DEPTH};
 
 /// The kernel study's mode (degrees): twice the estimator's 15° merge
 /// threshold, so one mode holds what the estimator would call one heading.
@@ -177,6 +179,23 @@ fn variants(study: &str) -> Vec<(&'static str, Strategy, StrategyParams)> {
             ),
         ];
     }
+    if study == "reset" {
+        // the defaults, with and without the check against prior × readings
+        let plain = StrategyParams::default();
+        let reset = StrategyParams {
+            update: UpdateParams {
+                prior_reset: true,
+                ..plain.update
+            },
+            ..plain
+        };
+        return vec![
+            ("MYCROFT, sequential filter", Strategy::MYCROFT, plain),
+            ("MYCROFT, with the prior check", Strategy::MYCROFT, reset),
+            ("IR3ne, sequential filter", Strategy::IR3NE, plain),
+            ("IR3ne, with the prior check", Strategy::IR3NE, reset),
+        ];
+    }
     if study == "confirm" {
         // the defaults, lifting after the finger test or only when the belief
         // updated with the closing keeps the estimate within the grasp tolerance
@@ -279,6 +298,8 @@ struct Run {
     /// Contact updates, and how many brought the estimate closer.
     updates: usize,
     closer: usize,
+    /// Updates after which the belief was reset to the prior's posterior.
+    resets: usize,
 }
 
 fn run_of(o: &StrategyOutcome) -> Run {
@@ -294,6 +315,7 @@ fn run_of(o: &StrategyOutcome) -> Run {
             .iter()
             .filter(|i| i.error_after.trans < i.error_before.trans)
             .count(),
+        resets: updated.iter().filter(|i| i.reset).count(),
     }
 }
 
@@ -313,11 +335,12 @@ fn main() -> Result<()> {
         "ig-model",
         "ig-links",
         "confirm",
+        "reset",
     ]
     .contains(&study)
     {
         anyhow::bail!(
-            "unknown study {study:?}: model, free-space, kernel, moves, terminal, fitted, ig-model, ig-links or confirm"
+            "unknown study {study:?}: model, free-space, kernel, moves, terminal, fitted, ig-model, ig-links, confirm or reset"
         );
     }
     let objects: Vec<String> = a
@@ -380,6 +403,8 @@ fn report(
         println!("# The IG cost's contact model with the default update: its own parameters, or the update's fitted ones\n");
     } else if study == "confirm" {
         println!("# The terminal condition under the updated belief: lift after the finger test, or only when the closing's update keeps the estimate within the grasp tolerance\n");
+    } else if study == "reset" {
+        println!("# The belief update: the sequential filter alone, or checked against the perception prior weighted by every reading and reset to it when the prior explains the readings better\n");
     } else if study == "ig-links" {
         println!("# The IG cost's contact model with the default update: the fingertip pads, or the update's fitted finger links\n");
     } else if study == "fitted" {
@@ -399,7 +424,7 @@ fn report(
     for (k, (name, st, p)) in variants.iter().enumerate() {
         let col: Vec<Run> = rows.iter().map(|(_, r)| r[k]).collect();
         // the fitted and confirm studies pair each strategy's two variants; the others compare with the first row
-        let b0 = if study == "fitted" || study == "confirm" {
+        let b0 = if study == "fitted" || study == "confirm" || study == "reset" {
             k - k % 2
         } else {
             0
@@ -470,6 +495,14 @@ fn report(
                 100.0 * hi,
                 mcnemar_exact(ab, ba)
             );
+        }
+    }
+    if study == "reset" {
+        println!("\nResets of the belief to the prior's posterior (updates):\n");
+        for (k, (name, _, _)) in variants.iter().enumerate() {
+            let resets: usize = rows.iter().map(|(_, r)| r[k].resets).sum();
+            let upd: usize = rows.iter().map(|(_, r)| r[k].updates).sum();
+            println!("- {name}: {resets} of {upd}");
         }
     }
     let names: Vec<&str> = variants.iter().map(|v| v.0).collect();

@@ -15,6 +15,7 @@ use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use spamplan::belief::observation::Touched;
 use spamplan::belief::observation::{ObservationModel, ObservationParams};
+use spamplan::belief::reset::PriorReset;
 use spamplan::belief::update::{
     effective_sample_size, explains_contact, resample, update, weigh, ContactObservation, Kernel,
     UpdateParams,
@@ -558,4 +559,82 @@ fn a_fingers_signed_gap_is_negative_inside_the_object() {
     let both = m.finger_signed_gap(&[finger(0.07)[0], finger(0.03)[0]], &pose);
     assert_eq!(both, inside);
     assert_eq!(m.finger_signed_gap(&[], &pose), f64::INFINITY);
+}
+
+/// `n` cubes evenly from x = `from` to `to` (m), equal weights.
+fn cubes_along_x(from: f64, to: f64, n: usize) -> Belief {
+    Belief::new(
+        (0..n)
+            .map(|i| Particle {
+                pose: at(from + (to - from) * i as f64 / (n - 1) as f64, 0.0, 0.0),
+                weight: 1.0,
+            })
+            .collect(),
+    )
+}
+
+/// A pad (normal down) descending at x = 4 cm onto z = 10 cm, the cube's
+/// top for every cube centred in x ∈ [−1, 9] cm, without contact.
+fn quiet_descent_at_4cm() -> ContactObservation {
+    quiet(
+        (0..=60)
+            .map(|k| {
+                vec![tip(
+                    Vector3::new(0.04, 0.0, 0.16 - 0.001 * k as f64),
+                    -Vector3::z(),
+                )]
+            })
+            .collect(),
+    )
+}
+
+#[test]
+fn a_filter_left_where_a_quiet_path_ruled_it_out_is_reset_to_the_prior_s_posterior() {
+    let m = ObservationModel::new(
+        cube_model().cloud().clone(),
+        spamplan::belief::observation::CONTACT_OBSERVATION,
+    )
+    .unwrap();
+    let params = UpdateParams {
+        prior_reset: true,
+        ..Default::default()
+    };
+    // the prior: cubes over x ∈ [−6, +6] cm; the filter: all within 5 mm of +4 cm
+    let prior = cubes_along_x(-0.06, 0.06, 121);
+    let obs = quiet_descent_at_4cm();
+    let mut rng = ChaCha8Rng::seed_from_u64(3);
+    let mut b = cubes_along_x(0.035, 0.045, 121);
+    let mut reset = PriorReset::new(&prior);
+    let r = update(&mut b, &m, &obs, &params, &mut rng);
+    reset.observe(&m, &obs, r.ln_evidence, &params);
+    eprintln!(
+        "ln Ẑ prior {:.2}, filter {:.2}",
+        reset.ln_prior_evidence(),
+        reset.ln_filter_evidence()
+    );
+    assert!(reset.ln_prior_evidence() > reset.ln_filter_evidence() + 1.0);
+    assert!(reset.check(&mut b, &at(0.04, 0.0, 0.0), 0.10, &params, &mut rng));
+    assert_eq!(reset.resets(), 1);
+    let xs: Vec<f64> = b.poses().iter().map(|p| p.translation.x).collect();
+    let mean = xs.iter().sum::<f64>() / xs.len() as f64;
+    let left = xs.iter().filter(|&&x| x < 0.0).count() as f64 / xs.len() as f64;
+    eprintln!("after the reset: mean x {mean:.4}, share at x < 0 {left:.2}");
+    // mostly the prior's samples the descent did not rule out (x < −1 cm),
+    // where the filter had none
+    assert!(mean < -0.01, "mean x {mean}");
+    assert!(left > 0.6, "share at x < 0: {left}");
+    // the filter's evidence restarts from the prior's
+    assert_eq!(reset.ln_filter_evidence(), reset.ln_prior_evidence());
+
+    // a filter that sits where the readings allow is left alone
+    let mut healthy = cubes_along_x(-0.05, -0.03, 121);
+    let before = healthy.clone();
+    let mut reset = PriorReset::new(&prior);
+    let r = update(&mut healthy, &m, &obs, &params, &mut rng);
+    reset.observe(&m, &obs, r.ln_evidence, &params);
+    assert!(reset.ln_filter_evidence() > reset.ln_prior_evidence());
+    let after_update = healthy.clone();
+    assert!(!reset.check(&mut healthy, &at(-0.04, 0.0, 0.0), 0.10, &params, &mut rng));
+    assert_eq!(healthy, after_update);
+    assert_ne!(healthy, before, "the update itself resampled");
 }

@@ -11,6 +11,7 @@
 //! * [`prior`]: what perception said, as a density over poses at rest.
 //! * [`history`]: every reading the belief was updated with.
 //! * [`moves`]: the resample-move step, target prior × history.
+//! * [`reset`]: the filter checked against the prior × history, reset to it when depleted.
 
 pub mod history;
 pub mod hypotheses;
@@ -18,6 +19,7 @@ pub mod moves;
 pub mod observation;
 pub mod particles;
 pub mod prior;
+pub mod reset;
 pub mod table;
 pub mod update;
 

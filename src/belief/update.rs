@@ -85,6 +85,12 @@
 //! contact likelihood from the gap between the nearest sphere and the
 //! posed model cloud, no facing condition.
 //!
+//! **Prior check (opt-in, [`UpdateParams::prior_reset`]).** After each
+//! update the filter's evidence is compared with the perception prior's
+//! weighted by every reading, and the belief reset to the latter when it
+//! explains the readings better ([`crate::belief::reset`]; measured: no
+//! detectable difference, `results/reset_ablation.md`).
+//!
 //! **Resample-move (opt-in, [`UpdateParams::moves`] > 0).** Systematic
 //! resampling without the kernel, then Metropolis–Hastings moves of every
 //! copy against the prior and *every* reading so far
@@ -152,6 +158,10 @@ pub struct UpdateParams {
     pub moves: usize,
     /// Which model the readings at an observation use (module docs).
     pub contact_model: ContactModel,
+    /// After every update, check the filter against the perception prior
+    /// weighted by every reading, and reset it to that posterior when the
+    /// prior explains the readings better ([`crate::belief::reset`]).
+    pub prior_reset: bool,
 }
 
 impl Default for UpdateParams {
@@ -167,6 +177,7 @@ impl Default for UpdateParams {
             kernel_mode_deg: f64::INFINITY,
             moves: 0,
             contact_model: ContactModel::Fingertip,
+            prior_reset: false,
         }
     }
 }
@@ -261,6 +272,9 @@ pub struct UpdateReport {
     pub ess: f64,
     /// Path readings used per particle (after subsampling).
     pub path_readings: usize,
+    /// ln of the observation's evidence under the belief it updated
+    /// ([`weigh_with_evidence`]); 0 when skipped.
+    pub ln_evidence: f64,
 }
 
 /// `1 / Σ w²` of the normalised weights (N for uniform, 1 for one particle).
@@ -336,23 +350,53 @@ pub fn weigh(
     obs: &ContactObservation,
     params: &UpdateParams,
 ) -> usize {
+    weigh_with_evidence(belief, model, obs, params).0
+}
+
+/// [`weigh`], and ln Σ_z w_z·Pr(y | b^z) with the weights normalised before:
+/// the observation's evidence under the belief, the filter's factor of the
+/// marginal likelihood of every reading so far.
+pub fn weigh_with_evidence(
+    belief: &mut Belief,
+    model: &ObservationModel,
+    obs: &ContactObservation,
+    params: &UpdateParams,
+) -> (usize, f64) {
     let path = subsample_path(&obs.path, params.path_spacing);
-    let no = vec![false; path.len()];
+    let total: f64 = belief.particles.iter().map(|p| p.weight).sum();
     let logs: Vec<f64> = belief
         .particles
         .iter()
         .map(|p| {
             p.weight.max(f64::MIN_POSITIVE).ln()
-                + observation_log_likelihood(model, obs, &p.pose, params)
-                + log_likelihood(model, &path, &no, &p.pose, params)
+                + reading_log_likelihood(model, obs, &path, &p.pose, params)
         })
         .collect();
     let max = logs.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    let mut sum = 0.0;
     for (p, l) in belief.particles.iter_mut().zip(&logs) {
         p.weight = (l - max).exp();
+        sum += p.weight;
     }
     *belief = Belief::new(std::mem::take(&mut belief.particles));
-    path.len()
+    (
+        path.len(),
+        max + sum.ln() - total.max(f64::MIN_POSITIVE).ln(),
+    )
+}
+
+/// ln Pr(y | pose) of an observation's readings and of its subsampled quiet
+/// `path` ([`subsample_path`]): the factor [`weigh`] multiplies in.
+pub fn reading_log_likelihood(
+    model: &ObservationModel,
+    obs: &ContactObservation,
+    path: &[Isometry3<f64>],
+    pose: &Isometry3<f64>,
+    params: &UpdateParams,
+) -> f64 {
+    let no = vec![false; path.len()];
+    observation_log_likelihood(model, obs, pose, params)
+        + log_likelihood(model, path, &no, pose, params)
 }
 
 /// `pose' = Translation(δt) · pose · exp(δr)`, δt ~ N(0, σ_p²), δr ~ N(0, σ_r²) per axis.
@@ -676,6 +720,7 @@ pub fn update(
         implausible: false,
         ess: effective_sample_size(belief),
         path_readings: 0,
+        ln_evidence: 0.0,
     };
     if obs.touched == Touched::Environment || belief.is_empty() {
         report.skipped = true;
@@ -694,7 +739,7 @@ pub fn update(
         recover(belief, model, obs, params, rng);
         report.recovered = true;
     }
-    report.path_readings = weigh(belief, model, obs, params);
+    (report.path_readings, report.ln_evidence) = weigh_with_evidence(belief, model, obs, params);
     report.ess = effective_sample_size(belief);
     if params.moves > 0 {
         // the moves diversify the copies (crate::belief::moves)

@@ -37,6 +37,7 @@ use crate::belief::history::ObservationHistory;
 use crate::belief::hypotheses::Hypotheses;
 use crate::belief::moves::rejuvenate;
 use crate::belief::observation::{ContactModel, ObservationModel, Touched};
+use crate::belief::reset::PriorReset;
 use crate::belief::update::{gate, update, ContactObservation, UpdateParams};
 use crate::belief::Belief;
 use crate::grasp::execution::backoff::{backoff_path, executed_prefix};
@@ -99,6 +100,16 @@ pub fn run_strategy_observed(
     ep.finish(t0)
 }
 
+/// The object's displacement from `perceived` to `now`: its origin's
+/// distance (m) and the angle between its up axes (degrees).
+fn displacement(perceived: &Isometry3<f64>, now: &Isometry3<f64>) -> (f64, f64) {
+    let up = |p: &Isometry3<f64>| p.rotation * nalgebra::Vector3::z();
+    (
+        (now.translation.vector - perceived.translation.vector).norm(),
+        up(perceived).angle(&up(now)).to_degrees(),
+    )
+}
+
 /// Whether the loop goes on after an iteration.
 enum Next {
     Continue,
@@ -125,6 +136,9 @@ struct Episode<'a> {
     /// Every reading the belief was updated with (the resample-move
     /// target's likelihood; empty without a prior or moves).
     history: Option<ObservationHistory>,
+    /// The prior check of [`crate::belief::reset`] (with
+    /// [`UpdateParams::prior_reset`] and a perceived belief).
+    reset: Option<PriorReset>,
     robot: GraspRobot,
     data: Data,
     om: ObservationModel,
@@ -200,6 +214,8 @@ impl<'a> Episode<'a> {
                 .as_ref()
                 .filter(|_| params.update.moves > 0)
                 .map(|p| ObservationHistory::new(&om, &p.centre())),
+            reset: (params.update.prior_reset && s.prior.is_some())
+                .then(|| PriorReset::new(&s.belief)),
             robot,
             data,
             om,
@@ -225,6 +241,7 @@ impl<'a> Episode<'a> {
         let error_before = self.s.error(&est, &truth_now);
         self.score = (est, truth_now);
         let (mut plan, mut it) = self.plan(index, &hyps, error_before);
+        (it.object_moved, it.object_tilt_deg) = displacement(&self.s.truth, &truth_now);
         if plan.is_none() && it.plan_status == PrmStatus::InvalidStart && self.x != self.x_root {
             // the updated estimate overlaps where the robot withdrew to: go
             // all the way back the way it came, and plan from x_root
@@ -234,6 +251,7 @@ impl<'a> Episode<'a> {
             }
             let spent = (it.plan_time, it.plan_samples, it.exec_steps);
             (plan, it) = self.plan(index, &hyps, error_before);
+            (it.object_moved, it.object_tilt_deg) = displacement(&self.s.truth, &truth_now);
             it.plan_time += spent.0;
             it.plan_samples += spent.1;
             it.exec_steps += spent.2;
@@ -551,6 +569,19 @@ impl<'a> Episode<'a> {
                     &update_params,
                     &mut self.rng,
                 );
+            }
+            if let Some(reset) = self.reset.as_mut() {
+                reset.observe(&self.om, obs, report.ln_evidence, &update_params);
+                if reset.check(
+                    &mut self.belief,
+                    est,
+                    params.update.max_recovery_shift,
+                    &update_params,
+                    &mut self.rng,
+                ) {
+                    self.belief = s.rest.project(&self.belief);
+                    it.reset = true;
+                }
             }
         }
         it.updated = !report.skipped;

@@ -428,8 +428,17 @@ pub struct Iteration {
     /// the update (equal when nothing was updated).
     pub error_before: PoseError,
     pub error_after: PoseError,
+    /// How far the robot had moved the object from where it was perceived
+    /// when this iteration began: its origin's displacement (m) and the
+    /// tilt of its up axis (degrees; 0 for a turn about the vertical, about
+    /// 90 when knocked over). The belief models a static object.
+    pub object_moved: f64,
+    pub object_tilt_deg: f64,
     pub updated: bool,
     pub recovered: bool,
+    /// After the update the belief was reset to the perception prior
+    /// weighted by every reading ([`crate::belief::reset`]).
+    pub reset: bool,
     /// The start was invalid for the updated estimate: the robot went back
     /// to x_root along the way it came before this iteration's plan.
     pub retreated: bool,
@@ -492,8 +501,11 @@ impl Iteration {
             truth_contact: false,
             error_before,
             error_after: error_before,
+            object_moved: 0.0,
+            object_tilt_deg: 0.0,
             updated: false,
             recovered: false,
+            reset: false,
             retreated: false,
             ess: 0.0,
             exec_steps: 0,

@@ -97,6 +97,13 @@ pub struct GraspIterationRow {
     pub error_after_linear_m: f64,
     pub error_after_quat: f64,
     pub error_after_deg: f64,
+    /// The object's displacement by the robot when the iteration began
+    /// (origin, m) and its up axis's tilt (degrees; ~90 knocked over);
+    /// empty in runs written before these columns.
+    #[serde(default)]
+    pub object_moved_m: Option<f64>,
+    #[serde(default)]
+    pub object_tilt_deg: Option<f64>,
     pub updated: bool,
     /// The update collapsed the belief and it was re-seeded.
     pub recovered: bool,
@@ -157,6 +164,8 @@ pub(crate) fn iteration_row(job: &Job, st: Strategy, it: &Iteration) -> GraspIte
         error_after_linear_m: a.0,
         error_after_quat: a.1,
         error_after_deg: a.2,
+        object_moved_m: Some(it.object_moved),
+        object_tilt_deg: Some(it.object_tilt_deg),
         updated: it.updated,
         recovered: it.recovered,
         retreated: it.retreated,

@@ -14,6 +14,7 @@ pub(crate) fn grasp_section(
     grasp_intro(s, &all, &objects, order);
 
     claims(s, runs, iters, order);
+    displacement_section(s, runs, iters);
 
     for object in &objects {
         let rows: Vec<&GraspRunRow> = all

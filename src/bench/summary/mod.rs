@@ -3,8 +3,9 @@
 //! condition the grasp success rates with 95 % Wilson intervals, mean
 //! iterations with 95 % t intervals, first-attempt success and planning
 //! times; a Table 6.1-style listing of 12 trials; the thesis's claims, each
-//! marked "holds" or "does not hold" on this run's numbers; and the push
-//! suite's headline numbers when `push_runs.csv` is present.
+//! judged by a paired test on this run's scenarios; how often the robot had
+//! moved the object before its last plan; and the push suite's headline
+//! numbers when `push_runs.csv` is present.
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::fmt::Write as _;
@@ -23,6 +24,7 @@ use crate::bench::sweep::read_rows;
 use crate::grasp::strategy::Strategy;
 
 mod claims;
+mod displacement;
 mod estimators;
 mod grasp;
 mod pose_error;
@@ -32,6 +34,7 @@ mod push_tasks;
 mod tests;
 
 use claims::*;
+use displacement::*;
 use estimators::*;
 use grasp::*;
 use pose_error::*;

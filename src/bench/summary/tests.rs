@@ -66,6 +66,8 @@ fn update(strategy: Strategy, better: bool) -> GraspIterationRow {
         error_after_linear_m: a,
         error_after_quat: a,
         error_after_deg: a,
+        object_moved_m: Some(0.0),
+        object_tilt_deg: Some(0.0),
         updated: true,
         recovered: false,
         retreated: false,
@@ -319,4 +321,61 @@ fn push_success_is_reported_by_re_plan_budget_and_configurations_by_friedman() {
         f.contains("χ² = 8.00, df = 2, p = 0.018") && f.contains("differ"),
         "{f}"
     );
+}
+
+#[test]
+fn the_displacement_section_reads_each_run_s_last_iteration() {
+    let runs = sample_runs();
+    let order = sample_order();
+    let mycroft: Vec<&GraspRunRow> = runs.iter().filter(|r| r.strategy == "mycroft").collect();
+    let row = |r: &GraspRunRow, iteration: usize, moved: f64, tilt: f64| GraspIterationRow {
+        object: r.object.clone(),
+        views: r.views,
+        pose_error_cm: r.pose_error_cm,
+        estimator: r.estimator.clone(),
+        trial: r.trial,
+        iteration,
+        object_moved_m: Some(moved),
+        object_tilt_deg: Some(tilt),
+        ..update(Strategy::MYCROFT, true)
+    };
+    let mut iters = Vec::new();
+    for (i, r) in mycroft.iter().enumerate() {
+        iters.push(row(r, 1, 0.0, 0.0));
+        match i {
+            // moved 5 cm before its second plan: counts as moved
+            0 => iters.push(row(r, 2, 0.05, 3.0)),
+            // knocked over before its second plan
+            1 => iters.push(row(r, 2, 0.03, 80.0)),
+            _ => {}
+        }
+    }
+    let md = render(&runs, &iters, &[], &order, "");
+    let ok = |rs: &[&GraspRunRow]| rs.iter().filter(|r| r.success).count();
+    let rest = &mycroft[2..];
+    let expected = format!(
+        "- MYCROFT: in place {} (success {}/{} ({:.0} %)); moved more than 2 cm 1 (success {}/1 ({:.0} %)); knocked over 1 (success {}/1 ({:.0} %))",
+        rest.len(),
+        ok(rest),
+        rest.len(),
+        100.0 * ok(rest) as f64 / rest.len() as f64,
+        ok(&mycroft[..1]),
+        100.0 * ok(&mycroft[..1]) as f64,
+        ok(&mycroft[1..2]),
+        100.0 * ok(&mycroft[1..2]) as f64,
+    );
+    assert!(md.contains("### The object under the robot's hand"), "{md}");
+    assert!(md.contains(&expected), "{expected}\n{md}");
+    // IR3ne has no iteration rows here, and rows without the columns give no section
+    assert!(!md.contains("- IR3ne: in place"), "{md}");
+    let old: Vec<GraspIterationRow> = iters
+        .into_iter()
+        .map(|r| GraspIterationRow {
+            object_moved_m: None,
+            object_tilt_deg: None,
+            ..r
+        })
+        .collect();
+    let md = render(&runs, &old, &[], &order, "");
+    assert!(!md.contains("under the robot's hand"), "{md}");
 }
