@@ -363,13 +363,17 @@ pub fn weigh_with_evidence(
     params: &UpdateParams,
 ) -> (usize, f64) {
     let path = subsample_path(&obs.path, params.path_spacing);
+    let no = vec![false; path.len()];
     let total: f64 = belief.particles.iter().map(|p| p.weight).sum();
     let logs: Vec<f64> = belief
         .particles
         .iter()
         .map(|p| {
+            // summed in this order, as before the evidence was returned: the
+            // weights stay bit for bit
             p.weight.max(f64::MIN_POSITIVE).ln()
-                + reading_log_likelihood(model, obs, &path, &p.pose, params)
+                + observation_log_likelihood(model, obs, &p.pose, params)
+                + log_likelihood(model, &path, &no, &p.pose, params)
         })
         .collect();
     let max = logs.iter().copied().fold(f64::NEG_INFINITY, f64::max);
