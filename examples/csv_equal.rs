@@ -4,7 +4,9 @@
 //! column) and exits non-zero when any non-timing cell differs. With
 //! `--tolerance REL`, numbers within REL relative difference count as equal,
 //! and the columns where they differed at all are listed. Used to show that a
-//! refactor left every result unchanged for the same seeds.
+//! refactor left every result unchanged for the same seeds. When DIR_B's
+//! file has columns DIR_A's lacks (a newer run with more columns), the
+//! columns both have are compared and the added ones named.
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -67,10 +69,21 @@ fn compare(a: &Path, b: &Path, file: &str, skip: &[&str], tol: f64) -> Result<Op
         return Ok(None);
     }
     let (ha, ra) = table(&pa, skip)?;
-    let (hb, rb) = table(&pb, skip)?;
+    let (hb, mut rb) = table(&pb, skip)?;
+    let mut added: Vec<String> = Vec::new();
     if ha != hb {
-        println!("{file}: columns differ:\n  {ha:?}\n  {hb:?}");
-        return Ok(Some(false));
+        // B may add columns: compare A's, in A's order
+        let Some(at): Option<Vec<usize>> =
+            ha.iter().map(|c| hb.iter().position(|d| d == c)).collect()
+        else {
+            println!("{file}: columns differ:\n  {ha:?}\n  {hb:?}");
+            return Ok(Some(false));
+        };
+        added = hb.iter().filter(|c| !ha.contains(c)).cloned().collect();
+        rb = rb
+            .into_iter()
+            .map(|r| at.iter().map(|&i| r[i].clone()).collect())
+            .collect();
     }
     if ra.len() != rb.len() {
         println!("{file}: {} vs {} rows", ra.len(), rb.len());
@@ -99,13 +112,18 @@ fn compare(a: &Path, b: &Path, file: &str, skip: &[&str], tol: f64) -> Result<Op
         }
     }
     println!(
-        "{file}: {} rows × {} non-timing columns identical{}",
+        "{file}: {} rows × {} non-timing columns identical{}{}",
         ra.len(),
         ha.len(),
         if near.is_empty() {
             String::new()
         } else {
             format!(" (within {tol:e} relative in {})", near.join(", "))
+        },
+        if added.is_empty() {
+            String::new()
+        } else {
+            format!("; the second adds {}", added.join(", "))
         }
     );
     Ok(Some(true))

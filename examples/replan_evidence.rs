@@ -124,8 +124,15 @@ fn main() -> Result<()> {
                 n[k].0 += 1;
                 n[k].1 += (r["success"] == "true") as usize;
             }
+            let mut moved: Vec<f64> = last
+                .values()
+                .map(|i| 1000.0 * num(i, "object_moved_m"))
+                .collect();
+            moved.sort_by(f64::total_cmp);
+            let p90 = moved[(moved.len() * 9 / 10).min(moved.len() - 1)];
             println!(
-                "  object when the last plan began: in place {} (success {}), moved > {} cm {} (success {}), knocked over {} (success {})",
+                "  object when the last plan began: moved a median {:.1} mm (90th percentile {p90:.1} mm); in place {} (success {}), moved > {} cm {} (success {}), knocked over {} (success {})",
+                median(moved.clone()),
                 n[0].0,
                 n[0].1,
                 GRASP_TOLERANCE_M * 100.0,
