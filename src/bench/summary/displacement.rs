@@ -34,14 +34,32 @@ fn placement(last: &GraspIterationRow) -> Option<Placement> {
 /// The run's identity in both CSVs.
 type RunKey = (String, usize, i64, String, usize, String);
 
-fn key_of_iteration(r: &GraspIterationRow) -> RunKey {
+/// The run key of a row with these fields (either CSV's).
+fn run_key(
+    (object, views, pose_error_cm): (&str, usize, f64),
+    (estimator, trial, strategy): (&str, usize, &str),
+) -> RunKey {
     (
-        r.object.clone(),
-        r.views,
-        pe_key(r.pose_error_cm),
-        r.estimator.clone(),
-        r.trial,
-        r.strategy.clone(),
+        object.to_string(),
+        views,
+        pe_key(pose_error_cm),
+        estimator.to_string(),
+        trial,
+        strategy.to_string(),
+    )
+}
+
+fn key_of_iteration(r: &GraspIterationRow) -> RunKey {
+    run_key(
+        (&r.object, r.views, r.pose_error_cm),
+        (&r.estimator, r.trial, &r.strategy),
+    )
+}
+
+fn key_of_run(r: &GraspRunRow) -> RunKey {
+    run_key(
+        (&r.object, r.views, r.pose_error_cm),
+        (&r.estimator, r.trial, &r.strategy),
     )
 }
 
@@ -62,15 +80,7 @@ pub(crate) fn displacement_section(
         // (runs, successes) per placement
         let mut count: BTreeMap<u8, (usize, usize)> = BTreeMap::new();
         for r in runs.iter().filter(|r| r.strategy == st.name()) {
-            let k = (
-                r.object.clone(),
-                r.views,
-                pe_key(r.pose_error_cm),
-                r.estimator.clone(),
-                r.trial,
-                r.strategy.clone(),
-            );
-            let Some(p) = last.get(&k).and_then(|it| placement(it)) else {
+            let Some(p) = last.get(&key_of_run(r)).and_then(|it| placement(it)) else {
                 continue;
             };
             let c = count.entry(p as u8).or_default();
