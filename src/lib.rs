@@ -5,7 +5,7 @@
 //!
 //! Layers, each using only those listed before it:
 //! [`mujoco`] (the FFI layer), [`geometry`], [`seed`] → [`world`] →
-//! [`belief`] → [`perception`] → [`push`], [`grasp`] → [`plot`], [`bench`] →
+//! [`belief`] → [`perception`] → [`push`], [`grasp`] → [`plot`], [`bench`](mod@bench) →
 //! [`app`] (with [`cli`], the command-line types).
 #![deny(unsafe_code)]
 

@@ -26,7 +26,7 @@ const TEXT_ATTRIBUTES: [&str; 12] = [
 /// simulates stably (MuJoCo's default is 0.002 s).
 pub const MAX_TIMESTEP: f64 = 0.05;
 
-/// The first bad number in `text`: "line L: <element attr="value">: why".
+/// The first bad number in `text`: `line L: <element attr="value">: why`.
 pub fn first_bad_number(text: &str) -> Option<String> {
     for (ln, line) in text.lines().enumerate() {
         let mut rest = line;

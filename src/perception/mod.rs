@@ -8,7 +8,7 @@
 //!   noise, quantisation, grazing cut-off, flying pixels.
 //! * [`cloud`] — oriented clouds, PCA normals, voxels, model/query clouds, coverage.
 //! * [`fitting`] — surflet-pair hash table and per-particle fitting (§6.3.2).
-//! * [`estimate`] — mean-shift (§6.3.2) and mean-shift + clustering (§7.3.1).
+//! * [`estimate`](mod@estimate) — mean-shift (§6.3.2) and mean-shift + clustering (§7.3.1).
 //! * [`ply`] — ASCII PLY export.
 //! * [`params`] — every tunable with its default.
 //! * [`model`] — the object model, built once per object: [`ObjectModel`].

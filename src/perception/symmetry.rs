@@ -117,7 +117,7 @@ fn candidate_rotations() -> Vec<Matrix3<f64>> {
 
 /// The object's discrete symmetries other than the identity, as object-frame
 /// isometries S with geometry(S·x) = geometry(x): rotations by multiples of
-/// 90° about the object-frame axes, and by 360°/n (n ≤ [`MAX_FOLD`]) about
+/// 90° about the object-frame axes, and by 360°/n (n ≤ `MAX_FOLD`) about
 /// its vertical axis, through the centre of the geoms' positions, that map
 /// every geom onto a geom of the same shape. Empty when
 /// `geoms` is empty or the geometry has none (the shipped jug, stapler and

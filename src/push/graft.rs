@@ -67,7 +67,7 @@ pub enum ReplanMode {
     Cold,
     /// A new RRT from the observed state towards the goal or any step of the
     /// last plan that reached the goal; the plan joins that path where the
-    /// tree first comes within [`ExecParams::deviation`] of one of its steps.
+    /// tree first comes within [`ExecParams::deviation`](crate::push::execute::ExecParams::deviation) of one of its steps.
     Warm,
 }
 

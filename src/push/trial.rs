@@ -136,7 +136,7 @@ impl Config {
 /// Start and goal object poses (see [`PushTask`]).
 pub type Task = PushTask;
 
-/// Parses a pose "x,y,yaw_deg[,rest]" (m, m, degrees; rest ∈ a|b|v: flange_a
+/// Parses a pose `x,y,yaw_deg[,rest]` (m, m, degrees; rest ∈ a|b|v: flange_a
 /// flat, flange_b flat, inverted V) into a resting pose on the table.
 pub fn parse_pose(text: &str, world: &PushWorld) -> Result<Isometry3<f64>> {
     let parts: Vec<&str> = text.split(',').map(str::trim).collect();

@@ -107,7 +107,7 @@ pub struct PlanResultStats {
     pub approaches: usize,
 }
 
-/// The outcome of [`plan_reach_to_grasp`].
+/// The outcome of `planner::plan_reach_to_grasp`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct PlanResult {
     /// Exact, Approximate, NoPath, InvalidGoal (IK failed or the grasp wrist

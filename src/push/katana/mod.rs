@@ -281,7 +281,7 @@ impl Pusher for Katana {
     }
 
     /// Tries the guess, then the fixed seeds; returns the first solution whose
-    /// finger points at least [`DOWN_ENOUGH`] down, else the most downward one.
+    /// finger points at least `DOWN_ENOUGH` down, else the most downward one.
     /// On success `scratch` is left at the solution (kinematics done).
     fn solve_ik(
         &self,
@@ -340,9 +340,9 @@ impl Pusher for Katana {
 
     /// Kinematic sweep standing in for the thesis's PRM (§5.3.2): home → a
     /// pre-pose with the tip raised above its position at `q` (to
-    /// [`PRE_HEIGHT`](approach::PRE_HEIGHT), at least 8 cm) → straight down
+    /// `approach::PRE_HEIGHT`, at least 8 cm) → straight down
     /// to `q` (see `approach_path`), sampled every
-    /// [`APPROACH_STEP`](approach::APPROACH_STEP) rad, each sample
+    /// `approach::APPROACH_STEP` rad, each sample
     /// checked with MuJoCo's collision detection on `scratch` (its object pose
     /// as given, so copy the world state in first; only the arm joints are
     /// moved). No arm geom may touch the table or object; the fingertip may
