@@ -147,7 +147,7 @@ impl PosePrior {
 }
 
 /// ln Σ exp(xᵢ), stable; −∞ for no terms.
-fn log_sum_exp(terms: impl Iterator<Item = f64> + Clone) -> f64 {
+pub(crate) fn log_sum_exp(terms: impl Iterator<Item = f64> + Clone) -> f64 {
     let max = terms.clone().fold(f64::NEG_INFINITY, f64::max);
     if !max.is_finite() {
         return max;

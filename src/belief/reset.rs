@@ -54,6 +54,7 @@ use nalgebra::Isometry3;
 use rand::Rng;
 
 use crate::belief::observation::ObservationModel;
+use crate::belief::prior::log_sum_exp;
 use crate::belief::update::{
     gate, reading_log_likelihood, regularised_kernel, resample, subsample_path, ContactObservation,
     UpdateParams,
@@ -89,14 +90,18 @@ impl PriorReset {
 
     /// ln Ẑ_prior of the module docs.
     pub fn ln_prior_evidence(&self) -> f64 {
-        let logs: Vec<f64> = self
-            .prior
+        log_sum_exp(self.ln_weights().into_iter())
+    }
+
+    /// ln(w⁰_i · Π_k Pr(y_k | p_i)) per prior sample: the unnormalised
+    /// posterior weights in log space.
+    fn ln_weights(&self) -> Vec<f64> {
+        self.prior
             .particles
             .iter()
             .zip(&self.ln_likelihood)
             .map(|(p, l)| p.weight.max(f64::MIN_POSITIVE).ln() + l)
-            .collect();
-        log_sum_exp(&logs)
+            .collect()
     }
 
     /// ln Ẑ_filter of the module docs.
@@ -133,27 +138,21 @@ impl PriorReset {
         params: &UpdateParams,
         rng: &mut impl Rng,
     ) -> bool {
-        let ln_prior = self.ln_prior_evidence();
+        let ln_w = self.ln_weights();
+        let ln_prior = log_sum_exp(ln_w.iter().copied());
         if ln_prior.partial_cmp(&self.ln_filter_evidence) != Some(std::cmp::Ordering::Greater)
             || belief.is_empty()
         {
             return false;
         }
-        let max = self
-            .prior
-            .particles
-            .iter()
-            .zip(&self.ln_likelihood)
-            .map(|(p, l)| p.weight.max(f64::MIN_POSITIVE).ln() + l)
-            .fold(f64::NEG_INFINITY, f64::max);
         let mut posterior = Belief::new(
             self.prior
                 .particles
                 .iter()
-                .zip(&self.ln_likelihood)
+                .zip(&ln_w)
                 .map(|(p, l)| Particle {
                     pose: p.pose,
-                    weight: (p.weight.max(f64::MIN_POSITIVE).ln() + l - max).exp(),
+                    weight: (l - ln_prior).exp(),
                 })
                 .collect(),
         );
@@ -178,13 +177,4 @@ impl PriorReset {
         self.resets += 1;
         true
     }
-}
-
-/// ln Σ exp(x) (−∞ for none).
-fn log_sum_exp(x: &[f64]) -> f64 {
-    let max = x.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-    if !max.is_finite() {
-        return max;
-    }
-    max + x.iter().map(|v| (v - max).exp()).sum::<f64>().ln()
 }
