@@ -31,46 +31,15 @@ fn placement(last: &GraspIterationRow) -> Option<Placement> {
     })
 }
 
-/// The run's identity in both CSVs.
-type RunKey = (String, usize, i64, String, usize, String);
-
-/// The run key of a row with these fields (either CSV's).
-fn run_key(
-    (object, views, pose_error_cm): (&str, usize, f64),
-    (estimator, trial, strategy): (&str, usize, &str),
-) -> RunKey {
-    (
-        object.to_string(),
-        views,
-        pe_key(pose_error_cm),
-        estimator.to_string(),
-        trial,
-        strategy.to_string(),
-    )
-}
-
-fn key_of_iteration(r: &GraspIterationRow) -> RunKey {
-    run_key(
-        (&r.object, r.views, r.pose_error_cm),
-        (&r.estimator, r.trial, &r.strategy),
-    )
-}
-
-fn key_of_run(r: &GraspRunRow) -> RunKey {
-    run_key(
-        (&r.object, r.views, r.pose_error_cm),
-        (&r.estimator, r.trial, &r.strategy),
-    )
-}
-
 pub(crate) fn displacement_section(
     s: &mut String,
     runs: &[GraspRunRow],
     iters: &[GraspIterationRow],
 ) {
-    let mut last: BTreeMap<RunKey, &GraspIterationRow> = BTreeMap::new();
+    // each run's last iteration, by trial and strategy
+    let mut last: BTreeMap<_, &GraspIterationRow> = BTreeMap::new();
     for r in iters {
-        let e = last.entry(key_of_iteration(r)).or_insert(r);
+        let e = last.entry((r.key(), r.strategy.as_str())).or_insert(r);
         if r.iteration > e.iteration {
             *e = r;
         }
@@ -80,7 +49,10 @@ pub(crate) fn displacement_section(
         // (runs, successes) per placement
         let mut count: BTreeMap<u8, (usize, usize)> = BTreeMap::new();
         for r in runs.iter().filter(|r| r.strategy == st.name()) {
-            let Some(p) = last.get(&key_of_run(r)).and_then(|it| placement(it)) else {
+            let Some(p) = last
+                .get(&(r.key(), r.strategy.as_str()))
+                .and_then(|it| placement(it))
+            else {
                 continue;
             };
             let c = count.entry(p as u8).or_default();
