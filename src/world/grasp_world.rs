@@ -50,6 +50,25 @@ pub struct RobotIds {
 /// Spheres covering one finger's links.
 pub type FingerSpheres = crate::geometry::Spheres;
 
+/// Each finger's link `capsules` (geom id, radius, half-length, m; as
+/// [`GraspWorld::finger_capsules`] gives them) as spheres along the
+/// capsules' axes at most `spacing` apart, posed by `data`: the one sampler
+/// of the shape the finger-link contact model measures gaps from, for the
+/// world and for the planner's kinematics alike.
+pub fn finger_link_spheres(
+    data: &Data,
+    capsules: &[[(usize, f64, f64); 3]; 5],
+    spacing: f64,
+) -> crate::mujoco::MjResult<[FingerSpheres; 5]> {
+    let mut out: [FingerSpheres; 5] = Default::default();
+    for (o, finger) in out.iter_mut().zip(capsules) {
+        for &(g, r, half) in finger {
+            capsule_spheres(&data.geom_pose(g)?, r, half, spacing, o);
+        }
+    }
+    Ok(out)
+}
+
 /// Largest spacing (m) of [`GraspWorld::finger_spheres`] along a link's axis:
 /// half the links' ~1 cm radius, so the spheres' union is within 1.3 mm of
 /// the capsule's surface.
@@ -441,13 +460,11 @@ impl GraspWorld {
     /// measures gaps from.
     /// Valid after `forward`.
     pub fn finger_spheres(&self, data: &Data) -> Result<[FingerSpheres; 5]> {
-        let mut out: [FingerSpheres; 5] = Default::default();
-        for (o, capsules) in out.iter_mut().zip(self.finger_capsules()?) {
-            for (g, r, half) in capsules {
-                capsule_spheres(&data.geom_pose(g)?, r, half, FINGER_SPHERE_SPACING, o);
-            }
-        }
-        Ok(out)
+        Ok(finger_link_spheres(
+            data,
+            &self.finger_capsules()?,
+            FINGER_SPHERE_SPACING,
+        )?)
     }
 
     /// World pose of the hand_base (wrist) frame, valid after `forward`.

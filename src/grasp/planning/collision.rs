@@ -603,7 +603,7 @@ pub struct MujocoKinematics {
 /// ([`crate::geometry::capsule_spheres`]).
 #[derive(Debug, Clone, PartialEq)]
 pub struct FingerCapsules {
-    pub fingers: Vec<Vec<(usize, f64, f64)>>,
+    pub fingers: [[(usize, f64, f64); 3]; 5],
     pub spacing: f64,
 }
 
@@ -616,17 +616,16 @@ impl crate::grasp::planning::space::RobotFeatures for MujocoKinematics {
             .iter()
             .map(|&s| self.robot.site_pose(s).ok())
             .collect::<Option<Vec<_>>>()?;
-        let mut fingers = Vec::new();
-        if let Some(links) = &self.finger_links {
-            for capsules in &links.fingers {
-                let mut spheres = crate::geometry::Spheres::new();
-                for &(g, r, half) in capsules {
-                    let pose = self.robot.data().geom_pose(g).ok()?;
-                    crate::geometry::capsule_spheres(&pose, r, half, links.spacing, &mut spheres);
-                }
-                fingers.push(spheres);
-            }
-        }
+        let fingers = match &self.finger_links {
+            Some(links) => crate::world::grasp_world::finger_link_spheres(
+                self.robot.data(),
+                &links.fingers,
+                links.spacing,
+            )
+            .ok()?
+            .into(),
+            None => Vec::new(),
+        };
         Some(crate::grasp::planning::space::Features {
             wrist,
             fingertips,

@@ -145,7 +145,7 @@ impl GraspRobot {
         let rb = self.world.robot()?;
         let finger_links = if finger_links {
             Some(FingerCapsules {
-                fingers: self.world.finger_capsules()?.map(|c| c.to_vec()).to_vec(),
+                fingers: self.world.finger_capsules()?,
                 spacing: FINGER_SPHERE_SPACING,
             })
         } else {
