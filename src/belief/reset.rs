@@ -19,11 +19,12 @@
 //! `results/reset_ablation.md`: 80 paired scenarios at 6 cm, 1 view): no
 //! detectable difference. MYCROFT 26 of 80 with the check and without
 //! (discordant 3 vs 3, McNemar p = 1.0), IR3ne 25 against 27 (2 vs 4,
-//! p = 0.69); the belief was reset after 77 of MYCROFT's 189 updates. On
-//! the coke bottle above the reset follows the prior's few samples that
-//! fit (effective sample size 2–16) and ends as far off, because the
-//! object itself had moved: the first empty closing pushed it 4.2 cm and
-//! knocked it over, and the later ones pushed it 10 cm in all. A static
+//! p = 0.69); the belief was reset after 77 of MYCROFT's 189 updates. The
+//! coke bottle above cannot be helped by it, because the object itself
+//! moved: the first empty closing knocked it over (tilt 90°, 4.7 cm off
+//! where it was seen when the next plan began) and the later ones pushed
+//! it 11 cm in all (`object_moved_m`, `object_tilt_deg` of MYCROFT's trial
+//! 12 rows in `results/grasp_6cm_40/grasp_iterations.csv`). A static
 //! belief, reset or not, cannot follow an object the hand pushes; the
 //! bench now records it (`object_moved_m`, `object_tilt_deg`). So the
 //! check is off by default ([`UpdateParams::prior_reset`]).
