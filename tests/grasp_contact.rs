@@ -191,6 +191,15 @@ fn at(x: f64, y: f64, z: f64) -> Isometry3<f64> {
     Isometry3::translation(x, y, z)
 }
 
+/// The 10 cm cube under the update's sharp model (`CONTACT_OBSERVATION`: d_max = 3 cm).
+fn sharp_cube_model() -> ObservationModel {
+    ObservationModel::new(
+        cube_model().cloud().clone(),
+        spamplan::belief::observation::CONTACT_OBSERVATION,
+    )
+    .unwrap()
+}
+
 /// A fingertip at `p` with pad normal `n` (world).
 fn tip(p: Vector3<f64>, n: Vector3<f64>) -> Isometry3<f64> {
     let r = UnitQuaternion::rotation_between(&Vector3::z(), &n).unwrap_or_else(|| {
@@ -269,12 +278,7 @@ fn no_contact_along_a_path_through_b_lowers_b() {
 
 #[test]
 fn a_quiet_path_through_the_inside_of_b_lowers_b_only_with_the_free_space_test() {
-    // the update's sharp model (d_max = 3 cm) over the 10 cm cube
-    let m = ObservationModel::new(
-        cube_model().cloud().clone(),
-        spamplan::belief::observation::CONTACT_OBSERVATION,
-    )
-    .unwrap();
+    let m = sharp_cube_model();
     // a fingertip (pad sideways) moving down through B's middle, 2–5 cm deep
     // inside it: no surface within d_max faces the pad, so §6.4.1's model
     // alone cannot tell A from B
@@ -590,11 +594,7 @@ fn quiet_descent_at_4cm() -> ContactObservation {
 
 #[test]
 fn a_filter_left_where_a_quiet_path_ruled_it_out_is_reset_to_the_prior_s_posterior() {
-    let m = ObservationModel::new(
-        cube_model().cloud().clone(),
-        spamplan::belief::observation::CONTACT_OBSERVATION,
-    )
-    .unwrap();
+    let m = sharp_cube_model();
     let params = UpdateParams {
         prior_reset: true,
         ..Default::default()
