@@ -4,6 +4,7 @@ use std::path::PathBuf;
 
 use clap::{Parser, Subcommand, ValueEnum};
 
+use crate::grasp::planning::first_contact::ApproachChoice;
 use crate::push::task_set::TaskSet;
 use crate::push::ReplanMode;
 
@@ -297,6 +298,9 @@ pub struct SensingArgs {
     /// The information-gain cost's contact model alone, when it should differ from --contact-model's (an ablation).
     #[arg(long, value_enum)]
     pub ig_model: Option<ContactModelName>,
+    /// How IR3ne chooses its approach: cost (the A* cost of eq. 6.6, the thesis's planner) or first-contact (the approaches, or the direct guarded move when re-planning, whose predicted first contact differs most between the planning hypotheses; Hsiao, Kaelbling & Lozano-Pérez 2010).
+    #[arg(long, default_value = "cost", value_parser = ApproachChoice::parse)]
+    pub approach_choice: ApproachChoice,
 }
 
 /// `--contact-model`, `--ig-model`.

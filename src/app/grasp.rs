@@ -53,7 +53,7 @@ pub(super) fn terminal(p: &mut StrategyParams, t: &TerminalArgs) {
     }
 }
 
-/// `--contact-model` and `--ig-model` onto `p` (`grasp` and `bench`), each
+/// `--contact-model`, `--ig-model` and `--approach-choice` onto `p` (`grasp` and `bench`), each
 /// model with its own parameters.
 pub(super) fn sensing(p: &mut StrategyParams, s: &SensingArgs) {
     let model = |m: ContactModelName| match m {
@@ -63,6 +63,7 @@ pub(super) fn sensing(p: &mut StrategyParams, s: &SensingArgs) {
     *p = p
         .with_contact_model(model(s.contact_model))
         .with_information_model(model(s.ig_model.unwrap_or(s.contact_model)));
+    p.planner.approach_choice = s.approach_choice;
 }
 
 pub fn run(a: GraspArgs) -> Result<()> {

@@ -152,8 +152,18 @@ impl CloudCollision {
     /// per link, same order) has a cloud point (object at `object_pose`) with
     /// penetration > −ρ. Stops at the first such point.
     pub fn collides(&self, link_poses: &[Isometry3<f64>], object_pose: &Isometry3<f64>) -> bool {
+        self.first_colliding_link(link_poses, object_pose).is_some()
+    }
+
+    /// [`Self::collides`], naming the link: the index (in [`Self::links`]'
+    /// order) of the first link with a cloud point within ρ.
+    pub fn first_colliding_link(
+        &self,
+        link_poses: &[Isometry3<f64>],
+        object_pose: &Isometry3<f64>,
+    ) -> Option<usize> {
         let obj_inv = object_pose.inverse();
-        for (link, pose) in self.links.iter().zip(link_poses) {
+        for (k, (link, pose)) in self.links.iter().zip(link_poses).enumerate() {
             let obj_from_link = obj_inv * pose;
             // level 1: bounding boxes
             if !self.overlaps_box(link, &obj_from_link) {
@@ -166,11 +176,11 @@ impl CloudCollision {
                 // Alg. 7/8: penetration of the point in the link frame
                 let p = link_from_obj * self.cloud.points()[i];
                 if link.shape.penetration(&p) > -self.rho {
-                    return true;
+                    return Some(k);
                 }
             }
         }
-        false
+        None
     }
 
     /// Per-link counts of penetrating points, through the 2-level structure.
@@ -524,6 +534,49 @@ impl MujocoValidity {
 }
 
 impl MujocoValidity {
+    /// The cloud check's link poses (world) at the robot's current
+    /// configuration, in the check's link order.
+    fn link_poses(&self) -> Vec<Isometry3<f64>> {
+        let all = self.robot.geom_poses();
+        self.link_slots.iter().map(|&s| all[s]).collect()
+    }
+
+    /// The cloud check at `q` against the object at each of `object_poses`
+    /// instead of the check's own pose: per pose, the first link (index in
+    /// [`CloudCollision::links`]) with a cloud point within ρ, if any. MuJoCo
+    /// contacts are not looked at. None without a cloud check or when the
+    /// kinematics fail.
+    pub fn first_cloud_link(
+        &mut self,
+        q: &[f64],
+        object_poses: &[Isometry3<f64>],
+    ) -> Option<Vec<Option<usize>>> {
+        self.robot.set_config(q).ok()?;
+        let poses = self.link_poses();
+        let (cc, _) = self.cloud.as_ref()?;
+        Some(
+            object_poses
+                .iter()
+                .map(|o| cc.first_colliding_link(&poses, o))
+                .collect(),
+        )
+    }
+
+    /// Every link with a cloud point within ρ at `q`, the object at `object_pose`
+    /// (indices in [`CloudCollision::links`], ascending); None as
+    /// [`Self::first_cloud_link`].
+    pub fn cloud_links(&mut self, q: &[f64], object_pose: &Isometry3<f64>) -> Option<Vec<usize>> {
+        self.robot.set_config(q).ok()?;
+        let poses = self.link_poses();
+        let (cc, _) = self.cloud.as_ref()?;
+        let contacts = cc.link_contacts(&poses, object_pose);
+        Some(
+            (0..contacts.len())
+                .filter(|&k| contacts[k].points > 0)
+                .collect(),
+        )
+    }
+
     /// What makes `q` invalid: the deepest MuJoCo contact (table, self) or,
     /// without one, the link deepest in the object's cloud; None if `q` is
     /// valid (or its kinematics fail).
@@ -543,10 +596,9 @@ impl MujocoValidity {
                 margin_m: 0.0,
             });
         }
-        let (cc, pose) = self.cloud.as_ref()?;
         self.robot.set_config(q).ok()?;
-        let all = self.robot.geom_poses();
-        let poses: Vec<Isometry3<f64>> = self.link_slots.iter().map(|&s| all[s]).collect();
+        let poses = self.link_poses();
+        let (cc, pose) = self.cloud.as_ref()?;
         let (k, c) = cc
             .link_contacts_brute_force(&poses, pose)
             .into_iter()
@@ -569,9 +621,7 @@ impl crate::grasp::planning::space::ValidityChecker for MujocoValidity {
             return false;
         }
         if let Some((cc, pose)) = &self.cloud {
-            let all = self.robot.geom_poses();
-            let poses: Vec<Isometry3<f64>> = self.link_slots.iter().map(|&s| all[s]).collect();
-            if cc.collides(&poses, pose) {
+            if cc.collides(&self.link_poses(), pose) {
                 return false;
             }
         }

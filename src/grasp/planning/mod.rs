@@ -6,6 +6,8 @@
 //! * [`robot`]: [`robot::GraspRobot`], the 21 planning joints, FK, validity.
 //! * [`ik`]: damped least-squares IK of the arm for a wrist pose (x̂_goal, §6.4.1).
 //! * [`planner`]: [`planner::plan_reach_to_grasp`], x̂_goal by IK + the PRM.
+//! * [`first_contact`]: an option of the IG planner, the approach chosen by
+//!   the entropy of its predicted first contact over the hypotheses.
 //!
 //! Planning: point-cloud
 //! collision (Alg. 6–8), the contact observation model (§6.4.1), planning
@@ -34,6 +36,7 @@
 
 pub mod collision;
 pub mod cost;
+pub mod first_contact;
 pub mod ik;
 pub mod planner;
 pub mod prm;

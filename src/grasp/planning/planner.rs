@@ -69,6 +69,7 @@ use crate::belief::observation::{ContactModel, ObservationModel};
 use crate::geometry::CloudTree;
 use crate::grasp::planning::collision::{CollisionParams, MujocoKinematics, MujocoValidity};
 use crate::grasp::planning::cost::{Cost, CostKind, CostParams};
+use crate::grasp::planning::first_contact::{entropy, predict, ApproachChoice};
 use crate::grasp::planning::ik::{solve_multi_or_miss, IkMiss, IkOptions};
 use crate::grasp::planning::prm::{densify, plan_with_approaches, Plan, PrmParams};
 use crate::grasp::planning::robot::{config, GraspRobot};
@@ -393,6 +394,61 @@ fn roadmap_result(p: Plan, pres: &[(usize, Vec<f64>)], at: GraspGoal) -> PlanRes
     out
 }
 
+/// The first-contact choice ([`crate::grasp::planning::first_contact`]):
+/// the approaches of `pres` whose guarded line x_pre → x_open has the
+/// largest entropy of predicted first contact over the hypotheses, and
+/// whether the direct guarded move start → x_open (a candidate when
+/// `direct`) is at least as informative, and so taken. Candidates whose
+/// prediction fails are left out; if every prediction fails, `pres` is
+/// kept whole and the direct move taken when it is a candidate.
+fn most_informative(
+    problem: &ReachProblem,
+    params: &PlannerParams,
+    at: &GraspGoal,
+    pres: &[(usize, Vec<f64>)],
+    direct: bool,
+    chk: &mut Checkers,
+) -> (Vec<(usize, Vec<f64>)>, bool) {
+    let res = params.prm.edge_resolution;
+    let hyps = &problem.hyps.poses;
+    let value = |from: &[f64], chk: &mut Checkers| {
+        let line = densify(&[from.to_vec(), at.open.clone()], &chk.ranges, res);
+        predict(
+            &mut chk.terminal,
+            &line,
+            &at.goal,
+            hyps,
+            &params.first_contact,
+        )
+        .map(|p| entropy(&p))
+    };
+    let values: Vec<Option<f64>> = pres.iter().map(|(_, q)| value(q, chk)).collect();
+    let direct_value = if direct {
+        value(problem.start, chk)
+    } else {
+        None
+    };
+    let best = values
+        .iter()
+        .flatten()
+        .copied()
+        .fold(f64::NEG_INFINITY, f64::max);
+    if best == f64::NEG_INFINITY {
+        return (pres.to_vec(), direct);
+    }
+    let tie = |v: f64| v >= best - 1e-12;
+    if direct_value.is_some_and(tie) {
+        return (Vec::new(), true);
+    }
+    let keep = pres
+        .iter()
+        .zip(&values)
+        .filter(|(_, v)| v.is_some_and(tie))
+        .map(|(p, _)| p.clone())
+        .collect();
+    (keep, false)
+}
+
 /// Σ(1 − J) over `traj` densified at `resolution`.
 fn information(traj: &[Vec<f64>], cost: &Cost, chk: &mut Checkers, resolution: f64) -> f64 {
     densify(traj, &chk.ranges, resolution)
@@ -452,28 +508,46 @@ pub fn plan_reach_to_grasp_from(
         open,
         touch,
     };
-    if params.direct_from_start
-        && segment_free(&mut chk.terminal, problem.start, &at.open, &chk.ranges, res)
-    {
+    let direct = params.direct_from_start
+        && segment_free(&mut chk.terminal, problem.start, &at.open, &chk.ranges, res);
+    let by_contact = params.approach_choice == ApproachChoice::FirstContact
+        && problem.kind == CostKind::InformationGain;
+    if direct && !by_contact {
         return direct_plan(problem.start, at, chk.checks(), t0);
     }
-    let pres = approach_starts(problem, params, &at, &mut chk);
+    let all = approach_starts(problem, params, &at, &mut chk);
+    let mut pres = all.clone();
+    if by_contact {
+        let (keep, direct_best) = most_informative(problem, params, &at, &all, direct, &mut chk);
+        if direct_best {
+            return direct_plan(problem.start, at, chk.checks(), t0);
+        }
+        pres = keep;
+    }
     if pres.is_empty() {
         // no free approach line: the grasp cannot be reached without touching first
         return failed(PlanFailure::NoFreeApproach, Some(at.goal), t0, chk.checks());
     }
     let cost = plan_cost(problem, params, &chk.ranges);
     let prm = PrmParams { seed, ..params.prm };
-    let approaches: Vec<Vec<f64>> = pres.iter().map(|(_, q)| q.clone()).collect();
-    let p = plan_with_approaches(
-        problem.start,
-        &at.open,
-        &approaches,
-        &cost,
-        &mut chk.validity,
-        &mut chk.kin,
-        &prm,
-    );
+    let roadmap = |pres: &[(usize, Vec<f64>)], chk: &mut Checkers| {
+        let approaches: Vec<Vec<f64>> = pres.iter().map(|(_, q)| q.clone()).collect();
+        plan_with_approaches(
+            problem.start,
+            &at.open,
+            &approaches,
+            &cost,
+            &mut chk.validity,
+            &mut chk.kin,
+            &prm,
+        )
+    };
+    let mut p = roadmap(&pres, &mut chk);
+    if p.status != PrmStatus::Exact && pres.len() < all.len() {
+        // the most informative approaches are not reached: all of them
+        pres = all;
+        p = roadmap(&pres, &mut chk);
+    }
     let mut out = roadmap_result(p, &pres, at);
     if out.status == PrmStatus::InvalidStart {
         out.why = Some(PlanFailure::StartInCollision(

@@ -9,6 +9,7 @@ use crate::belief::observation::ObservationParams;
 use crate::geometry::CloudTree;
 use crate::grasp::planning::collision::{CollisionParams, Overlap};
 use crate::grasp::planning::cost::{CostKind, CostParams};
+use crate::grasp::planning::first_contact::{ApproachChoice, FirstContactParams};
 use crate::grasp::planning::ik::{IkMiss, IkOptions};
 use crate::grasp::planning::prm::PrmParams;
 use crate::grasp::planning::space::PrmStatus;
@@ -51,6 +52,11 @@ pub struct PlannerParams {
     /// move start → x_open is free at ρ_term, the plan is that move (then the
     /// closing) instead of a new approach through the roadmap.
     pub direct_from_start: bool,
+    /// How the information-gain cost's plan chooses its approach (the
+    /// plain cost ignores it): by the A* cost (the default) or by the
+    /// entropy of the predicted first contact ([`crate::grasp::planning::first_contact`]).
+    pub approach_choice: ApproachChoice,
+    pub first_contact: FirstContactParams,
 }
 
 impl Default for PlannerParams {
@@ -77,6 +83,8 @@ impl Default for PlannerParams {
             approach_tilt: 30f64.to_radians(),
             approach_rings: 1,
             direct_from_start: false,
+            approach_choice: ApproachChoice::Cost,
+            first_contact: FirstContactParams::default(),
         }
     }
 }
