@@ -40,7 +40,9 @@
 //! finger test or only when the closing's update keeps the estimate within
 //! the grasp tolerance (`StrategyParams::confirm_grasp`); `… reset` both
 //! with the sequential filter alone and with the prior check
-//! (`UpdateParams::prior_reset`, `spamplan::belief::reset`).
+//! (`UpdateParams::prior_reset`, `spamplan::belief::reset`);
+//! `… first-contact` IR3ne choosing its approach by the A* cost or by the
+//! predicted first contact (`ApproachChoice::FirstContact`), MYCROFT beside.
 
 use std::path::Path;
 
@@ -62,6 +64,7 @@ const GRASP_CHECK_LOOSE_M: f64 = 0.01;
 use spamplan::bench::grasp::{model_seed, trial_seed, GRASP_TOLERANCE_DEG, GRASP_TOLERANCE_M};
 use spamplan::bench::paired::{mcnemar_exact, paired_proportion_diff_ci95, sign_test};
 use spamplan::grasp::episode::run_strategy;
+use spamplan::grasp::planning::first_contact::ApproachChoice;
 use spamplan::grasp::scenario::{ObjectModel, Scenario};
 use spamplan::grasp::strategy::{Strategy, StrategyOutcome, StrategyParams, GRASP_CHECK_M};
 use spamplan::perception::calibration::Calibration;
@@ -223,6 +226,18 @@ fn variants(study: &str) -> Vec<(&'static str, Strategy, StrategyParams)> {
             ),
         ];
     }
+    if study == "first-contact" {
+        // the defaults; IR3ne's approach by the A* cost, or by the entropy of
+        // the predicted first contact, and MYCROFT beside them
+        let cost = StrategyParams::default();
+        let mut contact = cost;
+        contact.planner.approach_choice = ApproachChoice::FirstContact;
+        return vec![
+            ("IR3ne, approach by the A* cost", Strategy::IR3NE, cost),
+            ("IR3ne, approach by first contact", Strategy::IR3NE, contact),
+            ("MYCROFT", Strategy::MYCROFT, cost),
+        ];
+    }
     if study == "ig-links" {
         // the default update (fitted finger links); the IG cost's fingertip
         // model, or the update's finger-link model with its fitted parameters
@@ -336,11 +351,12 @@ fn main() -> Result<()> {
         "ig-links",
         "confirm",
         "reset",
+        "first-contact",
     ]
     .contains(&study)
     {
         anyhow::bail!(
-            "unknown study {study:?}: model, free-space, kernel, moves, terminal, fitted, ig-model, ig-links, confirm or reset"
+            "unknown study {study:?}: model, free-space, kernel, moves, terminal, fitted, ig-model, ig-links, confirm, reset or first-contact"
         );
     }
     let objects: Vec<String> = a
@@ -405,6 +421,8 @@ fn report(
         println!("# The terminal condition under the updated belief: lift after the finger test, or only when the closing's update keeps the estimate within the grasp tolerance\n");
     } else if study == "reset" {
         println!("# The belief update: the sequential filter alone, or checked against the perception prior weighted by every reading and reset to it when the prior explains the readings better\n");
+    } else if study == "first-contact" {
+        println!("# IR3ne's approach: chosen by the A* cost (eq. 6.6), or by the entropy of the predicted first contact over the planning hypotheses (Hsiao, Kaelbling & Lozano-Pérez 2010); MYCROFT beside them\n");
     } else if study == "ig-links" {
         println!("# The IG cost's contact model with the default update: the fingertip pads, or the update's fitted finger links\n");
     } else if study == "fitted" {
