@@ -24,7 +24,7 @@ fn mjcf() -> &'static Path {
 }
 
 /// Along the straight move home → grasp, the stapler where it stands is
-/// touched (on the way or by the closed hand), and the stapler 1 m above
+/// touched (late on the way, or by the closed hand), and the stapler 1 m above
 /// it is not: the two predictions differ, entropy ln 2; two equal
 /// hypotheses predict alike, entropy 0.
 #[test]
@@ -50,8 +50,11 @@ fn predicted_first_contact_separates_a_reachable_from_an_unreachable_hypothesis(
     println!("truth: {:?}\nfar:   {:?}", p[0], p[1]);
     assert_eq!(p[1], PredictedContact::Closed(vec![]));
     assert_ne!(p[0], p[1]);
-    if let PredictedContact::Touch { bin, .. } = p[0] {
-        assert!(bin < fc.bins);
+    // home is far from the stapler: the move touches it, if at all before
+    // the closed grasp, only in its second half
+    match &p[0] {
+        PredictedContact::Touch { bin, .. } => assert!(*bin >= fc.bins / 2, "bin {bin}"),
+        PredictedContact::Closed(links) => assert!(!links.is_empty()),
     }
     assert!((entropy(&p) - 2f64.ln()).abs() < 1e-12);
 

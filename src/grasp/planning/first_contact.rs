@@ -104,19 +104,23 @@ pub fn predict(
     let mut out: Vec<Option<PredictedContact>> = vec![None; hyps.len()];
     let bins = params.bins.max(1);
     let n = line.len().max(1);
+    // the hypotheses whose move has not touched yet, by index
+    let mut open: Vec<usize> = (0..hyps.len()).collect();
     for (i, q) in line.iter().enumerate() {
-        if out.iter().all(Option::is_some) {
+        if open.is_empty() {
             break;
         }
-        let hits = checker.first_cloud_link(q, hyps)?;
-        for (o, hit) in out.iter_mut().zip(hits) {
-            if let (None, Some(link)) = (&o, hit) {
-                *o = Some(PredictedContact::Touch {
+        let poses: Vec<Isometry3<f64>> = open.iter().map(|&z| hyps[z]).collect();
+        let hits = checker.first_cloud_link(q, &poses)?;
+        for (&z, hit) in open.iter().zip(&hits) {
+            if let Some(link) = *hit {
+                out[z] = Some(PredictedContact::Touch {
                     link,
                     bin: (i * bins / n).min(bins - 1),
                 });
             }
         }
+        open.retain(|&z| out[z].is_none());
     }
     out.into_iter()
         .zip(hyps)
