@@ -301,6 +301,14 @@ fn print_summary(run: &PushRunRow, report: &ExecReport) {
         run.stepping_steps_per_s,
         run.exec_sim_steps
     );
+    let steps: usize = report.plans.iter().map(|p| p.sim_steps).sum();
+    let two: usize = report.plans.iter().map(|p| p.two_worker_steps).sum();
+    if two > 0 {
+        println!(
+            "2-worker bound  {:.3}× (planning steps over their batches' length on two workers, each taking the next candidate: the 2-thread speed-up the batches' ends allow)",
+            steps as f64 / two as f64
+        );
+    }
 }
 
 /// The start and every observed pose with the push that led there, drawn to `png`.

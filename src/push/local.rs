@@ -64,6 +64,23 @@ pub struct Selection {
     pub steps: usize,
     /// Wall time inside `mj_step` over all candidates (summed over workers).
     pub step_time: Duration,
+    /// The batch's length on two workers, in MuJoCo steps ([`two_worker_steps`]).
+    pub two_worker_steps: usize,
+}
+
+/// The steps two workers need for one batch whose candidates take `steps`
+/// MuJoCo steps each, when each free worker takes the next candidate in
+/// order (list scheduling, what the pool's work stealing approaches): the
+/// busier worker's total. `Σ steps / two_worker_steps` is the speed-up the
+/// batch allows on two threads if a step costs the same everywhere; the
+/// wait at the batch's end is what keeps it below 2.
+pub fn two_worker_steps(steps: impl IntoIterator<Item = usize>) -> usize {
+    let mut w = [0usize; 2];
+    for s in steps {
+        let i = usize::from(w[1] < w[0]);
+        w[i] += s;
+    }
+    w[0].max(w[1])
 }
 
 /// SELECT_ACTION(x, Û, x_rand, Δt) (Alg. 3): simulate every candidate from
@@ -96,6 +113,7 @@ pub fn select_action(
 fn select_best(candidates: Vec<Push>, outcomes: Vec<SimOutcome>, rho_now: f64) -> Selection {
     let steps = outcomes.iter().map(|o| o.steps).sum();
     let step_time = outcomes.iter().map(|o| o.step_time).sum();
+    let two_worker = two_worker_steps(outcomes.iter().map(|o| o.steps));
     let mut best: Option<usize> = None;
     for (i, o) in outcomes.iter().enumerate() {
         if o.is_candidate() && o.rho < rho_now && best.map_or(true, |b| o.rho < outcomes[b].rho) {
@@ -107,6 +125,7 @@ fn select_best(candidates: Vec<Push>, outcomes: Vec<SimOutcome>, rho_now: f64) -
         outcomes,
         steps,
         step_time,
+        two_worker_steps: two_worker,
     }
 }
 
@@ -167,6 +186,9 @@ pub struct LocalPlan {
     pub sim_steps: usize,
     /// Wall time inside `mj_step` (summed over workers).
     pub step_time: Duration,
+    /// Σ over the batches of their length on two workers, in steps
+    /// ([`two_worker_steps`]).
+    pub two_worker_steps: usize,
 }
 
 impl LocalPlan {
@@ -212,6 +234,7 @@ pub fn local_push_planner(
         plan.candidates += sel.outcomes.len();
         plan.sim_steps += sel.steps;
         plan.step_time += sel.step_time;
+        plan.two_worker_steps += sel.two_worker_steps;
         // if u_best = ∅: store as failure and repeat
         let Some((_, push, outcome)) = sel.best else {
             plan.failures += 1;
@@ -230,4 +253,21 @@ pub fn local_push_planner(
         });
     }
     Ok(plan)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::two_worker_steps;
+
+    #[test]
+    fn two_workers_take_the_next_candidate_in_order() {
+        // 4 | 3 → 4 | 3+2 → 4+1 | 5: both finish at 5
+        assert_eq!(two_worker_steps([4, 3, 2, 1]), 5);
+        // the order matters: longest first would give 2
+        assert_eq!(two_worker_steps([1, 1, 2]), 3);
+        // one long candidate last keeps the other worker waiting
+        assert_eq!(two_worker_steps([1, 1, 1, 9]), 10);
+        assert_eq!(two_worker_steps([5, 5]), 5);
+        assert_eq!(two_worker_steps([]), 0);
+    }
 }

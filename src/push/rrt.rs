@@ -158,6 +158,11 @@ pub struct Plan {
     /// Wall time inside those `mj_step` calls, summed over workers (s). With
     /// `elapsed` and the thread count: the share of planning spent stepping.
     pub step_time: f64,
+    /// `sim_steps` as two workers would share them: the root's settling
+    /// whole, each candidate batch by [`two_worker_steps`](crate::push::local::two_worker_steps).
+    /// `sim_steps / two_worker_steps` bounds the 2-thread speed-up that the
+    /// batches' ends allow, independent of the machine.
+    pub two_worker_steps: usize,
     /// Wall time (s).
     pub elapsed: f64,
     /// Where a warm re-plan joined the previous plan's path: the index of the
@@ -259,6 +264,7 @@ struct Growth {
     /// Every mj_step of this plan, the root's settling included.
     sim_steps: usize,
     step_time: Duration,
+    two_worker_steps: usize,
     clock: Instant,
 }
 
@@ -277,6 +283,7 @@ impl Growth {
             candidates: 0,
             sim_steps: root.steps,
             step_time: root.step_time,
+            two_worker_steps: root.steps,
             clock,
         }
     }
@@ -315,6 +322,7 @@ impl Growth {
         self.candidates += local.candidates;
         self.sim_steps += local.sim_steps;
         self.step_time += local.step_time;
+        self.two_worker_steps += local.two_worker_steps;
         Ok(local.steps)
     }
 
@@ -437,6 +445,7 @@ impl Growth {
             candidates: self.candidates,
             sim_steps: self.sim_steps,
             step_time: self.step_time.as_secs_f64(),
+            two_worker_steps: self.two_worker_steps,
             elapsed: self.clock.elapsed().as_secs_f64(),
         }
     }
