@@ -1,14 +1,15 @@
 //! Warm against cold re-planning on the same push tasks, paired trial by
 //! trial: `cargo run --release --example push_replan_paired -- WARM_DIR COLD_DIR`
 //! (e.g. `results/push_full_warm results/push_full`). Per configuration and
-//! over all: reached, mean RRT nodes over all plans, trials with fewer nodes,
+//! over all: reached, with the exact McNemar test and the 95 % interval on
+//! the paired difference (warm − cold), mean RRT nodes over all plans, trials with fewer nodes,
 //! the Wilcoxon signed-rank test on nodes (exact up to 25 non-zero pairs),
 //! re-plans and the warm re-plans that joined the old path.
 
 use std::path::Path;
 
 use anyhow::{bail, Result};
-use spamplan::bench::paired::wilcoxon_signed_rank;
+use spamplan::bench::paired::{mcnemar_exact, paired_proportion_diff_ci95, wilcoxon_signed_rank};
 use spamplan::bench::push::PushRunRow;
 use spamplan::bench::sweep::read_rows;
 
@@ -45,12 +46,20 @@ fn main() -> Result<()> {
         let cn: Vec<f64> = pairs.iter().map(|p| p.1.nodes as f64).collect();
         let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len() as f64;
         let test = wilcoxon_signed_rank(&wn, &cn);
+        let only_warm = pairs.iter().filter(|p| p.0.success && !p.1.success).count();
+        let only_cold = pairs.iter().filter(|p| !p.0.success && p.1.success).count();
+        let (d, lo, hi) = paired_proportion_diff_ci95(n, only_warm, only_cold);
         println!(
-            "{:<5} trials {n:>2}  reached warm {} cold {}  mean nodes warm {:.0} cold {:.0}  \
+            "{:<5} trials {n:>2}  reached warm {} cold {} (discordant {only_warm} vs {only_cold}, \
+             {:+.0} pp [{:+.0}, {:+.0}], McNemar p = {:.3})  mean nodes warm {:.0} cold {:.0}  \
              fewer with warm {}/{n}  Wilcoxon p = {:.4} ({:?}, {} non-zero)  re-plans warm {} (joined {}) cold {}",
             c.unwrap_or("all"),
             pairs.iter().filter(|p| p.0.success).count(),
             pairs.iter().filter(|p| p.1.success).count(),
+            100.0 * d,
+            100.0 * lo,
+            100.0 * hi,
+            mcnemar_exact(only_warm, only_cold),
             mean(&wn),
             mean(&cn),
             wn.iter().zip(&cn).filter(|(w, c)| w < c).count(),
