@@ -66,12 +66,31 @@ impl Belief {
             .max_by(|a, b| a.weight.total_cmp(&b.weight))
     }
 
-    /// The `n` heaviest particles, heaviest first.
+    /// The `n` heaviest particles, heaviest first. Where the cut falls among
+    /// particles of equal weight, the places left go to tied particles spread
+    /// evenly over their index order, not to the first ones: after
+    /// resampling every weight is equal and copies of a parent sit side by
+    /// side in parent order, so the first `n` would be copies of a few
+    /// parents, while an even spread takes each parent in proportion to its
+    /// copies (a systematic sample of the belief).
     pub fn top(&self, n: usize) -> Vec<Particle> {
-        let mut v = self.particles.clone();
-        v.sort_by(|a, b| b.weight.total_cmp(&a.weight));
-        v.truncate(n);
-        v
+        let w = |i: usize| self.particles[i].weight;
+        let mut order: Vec<usize> = (0..self.particles.len()).collect();
+        order.sort_by(|&a, &b| w(b).total_cmp(&w(a)));
+        if n < order.len() && n > 0 {
+            let cut = w(order[n - 1]);
+            let heavier = order.iter().take_while(|&&i| w(i) > cut).count();
+            let tied: Vec<usize> = order[heavier..]
+                .iter()
+                .copied()
+                .take_while(|&i| w(i) == cut)
+                .collect();
+            let places = n - heavier;
+            order.truncate(heavier);
+            order.extend((0..places).map(|j| tied[j * tied.len() / places]));
+        }
+        order.truncate(n);
+        order.into_iter().map(|i| self.particles[i]).collect()
     }
 
     /// Weighted mean and covariance of `f(particle)` (e.g. the position);
@@ -126,5 +145,45 @@ impl Belief {
             position_std: (var / sw).sqrt(),
             mean_angle_deg: (ang / sw).to_degrees(),
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn belief(weights: &[f64]) -> Belief {
+        Belief::new(
+            weights
+                .iter()
+                .enumerate()
+                .map(|(i, &w)| Particle {
+                    pose: Isometry3::translation(i as f64, 0.0, 0.0),
+                    weight: w,
+                })
+                .collect(),
+        )
+    }
+
+    fn indices(top: &[Particle]) -> Vec<usize> {
+        top.iter().map(|p| p.pose.translation.x as usize).collect()
+    }
+
+    #[test]
+    fn top_takes_the_heaviest_first() {
+        let b = belief(&[0.1, 0.4, 0.2, 0.3]);
+        assert_eq!(indices(&b.top(3)), vec![1, 3, 2]);
+        assert_eq!(indices(&b.top(9)), vec![1, 3, 2, 0]);
+        assert!(b.top(0).is_empty());
+    }
+
+    #[test]
+    fn top_spreads_its_places_over_tied_particles() {
+        // a resampled belief: every weight equal, so the starts span it
+        let b = belief(&[0.1; 10]);
+        assert_eq!(indices(&b.top(5)), vec![0, 2, 4, 6, 8]);
+        // the heavier particle first, then the tie at the cut spread out
+        let b = belief(&[0.05, 0.05, 0.05, 0.05, 0.5, 0.05, 0.05, 0.05, 0.05]);
+        assert_eq!(indices(&b.top(3)), vec![4, 0, 5]);
     }
 }
