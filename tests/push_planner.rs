@@ -212,6 +212,10 @@ fn same_seed_same_plan_on_one_and_two_threads() {
     }
     assert_eq!(a.sim_steps, b.sim_steps);
     assert_eq!(a.candidates, b.candidates);
+    // the 2-worker bound is counted in steps, so it is the same too, and it
+    // lies between one worker (all steps) and a perfect split (half)
+    assert_eq!(a.two_worker_steps, b.two_worker_steps);
+    assert!(2 * a.two_worker_steps >= a.sim_steps && a.two_worker_steps < a.sim_steps);
 }
 
 #[test]
