@@ -121,6 +121,11 @@ fn a_warm_replan_near_the_old_path_joins_it_without_growing_a_tree() {
     // The junction's push is tracked from the pose it was planned from.
     assert_eq!(plan.path[1].planned_from, Some(old.path[j].pose));
     assert_eq!(plan.goal_error.pose, old.goal_error.pose);
+    // The junction's tracking is simulated, and its candidates count in the
+    // 2-worker bound: between half the plan's steps and all of them.
+    assert!(plan.sim_steps > 0, "the junction was checked in the model");
+    assert!(plan.two_worker_steps <= plan.sim_steps);
+    assert!(2 * plan.two_worker_steps >= plan.sim_steps);
 
     // Cold (no graft), the same root needs a tree of its own.
     let two = RrtParams {

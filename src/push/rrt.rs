@@ -413,6 +413,7 @@ impl Growth {
         self.candidates += choice.candidates;
         self.sim_steps += choice.sim_steps;
         self.step_time += choice.step_time;
+        self.two_worker_steps += choice.two_worker_steps;
         Ok(graft.tolerance.test(&choice.predicted, &next.pose))
     }
 

@@ -28,7 +28,7 @@ use nalgebra::Isometry3;
 use crate::mujoco::{MjResult, State};
 
 use crate::push::actions::{free_faces, line_push, Push};
-use crate::push::local::sample_and_select;
+use crate::push::local::{sample_and_select, two_worker_steps};
 use crate::push::params::PushParams;
 use crate::push::pusher::Pusher;
 use crate::push::simulate::{simulate_push, AimedPush, SimOutcome, StopRule};
@@ -56,6 +56,9 @@ pub struct TrackedPush {
     pub sim_steps: usize,
     /// Wall time inside those steps' `mj_step` calls, summed over workers.
     pub step_time: Duration,
+    /// Those steps as two workers would share the candidates
+    /// ([`two_worker_steps`]).
+    pub two_worker_steps: usize,
 }
 
 /// The plan's own push for the next node: the push, its Δt checkpoints and
@@ -129,6 +132,7 @@ pub fn track(
             candidates: 0,
             sim_steps: 0,
             step_time: Duration::ZERO,
+            two_worker_steps: 0,
         }));
     }
     let (own, sel) = crate::push::batches::run(|| {
@@ -141,6 +145,11 @@ pub fn track(
     let sim_steps = own.iter().map(|o| o.2.steps).sum::<usize>() + sel.steps;
     let step_time = own.iter().map(|o| o.2.step_time).sum::<Duration>() + sel.step_time;
     let candidates = own.len() + sel.outcomes.len();
+    let two_worker = two_worker_steps(
+        own.iter()
+            .map(|o| o.2.steps)
+            .chain(sel.outcomes.iter().map(|o| o.steps)),
+    );
     let mut best: Option<(Push, bool, SimOutcome)> = None;
     let random = sel.best.map(|(_, push, out)| (push, false, out));
     for (push, as_planned, out) in own.into_iter().chain(random) {
@@ -158,6 +167,7 @@ pub fn track(
         candidates,
         sim_steps,
         step_time,
+        two_worker_steps: two_worker,
     }))
 }
 
