@@ -64,8 +64,13 @@ pub struct Selection {
     pub steps: usize,
     /// Wall time inside `mj_step` over all candidates (summed over workers).
     pub step_time: Duration,
+}
+
+impl Selection {
     /// The batch's length on two workers, in MuJoCo steps ([`two_worker_steps`]).
-    pub two_worker_steps: usize,
+    pub fn two_worker_steps(&self) -> usize {
+        two_worker_steps(self.outcomes.iter().map(|o| o.steps))
+    }
 }
 
 /// The steps two workers need for one batch whose candidates take `steps`
@@ -113,7 +118,6 @@ pub fn select_action(
 fn select_best(candidates: Vec<Push>, outcomes: Vec<SimOutcome>, rho_now: f64) -> Selection {
     let steps = outcomes.iter().map(|o| o.steps).sum();
     let step_time = outcomes.iter().map(|o| o.step_time).sum();
-    let two_worker = two_worker_steps(outcomes.iter().map(|o| o.steps));
     let mut best: Option<usize> = None;
     for (i, o) in outcomes.iter().enumerate() {
         if o.is_candidate() && o.rho < rho_now && best.map_or(true, |b| o.rho < outcomes[b].rho) {
@@ -125,7 +129,6 @@ fn select_best(candidates: Vec<Push>, outcomes: Vec<SimOutcome>, rho_now: f64) -
         outcomes,
         steps,
         step_time,
-        two_worker_steps: two_worker,
     }
 }
 
@@ -234,7 +237,7 @@ pub fn local_push_planner(
         plan.candidates += sel.outcomes.len();
         plan.sim_steps += sel.steps;
         plan.step_time += sel.step_time;
-        plan.two_worker_steps += sel.two_worker_steps;
+        plan.two_worker_steps += sel.two_worker_steps();
         // if u_best = ∅: store as failure and repeat
         let Some((_, push, outcome)) = sel.best else {
             plan.failures += 1;
