@@ -8,6 +8,7 @@
 # cent between runs, so ROUNDS rounds (default 2) run one after the other.
 #
 #   scripts/push_thread_speedup.sh [ROUNDS] [BINARY]   (default 2, target/release/spamplan)
+#   scripts/push_thread_speedup.sh --summary FILE      (the summary lines of a written table)
 #
 # Columns: planning time at 1 and 2 threads and their ratio (the speed-up);
 # testspeed steps/s at 1 and 2 threads and their ratio (the engine's own
@@ -44,6 +45,13 @@ summary() {
     "efficiency median $ef; 2-worker bound of the batches ${bound}x"
   echo "# 2-thread planning time median $t2 s ($(awk '{print $3}' "$table" | range) s); nodes identical at both thread counts (checked per seed)"
 }
+
+if [ "$rounds" = "--summary" ]; then
+  grep -E '^[0-9]' "$bin" >"$scratch/table"
+  table="$scratch/table"
+  summary
+  exit 0
+fi
 
 printf '# %s push --thesis-example --seed S --threads T --perturb 0 (T = 1 then 2, S = 1..5; %s, %s cores)\n' \
   "$bin" "$(git rev-parse --short=12 HEAD)" "$(nproc)"
