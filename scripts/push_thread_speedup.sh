@@ -43,7 +43,7 @@ summary() {
   echo "# $n pairs: speed-up median ${sp}x ($(awk '{print $4}' "$table" | range)), summed ${sum}x;" \
     "mujoco-testspeed's own 1->2 thread scaling in the same runs median ${ts}x ($(awk '{print $7}' "$table" | range));" \
     "efficiency median $ef; 2-worker bound of the batches ${bound}x"
-  echo "# 2-thread planning time median $t2 s ($(awk '{print $3}' "$table" | range) s); nodes identical at both thread counts (checked per seed)"
+  echo "# 2-thread planning time median $t2 s ($(awk '{print $3}' "$table" | range) s); mujoco-testspeed at 2 threads median $(awk '{print $6}' "$table" | median) steps/s ($(awk '{print $6}' "$table" | range)); nodes identical at both thread counts (checked per seed)"
 }
 
 if [ "$rounds" = "--summary" ]; then
