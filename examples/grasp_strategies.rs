@@ -6,6 +6,7 @@ use std::path::Path;
 
 use anyhow::Result;
 use spamplan::grasp::episode::run_strategy;
+use spamplan::grasp::holding;
 use spamplan::grasp::scenario::{ObjectModel, Scenario};
 use spamplan::grasp::scoring::fmt_error;
 use spamplan::grasp::strategy::{Strategy, StrategyParams};
@@ -21,8 +22,12 @@ fn main() -> Result<()> {
         .ok()
         .and_then(|v| v.parse().ok())
         .unwrap_or(7);
-    let m = ObjectModel::new(name, mjcf, model_seed)?;
+    let mut m = ObjectModel::new(name, mjcf, model_seed)?;
     let params = StrategyParams::default();
+    // the finger test's holding fingers, measured as the bench measures them
+    if let Some(r) = holding::prepare(&mut m, &params, model_seed) {
+        eprintln!("{}", holding::report(name, &r));
+    }
     for seed in first..first + n {
         let v = if views == "truth" {
             None

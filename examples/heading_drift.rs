@@ -21,6 +21,7 @@ use rayon::prelude::*;
 use spamplan::belief::observation::ContactModel;
 use spamplan::bench::grasp::{model_seed, trial_seed};
 use spamplan::grasp::episode::run_strategy;
+use spamplan::grasp::holding;
 use spamplan::grasp::scenario::{ObjectModel, Scenario};
 use spamplan::grasp::strategy::{Strategy, StrategyParams};
 use spamplan::perception::calibration::Calibration;
@@ -39,7 +40,7 @@ fn main() -> Result<()> {
     let name = a.get(1).map_or("jug", |s| s.as_str()).to_string();
     let trials: usize = a.get(2).map_or(Ok(10), |s| s.parse())?;
     let cm: f64 = a.get(3).map_or(Ok(6.0), |s| s.parse())?;
-    let m = ObjectModel::new(&name, Path::new("mjcf"), model_seed(1, &name))?;
+    let mut m = ObjectModel::new(&name, Path::new("mjcf"), model_seed(1, &name))?;
     let calibration = Calibration { pose_error_cm: cm };
     let model = match a.get(4).map_or("links", |s| s.as_str()) {
         "links" => ContactModel::FingerLinks,
@@ -52,6 +53,10 @@ fn main() -> Result<()> {
             .with_contact_model(model)
             .with_information_model(model)
     };
+    // the finger test's holding fingers, measured as the bench measures them
+    if let Some(r) = holding::prepare(&mut m, &params, model_seed(1, &name)) {
+        eprintln!("{}", holding::report(&name, &r));
+    }
     let lines: Vec<Vec<String>> = (0..trials)
         .into_par_iter()
         .map(|t| {

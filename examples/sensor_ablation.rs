@@ -27,6 +27,8 @@
 //! `… 10 6 1 jug,coke_bottle,stapler,spray_bottle kernel` runs MYCROFT with
 //! the defaults and with the resampling kernel built per mode
 //! (`UpdateParams::kernel_mode_deg` = 30°).
+//! `… mode-kernel` runs MYCROFT and IR3ne with today's defaults, one
+//! kernel against a kernel per mode.
 //! `… moves` runs MYCROFT and IR3ne with the sequential filter and with
 //! resample-move (`UpdateParams::moves` = 5 sweeps).
 //! `… terminal` runs MYCROFT and IR3ne lifting whenever the closed hand
@@ -64,6 +66,7 @@ const GRASP_CHECK_LOOSE_M: f64 = 0.01;
 use spamplan::bench::grasp::{model_seed, trial_seed, GRASP_TOLERANCE_DEG, GRASP_TOLERANCE_M};
 use spamplan::bench::paired::{mcnemar_exact, paired_proportion_diff_ci95, sign_test};
 use spamplan::grasp::episode::run_strategy;
+use spamplan::grasp::holding;
 use spamplan::grasp::planning::first_contact::ApproachChoice;
 use spamplan::grasp::scenario::{ObjectModel, Scenario};
 use spamplan::grasp::strategy::{Strategy, StrategyOutcome, StrategyParams, GRASP_CHECK_M};
@@ -94,6 +97,23 @@ fn variants(study: &str) -> Vec<(&'static str, Strategy, StrategyParams)> {
             ("MYCROFT, kernel per mode", Strategy::MYCROFT, mode),
         ];
     }
+    if study == "mode-kernel" {
+        // the current defaults (fitted finger links, finger test), with one
+        // kernel or a kernel per mode
+        let global = StrategyParams::default();
+        assert!(
+            global.update.kernel_mode_deg.is_infinite(),
+            "default: one kernel"
+        );
+        let mut mode = global;
+        mode.update.kernel_mode_deg = KERNEL_MODE_DEG;
+        return vec![
+            ("MYCROFT, one kernel", Strategy::MYCROFT, global),
+            ("MYCROFT, kernel per mode", Strategy::MYCROFT, mode),
+            ("IR3ne, one kernel", Strategy::IR3NE, global),
+            ("IR3ne, kernel per mode", Strategy::IR3NE, mode),
+        ];
+    }
     if study == "moves" {
         // the sequential filter against resample-move (prior × every reading)
         let seq = tips;
@@ -121,6 +141,7 @@ fn variants(study: &str) -> Vec<(&'static str, Strategy, StrategyParams)> {
         // lift whenever thumb + a finger hold, or only when the fingers agree with the estimate
         let off = StrategyParams {
             grasp_check_m: f64::INFINITY,
+            check_holding: false,
             ..tips
         };
         let (mut on, mut tight, mut tight_f) = (off, off, off);
@@ -313,6 +334,8 @@ struct Run {
     /// Contact updates, and how many brought the estimate closer.
     updates: usize,
     closer: usize,
+    /// Updates that brought the estimate's rotation closer.
+    closer_rot: usize,
     /// Updates after which the belief was reset to the prior's posterior.
     resets: usize,
 }
@@ -330,6 +353,10 @@ fn run_of(o: &StrategyOutcome) -> Run {
             .iter()
             .filter(|i| i.error_after.trans < i.error_before.trans)
             .count(),
+        closer_rot: updated
+            .iter()
+            .filter(|i| i.error_after.rot_deg < i.error_before.rot_deg)
+            .count(),
         resets: updated.iter().filter(|i| i.reset).count(),
     }
 }
@@ -344,6 +371,7 @@ fn main() -> Result<()> {
         "model",
         "free-space",
         "kernel",
+        "mode-kernel",
         "moves",
         "terminal",
         "fitted",
@@ -356,7 +384,7 @@ fn main() -> Result<()> {
     .contains(&study)
     {
         anyhow::bail!(
-            "unknown study {study:?}: model, free-space, kernel, moves, terminal, fitted, ig-model, ig-links, confirm, reset or first-contact"
+            "unknown study {study:?}: model, free-space, kernel, mode-kernel, moves, terminal, fitted, ig-model, ig-links, confirm, reset or first-contact"
         );
     }
     let objects: Vec<String> = a
@@ -371,7 +399,11 @@ fn main() -> Result<()> {
     // one row per scenario: the runs of every variant, None when perception failed
     let mut rows: Vec<(String, Vec<Run>)> = Vec::new();
     for name in &objects {
-        let m = ObjectModel::new(name, mjcf, model_seed(1, name))?;
+        let mut m = ObjectModel::new(name, mjcf, model_seed(1, name))?;
+        // the finger test's holding fingers, measured as the bench measures them
+        if let Some(r) = holding::prepare(&mut m, &StrategyParams::default(), model_seed(1, name)) {
+            eprintln!("{}", holding::report(name, &r));
+        }
         let done: Vec<Option<Vec<Run>>> = (0..trials)
             .into_par_iter()
             .map(|t| {
@@ -413,6 +445,8 @@ fn report(
         println!("# The belief update: the sequential filter, or resample-move against the prior and every reading\n");
     } else if study == "terminal" {
         println!("# The terminal condition: lift when thumb + a finger hold, or only when the closed fingers agree with the estimate\n");
+    } else if study == "mode-kernel" {
+        println!("# The resampling kernel with the current defaults: one for the belief, or one per heading mode\n");
     } else if study == "kernel" {
         println!("# The resampling kernel: one for the belief, or one per heading mode\n");
     } else if study == "ig-model" {
@@ -437,12 +471,12 @@ fn report(
         GRASP_TOLERANCE_M * 100.0,
         GRASP_TOLERANCE_DEG
     );
-    println!("| variant | IG cost model | update model | free space | success | lifted | mean iterations | median final error (cm / °) | updates closer | vs first: success | vs first: iterations |");
+    println!("| variant | IG cost model | update model | free space | success | lifted | mean iterations | median final error (cm / °) | updates closer (position, rotation) | vs first: success | vs first: iterations |");
     println!("|---|---|---|---|---|---|---|---|---|---|---|");
     for (k, (name, st, p)) in variants.iter().enumerate() {
         let col: Vec<Run> = rows.iter().map(|(_, r)| r[k]).collect();
-        // the fitted and confirm studies pair each strategy's two variants; the others compare with the first row
-        let b0 = if study == "fitted" || study == "confirm" || study == "reset" {
+        // the fitted, confirm, reset and mode-kernel studies pair each strategy's two variants; the others compare with the first row
+        let b0 = if ["fitted", "confirm", "reset", "mode-kernel"].contains(&study) {
             k - k % 2
         } else {
             0
@@ -453,6 +487,7 @@ fn report(
         let its: Vec<f64> = col.iter().map(|r| r.iterations).collect();
         let upd: usize = col.iter().map(|r| r.updates).sum();
         let closer: usize = col.iter().map(|r| r.closer).sum();
+        let closer_rot: usize = col.iter().map(|r| r.closer_rot).sum();
         let (vs_s, vs_i) = if k == b0 {
             ("–".to_string(), "–".to_string())
         } else {
@@ -480,7 +515,7 @@ fn report(
             )
         };
         println!(
-            "| {name} | {} | {} | {} | {ok}/{n} | {lifted}/{n} | {:.2} | {:.1} / {:.1} | {closer}/{upd} | {vs_s} | {vs_i} |",
+            "| {name} | {} | {} | {} | {ok}/{n} | {lifted}/{n} | {:.2} | {:.1} / {:.1} | {closer}/{upd}, {closer_rot}/{upd} | {vs_s} | {vs_i} |",
             if *st == Strategy::MYCROFT {
                 "– (plain cost)".to_string()
             } else {
