@@ -639,7 +639,11 @@ pub fn regularised_kernel(belief: &Belief, params: &UpdateParams) -> Kernel {
 /// does not stop that drift (median final rotation error 22.7° per mode
 /// against 11.9° with one kernel; success 3/30 against 4/30, McNemar
 /// p = 1.0), so the drift is not the kernel's doing, and the default stays
-/// one kernel.
+/// one kernel. With the fitted finger-link model and the finger test on all
+/// four objects (`results/mode_kernel_ablation.md`, 80 scenarios) it lifts
+/// the stapler (5/20 against 1/20 for MYCROFT and IR3ne) and costs the coke
+/// and spray bottles, whose per-mode kernels rest on fewer particles:
+/// MYCROFT 36/80 against 40/80, McNemar p = 0.45.
 pub fn mode_kernel(belief: &Belief, parent: usize, mode_deg: f64, params: &UpdateParams) -> Kernel {
     let floor = Kernel::isotropic(params.jitter_pos, params.jitter_rot);
     let Some(centre) = belief.particles.get(parent).map(|p| p.pose) else {
