@@ -27,6 +27,8 @@
 //! extrapolates ELEMENTARY from MYCROFT's first attempt, §7.4.1; here it is
 //! run).
 
+use std::collections::BTreeSet;
+use std::sync::Mutex;
 use std::time::Instant;
 
 use nalgebra::Isometry3;
@@ -83,6 +85,7 @@ pub fn run_strategy_observed(
     observer: &mut dyn FnMut(&Iteration),
 ) -> StrategyOutcome {
     let t0 = Instant::now();
+    warn_unmeasured_holding(s, params);
     let mut ep = match Episode::start(s, strategy, params, seed) {
         Ok(ep) => ep,
         Err(out) => return *out,
@@ -98,6 +101,29 @@ pub fn run_strategy_observed(
         }
     }
     ep.finish(t0)
+}
+
+/// Warns once per object name when the finger test is on
+/// ([`StrategyParams::check_holding`]) but the object's holding fingers were
+/// never measured ([`crate::grasp::holding::prepare`], which the bench and
+/// `spamplan grasp` call): without them every closing passes the test, and
+/// the run would silently measure another terminal condition than the
+/// bench's.
+fn warn_unmeasured_holding(s: &Scenario, params: &StrategyParams) {
+    static WARNED: Mutex<BTreeSet<String>> = Mutex::new(BTreeSet::new());
+    if !params.check_holding || s.object.grasp.holding.is_some() {
+        return;
+    }
+    let first = WARNED
+        .lock()
+        .map(|mut w| w.insert(s.object.name.clone()))
+        .unwrap_or(false);
+    if first {
+        eprintln!(
+            "warning: {}: the finger test is on but the object's holding fingers were not measured (grasp::holding::prepare), so its closings pass whenever they hold",
+            s.object.name
+        );
+    }
 }
 
 /// The object's displacement from `perceived` to `now`: its origin's
