@@ -16,10 +16,11 @@
 //! sampling from the prior.
 //!
 //! Measured (`examples/sensor_ablation.rs`, study `reset`,
-//! `results/reset_ablation.md`: 80 paired scenarios at 6 cm, 1 view): no
-//! detectable difference. MYCROFT 26 of 80 with the check and without
-//! (discordant 3 vs 3, McNemar p = 1.0), IR3ne 25 against 27 (2 vs 4,
-//! p = 0.69); the belief was reset after 77 of MYCROFT's 189 updates. The
+//! `results/reset_ablation.md`: 80 paired scenarios at 6 cm, 1 view, with
+//! the finger test): no detectable difference. MYCROFT 39 of 80 with the
+//! check against 40 without (discordant 6 vs 7, McNemar p = 1.0), IR3ne 40
+//! against 36 (8 vs 4, p = 0.39); the belief was reset after 97 of
+//! MYCROFT's 276 updates. The
 //! coke bottle above cannot be helped by it, because the object itself
 //! moved: the first empty closing knocked it over (tilt 90°, 4.7 cm off
 //! where it was seen when the next plan began) and the later ones pushed

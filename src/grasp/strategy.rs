@@ -245,9 +245,10 @@ pub struct StrategyParams {
     /// ([`crate::grasp::scoring::GRASP_TOLERANCE_M`],
     /// [`crate::grasp::scoring::GRASP_TOLERANCE_DEG`]). Measured on 80
     /// paired 6 cm scenarios (`examples/sensor_ablation.rs`, study
-    /// `confirm`, `results/confirm_ablation.md`): MYCROFT 31 against 26
-    /// (McNemar p = 0.38), IR3ne 23 against 26 (p = 0.68), both with more
-    /// iterations (sign test p < 0.001): no detectable difference, so off.
+    /// `confirm`, `results/confirm_ablation.md`, with the finger test):
+    /// MYCROFT 35 against 40 (McNemar p = 0.36), IR3ne 31 against 36
+    /// (p = 0.38), both with more iterations (sign test p < 0.001): no
+    /// detectable difference, so off.
     pub confirm_grasp: Option<(f64, f64)>,
     /// PRM seeds tried per iteration before it counts as a planning failure.
     pub plan_attempts: usize,
