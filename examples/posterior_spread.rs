@@ -21,6 +21,7 @@ use nalgebra::{Isometry3, Vector3};
 use rayon::prelude::*;
 use spamplan::belief::{Belief, Particle};
 use spamplan::bench::grasp::{model_seed, trial_seed};
+use spamplan::bench::stats::median;
 use spamplan::geometry::se3::weighted_mean;
 use spamplan::grasp::episode::run_strategy;
 use spamplan::grasp::holding;
@@ -105,11 +106,6 @@ fn estimates(s: &Scenario, b: &BeliefSnapshot) -> [bool; 3] {
     })
 }
 
-fn median(mut v: Vec<f64>) -> f64 {
-    v.sort_by(f64::total_cmp);
-    v.get(v.len() / 2).copied().unwrap_or(f64::NAN)
-}
-
 fn main() -> Result<()> {
     let a: Vec<String> = std::env::args().collect();
     let objects = a
@@ -177,7 +173,8 @@ fn main() -> Result<()> {
                 })
             })
             .collect();
-        let med = |f: &dyn Fn(&Trial) -> f64| median(rows.iter().map(f).collect());
+        let med =
+            |f: &dyn Fn(&Trial) -> f64| median(rows.iter().map(f).collect()).unwrap_or(f64::NAN);
         let within = |k: usize| rows.iter().filter(|r| r.estimates[k]).count();
         println!(
             "| {name} | {}/{} | {} | {:.0} % → {:.0} % | {}, {}, {} | {:.1}, {:.1}, {:.1} → {:.1}, {:.1}, {:.1} | {} |",

@@ -35,10 +35,8 @@ fn num(r: &Row, k: &str) -> f64 {
     r.get(k).and_then(|v| v.parse().ok()).unwrap_or(f64::NAN)
 }
 
-fn median(mut v: Vec<f64>) -> f64 {
-    v.retain(|x| x.is_finite());
-    v.sort_by(f64::total_cmp);
-    v.get(v.len() / 2).copied().unwrap_or(f64::NAN)
+fn median(v: Vec<f64>) -> f64 {
+    spamplan::bench::stats::median(v).unwrap_or(f64::NAN)
 }
 
 fn main() -> Result<()> {

@@ -55,6 +55,15 @@ pub fn wilson95(k: usize, n: usize) -> Option<(f64, f64, f64)> {
     Some((p, (centre - half).max(0.0), (centre + half).min(1.0)))
 }
 
+/// The upper median of the finite values (`v[n / 2]` of the sorted finite
+/// values; None when there are none): the summary's and the examples'
+/// medians of errors and spreads.
+pub fn median(mut v: Vec<f64>) -> Option<f64> {
+    v.retain(|x| x.is_finite());
+    v.sort_by(f64::total_cmp);
+    (!v.is_empty()).then(|| v[v.len() / 2])
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -96,5 +105,14 @@ mod tests {
         let (_, lo, hi) = wilson95(5, 5).unwrap();
         assert!(hi == 1.0 && lo > 0.5);
         assert_eq!(wilson95(0, 0), None);
+    }
+
+    #[test]
+    fn the_median_is_the_upper_middle_of_the_finite_values() {
+        assert_eq!(median(vec![3.0, 1.0, 2.0]), Some(2.0));
+        assert_eq!(median(vec![4.0, 1.0, 3.0, 2.0]), Some(3.0));
+        assert_eq!(median(vec![f64::NAN, 5.0, f64::INFINITY, 1.0]), Some(5.0));
+        assert_eq!(median(vec![f64::NAN]), None);
+        assert_eq!(median(Vec::new()), None);
     }
 }

@@ -19,7 +19,7 @@ use crate::bench::grasp::{
     GRASP_TOLERANCE_M, ITERATIONS_CSV, RUNS_CSV,
 };
 use crate::bench::push::{PushRunRow, PushTaskRow, RUNS_CSV as PUSH_RUNS_CSV, TASKS_CSV};
-use crate::bench::stats::{mean_ci95, wilson95};
+use crate::bench::stats::{mean_ci95, median, wilson95};
 use crate::bench::sweep::read_rows;
 use crate::grasp::strategy::Strategy;
 

@@ -7,12 +7,6 @@
 use super::*;
 use crate::bench::paired::{mcnemar_exact, paired_proportion_diff_ci95};
 
-pub(crate) fn median(mut v: Vec<f64>) -> Option<f64> {
-    v.retain(|x| x.is_finite());
-    v.sort_by(f64::total_cmp);
-    (!v.is_empty()).then(|| v[v.len() / 2])
-}
-
 /// The overview table over `conditions` (cm).
 pub(crate) fn pose_error_overview(s: &mut String, runs: &[GraspRunRow], conditions: &[f64]) {
     let _ = writeln!(s, "## Grasping against the calibration error\n");
