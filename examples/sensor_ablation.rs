@@ -44,7 +44,9 @@
 //! with the sequential filter alone and with the prior check
 //! (`UpdateParams::prior_reset`, `spamplan::belief::reset`);
 //! `… first-contact` IR3ne choosing its approach by the A* cost or by the
-//! predicted first contact (`ApproachChoice::FirstContact`), MYCROFT beside.
+//! predicted first contact (`ApproachChoice::FirstContact`), MYCROFT beside;
+//! `… probe` both with grasp attempts only and with a probing closing
+//! first (`StrategyParams::probe`, `spamplan::grasp::planning::probe`).
 
 use std::path::Path;
 
@@ -68,8 +70,11 @@ use spamplan::bench::paired::{mcnemar_exact, paired_proportion_diff_ci95, sign_t
 use spamplan::grasp::episode::run_strategy;
 use spamplan::grasp::holding;
 use spamplan::grasp::planning::first_contact::ApproachChoice;
+use spamplan::grasp::planning::probe::ProbeParams;
 use spamplan::grasp::scenario::{ObjectModel, Scenario};
-use spamplan::grasp::strategy::{Strategy, StrategyOutcome, StrategyParams, GRASP_CHECK_M};
+use spamplan::grasp::strategy::{
+    IterationEnd, Strategy, StrategyOutcome, StrategyParams, GRASP_CHECK_M,
+};
 use spamplan::perception::calibration::Calibration;
 
 /// One variant: its name, strategy and parameters (built from the two
@@ -201,6 +206,20 @@ fn variants(study: &str) -> Vec<(&'static str, Strategy, StrategyParams)> {
                 Strategy::IR3NE,
                 fitted,
             ),
+        ];
+    }
+    if study == "probe" {
+        // the defaults, with and without a probing closing before the grasp
+        let plain = StrategyParams::default();
+        let probe = StrategyParams {
+            probe: Some(ProbeParams::default()),
+            ..plain
+        };
+        return vec![
+            ("MYCROFT, grasp attempts only", Strategy::MYCROFT, plain),
+            ("MYCROFT, a probing closing first", Strategy::MYCROFT, probe),
+            ("IR3ne, grasp attempts only", Strategy::IR3NE, plain),
+            ("IR3ne, a probing closing first", Strategy::IR3NE, probe),
         ];
     }
     if study == "reset" {
@@ -338,10 +357,18 @@ struct Run {
     closer_rot: usize,
     /// Updates after which the belief was reset to the prior's posterior.
     resets: usize,
+    /// Probing closings, and those whose update brought the estimate closer.
+    probes: usize,
+    probes_closer: usize,
 }
 
 fn run_of(o: &StrategyOutcome) -> Run {
     let updated: Vec<_> = o.iterations.iter().filter(|i| i.updated).collect();
+    let probes: Vec<_> = o
+        .iterations
+        .iter()
+        .filter(|i| i.end == IterationEnd::Probe)
+        .collect();
     Run {
         success: o.thesis_success(),
         lifted: o.success,
@@ -358,6 +385,11 @@ fn run_of(o: &StrategyOutcome) -> Run {
             .filter(|i| i.error_after.rot_deg < i.error_before.rot_deg)
             .count(),
         resets: updated.iter().filter(|i| i.reset).count(),
+        probes: probes.len(),
+        probes_closer: probes
+            .iter()
+            .filter(|i| i.updated && i.error_after.trans < i.error_before.trans)
+            .count(),
     }
 }
 
@@ -380,11 +412,12 @@ fn main() -> Result<()> {
         "confirm",
         "reset",
         "first-contact",
+        "probe",
     ]
     .contains(&study)
     {
         anyhow::bail!(
-            "unknown study {study:?}: model, free-space, kernel, mode-kernel, moves, terminal, fitted, ig-model, ig-links, confirm, reset or first-contact"
+            "unknown study {study:?}: model, free-space, kernel, mode-kernel, moves, terminal, fitted, ig-model, ig-links, confirm, reset, first-contact or probe"
         );
     }
     let objects: Vec<String> = a
@@ -457,6 +490,8 @@ fn report(
         println!("# The belief update: the sequential filter alone, or checked against the perception prior weighted by every reading and reset to it when the prior explains the readings better\n");
     } else if study == "first-contact" {
         println!("# IR3ne's approach: chosen by the A* cost (eq. 6.6), or by the entropy of the predicted first contact over the planning hypotheses (Hsiao, Kaelbling & Lozano-Pérez 2010); MYCROFT beside them\n");
+    } else if study == "probe" {
+        println!("# A probing closing before the grasp: the closing away from the target grasp whose predicted finger contacts differ most over the belief (`spamplan::grasp::planning::probe`), or grasp attempts only\n");
     } else if study == "ig-links" {
         println!("# The IG cost's contact model with the default update: the fingertip pads, or the update's fitted finger links\n");
     } else if study == "fitted" {
@@ -475,8 +510,8 @@ fn report(
     println!("|---|---|---|---|---|---|---|---|---|---|---|");
     for (k, (name, st, p)) in variants.iter().enumerate() {
         let col: Vec<Run> = rows.iter().map(|(_, r)| r[k]).collect();
-        // the fitted, confirm, reset and mode-kernel studies pair each strategy's two variants; the others compare with the first row
-        let b0 = if ["fitted", "confirm", "reset", "mode-kernel"].contains(&study) {
+        // the fitted, confirm, reset, mode-kernel and probe studies pair each strategy's two variants; the others compare with the first row
+        let b0 = if ["fitted", "confirm", "reset", "mode-kernel", "probe"].contains(&study) {
             k - k % 2
         } else {
             0
@@ -556,6 +591,14 @@ fn report(
             let resets: usize = rows.iter().map(|(_, r)| r[k].resets).sum();
             let upd: usize = rows.iter().map(|(_, r)| r[k].updates).sum();
             println!("- {name}: {resets} of {upd}");
+        }
+    }
+    if study == "probe" {
+        println!("\nProbing closings (those whose update brought the estimate closer):\n");
+        for (k, (name, _, _)) in variants.iter().enumerate() {
+            let probes: usize = rows.iter().map(|(_, r)| r[k].probes).sum();
+            let closer: usize = rows.iter().map(|(_, r)| r[k].probes_closer).sum();
+            println!("- {name}: {probes} in {n} runs ({closer} closer)");
         }
     }
     let names: Vec<&str> = variants.iter().map(|v| v.0).collect();

@@ -301,6 +301,9 @@ pub struct SensingArgs {
     /// How IR3ne chooses its approach: cost (the A* cost of eq. 6.6, the thesis's planner) or first-contact (the approaches, or the direct guarded move when re-planning, whose predicted first contact differs most between the planning hypotheses; Hsiao, Kaelbling & Lozano-Pérez 2010).
     #[arg(long, default_value = "cost", value_parser = ApproachChoice::parse)]
     pub approach_choice: ApproachChoice,
+    /// MYCROFT and IR3ne may first close the hand away from the target grasp, where the belief's poses disagree most about which links the closing would touch and more than at the grasp itself (the target grasp shifted 3, 6 or 9 cm along the object's x or y), update the belief and back off: up to 2 probing closings per run, CSV end `probe` (off by default).
+    #[arg(long)]
+    pub probe: bool,
 }
 
 /// `--contact-model`, `--ig-model`.

@@ -52,6 +52,8 @@ pub mod stream {
     pub const GRASP_SYNTHESIS: u64 = 32;
     /// Grasp: the true-pose placements of the holding-finger measurement, `[GRASP_HOLDING, k]`.
     pub const GRASP_HOLDING: u64 = 33;
+    /// Grasp episode: the belief poses a probing closing is predicted under.
+    pub const GRASP_PROBE: u64 = 34;
     /// Grasp episode: estimates and planning hypotheses of one strategy run.
     pub const GRASP_EPISODE: u64 = 0x6e_7261_7370;
     /// Grasp scenario: placement and query views, as `seed ^ SCENARIO_VIEWS`.

@@ -11,6 +11,7 @@ use crate::belief::observation::ContactModel;
 use crate::cli::{ContactModelName, GraspArgs, SensingArgs, TerminalArgs};
 use crate::grasp::holding;
 use crate::grasp::planning::planner::goal_config;
+use crate::grasp::planning::probe::ProbeParams;
 use crate::grasp::scenario::{ObjectModel, Scenario};
 use crate::grasp::scoring::{fmt_error, GRASP_TOLERANCE_DEG, GRASP_TOLERANCE_M};
 use crate::grasp::strategy::{Iteration, ReplanFrom, Strategy, StrategyOutcome, StrategyParams};
@@ -53,7 +54,7 @@ pub(super) fn terminal(p: &mut StrategyParams, t: &TerminalArgs) {
     }
 }
 
-/// `--contact-model`, `--ig-model` and `--approach-choice` onto `p` (`grasp` and `bench`), each
+/// `--contact-model`, `--ig-model`, `--approach-choice` and `--probe` onto `p` (`grasp` and `bench`), each
 /// model with its own parameters.
 pub(super) fn sensing(p: &mut StrategyParams, s: &SensingArgs) {
     let model = |m: ContactModelName| match m {
@@ -64,6 +65,9 @@ pub(super) fn sensing(p: &mut StrategyParams, s: &SensingArgs) {
         .with_contact_model(model(s.contact_model))
         .with_information_model(model(s.ig_model.unwrap_or(s.contact_model)));
     p.planner.approach_choice = s.approach_choice;
+    if s.probe {
+        p.probe = Some(ProbeParams::default());
+    }
 }
 
 pub fn run(a: GraspArgs) -> Result<()> {

@@ -52,6 +52,7 @@ use crate::grasp::execution::quality::grasp_quality;
 use crate::grasp::planning::planner::{
     plan_reach_to_grasp_from, start_config, PlanResult, PlannerParams, ReachProblem,
 };
+use crate::grasp::planning::probe::{self, Probe};
 use crate::grasp::planning::robot::GraspRobot;
 use crate::grasp::planning::space::PrmStatus;
 use crate::grasp::scenario::Scenario;
@@ -178,6 +179,8 @@ struct Episode<'a> {
     /// pose when it was made (contacts and the closing hand move it later).
     score: (Isometry3<f64>, Isometry3<f64>),
     out: StrategyOutcome,
+    /// Probing closings chosen so far ([`StrategyParams::probe`]).
+    probes_taken: usize,
 }
 
 impl<'a> Episode<'a> {
@@ -251,6 +254,7 @@ impl<'a> Episode<'a> {
             x_root,
             score: (initial_estimate, s.truth),
             out,
+            probes_taken: 0,
         })
     }
 
@@ -266,7 +270,16 @@ impl<'a> Episode<'a> {
         let truth_now = self.s.world.object_pose(&self.data).unwrap_or(self.s.truth);
         let error_before = self.s.error(&est, &truth_now);
         self.score = (est, truth_now);
-        let (mut plan, mut it) = self.plan(index, &hyps, error_before);
+        let mut probe = self.choose_probe(index, &hyps);
+        let (mut plan, mut it) = self.plan(index, &hyps, error_before, probe.as_ref());
+        if plan.is_none() && probe.is_some() {
+            // the probe cannot be reached from here: reach for the grasp
+            probe = None;
+            let spent = (it.plan_time, it.plan_samples);
+            (plan, it) = self.plan(index, &hyps, error_before, None);
+            it.plan_time += spent.0;
+            it.plan_samples += spent.1;
+        }
         (it.object_moved, it.object_tilt_deg) = displacement(&self.s.truth, &truth_now);
         if plan.is_none() && it.plan_status == PrmStatus::InvalidStart && self.x != self.x_root {
             // the updated estimate overlaps where the robot withdrew to: go
@@ -276,7 +289,7 @@ impl<'a> Episode<'a> {
                 return self.stop(it, ti, observer, RunStatus::Unstable);
             }
             let spent = (it.plan_time, it.plan_samples, it.exec_steps);
-            (plan, it) = self.plan(index, &hyps, error_before);
+            (plan, it) = self.plan(index, &hyps, error_before, probe.as_ref());
             (it.object_moved, it.object_tilt_deg) = displacement(&self.s.truth, &truth_now);
             it.plan_time += spent.0;
             it.plan_samples += spent.1;
@@ -295,7 +308,7 @@ impl<'a> Episode<'a> {
             return self.stop(it, ti, observer, RunStatus::Unstable);
         }
         let _ = self.data.forward();
-        let Some(obs) = self.sense(&exec, detection, path, &mut it) else {
+        let Some(obs) = self.sense(&exec, detection, path, probe.is_some(), &mut it) else {
             // the target grasp (or the open-loop end): score it and lift
             self.record(it, ti, observer);
             self.lift();
@@ -322,13 +335,51 @@ impl<'a> Episode<'a> {
         Next::Continue
     }
 
-    /// Plans from `x` to the target grasp at p¹, up to `plan_attempts` PRM
-    /// seeds (the same seeds for every strategy); the iteration's record so far.
+    /// The probing closing of iteration `index` ([`StrategyParams::probe`]):
+    /// considered at every iteration of a re-planning strategy but the last,
+    /// up to [`probe::ProbeParams::probes`] chosen; predicted under poses
+    /// drawn from the belief with the [`stream::GRASP_PROBE`] stream.
+    fn choose_probe(&mut self, index: usize, hyps: &Hypotheses) -> Option<Probe> {
+        let pp = self.params.probe?;
+        if !self.strategy.replans()
+            || self.probes_taken >= pp.probes
+            || index >= self.params.max_iterations.max(1)
+        {
+            return None;
+        }
+        let s = self.s;
+        let p1 = *hyps.poses.first()?;
+        let particles: Vec<(Isometry3<f64>, f64)> = self
+            .belief
+            .particles
+            .iter()
+            .map(|q| (q.pose, q.weight))
+            .collect();
+        let mut rng =
+            ChaCha8Rng::seed_from_u64(derive_seed(self.seed, &[stream::GRASP_PROBE, index as u64]));
+        let drawn = Hypotheses::sample(&particles, &p1, pp.particles + 1, &mut rng).ok()?;
+        let chosen = probe::choose(
+            &s.world,
+            &s.object,
+            &s.cloud,
+            &p1,
+            &drawn.poses[1..],
+            &self.params.planner,
+            &pp,
+        );
+        self.probes_taken += usize::from(chosen.is_some());
+        chosen
+    }
+
+    /// Plans from `x` to the target grasp at p¹ (or to `probe`'s closing),
+    /// up to `plan_attempts` PRM seeds (the same seeds for every strategy);
+    /// the iteration's record so far.
     fn plan(
         &mut self,
         index: usize,
         hyps: &Hypotheses,
         error_before: PoseError,
+        probe: Option<&Probe>,
     ) -> (Option<PlanResult>, Iteration) {
         let (s, params) = (self.s, self.params);
         let mut plan: Option<PlanResult> = None;
@@ -343,7 +394,7 @@ impl<'a> Episode<'a> {
         for attempt in 0..params.plan_attempts.max(1) {
             let problem = ReachProblem {
                 world: &s.world,
-                object: &s.object,
+                object: probe.map_or(&s.object, |p| &p.object),
                 cloud: &s.cloud,
                 hyps,
                 kind: self.strategy.cost(),
@@ -437,12 +488,14 @@ impl<'a> Episode<'a> {
 
     /// What the robot senses after executing: a detected contact (classified
     /// table / object by the finger's height), the target grasp reached
-    /// (None), the open-loop end (None), or too few fingers on the object.
+    /// (None), the open-loop end (None), too few fingers on the object, or
+    /// a completed probing closing (`probing`).
     fn sense(
         &mut self,
         exec: &Execution,
         detection: Option<Detection>,
         path: Vec<Vec<Isometry3<f64>>>,
+        probing: bool,
         it: &mut Iteration,
     ) -> Option<ContactObservation> {
         let (s, params) = (self.s, self.params);
@@ -473,6 +526,13 @@ impl<'a> Episode<'a> {
             _ if !self.strategy.replans() => {
                 it.end = IterationEnd::OpenLoop;
                 None
+            }
+            _ if probing => {
+                let sensed = sensed_fingers(s, &self.data, params.grasp_contact_torque);
+                it.fingers = sensed;
+                it.end = IterationEnd::Probe;
+                it.touched = sensed.iter().any(|&f| f).then_some(Touched::Object);
+                Some(self.closing_observation(&sensed, path))
             }
             _ => {
                 let sensed = sensed_fingers(s, &self.data, params.grasp_contact_torque);

@@ -25,6 +25,7 @@ use crate::grasp::execution::lift::{LiftParams, LiftResult};
 use crate::grasp::execution::quality::QualityParams;
 use crate::grasp::planning::cost::CostKind;
 use crate::grasp::planning::planner::{PlanFailure, PlannerParams};
+use crate::grasp::planning::probe::ProbeParams;
 use crate::grasp::planning::space::PrmStatus;
 use crate::perception::PoseError;
 use crate::planner_status::PlannerStatus;
@@ -250,6 +251,12 @@ pub struct StrategyParams {
     /// (p = 0.38), both with more iterations (sign test p < 0.001): no
     /// detectable difference, so off.
     pub confirm_grasp: Option<(f64, f64)>,
+    /// Probing closings before the target grasp (None = off, the default;
+    /// [`crate::grasp::planning::probe`]): a re-planning strategy first
+    /// closes the hand where the belief's poses disagree most about what it
+    /// would sense, updates the belief with the readings
+    /// ([`IterationEnd::Probe`]) and backs off. `--probe` sets the defaults.
+    pub probe: Option<ProbeParams>,
     /// PRM seeds tried per iteration before it counts as a planning failure.
     pub plan_attempts: usize,
     /// Keep the belief before/after each update (for pictures).
@@ -297,6 +304,7 @@ impl Default for StrategyParams {
             check_holding: true,
             close_near_grasp: None,
             confirm_grasp: None,
+            probe: None,
             plan_attempts: 2,
             keep_beliefs: false,
         }
@@ -366,6 +374,9 @@ pub enum IterationEnd {
     /// [`StrategyParams::confirm_grasp`] from the one the grasp was planned
     /// for: an observation, not the target grasp.
     EstimateMoved,
+    /// A probing closing ([`StrategyParams::probe`]) completed: an
+    /// observation away from the target grasp.
+    Probe,
     /// Open loop (ELEMENTARY): executed to the end whatever happened.
     OpenLoop,
     /// No plan in `plan_attempts` PRM seeds.
@@ -382,6 +393,7 @@ impl IterationEnd {
             IterationEnd::TooFewContacts => "too_few_contacts",
             IterationEnd::GraspMismatch => "grasp_mismatch",
             IterationEnd::EstimateMoved => "estimate_moved",
+            IterationEnd::Probe => "probe",
             IterationEnd::OpenLoop => "open_loop",
             IterationEnd::NoPlan => "no_plan",
             IterationEnd::Unstable => "unstable",

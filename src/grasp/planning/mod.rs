@@ -8,6 +8,8 @@
 //! * [`planner`]: [`planner::plan_reach_to_grasp`], x̂_goal by IK + the PRM.
 //! * [`first_contact`]: an option of the IG planner, the approach chosen by
 //!   the entropy of its predicted first contact over the hypotheses.
+//! * [`probe`]: an option of the re-planning strategies, a probing closing
+//!   away from the target grasp chosen by the entropy of what it would sense.
 //!
 //! Planning: point-cloud
 //! collision (Alg. 6–8), the contact observation model (§6.4.1), planning
@@ -40,6 +42,7 @@ pub mod first_contact;
 pub mod ik;
 pub mod planner;
 pub mod prm;
+pub mod probe;
 pub mod problem;
 pub mod robot;
 pub mod shapes;
