@@ -47,6 +47,9 @@
 //! predicted first contact (`ApproachChoice::FirstContact`), MYCROFT beside;
 //! `… probe` both with grasp attempts only and with a probing closing
 //! first (`StrategyParams::probe`, `spamplan::grasp::planning::probe`).
+//! A sixth argument starts at that trial index of the bench's scenarios
+//! (`… 20 6 1 stapler probe 20`: its trials 20–39), for a confirmation on
+//! scenarios a study's first run has not seen.
 
 use std::path::Path;
 
@@ -360,6 +363,10 @@ struct Run {
     /// Probing closings, and those whose update brought the estimate closer.
     probes: usize,
     probes_closer: usize,
+    /// Where the object was when the last plan began: moved by more than
+    /// the grasp tolerance, and of those, knocked over (tilted > 45°).
+    moved: bool,
+    knocked_over: bool,
 }
 
 fn run_of(o: &StrategyOutcome) -> Run {
@@ -390,6 +397,14 @@ fn run_of(o: &StrategyOutcome) -> Run {
             .iter()
             .filter(|i| i.updated && i.error_after.trans < i.error_before.trans)
             .count(),
+        moved: o
+            .iterations
+            .last()
+            .is_some_and(|i| i.object_moved > GRASP_TOLERANCE_M),
+        knocked_over: o
+            .iterations
+            .last()
+            .is_some_and(|i| i.object_tilt_deg > 45.0),
     }
 }
 
@@ -399,6 +414,8 @@ fn main() -> Result<()> {
     let cm: f64 = a.get(2).map_or(Ok(6.0), |s| s.parse())?;
     let views: usize = a.get(3).map_or(Ok(1), |s| s.parse())?;
     let study = a.get(5).map_or("model", |s| s.as_str());
+    // the first of the bench's trial indices (0: the bench's first trials)
+    let first: usize = a.get(6).map_or(Ok(0), |s| s.parse())?;
     if ![
         "model",
         "free-space",
@@ -437,7 +454,7 @@ fn main() -> Result<()> {
         if let Some(r) = holding::prepare(&mut m, &StrategyParams::default(), model_seed(1, name)) {
             eprintln!("{}", holding::report(name, &r));
         }
-        let done: Vec<Option<Vec<Run>>> = (0..trials)
+        let done: Vec<Option<Vec<Run>>> = (first..first + trials)
             .into_par_iter()
             .map(|t| {
                 let seed = trial_seed(1, name, views, t);
@@ -450,7 +467,7 @@ fn main() -> Result<()> {
                 )
             })
             .collect();
-        for (t, r) in done.into_iter().enumerate() {
+        for (t, r) in (first..).zip(done) {
             match r {
                 Some(r) => rows.push((name.clone(), r)),
                 None => eprintln!("{name} trial {t}: no perception"),
@@ -458,14 +475,20 @@ fn main() -> Result<()> {
         }
         eprintln!("{name}: {trials} trials done");
     }
-    report(&variants, &rows, (trials, cm, views), &objects, study);
+    report(
+        &variants,
+        &rows,
+        (trials, cm, views, first),
+        &objects,
+        study,
+    );
     Ok(())
 }
 
 fn report(
     variants: &[(&str, Strategy, StrategyParams)],
     rows: &[(String, Vec<Run>)],
-    (trials, cm, views): (usize, f64, usize),
+    (trials, cm, views, first): (usize, f64, usize, usize),
     objects: &[String],
     study: &str,
 ) {
@@ -500,9 +523,15 @@ fn report(
         println!("# Free space in the belief update: MYCROFT and IR3ne with and without it\n");
     }
     println!(
-        "`cargo run --release --example sensor_ablation -- {trials} {cm} {views} {} {study}`: {n} scenarios ({} × {trials} trials, {views} view(s), {cm} cm calibration error; the grasp bench's `--seed 1` scenarios). Success = converged to the target grasp ({} cm / {}°) and lifted. Each variant against the first row on the same scenarios: exact McNemar on success (difference with its 95 % interval), sign test on iterations.\n",
+        "`cargo run --release --example sensor_ablation -- {trials} {cm} {views} {} {study}{}`: {n} scenarios ({} × {trials} trials, {views} view(s), {cm} cm calibration error; the grasp bench's `--seed 1` scenarios{}). Success = converged to the target grasp ({} cm / {}°) and lifted. Each variant against the first row on the same scenarios: exact McNemar on success (difference with its 95 % interval), sign test on iterations.\n",
         objects.join(","),
+        if first > 0 { format!(" {first}") } else { String::new() },
         objects.join(", "),
+        if first > 0 {
+            format!(", trials {first}–{}", first + trials - 1)
+        } else {
+            String::new()
+        },
         GRASP_TOLERANCE_M * 100.0,
         GRASP_TOLERANCE_DEG
     );
@@ -598,7 +627,9 @@ fn report(
         for (k, (name, _, _)) in variants.iter().enumerate() {
             let probes: usize = rows.iter().map(|(_, r)| r[k].probes).sum();
             let closer: usize = rows.iter().map(|(_, r)| r[k].probes_closer).sum();
-            println!("- {name}: {probes} in {n} runs ({closer} closer)");
+            let moved = rows.iter().filter(|(_, r)| r[k].moved).count();
+            let over = rows.iter().filter(|(_, r)| r[k].knocked_over).count();
+            println!("- {name}: {probes} in {n} runs ({closer} closer); object moved more than {} cm by the last plan in {moved}, knocked over in {over}", GRASP_TOLERANCE_M * 100.0);
         }
     }
     let names: Vec<&str> = variants.iter().map(|v| v.0).collect();
@@ -619,6 +650,24 @@ fn report(
             })
             .collect();
         println!("- {o}: {}", counts.join(" · "));
+        if study == "probe" {
+            // each strategy's probing variant against its grasp-only one
+            for k in [1, 3] {
+                let ab = of
+                    .iter()
+                    .filter(|r| r[k].success && !r[k - 1].success)
+                    .count();
+                let ba = of
+                    .iter()
+                    .filter(|r| !r[k].success && r[k - 1].success)
+                    .count();
+                println!(
+                    "  - {}: discordant {ab} vs {ba}, McNemar p = {:.3}",
+                    variants[k].0,
+                    mcnemar_exact(ab, ba)
+                );
+            }
+        }
     }
 }
 
