@@ -45,8 +45,8 @@
 //! (`UpdateParams::prior_reset`, `spamplan::belief::reset`);
 //! `… first-contact` IR3ne choosing its approach by the A* cost or by the
 //! predicted first contact (`ApproachChoice::FirstContact`), MYCROFT beside;
-//! `… probe` both with grasp attempts only and with a probing closing
-//! first (`StrategyParams::probe`, `spamplan::grasp::planning::probe`).
+//! `… probe` both with grasp attempts only and with probing closings
+//! (`StrategyParams::probe`, `spamplan::grasp::planning::probe`).
 //! A sixth argument starts at that trial index of the bench's scenarios
 //! (`… 20 6 1 stapler probe 20`: its trials 20–39), for a confirmation on
 //! scenarios a study's first run has not seen.
@@ -212,7 +212,7 @@ fn variants(study: &str) -> Vec<(&'static str, Strategy, StrategyParams)> {
         ];
     }
     if study == "probe" {
-        // the defaults, with and without a probing closing before the grasp
+        // the defaults, with and without probing closings
         let plain = StrategyParams::default();
         let probe = StrategyParams {
             probe: Some(ProbeParams::default()),
@@ -220,9 +220,9 @@ fn variants(study: &str) -> Vec<(&'static str, Strategy, StrategyParams)> {
         };
         return vec![
             ("MYCROFT, grasp attempts only", Strategy::MYCROFT, plain),
-            ("MYCROFT, a probing closing first", Strategy::MYCROFT, probe),
+            ("MYCROFT, with probing closings", Strategy::MYCROFT, probe),
             ("IR3ne, grasp attempts only", Strategy::IR3NE, plain),
-            ("IR3ne, a probing closing first", Strategy::IR3NE, probe),
+            ("IR3ne, with probing closings", Strategy::IR3NE, probe),
         ];
     }
     if study == "reset" {
@@ -514,7 +514,7 @@ fn report(
     } else if study == "first-contact" {
         println!("# IR3ne's approach: chosen by the A* cost (eq. 6.6), or by the entropy of the predicted first contact over the planning hypotheses (Hsiao, Kaelbling & Lozano-Pérez 2010); MYCROFT beside them\n");
     } else if study == "probe" {
-        println!("# A probing closing before the grasp: the closing away from the target grasp whose predicted finger contacts differ most over the belief (`spamplan::grasp::planning::probe`), or grasp attempts only\n");
+        println!("# Probing closings: up to two closings away from the target grasp, each where the predicted finger contacts differ most over the belief and more than at the grasp (`spamplan::grasp::planning::probe`), or grasp attempts only\n");
     } else if study == "ig-links" {
         println!("# The IG cost's contact model with the default update: the fingertip pads, or the update's fitted finger links\n");
     } else if study == "fitted" {

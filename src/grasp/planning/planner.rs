@@ -67,7 +67,7 @@ use nalgebra::{Isometry3, Unit, UnitQuaternion, Vector3};
 use crate::belief::hypotheses::Hypotheses;
 use crate::belief::observation::{ContactModel, ObservationModel};
 use crate::geometry::CloudTree;
-use crate::grasp::planning::collision::{CollisionParams, MujocoKinematics, MujocoValidity};
+use crate::grasp::planning::collision::{MujocoKinematics, MujocoValidity};
 use crate::grasp::planning::cost::{Cost, CostKind, CostParams};
 use crate::grasp::planning::first_contact::{entropy, predict, ApproachChoice};
 use crate::grasp::planning::ik::{solve_multi_or_miss, IkMiss, IkOptions};
@@ -211,10 +211,7 @@ impl Checkers {
         params: &PlannerParams,
     ) -> Option<Checkers> {
         let robot = GraspRobot::new(world).ok()?;
-        let terminal_params = CollisionParams {
-            safety_radius: params.terminal_safety_radius,
-            ..params.collision
-        };
+        let terminal_params = params.terminal_collision();
         let (Ok(ranges), Ok(validity), Ok(terminal), Ok(kin)) = (
             robot.ranges(),
             robot.validity(cloud.clone(), p1, &params.collision),

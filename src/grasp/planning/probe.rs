@@ -28,7 +28,6 @@ use std::sync::Arc;
 use nalgebra::{Isometry3, Vector3};
 
 use crate::geometry::CloudTree;
-use crate::grasp::planning::collision::CollisionParams;
 use crate::grasp::planning::first_contact::{entropy, PredictedContact};
 use crate::grasp::planning::planner::goal_config;
 use crate::grasp::planning::problem::PlannerParams;
@@ -113,11 +112,9 @@ pub fn choose(
     params: &ProbeParams,
 ) -> Option<Probe> {
     let robot = GraspRobot::new(world).ok()?;
-    let terminal = CollisionParams {
-        safety_radius: planner.terminal_safety_radius,
-        ..planner.collision
-    };
-    let mut checker = robot.validity(cloud.clone(), p1, &terminal).ok()?;
+    let mut checker = robot
+        .validity(cloud.clone(), p1, &planner.terminal_collision())
+        .ok()?;
     let hand_open = object.grasp.pregrasp.joints.to_array();
     let mut best: Option<Probe> = None;
     let grasp = (Vector3::zeros(), object.clone());

@@ -89,6 +89,17 @@ impl Default for PlannerParams {
     }
 }
 
+impl PlannerParams {
+    /// The collision check of the guarded moves and the closing: `collision`
+    /// at ρ_term ([`PlannerParams::terminal_safety_radius`]).
+    pub fn terminal_collision(&self) -> CollisionParams {
+        CollisionParams {
+            safety_radius: self.terminal_safety_radius,
+            ..self.collision
+        }
+    }
+}
+
 /// What one plan cost and produced.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct PlanResultStats {
