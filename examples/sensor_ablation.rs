@@ -70,6 +70,7 @@ const MOVE_SWEEPS: usize = 5;
 const GRASP_CHECK_LOOSE_M: f64 = 0.01;
 use spamplan::bench::grasp::{model_seed, trial_seed, GRASP_TOLERANCE_DEG, GRASP_TOLERANCE_M};
 use spamplan::bench::paired::{mcnemar_exact, paired_proportion_diff_ci95, sign_test};
+use spamplan::bench::summary::KNOCKED_OVER_DEG;
 use spamplan::grasp::episode::run_strategy;
 use spamplan::grasp::holding;
 use spamplan::grasp::planning::first_contact::ApproachChoice;
@@ -80,10 +81,31 @@ use spamplan::grasp::strategy::{
 };
 use spamplan::perception::calibration::Calibration;
 
-/// One variant: its name, strategy and parameters (built from the two
-/// models explicitly, so the variants do not move with the defaults). The
-/// first is the one the others are compared with.
-fn variants(study: &str) -> Vec<(&'static str, Strategy, StrategyParams)> {
+/// One variant: its name, strategy and parameters.
+type Variant = (String, Strategy, StrategyParams);
+
+/// The paired studies' four variants: MYCROFT then IR3ne, each with `a`
+/// (the one its other variant is compared with) and then `b`, named
+/// "STRATEGY, label".
+fn per_strategy(a: (&str, StrategyParams), b: (&str, StrategyParams)) -> Vec<Variant> {
+    [Strategy::MYCROFT, Strategy::IR3NE]
+        .into_iter()
+        .flat_map(|st| [a, b].map(|(label, p)| (format!("{}, {label}", st.label()), st, p)))
+        .collect()
+}
+
+/// Static names onto [`Variant`]s.
+fn named(v: Vec<(&str, Strategy, StrategyParams)>) -> Vec<Variant> {
+    v.into_iter()
+        .map(|(name, st, p)| (name.to_string(), st, p))
+        .collect()
+}
+
+/// The study's variants (built from the two models explicitly, so the
+/// variants do not move with the defaults). The first is the one the others
+/// are compared with, or in the paired studies ([`per_strategy`]) each
+/// strategy's first.
+fn variants(study: &str) -> Vec<Variant> {
     // every study but `fitted` was measured with the fingertip model, the
     // default until that study
     let tips = StrategyParams::default()
@@ -100,10 +122,10 @@ fn variants(study: &str) -> Vec<(&'static str, Strategy, StrategyParams)> {
             "default: one kernel"
         );
         mode.update.kernel_mode_deg = KERNEL_MODE_DEG;
-        return vec![
+        return named(vec![
             ("MYCROFT, one kernel", Strategy::MYCROFT, global),
             ("MYCROFT, kernel per mode", Strategy::MYCROFT, mode),
-        ];
+        ]);
     }
     if study == "mode-kernel" {
         // the current defaults (fitted finger links, finger test), with one
@@ -115,12 +137,7 @@ fn variants(study: &str) -> Vec<(&'static str, Strategy, StrategyParams)> {
         );
         let mut mode = global;
         mode.update.kernel_mode_deg = KERNEL_MODE_DEG;
-        return vec![
-            ("MYCROFT, one kernel", Strategy::MYCROFT, global),
-            ("MYCROFT, kernel per mode", Strategy::MYCROFT, mode),
-            ("IR3ne, one kernel", Strategy::IR3NE, global),
-            ("IR3ne, kernel per mode", Strategy::IR3NE, mode),
-        ];
+        return per_strategy(("one kernel", global), ("kernel per mode", mode));
     }
     if study == "moves" {
         // the sequential filter against resample-move (prior × every reading)
@@ -130,7 +147,7 @@ fn variants(study: &str) -> Vec<(&'static str, Strategy, StrategyParams)> {
         rm.update.moves = MOVE_SWEEPS;
         rm_f.update.moves = MOVE_SWEEPS;
         rm_f.update.contact_model = ContactModel::FingerLinks;
-        return vec![
+        return named(vec![
             ("MYCROFT, fingertip, sequential", Strategy::MYCROFT, seq),
             (
                 "MYCROFT, finger links, sequential",
@@ -143,7 +160,7 @@ fn variants(study: &str) -> Vec<(&'static str, Strategy, StrategyParams)> {
                 Strategy::MYCROFT,
                 rm_f,
             ),
-        ];
+        ]);
     }
     if study == "terminal" {
         // lift whenever thumb + a finger hold, or only when the fingers agree with the estimate
@@ -157,7 +174,7 @@ fn variants(study: &str) -> Vec<(&'static str, Strategy, StrategyParams)> {
         tight.grasp_check_m = GRASP_CHECK_M;
         tight_f.grasp_check_m = GRASP_CHECK_M;
         tight_f.update.contact_model = ContactModel::FingerLinks;
-        return vec![
+        return named(vec![
             ("MYCROFT, lift when held", Strategy::MYCROFT, off),
             (
                 "MYCROFT, held and agreeing within 1 cm",
@@ -180,21 +197,15 @@ fn variants(study: &str) -> Vec<(&'static str, Strategy, StrategyParams)> {
                 Strategy::IR3NE,
                 tight,
             ),
-        ];
+        ]);
     }
     if study == "fitted" {
         // the fingertip model (defaults) against the finger-link model fitted to the detector
         let links = tips.with_contact_model(ContactModel::FingerLinks);
-        return vec![
-            ("MYCROFT, fingertip model", Strategy::MYCROFT, tips),
-            (
-                "MYCROFT, fitted finger-link model",
-                Strategy::MYCROFT,
-                links,
-            ),
-            ("IR3ne, fingertip model", Strategy::IR3NE, tips),
-            ("IR3ne, fitted finger-link model", Strategy::IR3NE, links),
-        ];
+        return per_strategy(
+            ("fingertip model", tips),
+            ("fitted finger-link model", links),
+        );
     }
     if study == "ig-model" {
         // the default update (fitted finger links); the IG cost's fingertip
@@ -202,14 +213,14 @@ fn variants(study: &str) -> Vec<(&'static str, Strategy, StrategyParams)> {
         let own = StrategyParams::default().with_information_model(ContactModel::Fingertip);
         let mut fitted = own;
         fitted.planner.observation = own.observation;
-        return vec![
+        return named(vec![
             ("IR3ne, IG fingertip model", Strategy::IR3NE, own),
             (
                 "IR3ne, IG fingertip model with the fitted parameters",
                 Strategy::IR3NE,
                 fitted,
             ),
-        ];
+        ]);
     }
     if study == "probe" {
         // the defaults, with and without probing closings
@@ -218,12 +229,10 @@ fn variants(study: &str) -> Vec<(&'static str, Strategy, StrategyParams)> {
             probe: Some(ProbeParams::default()),
             ..plain
         };
-        return vec![
-            ("MYCROFT, grasp attempts only", Strategy::MYCROFT, plain),
-            ("MYCROFT, with probing closings", Strategy::MYCROFT, probe),
-            ("IR3ne, grasp attempts only", Strategy::IR3NE, plain),
-            ("IR3ne, with probing closings", Strategy::IR3NE, probe),
-        ];
+        return per_strategy(
+            ("grasp attempts only", plain),
+            ("with probing closings", probe),
+        );
     }
     if study == "reset" {
         // the defaults, with and without the check against prior × readings
@@ -235,12 +244,10 @@ fn variants(study: &str) -> Vec<(&'static str, Strategy, StrategyParams)> {
             },
             ..plain
         };
-        return vec![
-            ("MYCROFT, sequential filter", Strategy::MYCROFT, plain),
-            ("MYCROFT, with the prior check", Strategy::MYCROFT, reset),
-            ("IR3ne, sequential filter", Strategy::IR3NE, plain),
-            ("IR3ne, with the prior check", Strategy::IR3NE, reset),
-        ];
+        return per_strategy(
+            ("sequential filter", plain),
+            ("with the prior check", reset),
+        );
     }
     if study == "confirm" {
         // the defaults, lifting after the finger test or only when the belief
@@ -250,24 +257,10 @@ fn variants(study: &str) -> Vec<(&'static str, Strategy, StrategyParams)> {
             confirm_grasp: Some((GRASP_TOLERANCE_M, GRASP_TOLERANCE_DEG)),
             ..lift
         };
-        return vec![
-            (
-                "MYCROFT, lift after the finger test",
-                Strategy::MYCROFT,
-                lift,
-            ),
-            (
-                "MYCROFT, confirm under the updated belief",
-                Strategy::MYCROFT,
-                confirm,
-            ),
-            ("IR3ne, lift after the finger test", Strategy::IR3NE, lift),
-            (
-                "IR3ne, confirm under the updated belief",
-                Strategy::IR3NE,
-                confirm,
-            ),
-        ];
+        return per_strategy(
+            ("lift after the finger test", lift),
+            ("confirm under the updated belief", confirm),
+        );
     }
     if study == "first-contact" {
         // the defaults; IR3ne's approach by the A* cost, or by the entropy of
@@ -275,43 +268,43 @@ fn variants(study: &str) -> Vec<(&'static str, Strategy, StrategyParams)> {
         let cost = StrategyParams::default();
         let mut contact = cost;
         contact.planner.approach_choice = ApproachChoice::FirstContact;
-        return vec![
+        return named(vec![
             ("IR3ne, approach by the A* cost", Strategy::IR3NE, cost),
             ("IR3ne, approach by first contact", Strategy::IR3NE, contact),
             ("MYCROFT", Strategy::MYCROFT, cost),
-        ];
+        ]);
     }
     if study == "ig-links" {
         // the default update (fitted finger links); the IG cost's fingertip
         // model, or the update's finger-link model with its fitted parameters
         let tips_ig = StrategyParams::default().with_information_model(ContactModel::Fingertip);
         let links_ig = tips_ig.with_information_model(ContactModel::FingerLinks);
-        return vec![
+        return named(vec![
             ("IR3ne, IG fingertip model", Strategy::IR3NE, tips_ig),
             ("IR3ne, IG finger-link model", Strategy::IR3NE, links_ig),
-        ];
+        ]);
     }
     if study == "free-space" {
         let (mut on, mut off) = (split, split);
         on.update.free_space_depth = FREE_SPACE_DEPTH;
         off.update.free_space_depth = f64::INFINITY;
-        return vec![
+        return named(vec![
             ("MYCROFT, free space", Strategy::MYCROFT, on),
             ("MYCROFT, distance only", Strategy::MYCROFT, off),
             ("IR3ne, free space", Strategy::IR3NE, on),
             ("IR3ne, distance only", Strategy::IR3NE, off),
-        ];
+        ]);
     }
     let mut update_both = split;
     update_both.planner.observation = CONTACT_OBSERVATION;
     let mut planning_both = split;
     planning_both.observation = SMOOTH_OBSERVATION;
-    vec![
+    named(vec![
         ("split", Strategy::IR3NE, split),
         ("update model for both", Strategy::IR3NE, update_both),
         ("planning model for both", Strategy::IR3NE, planning_both),
         ("MYCROFT", Strategy::MYCROFT, split),
-    ]
+    ])
 }
 
 fn free_space_text(p: &StrategyParams) -> String {
@@ -364,7 +357,8 @@ struct Run {
     probes: usize,
     probes_closer: usize,
     /// Where the object was when the last plan began: moved by more than
-    /// the grasp tolerance, and of those, knocked over (tilted > 45°).
+    /// the grasp tolerance, and knocked over (the summary's
+    /// [`KNOCKED_OVER_DEG`]).
     moved: bool,
     knocked_over: bool,
 }
@@ -404,7 +398,7 @@ fn run_of(o: &StrategyOutcome) -> Run {
         knocked_over: o
             .iterations
             .last()
-            .is_some_and(|i| i.object_tilt_deg > 45.0),
+            .is_some_and(|i| i.object_tilt_deg > KNOCKED_OVER_DEG),
     }
 }
 
@@ -486,7 +480,7 @@ fn main() -> Result<()> {
 }
 
 fn report(
-    variants: &[(&str, Strategy, StrategyParams)],
+    variants: &[Variant],
     rows: &[(String, Vec<Run>)],
     (trials, cm, views, first): (usize, f64, usize, usize),
     objects: &[String],
@@ -632,7 +626,7 @@ fn report(
             println!("- {name}: {probes} in {n} runs ({closer} closer); object moved more than {} cm by the last plan in {moved}, knocked over in {over}", GRASP_TOLERANCE_M * 100.0);
         }
     }
-    let names: Vec<&str> = variants.iter().map(|v| v.0).collect();
+    let names: Vec<&str> = variants.iter().map(|v| v.0.as_str()).collect();
     println!("\nPer object (success, {}):\n", names.join(" / "));
     for o in objects {
         let of: Vec<&Vec<Run>> = rows

@@ -251,11 +251,16 @@ pub struct StrategyParams {
     /// (p = 0.38), both with more iterations (sign test p < 0.001): no
     /// detectable difference, so off.
     pub confirm_grasp: Option<(f64, f64)>,
-    /// Probing closings before the target grasp (None = off, the default;
-    /// [`crate::grasp::planning::probe`]): a re-planning strategy first
-    /// closes the hand where the belief's poses disagree most about what it
-    /// would sense, updates the belief with the readings
+    /// Probing closings (None = off, the default;
+    /// [`crate::grasp::planning::probe`]): before a plan, a re-planning
+    /// strategy may close the hand away from the target grasp, where the
+    /// belief's poses disagree most about what it would sense and more than
+    /// at the grasp; it updates the belief with the readings
     /// ([`IterationEnd::Probe`]) and backs off. `--probe` sets the defaults.
+    /// Measured (`examples/sensor_ablation.rs`, study `probe`,
+    /// `results/probe_ablation.md`): MYCROFT 41/80 against 40/80 (McNemar
+    /// p = 1.0), IR3ne 41/80 against 36/80 (p = 0.36): no detectable
+    /// difference, so off.
     pub probe: Option<ProbeParams>,
     /// PRM seeds tried per iteration before it counts as a planning failure.
     pub plan_attempts: usize,

@@ -8,7 +8,7 @@
 use super::*;
 
 /// An object whose up axis tilted more than this (degrees) was knocked over.
-pub(crate) const KNOCKED_OVER_DEG: f64 = 45.0;
+pub const KNOCKED_OVER_DEG: f64 = 45.0;
 
 /// Where a run's object was when its last iteration began.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

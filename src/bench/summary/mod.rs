@@ -34,6 +34,7 @@ mod push_tasks;
 mod tests;
 
 use claims::*;
+pub use displacement::KNOCKED_OVER_DEG;
 use displacement::*;
 use estimators::*;
 use grasp::*;
