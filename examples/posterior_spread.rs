@@ -44,30 +44,28 @@ struct Shape {
     heading: f64,
 }
 
-fn shape(s: &Scenario, particles: &[(Isometry3<f64>, f64)], truth: &Isometry3<f64>) -> Shape {
-    let sw: f64 = particles.iter().map(|p| p.1).sum();
-    let mean: Vector3<f64> = particles
-        .iter()
-        .map(|(p, w)| p.translation.vector * *w)
-        .sum::<Vector3<f64>>()
-        / sw;
-    let mut var = Vector3::zeros();
-    let (mut at_target, mut heading) = (0.0, 0.0);
-    for (p, w) in particles {
-        let d = truth.rotation.inverse() * (p.translation.vector - mean);
-        var += d.component_mul(&d) * *w;
-        let (lin, deg) = grasp_error(s, p, truth);
-        if converged(lin, deg) {
-            at_target += w;
-        }
-        if relative_yaw_deg(&p.rotation, &truth.rotation).abs() <= 10.0 {
-            heading += w;
-        }
-    }
+fn shape(s: &Scenario, belief: &Belief, truth: &Isometry3<f64>) -> Shape {
+    // positions in the truth's axes: their covariance's diagonal
+    let (_, cov) = belief
+        .moments(|p| truth.rotation.inverse() * p.pose.translation.vector)
+        .unwrap_or_default();
+    let total: f64 = belief.particles.iter().map(|p| p.weight).sum();
+    let share = |keep: &dyn Fn(&Isometry3<f64>) -> bool| -> f64 {
+        belief
+            .particles
+            .iter()
+            .filter(|p| keep(&p.pose))
+            .map(|p| p.weight)
+            .sum::<f64>()
+            / total
+    };
     Shape {
-        at_target: at_target / sw,
-        std_cm: (var / sw).map(f64::sqrt) * 100.0,
-        heading: heading / sw,
+        at_target: share(&|p| {
+            let (lin, deg) = grasp_error(s, p, truth);
+            converged(lin, deg)
+        }),
+        std_cm: cov.diagonal().map(f64::sqrt) * 100.0,
+        heading: share(&|p| relative_yaw_deg(&p.rotation, &truth.rotation).abs() <= 10.0),
     }
 }
 
@@ -84,21 +82,16 @@ struct Trial {
 }
 
 /// Whether the target grasp at the strategy's estimate after update `b`, at
-/// the mean of its particles and at their mean-shift mode lies within the
-/// success tolerance of the target grasp on the truth.
-fn estimates(s: &Scenario, b: &BeliefSnapshot) -> [bool; 3] {
-    let belief = Belief::new(
-        b.after
-            .iter()
-            .map(|&pose| Particle { pose, weight: 1.0 })
-            .collect(),
-    );
+/// the mean of its particles and at their mean-shift mode (of `belief`,
+/// the update's particles) lies within the success tolerance of the target
+/// grasp on the truth.
+fn estimates(s: &Scenario, b: &BeliefSnapshot, belief: &Belief) -> [bool; 3] {
     let mean = weighted_mean(
         b.after.iter().map(|&p| (p, 1.0)),
         &b.estimate_after.rotation,
     )
     .unwrap_or(b.estimate_after);
-    let mode = estimate(&belief, Estimator::MeanShift, &EstimateParams::default())
+    let mode = estimate(belief, Estimator::MeanShift, &EstimateParams::default())
         .map_or(b.estimate_after, |e| e.pose);
     [b.estimate_after, mean, mode].map(|e| {
         let (lin, deg) = grasp_error(s, &e, &b.truth);
@@ -141,13 +134,7 @@ fn main() -> Result<()> {
             .filter_map(|t| {
                 let seed = trial_seed(1, name, 1, t);
                 let s = Scenario::perceive_with(&m, Some(1), &calibration, seed).ok()?;
-                let prior: Vec<_> = s
-                    .belief
-                    .particles
-                    .iter()
-                    .map(|p| (p.pose, p.weight))
-                    .collect();
-                let first = shape(&s, &prior, &s.truth);
+                let first = shape(&s, &s.belief, &s.truth);
                 let o = run_strategy(&s, Strategy::MYCROFT, &params, seed);
                 let updates: Vec<_> = o
                     .iterations
@@ -156,12 +143,18 @@ fn main() -> Result<()> {
                     .collect();
                 let (last, estimates) = match updates.last() {
                     Some(b) => {
-                        let after: Vec<_> = b.after.iter().map(|&p| (p, 1.0)).collect();
-                        (shape(&s, &after, &b.truth), estimates(&s, b))
+                        // the resampled belief: equal weights
+                        let after = Belief::new(
+                            b.after
+                                .iter()
+                                .map(|&pose| Particle { pose, weight: 1.0 })
+                                .collect(),
+                        );
+                        (shape(&s, &after, &b.truth), estimates(&s, b, &after))
                     }
                     None => {
                         let e = o.converged();
-                        (shape(&s, &prior, &s.truth), [e, e, e])
+                        (shape(&s, &s.belief, &s.truth), [e, e, e])
                     }
                 };
                 Some(Trial {
