@@ -11,14 +11,19 @@
 //! at three estimates of the last belief is within tolerance: the
 //! strategy's, the particles' mean and their mean-shift mode alone.
 //!
-//! `cargo run --release --example posterior_spread -- OBJECTS TRIALS CM`
-//! (defaults jug,coke_bottle,stapler,spray_bottle, 10, 6).
+//! `cargo run --release --example posterior_spread -- OBJECTS TRIALS CM [KERNEL]`
+//! (defaults jug,coke_bottle,stapler,spray_bottle, 10, 6). KERNEL is the
+//! update kernel's bandwidth: `silverman` (the default), `delta=0.98` (a
+//! Liu–West discount factor on both blocks) or `rot-delta=0.98` (on the
+//! rotation block only), optionally with `,mode=30` (a kernel per heading
+//! mode).
 
 use std::path::Path;
 
 use anyhow::Result;
 use nalgebra::{Isometry3, Vector3};
 use rayon::prelude::*;
+use spamplan::belief::update::Bandwidth;
 use spamplan::belief::{Belief, Particle};
 use spamplan::bench::grasp::{model_seed, trial_seed};
 use spamplan::bench::stats::median;
@@ -107,10 +112,35 @@ fn main() -> Result<()> {
     let trials: usize = a.get(2).map_or(Ok(10), |s| s.parse())?;
     let cm: f64 = a.get(3).map_or(Ok(6.0), |s| s.parse())?;
     let calibration = Calibration { pose_error_cm: cm };
-    let params = StrategyParams {
+    let mut params = StrategyParams {
         keep_beliefs: true,
         ..StrategyParams::default()
     };
+    if let Some(k) = a.get(4) {
+        for part in k.split(',') {
+            match part.split_once('=') {
+                None if part == "silverman" => {}
+                Some(("delta", d)) => {
+                    params.update.kernel_bandwidth = Bandwidth::Discount(d.parse()?);
+                    params.update.kernel_bandwidth_rot = Bandwidth::Discount(d.parse()?);
+                }
+                Some(("rot-delta", d)) => {
+                    params.update.kernel_bandwidth_rot = Bandwidth::Discount(d.parse()?);
+                }
+                Some(("mode", d)) => params.update.kernel_mode_deg = d.parse()?,
+                _ => anyhow::bail!(
+                    "kernel: `{part}` is not silverman, delta=D, rot-delta=D or mode=DEG"
+                ),
+            }
+        }
+        println!(
+            "`cargo run --release --example posterior_spread -- {} {trials} {cm} {k}`: the update's kernel with bandwidth {:?} on position and {:?} on rotation, mode {}°.\n",
+            objects,
+            params.update.kernel_bandwidth,
+            params.update.kernel_bandwidth_rot,
+            params.update.kernel_mode_deg
+        );
+    }
     println!(
         "MYCROFT, 1 view, {cm} cm, trials 0–{}: per object the median over trials of the belief's",
         trials.saturating_sub(1)

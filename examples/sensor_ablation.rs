@@ -47,6 +47,9 @@
 //! predicted first contact (`ApproachChoice::FirstContact`), MYCROFT beside;
 //! `… probe` both with grasp attempts only and with probing closings
 //! (`StrategyParams::probe`, `spamplan::grasp::planning::probe`).
+//! `… bandwidth` runs both with the kernel's bandwidth by Silverman's rule
+//! (the default) and by Liu & West's discount (`Bandwidth::Discount`);
+//! `… rot-bandwidth` with the discount on the rotation block only.
 //! A sixth argument starts at that trial index of the bench's scenarios
 //! (`… 20 6 1 stapler probe 20`: its trials 20–39), for a confirmation on
 //! scenarios a study's first run has not seen.
@@ -58,7 +61,7 @@ use rayon::prelude::*;
 use spamplan::belief::observation::{
     ContactModel, ObservationParams, CONTACT_OBSERVATION, SMOOTH_OBSERVATION,
 };
-use spamplan::belief::update::{UpdateParams, FREE_SPACE_DEPTH};
+use spamplan::belief::update::{Bandwidth, UpdateParams, FREE_SPACE_DEPTH, LIU_WEST_DELTA};
 
 /// The kernel study's mode (degrees): twice the estimator's 15° merge
 /// threshold, so one mode holds what the estimator would call one heading.
@@ -100,6 +103,18 @@ fn named(v: Vec<(&str, Strategy, StrategyParams)>) -> Vec<Variant> {
         .map(|(name, st, p)| (name.to_string(), st, p))
         .collect()
 }
+
+/// The studies whose variants come from [`per_strategy`]: each strategy's
+/// second variant is compared with its first.
+const PAIRED_STUDIES: &[&str] = &[
+    "fitted",
+    "confirm",
+    "reset",
+    "mode-kernel",
+    "probe",
+    "bandwidth",
+    "rot-bandwidth",
+];
 
 /// The study's variants (built from the two models explicitly, so the
 /// variants do not move with the defaults). The first is the one the others
@@ -221,6 +236,29 @@ fn variants(study: &str) -> Vec<Variant> {
                 fitted,
             ),
         ]);
+    }
+    if study == "bandwidth" {
+        // the defaults, with Silverman's bandwidth or Liu & West's discount
+        let silverman = StrategyParams::default();
+        assert_eq!(silverman.update.kernel_bandwidth, Bandwidth::Silverman);
+        let mut liu_west = silverman;
+        liu_west.update.kernel_bandwidth = Bandwidth::Discount(LIU_WEST_DELTA);
+        liu_west.update.kernel_bandwidth_rot = Bandwidth::Discount(LIU_WEST_DELTA);
+        return per_strategy(
+            ("kernel h by Silverman's rule", silverman),
+            ("kernel h by Liu–West δ = 0.98", liu_west),
+        );
+    }
+    if study == "rot-bandwidth" {
+        // the defaults, with Liu & West's discount on the rotation block only
+        let silverman = StrategyParams::default();
+        assert_eq!(silverman.update.kernel_bandwidth_rot, Bandwidth::Silverman);
+        let mut rot = silverman;
+        rot.update.kernel_bandwidth_rot = Bandwidth::Discount(LIU_WEST_DELTA);
+        return per_strategy(
+            ("kernel h by Silverman's rule", silverman),
+            ("rotation h by Liu–West δ = 0.98", rot),
+        );
     }
     if study == "probe" {
         // the defaults, with and without probing closings
@@ -424,11 +462,13 @@ fn main() -> Result<()> {
         "reset",
         "first-contact",
         "probe",
+        "bandwidth",
+        "rot-bandwidth",
     ]
     .contains(&study)
     {
         anyhow::bail!(
-            "unknown study {study:?}: model, free-space, kernel, mode-kernel, moves, terminal, fitted, ig-model, ig-links, confirm, reset, first-contact or probe"
+            "unknown study {study:?}: model, free-space, kernel, mode-kernel, moves, terminal, fitted, ig-model, ig-links, confirm, reset, first-contact, probe, bandwidth or rot-bandwidth"
         );
     }
     let objects: Vec<String> = a
@@ -509,6 +549,10 @@ fn report(
         println!("# IR3ne's approach: chosen by the A* cost (eq. 6.6), or by the entropy of the predicted first contact over the planning hypotheses (Hsiao, Kaelbling & Lozano-Pérez 2010); MYCROFT beside them\n");
     } else if study == "probe" {
         println!("# Probing closings: up to two closings away from the target grasp, each where the predicted finger contacts differ most over the belief and more than at the grasp (`spamplan::grasp::planning::probe`), or grasp attempts only\n");
+    } else if study == "bandwidth" {
+        println!("# The resampling kernel's bandwidth: h by Silverman's rule (≈ 0.50 for 500 particles), or by Liu & West's discount δ = 0.98 (h ≈ 0.14)\n");
+    } else if study == "rot-bandwidth" {
+        println!("# The resampling kernel's bandwidth on rotation: h by Silverman's rule (≈ 0.50 for 500 particles) on both blocks, or Liu & West's discount δ = 0.98 (h ≈ 0.14) on the rotation block and Silverman's on position\n");
     } else if study == "ig-links" {
         println!("# The IG cost's contact model with the default update: the fingertip pads, or the update's fitted finger links\n");
     } else if study == "fitted" {
@@ -533,8 +577,8 @@ fn report(
     println!("|---|---|---|---|---|---|---|---|---|---|---|");
     for (k, (name, st, p)) in variants.iter().enumerate() {
         let col: Vec<Run> = rows.iter().map(|(_, r)| r[k]).collect();
-        // the fitted, confirm, reset, mode-kernel and probe studies pair each strategy's two variants; the others compare with the first row
-        let b0 = if ["fitted", "confirm", "reset", "mode-kernel", "probe"].contains(&study) {
+        // the paired studies compare each strategy's two variants; the others compare with the first row
+        let b0 = if PAIRED_STUDIES.contains(&study) {
             k - k % 2
         } else {
             0

@@ -62,6 +62,32 @@
 //! parent's mode only ([`mode_kernel`]), for beliefs with several headings.
 //! Seeded RNG.
 //!
+//! **Bandwidth ([`Bandwidth`]).** h defaults to Silverman's rule, ≈ 0.50
+//! for 500 particles: each update moves every copy 13 % of the way to the
+//! mean and jitters it by half the posterior's spread, so a belief split
+//! over headings tens of degrees apart loses mass at each of them. Liu &
+//! West's discount δ = 0.98 gives h ≈ 0.14. Measured at the 6 cm condition
+//! (`examples/posterior_spread.rs`, MYCROFT, 10 trials per object;
+//! `results/posterior_spread.md` against
+//! `results/posterior_spread_liu_west.md`) it keeps the heading: the
+//! belief's mass within 10° of the true heading after the last update is
+//! 43 % against 18 % (jug) and 65 % against 22 % (stapler). On success
+//! (`examples/sensor_ablation.rs`, study `bandwidth`, 80 paired scenarios,
+//! `results/bandwidth_ablation.md`) there is no detectable difference:
+//! MYCROFT 38/80 against 40/80 (McNemar p = 0.80), IR3ne 34/80 against
+//! 36/80 (p = 0.80). The stapler gains (1 → 7, 1 → 6 of 20); the spray
+//! bottle loses (14 → 9, 12 → 9), and so, a little, do the coke bottle and
+//! the jug; on the stapler's unseen trials 20–39
+//! (`results/bandwidth_ablation_stapler_20_39.md`) its gain is 5 → 6 and
+//! 5 → 7 of 20 (p = 1.0, 0.69). With the discount on the rotation block only
+//! ([`UpdateParams::kernel_bandwidth_rot`], study `rot-bandwidth`,
+//! `results/rot_bandwidth_ablation.md`) the spray bottle keeps its
+//! successes (14 → 14, 12 → 11), the stapler still gains (1 → 5, 1 → 3)
+//! and the coke bottle loses (20 → 18, 20 → 16): MYCROFT 40/80 against
+//! 40/80 (p = 1.0), IR3ne 32/80 against 36/80 (p = 0.34). No detectable
+//! difference either way, so the default stays Silverman's rule on both
+//! blocks.
+//!
 //! **Recovery (thesis Fig. 7.14: the truth outside the belief).** If no
 //! particle explains every contacting fingertip — each `Pr(y=1)` below the
 //! likelihood at [`UpdateParams::consistent_distance`] (2 cm) — reweighting
@@ -150,6 +176,10 @@ pub struct UpdateParams {
     /// smeared across them. `f64::INFINITY` is one kernel from the whole
     /// belief ([`regularised_kernel`]).
     pub kernel_mode_deg: f64,
+    /// The kernel's bandwidth h on position ([`Bandwidth`]).
+    pub kernel_bandwidth: Bandwidth,
+    /// The kernel's bandwidth h on rotation.
+    pub kernel_bandwidth_rot: Bandwidth,
     /// Resample-move sweeps after each update ([`crate::belief::moves`]):
     /// 0 is the sequential filter with its regularisation kernel; more
     /// resamples without the kernel and moves every copy this many times
@@ -175,9 +205,45 @@ impl Default for UpdateParams {
             max_recovery_shift: 0.10,
             free_space_depth: f64::INFINITY,
             kernel_mode_deg: f64::INFINITY,
+            kernel_bandwidth: Bandwidth::Silverman,
+            kernel_bandwidth_rot: Bandwidth::Silverman,
             moves: 0,
             contact_model: ContactModel::Fingertip,
             prior_reset: false,
+        }
+    }
+}
+
+/// The regularisation kernel's bandwidth h: each copy moves towards the
+/// mean by a = √(1 − h²) and is jittered by h times the posterior's spread
+/// ([`regularised_kernel`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Bandwidth {
+    /// Silverman's rule for a d = 6 Gaussian, h = (4 / (N (d + 2)))^(1/(d+4)):
+    /// h ≈ 0.50 for 500 particles (the kernel density estimate's optimum
+    /// for one Gaussian).
+    Silverman,
+    /// Liu & West's (2001, §10.3.3) discount factor δ: a = (3δ − 1) / (2δ),
+    /// h² = 1 − a². They advise δ between 0.95 and 0.99; [`LIU_WEST_DELTA`]
+    /// gives h ≈ 0.14.
+    Discount(f64),
+}
+
+/// Liu & West's discount δ = 0.98 (their examples' value).
+pub const LIU_WEST_DELTA: f64 = 0.98;
+
+impl Bandwidth {
+    /// h for a belief of `n` particles.
+    pub fn h(self, n: usize) -> f64 {
+        match self {
+            Bandwidth::Silverman => {
+                let (n, d) = (n.max(1) as f64, 6.0);
+                (4.0 / (n * (d + 2.0))).powf(1.0 / (d + 4.0))
+            }
+            Bandwidth::Discount(delta) => {
+                let a = (3.0 * delta - 1.0) / (2.0 * delta);
+                (1.0 - a * a).max(0.0).sqrt()
+            }
         }
     }
 }
@@ -430,7 +496,10 @@ pub struct Kernel {
 /// The Liu–West shrinkage of a [`Kernel`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Shrink {
+    /// a on position.
     pub a: f64,
+    /// a on rotation.
+    pub a_rot: f64,
     pub mean_pos: Vector3<f64>,
     pub reference: UnitQuaternion<f64>,
     pub mean_rot: Vector3<f64>,
@@ -455,7 +524,7 @@ impl Kernel {
             Some(s) => {
                 let t = pose.translation.vector * s.a + s.mean_pos * (1.0 - s.a);
                 let r = (s.reference.inverse() * pose.rotation).scaled_axis();
-                let r = r * s.a + s.mean_rot * (1.0 - s.a);
+                let r = r * s.a_rot + s.mean_rot * (1.0 - s.a_rot);
                 Isometry3::from_parts(
                     Translation3::from(t),
                     s.reference * UnitQuaternion::from_scaled_axis(r),
@@ -602,7 +671,8 @@ pub fn gate(belief: &mut Belief, center: &Isometry3<f64>, radius: f64) -> usize 
 /// a = √(1 − h²) and then by a Gaussian of covariance h²·Σ, with Σ the
 /// *weighted posterior's* covariance (position in the world frame, rotation
 /// vectors about the heaviest particle in the object frame; the two blocks
-/// separately) and h = (4 / (N (d + 2)))^(1/(d+4)), d = 6, plus the fixed
+/// separately) and h from [`UpdateParams::kernel_bandwidth`] (by default
+/// Silverman's h = (4 / (N (d + 2)))^(1/(d+4)), d = 6), plus the fixed
 /// floor [`UpdateParams::jitter_pos`] / [`UpdateParams::jitter_rot`] on
 /// every axis.
 ///
@@ -670,11 +740,10 @@ fn kernel_about(
     params: &UpdateParams,
 ) -> Kernel {
     let floor = Kernel::isotropic(params.jitter_pos, params.jitter_rot);
-    let n = n.max(1) as f64;
-    let d = 6.0;
-    let h = (4.0 / (n * (d + 2.0))).powf(1.0 / (d + 4.0));
+    let h = params.kernel_bandwidth.h(n);
+    let h_rot = params.kernel_bandwidth_rot.h(n);
     let rv = |p: &Particle| (reference.rotation.inverse() * p.pose.rotation).scaled_axis();
-    let factor = |c: Matrix3<f64>, sigma_floor: f64| {
+    let factor = |c: Matrix3<f64>, h: f64, sigma_floor: f64| {
         let m = c * (h * h) + Matrix3::identity() * (sigma_floor * sigma_floor);
         m.cholesky()
             .map_or(Matrix3::identity() * sigma_floor, |l| l.l())
@@ -686,10 +755,11 @@ fn kernel_about(
         return floor;
     };
     Kernel {
-        pos: factor(cov_pos, params.jitter_pos),
-        rot: factor(cov_rot, params.jitter_rot),
+        pos: factor(cov_pos, h, params.jitter_pos),
+        rot: factor(cov_rot, h_rot, params.jitter_rot),
         shrink: Some(Shrink {
             a: (1.0 - h * h).max(0.0).sqrt(),
+            a_rot: (1.0 - h_rot * h_rot).max(0.0).sqrt(),
             mean_pos,
             reference: reference.rotation,
             mean_rot,
@@ -845,6 +915,46 @@ mod tests {
             smeared(b, false) > 50,
             "one kernel should smear the headings"
         );
+    }
+
+    #[test]
+    fn the_discount_narrows_the_kernel_by_its_bandwidth() {
+        let silverman = Bandwidth::Silverman.h(500);
+        let discount = Bandwidth::Discount(LIU_WEST_DELTA).h(500);
+        assert!(
+            (silverman - 0.501).abs() < 1e-3,
+            "Silverman h = {silverman}"
+        );
+        assert!((discount - 0.1425).abs() < 1e-3, "δ = 0.98: h = {discount}");
+        let b = two_headings();
+        let wide = regularised_kernel(&b, &UpdateParams::default());
+        let narrow = regularised_kernel(
+            &b,
+            &UpdateParams {
+                kernel_bandwidth_rot: Bandwidth::Discount(LIU_WEST_DELTA),
+                ..UpdateParams::default()
+            },
+        );
+        // σ² = h² λ + floor² on the widest axis
+        let floor = UpdateParams::default().jitter_rot.to_degrees();
+        let spread = |k: &Kernel| (rot_sigma_deg(k).powi(2) - floor * floor).sqrt();
+        let ratio = spread(&narrow) / spread(&wide);
+        let h_ratio = discount / Bandwidth::Silverman.h(b.len());
+        assert!(
+            (ratio - h_ratio).abs() < 0.01,
+            "rotation σ ratio {ratio}, h ratio {h_ratio}"
+        );
+        let (Some(w), Some(n)) = (wide.shrink, narrow.shrink) else {
+            panic!("both kernels shrink");
+        };
+        assert!(
+            n.a_rot > w.a_rot,
+            "a smaller h shrinks less: a = {} vs {}",
+            n.a_rot,
+            w.a_rot
+        );
+        assert_eq!(n.a, w.a, "position keeps its bandwidth");
+        assert_eq!(narrow.pos, wide.pos, "position keeps its bandwidth");
     }
 
     #[test]
