@@ -6,7 +6,8 @@
 //! `cargo run --release --example kernel_spread -- OBJECT TRIALS CM`
 
 use anyhow::Result;
-use spamplan::belief::update::{regularised_kernel, UpdateParams};
+use spamplan::belief::kernel::regularised_kernel;
+use spamplan::belief::update::UpdateParams;
 use spamplan::bench::grasp::{model_seed, trial_seed};
 use spamplan::grasp::scenario::{ObjectModel, Scenario};
 use spamplan::perception::calibration::Calibration;
@@ -22,7 +23,7 @@ fn main() -> Result<()> {
     for t in 0..trials {
         let seed = trial_seed(1, name, 1, t);
         let s = Scenario::perceive_with(&m, Some(1), &calibration, seed)?;
-        let k = regularised_kernel(&s.belief, &UpdateParams::default());
+        let k = regularised_kernel(&s.belief, &UpdateParams::default().kernel());
         let rot_sigma = (k.rot * k.rot.transpose())
             .symmetric_eigenvalues()
             .max()

@@ -23,7 +23,7 @@ use std::path::Path;
 use anyhow::Result;
 use nalgebra::{Isometry3, Vector3};
 use rayon::prelude::*;
-use spamplan::belief::update::Bandwidth;
+use spamplan::belief::kernel::Bandwidth;
 use spamplan::belief::{Belief, Particle};
 use spamplan::bench::grasp::{model_seed, trial_seed};
 use spamplan::bench::stats::median;

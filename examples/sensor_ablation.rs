@@ -58,10 +58,11 @@ use std::path::Path;
 
 use anyhow::Result;
 use rayon::prelude::*;
+use spamplan::belief::kernel::{Bandwidth, LIU_WEST_DELTA};
 use spamplan::belief::observation::{
     ContactModel, ObservationParams, CONTACT_OBSERVATION, SMOOTH_OBSERVATION,
 };
-use spamplan::belief::update::{Bandwidth, UpdateParams, FREE_SPACE_DEPTH, LIU_WEST_DELTA};
+use spamplan::belief::update::{UpdateParams, FREE_SPACE_DEPTH};
 
 /// The kernel study's mode (degrees): twice the estimator's 15° merge
 /// threshold, so one mode holds what the estimator would call one heading.

@@ -13,12 +13,12 @@ use contact_record::{
 use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
+use spamplan::belief::kernel::{resample, Kernel};
 use spamplan::belief::observation::Touched;
 use spamplan::belief::observation::{ObservationModel, ObservationParams};
 use spamplan::belief::reset::PriorReset;
 use spamplan::belief::update::{
-    effective_sample_size, explains_contact, resample, update, weigh, ContactObservation, Kernel,
-    UpdateParams,
+    effective_sample_size, explains_contact, update, weigh, ContactObservation, UpdateParams,
 };
 use spamplan::belief::{Belief, Particle};
 use spamplan::geometry::CloudTree;

@@ -7,6 +7,7 @@
 //! * [`hypotheses`]: the k planning hypotheses around the estimate.
 //! * [`observation`]: the contact likelihood shared by planner and filter.
 //! * [`update`]: the particle-filter update from a contact reading.
+//! * [`kernel`]: its resampling and the kernel that moves each copy.
 //! * [`table`]: the table as a constraint: hypotheses rest on it.
 //! * [`prior`]: what perception said, as a density over poses at rest.
 //! * [`history`]: every reading the belief was updated with.
@@ -15,6 +16,7 @@
 
 pub mod history;
 pub mod hypotheses;
+pub mod kernel;
 pub mod moves;
 pub mod observation;
 pub mod particles;

@@ -55,11 +55,11 @@
 use nalgebra::Isometry3;
 use rand::Rng;
 
+use crate::belief::kernel::{regularised_kernel, resample};
 use crate::belief::observation::ObservationModel;
 use crate::belief::prior::log_sum_exp;
 use crate::belief::update::{
-    gate, reading_log_likelihood, regularised_kernel, resample, subsample_path, ContactObservation,
-    UpdateParams,
+    gate, reading_log_likelihood, subsample_path, ContactObservation, UpdateParams,
 };
 use crate::belief::{Belief, Particle};
 
@@ -171,7 +171,7 @@ impl PriorReset {
         }
         gate(&mut posterior, estimate, gate_radius);
         // systematic resampling of the posterior, the prior's count, then the kernel
-        let kernel = regularised_kernel(&posterior, params);
+        let kernel = regularised_kernel(&posterior, &params.kernel());
         let mut reset = posterior;
         resample(&mut reset, &kernel, rng);
         *belief = reset;
