@@ -105,16 +105,93 @@ fn named(v: Vec<(&str, Strategy, StrategyParams)>) -> Vec<Variant> {
         .collect()
 }
 
-/// The studies whose variants come from [`per_strategy`]: each strategy's
-/// second variant is compared with its first.
-const PAIRED_STUDIES: &[&str] = &[
-    "fitted",
-    "confirm",
-    "reset",
-    "mode-kernel",
-    "probe",
-    "bandwidth",
-    "rot-bandwidth",
+/// One study: its name on the command line, the heading of its report,
+/// and whether its variants are [`per_strategy`] pairs (each strategy's
+/// second variant compared with its first) rather than all compared with
+/// the first.
+struct Study {
+    name: &'static str,
+    title: &'static str,
+    paired: bool,
+}
+
+/// Every study, in the order the usage lists them.
+const STUDIES: &[Study] = &[
+    Study {
+        name: "model",
+        title: "Contact observation model: IR3ne with three model pairs, MYCROFT beside them",
+        paired: false,
+    },
+    Study {
+        name: "free-space",
+        title: "Free space in the belief update: MYCROFT and IR3ne with and without it",
+        paired: false,
+    },
+    Study {
+        name: "kernel",
+        title: "The resampling kernel: one for the belief, or one per heading mode",
+        paired: false,
+    },
+    Study {
+        name: "mode-kernel",
+        title: "The resampling kernel with the current defaults: one for the belief, or one per heading mode",
+        paired: true,
+    },
+    Study {
+        name: "moves",
+        title: "The belief update: the sequential filter, or resample-move against the prior and every reading",
+        paired: false,
+    },
+    Study {
+        name: "terminal",
+        title: "The terminal condition: lift when thumb + a finger hold, or only when the closed fingers agree with the estimate",
+        paired: false,
+    },
+    Study {
+        name: "fitted",
+        title: "The update's contact model: the fingertip pad (§6.4.1), or the finger links fitted to the detector",
+        paired: true,
+    },
+    Study {
+        name: "ig-model",
+        title: "The IG cost's contact model with the default update: its own parameters, or the update's fitted ones",
+        paired: false,
+    },
+    Study {
+        name: "ig-links",
+        title: "The IG cost's contact model with the default update: the fingertip pads, or the update's fitted finger links",
+        paired: false,
+    },
+    Study {
+        name: "confirm",
+        title: "The terminal condition under the updated belief: lift after the finger test, or only when the closing's update keeps the estimate within the grasp tolerance",
+        paired: true,
+    },
+    Study {
+        name: "reset",
+        title: "The belief update: the sequential filter alone, or checked against the perception prior weighted by every reading and reset to it when the prior explains the readings better",
+        paired: true,
+    },
+    Study {
+        name: "first-contact",
+        title: "IR3ne's approach: chosen by the A* cost (eq. 6.6), or by the entropy of the predicted first contact over the planning hypotheses (Hsiao, Kaelbling & Lozano-Pérez 2010); MYCROFT beside them",
+        paired: false,
+    },
+    Study {
+        name: "probe",
+        title: "Probing closings: up to two closings away from the target grasp, each where the predicted finger contacts differ most over the belief and more than at the grasp (`spamplan::grasp::planning::probe`), or grasp attempts only",
+        paired: true,
+    },
+    Study {
+        name: "bandwidth",
+        title: "The resampling kernel's bandwidth: h by Silverman's rule (≈ 0.50 for 500 particles), or by Liu & West's discount δ = 0.98 (h ≈ 0.14)",
+        paired: true,
+    },
+    Study {
+        name: "rot-bandwidth",
+        title: "The resampling kernel's bandwidth on rotation: h by Silverman's rule (≈ 0.50 for 500 particles) on both blocks, or Liu & West's discount δ = 0.98 (h ≈ 0.14) on the rotation block and Silverman's on position",
+        paired: true,
+    },
 ];
 
 /// The study's variants (built from the two models explicitly, so the
@@ -449,29 +526,11 @@ fn main() -> Result<()> {
     let study = a.get(5).map_or("model", |s| s.as_str());
     // the first of the bench's trial indices (0: the bench's first trials)
     let first: usize = a.get(6).map_or(Ok(0), |s| s.parse())?;
-    if ![
-        "model",
-        "free-space",
-        "kernel",
-        "mode-kernel",
-        "moves",
-        "terminal",
-        "fitted",
-        "ig-model",
-        "ig-links",
-        "confirm",
-        "reset",
-        "first-contact",
-        "probe",
-        "bandwidth",
-        "rot-bandwidth",
-    ]
-    .contains(&study)
-    {
-        anyhow::bail!(
-            "unknown study {study:?}: model, free-space, kernel, mode-kernel, moves, terminal, fitted, ig-model, ig-links, confirm, reset, first-contact, probe, bandwidth or rot-bandwidth"
-        );
-    }
+    let Some(study) = STUDIES.iter().find(|s| s.name == study) else {
+        let names: Vec<&str> = STUDIES.iter().map(|s| s.name).collect();
+        let (last, rest) = names.split_last().expect("studies");
+        anyhow::bail!("unknown study {study:?}: {} or {last}", rest.join(", "));
+    };
     let objects: Vec<String> = a
         .get(4)
         .map_or("jug,coke_bottle,stapler,spray_bottle", |s| s.as_str())
@@ -479,7 +538,7 @@ fn main() -> Result<()> {
         .map(String::from)
         .collect();
     let mjcf = Path::new("mjcf");
-    let variants = variants(study);
+    let variants = variants(study.name);
     let calibration = Calibration { pose_error_cm: cm };
     // one row per scenario: the runs of every variant, None when perception failed
     let mut rows: Vec<(String, Vec<Run>)> = Vec::new();
@@ -525,42 +584,11 @@ fn report(
     rows: &[(String, Vec<Run>)],
     (trials, cm, views, first): (usize, f64, usize, usize),
     objects: &[String],
-    study: &str,
+    spec: &Study,
 ) {
+    let study = spec.name;
     let n = rows.len();
-    if study == "model" {
-        println!(
-            "# Contact observation model: IR3ne with three model pairs, MYCROFT beside them\n"
-        );
-    } else if study == "moves" {
-        println!("# The belief update: the sequential filter, or resample-move against the prior and every reading\n");
-    } else if study == "terminal" {
-        println!("# The terminal condition: lift when thumb + a finger hold, or only when the closed fingers agree with the estimate\n");
-    } else if study == "mode-kernel" {
-        println!("# The resampling kernel with the current defaults: one for the belief, or one per heading mode\n");
-    } else if study == "kernel" {
-        println!("# The resampling kernel: one for the belief, or one per heading mode\n");
-    } else if study == "ig-model" {
-        println!("# The IG cost's contact model with the default update: its own parameters, or the update's fitted ones\n");
-    } else if study == "confirm" {
-        println!("# The terminal condition under the updated belief: lift after the finger test, or only when the closing's update keeps the estimate within the grasp tolerance\n");
-    } else if study == "reset" {
-        println!("# The belief update: the sequential filter alone, or checked against the perception prior weighted by every reading and reset to it when the prior explains the readings better\n");
-    } else if study == "first-contact" {
-        println!("# IR3ne's approach: chosen by the A* cost (eq. 6.6), or by the entropy of the predicted first contact over the planning hypotheses (Hsiao, Kaelbling & Lozano-Pérez 2010); MYCROFT beside them\n");
-    } else if study == "probe" {
-        println!("# Probing closings: up to two closings away from the target grasp, each where the predicted finger contacts differ most over the belief and more than at the grasp (`spamplan::grasp::planning::probe`), or grasp attempts only\n");
-    } else if study == "bandwidth" {
-        println!("# The resampling kernel's bandwidth: h by Silverman's rule (≈ 0.50 for 500 particles), or by Liu & West's discount δ = 0.98 (h ≈ 0.14)\n");
-    } else if study == "rot-bandwidth" {
-        println!("# The resampling kernel's bandwidth on rotation: h by Silverman's rule (≈ 0.50 for 500 particles) on both blocks, or Liu & West's discount δ = 0.98 (h ≈ 0.14) on the rotation block and Silverman's on position\n");
-    } else if study == "ig-links" {
-        println!("# The IG cost's contact model with the default update: the fingertip pads, or the update's fitted finger links\n");
-    } else if study == "fitted" {
-        println!("# The update's contact model: the fingertip pad (§6.4.1), or the finger links fitted to the detector\n");
-    } else {
-        println!("# Free space in the belief update: MYCROFT and IR3ne with and without it\n");
-    }
+    println!("# {}\n", spec.title);
     println!(
         "`cargo run --release --example sensor_ablation -- {trials} {cm} {views} {} {study}{}`: {n} scenarios ({} × {trials} trials, {views} view(s), {cm} cm calibration error; the grasp bench's `--seed 1` scenarios{}). Success = converged to the target grasp ({} cm / {}°) and lifted. Each variant against the first row on the same scenarios: exact McNemar on success (difference with its 95 % interval), sign test on iterations.\n",
         objects.join(","),
@@ -579,11 +607,7 @@ fn report(
     for (k, (name, st, p)) in variants.iter().enumerate() {
         let col: Vec<Run> = rows.iter().map(|(_, r)| r[k]).collect();
         // the paired studies compare each strategy's two variants; the others compare with the first row
-        let b0 = if PAIRED_STUDIES.contains(&study) {
-            k - k % 2
-        } else {
-            0
-        };
+        let b0 = if spec.paired { k - k % 2 } else { 0 };
         let base: Vec<Run> = rows.iter().map(|(_, r)| r[b0]).collect();
         let ok = col.iter().filter(|r| r.success).count();
         let lifted = col.iter().filter(|r| r.lifted).count();
