@@ -26,6 +26,13 @@
 //! strategy, so ELEMENTARY and MYCROFT make the same first plan (the thesis
 //! extrapolates ELEMENTARY from MYCROFT's first attempt, §7.4.1; here it is
 //! run).
+//!
+//! The loop and the planning step are here; what the robot senses when an
+//! execution ends and the belief update it feeds are in `sensing.rs`, the
+//! moves between plans (back off, retreat, lift) in `motion.rs`.
+
+mod motion;
+mod sensing;
 
 use std::collections::BTreeSet;
 use std::sync::Mutex;
@@ -37,18 +44,13 @@ use rand_chacha::ChaCha8Rng;
 
 use crate::belief::history::ObservationHistory;
 use crate::belief::hypotheses::Hypotheses;
-use crate::belief::moves::rejuvenate;
-use crate::belief::observation::{ContactModel, ObservationModel, Touched};
+use crate::belief::observation::ObservationModel;
 use crate::belief::reset::PriorReset;
-use crate::belief::update::{gate, update, ContactObservation, UpdateParams};
 use crate::belief::Belief;
-use crate::grasp::execution::backoff::{backoff_path, executed_prefix};
-use crate::grasp::execution::contact::{classify_detection, ContactDetector, Detection};
+use crate::grasp::execution::contact::{ContactDetector, Detection};
 use crate::grasp::execution::execute::{
     execute, start_data, ExecStatus, Execution, NoMonitor, StepInfo, Verdict,
 };
-use crate::grasp::execution::lift::lift;
-use crate::grasp::execution::quality::grasp_quality;
 use crate::grasp::planning::planner::{
     plan_reach_to_grasp_from, start_config, PlanResult, PlannerParams, ReachProblem,
 };
@@ -58,8 +60,7 @@ use crate::grasp::planning::space::PrmStatus;
 use crate::grasp::scenario::Scenario;
 use crate::grasp::scoring::grasp_error;
 use crate::grasp::strategy::{
-    BeliefSnapshot, Iteration, IterationEnd, ReplanFrom, RunStatus, Strategy, StrategyOutcome,
-    StrategyParams,
+    Iteration, IterationEnd, ReplanFrom, RunStatus, Strategy, StrategyOutcome, StrategyParams,
 };
 use crate::mujoco::Data;
 use crate::perception::PoseError;
@@ -164,7 +165,7 @@ struct Episode<'a> {
     /// target's likelihood; empty without a prior or moves).
     history: Option<ObservationHistory>,
     /// The prior check of [`crate::belief::reset`] (with
-    /// [`UpdateParams::prior_reset`] and a perceived belief).
+    /// [`crate::belief::update::UpdateParams::prior_reset`] and a perceived belief).
     reset: Option<PriorReset>,
     robot: GraspRobot,
     data: Data,
@@ -486,298 +487,6 @@ impl<'a> Episode<'a> {
         }
     }
 
-    /// What the robot senses after executing: a detected contact (classified
-    /// table / object by the finger's height), the target grasp reached
-    /// (None), the open-loop end (None), too few fingers on the object, or
-    /// a completed probing closing (`probing`).
-    fn sense(
-        &mut self,
-        exec: &Execution,
-        detection: Option<Detection>,
-        path: Vec<Vec<Isometry3<f64>>>,
-        probing: bool,
-        it: &mut Iteration,
-    ) -> Option<ContactObservation> {
-        let (s, params) = (self.s, self.params);
-        let tips = || {
-            s.world
-                .fingertip_poses(&self.data)
-                .map(|t| t.to_vec())
-                .unwrap_or_default()
-        };
-        match (&exec.status, detection) {
-            (ExecStatus::Stopped, Some(det)) => {
-                it.end = IterationEnd::Contact;
-                let tips = tips();
-                let tip_z: [f64; 5] =
-                    std::array::from_fn(|f| tips.get(f).map_or(f64::INFINITY, |t| t.translation.z));
-                let (on_object, touched) =
-                    classify_detection(&det, &tip_z, 0.0, params.table_margin);
-                it.fingers = det.fingers;
-                it.touched = Some(touched);
-                Some(ContactObservation {
-                    tips,
-                    contact: on_object.to_vec(),
-                    touched,
-                    path,
-                    fingers: self.finger_shapes(),
-                })
-            }
-            _ if !self.strategy.replans() => {
-                it.end = IterationEnd::OpenLoop;
-                None
-            }
-            _ if probing => {
-                let sensed = sensed_fingers(s, &self.data, params.grasp_contact_torque);
-                it.fingers = sensed;
-                it.end = IterationEnd::Probe;
-                it.touched = sensed.iter().any(|&f| f).then_some(Touched::Object);
-                Some(self.closing_observation(&sensed, path))
-            }
-            _ => {
-                let sensed = sensed_fingers(s, &self.data, params.grasp_contact_torque);
-                it.fingers = sensed;
-                let mismatch = || {
-                    if it.index >= params.max_iterations.max(1) {
-                        return false; // the last iteration lifts
-                    }
-                    (params.check_holding && !s.object.grasp.held_by(&sensed))
-                        || (params.grasp_check_m.is_finite()
-                            && self.grasp_mismatch(&sensed, params.grasp_check_m))
-                };
-                if sensed[0] && sensed[1..].iter().any(|&f| f) && !mismatch() {
-                    it.end = IterationEnd::GraspReached;
-                    it.touched = Some(Touched::Object);
-                    // judged again under the belief updated with this closing
-                    (params.confirm_grasp.is_some() && it.index < params.max_iterations.max(1))
-                        .then(|| self.closing_observation(&sensed, path))
-                } else {
-                    it.end = if sensed[0] && sensed[1..].iter().any(|&f| f) {
-                        IterationEnd::GraspMismatch
-                    } else {
-                        IterationEnd::TooFewContacts
-                    };
-                    it.touched = sensed.iter().any(|&f| f).then_some(Touched::Object);
-                    Some(self.closing_observation(&sensed, path))
-                }
-            }
-        }
-    }
-
-    /// The readings at the end of a completed closing, an observation of
-    /// the object: which fingers sense it, where the fingertips and links are.
-    fn closing_observation(
-        &self,
-        sensed: &[bool; 5],
-        path: Vec<Vec<Isometry3<f64>>>,
-    ) -> ContactObservation {
-        ContactObservation {
-            tips: self
-                .s
-                .world
-                .fingertip_poses(&self.data)
-                .map(|t| t.to_vec())
-                .unwrap_or_default(),
-            contact: sensed.to_vec(),
-            touched: Touched::Object,
-            path,
-            fingers: self.finger_shapes(),
-        }
-    }
-
-    /// Do the closed fingers disagree with the estimate the plan was made
-    /// for ([`StrategyParams::grasp_check_m`]): a sensed finger farther than
-    /// `tol` from the estimated object, or an unsensed one deeper than `tol`
-    /// inside it?
-    fn grasp_mismatch(&self, sensed: &[bool; 5], tol: f64) -> bool {
-        let Ok(fingers) = self.s.world.finger_spheres(&self.data) else {
-            return false;
-        };
-        let est = &self.score.0;
-        fingers.iter().zip(sensed).any(|(f, &touch)| {
-            let gap = self.om.finger_signed_gap(f, est);
-            if touch {
-                gap > tol
-            } else {
-                gap < -tol
-            }
-        })
-    }
-
-    /// The fingers' link spheres for the finger-link contact model (empty
-    /// with the fingertip model, or when the pose cannot be read).
-    fn finger_shapes(&self) -> Vec<Vec<(nalgebra::Point3<f64>, f64)>> {
-        if self.params.update.contact_model != ContactModel::FingerLinks {
-            return Vec::new();
-        }
-        self.s
-            .world
-            .finger_spheres(&self.data)
-            .map(|f| f.to_vec())
-            .unwrap_or_default()
-    }
-
-    /// The belief update on an observation (§6.4.4), gated around the
-    /// estimate `est`; the new estimate.
-    fn update(
-        &mut self,
-        obs: &ContactObservation,
-        est: &Isometry3<f64>,
-        it: &mut Iteration,
-    ) -> Isometry3<f64> {
-        let (s, params) = (self.s, self.params);
-        let before = params.keep_beliefs.then(|| self.belief.poses());
-        gate(&mut self.belief, est, params.update.max_recovery_shift);
-        let update_params = UpdateParams {
-            moves: if self.history.is_some() {
-                params.update.moves
-            } else {
-                0
-            },
-            ..params.update
-        };
-        let report = update(
-            &mut self.belief,
-            &self.om,
-            obs,
-            &update_params,
-            &mut self.rng,
-        );
-        if !report.skipped {
-            self.belief = s.rest.project(&self.belief);
-            if let (Some(history), Some(prior)) = (self.history.as_mut(), s.prior.as_ref()) {
-                history.push(obs, &update_params);
-                rejuvenate(
-                    &mut self.belief,
-                    prior,
-                    history,
-                    &self.om,
-                    &update_params,
-                    &mut self.rng,
-                );
-            }
-            if let Some(reset) = self.reset.as_mut() {
-                reset.observe(&self.om, obs, report.ln_evidence, &update_params);
-                if reset.check(
-                    &mut self.belief,
-                    est,
-                    params.update.max_recovery_shift,
-                    &update_params,
-                    &mut self.rng,
-                ) {
-                    self.belief = s.rest.project(&self.belief);
-                    it.reset = true;
-                }
-            }
-        }
-        it.updated = !report.skipped;
-        it.recovered = report.recovered;
-        it.ess = report.ess;
-        let est_after = estimate_of(s, &self.belief, &mut self.rng.clone());
-        let truth_now = s.world.object_pose(&self.data).unwrap_or(s.truth);
-        it.error_after = s.error(&est_after, &truth_now);
-        self.score = (est_after, truth_now);
-        if let Some(before) = before {
-            it.snapshot = Some(BeliefSnapshot {
-                before,
-                after: self.belief.poses(),
-                estimate_before: *est,
-                estimate_after: est_after,
-                truth: truth_now,
-                tips: obs.tips.clone(),
-                contact: obs.contact.clone(),
-                // the finger-link model's own shapes, read once
-                fingers: if obs.has_fingers() {
-                    obs.fingers.clone()
-                } else {
-                    s.world
-                        .finger_spheres(&self.data)
-                        .map(|f| f.to_vec())
-                        .unwrap_or_default()
-                },
-            });
-        }
-        est_after
-    }
-
-    /// Backs off along the executed path and sets where the next plan
-    /// starts; false when the simulation failed on the way.
-    fn back_off(
-        &mut self,
-        plan: &PlanResult,
-        exec: &Execution,
-        est_after: &Isometry3<f64>,
-        it: &mut Iteration,
-    ) -> bool {
-        let (s, params) = (self.s, self.params);
-        let executed = executed_prefix(&plan.trajectory, exec.progress, &exec.final_q);
-        let back = backoff_path(
-            &s.cloud,
-            &self.robot,
-            &executed,
-            &self.ranges,
-            est_after,
-            params.replan_from == ReplanFrom::Safe,
-        );
-        if back.len() >= 2 {
-            let e = execute(
-                &s.world,
-                &mut self.data,
-                &back,
-                &params.exec,
-                &mut NoMonitor,
-            );
-            it.exec_steps += e.steps;
-            if let ExecStatus::SimulationError(_) = e.status {
-                return false;
-            }
-        }
-        self.trail.extend(executed);
-        self.trail.extend(back.iter().cloned());
-        self.trail.dedup();
-        self.x = back.last().cloned().unwrap_or_else(|| self.x_root.clone());
-        true
-    }
-
-    /// Goes back along the trail to x_root (the way the robot came, so free
-    /// of the object as it was); false when the simulation failed.
-    fn retreat(&mut self, it: &mut Iteration) -> bool {
-        let mut back: Vec<Vec<f64>> = self.trail.iter().rev().cloned().collect();
-        back.push(self.x_root.clone());
-        back.dedup();
-        if back.len() >= 2 {
-            let e = execute(
-                &self.s.world,
-                &mut self.data,
-                &back,
-                &self.params.exec,
-                &mut NoMonitor,
-            );
-            it.exec_steps += e.steps;
-            if let ExecStatus::SimulationError(_) = e.status {
-                return false;
-            }
-        }
-        it.retreated = true;
-        self.trail.clear();
-        self.x = self.x_root.clone();
-        true
-    }
-
-    /// Squeezes and lifts at the reached grasp: quality, success, status.
-    fn lift(&mut self) {
-        let (s, params) = (self.s, self.params);
-        self.out.quality = grasp_quality(&s.world, &self.data, &params.quality).ok();
-        let l = lift(&s.world, &mut self.data, &params.lift);
-        self.out.success = l.success;
-        self.out.status = if l.success {
-            RunStatus::Success
-        } else {
-            RunStatus::LiftFailed
-        };
-        self.out.lift = Some(l);
-    }
-
     /// Ends iteration `it` (started at `ti`): its time, the observer, the record.
     fn record(&mut self, mut it: Iteration, ti: Instant, observer: &mut dyn FnMut(&Iteration)) {
         it.time = ti.elapsed().as_secs_f64();
@@ -817,12 +526,4 @@ fn estimate_of(s: &Scenario, belief: &Belief, rng: &mut ChaCha8Rng) -> Isometry3
     s.hypotheses(belief, rng)
         .map(|h| h.poses[0])
         .unwrap_or_else(|_| Isometry3::identity())
-}
-
-/// Fingers whose flexion servos hold at least `threshold` N m.
-fn sensed_fingers(s: &Scenario, data: &Data, threshold: f64) -> [bool; 5] {
-    let Ok(tau) = s.world.hand_torques(data) else {
-        return [false; 5];
-    };
-    std::array::from_fn(|f| tau[3 * f + 1].abs() >= threshold || tau[3 * f + 2].abs() >= threshold)
 }
