@@ -315,27 +315,27 @@ fn variants(study: &str) -> Vec<Variant> {
             ),
         ]);
     }
-    if study == "bandwidth" {
-        // the defaults, with Silverman's bandwidth or Liu & West's discount
+    if study == "bandwidth" || study == "rot-bandwidth" {
+        // the defaults, with Liu & West's discount on both blocks or on rotation only
         let silverman = StrategyParams::default();
-        assert_eq!(silverman.update.kernel_bandwidth, Bandwidth::Silverman);
-        let mut liu_west = silverman;
-        liu_west.update.kernel_bandwidth = Bandwidth::Discount(LIU_WEST_DELTA);
-        liu_west.update.kernel_bandwidth_rot = Bandwidth::Discount(LIU_WEST_DELTA);
-        return per_strategy(
-            ("kernel h by Silverman's rule", silverman),
-            ("kernel h by Liu–West δ = 0.98", liu_west),
+        assert_eq!(
+            (
+                silverman.update.kernel_bandwidth,
+                silverman.update.kernel_bandwidth_rot
+            ),
+            (Bandwidth::Silverman, Bandwidth::Silverman)
         );
-    }
-    if study == "rot-bandwidth" {
-        // the defaults, with Liu & West's discount on the rotation block only
-        let silverman = StrategyParams::default();
-        assert_eq!(silverman.update.kernel_bandwidth_rot, Bandwidth::Silverman);
-        let mut rot = silverman;
-        rot.update.kernel_bandwidth_rot = Bandwidth::Discount(LIU_WEST_DELTA);
+        let mut discount = silverman;
+        discount.update.kernel_bandwidth_rot = Bandwidth::Discount(LIU_WEST_DELTA);
+        let label = if study == "bandwidth" {
+            discount.update.kernel_bandwidth = Bandwidth::Discount(LIU_WEST_DELTA);
+            "kernel h by Liu–West δ = 0.98"
+        } else {
+            "rotation h by Liu–West δ = 0.98"
+        };
         return per_strategy(
             ("kernel h by Silverman's rule", silverman),
-            ("rotation h by Liu–West δ = 0.98", rot),
+            (label, discount),
         );
     }
     if study == "probe" {
