@@ -121,8 +121,11 @@ fn main() -> Result<()> {
             match part.split_once('=') {
                 None if part == "silverman" => {}
                 Some(("delta", d)) => {
-                    params.update.kernel_bandwidth = Bandwidth::Discount(d.parse()?);
-                    params.update.kernel_bandwidth_rot = Bandwidth::Discount(d.parse()?);
+                    let b = Bandwidth::Discount(d.parse()?);
+                    (
+                        params.update.kernel_bandwidth,
+                        params.update.kernel_bandwidth_rot,
+                    ) = (b, b);
                 }
                 Some(("rot-delta", d)) => {
                     params.update.kernel_bandwidth_rot = Bandwidth::Discount(d.parse()?);

@@ -79,13 +79,13 @@ pub enum Bandwidth {
     /// h ≈ 0.50 for 500 particles (the kernel density estimate's optimum
     /// for one Gaussian).
     Silverman,
-    /// Liu & West's (2001, §10.3.3) discount factor δ: a = (3δ − 1) / (2δ),
+    /// Liu & West's (2001) discount factor δ: a = (3δ − 1) / (2δ),
     /// h² = 1 − a². They advise δ between 0.95 and 0.99; [`LIU_WEST_DELTA`]
     /// gives h ≈ 0.14.
     Discount(f64),
 }
 
-/// Liu & West's discount δ = 0.98 (their examples' value).
+/// The discount δ = 0.98 measured here, inside Liu & West's advised range.
 pub const LIU_WEST_DELTA: f64 = 0.98;
 
 impl Bandwidth {
