@@ -8,10 +8,11 @@ use nalgebra::{Isometry3, Quaternion, Translation3, UnitQuaternion, Vector3};
 use spamplan::geometry::{rot_angle, trans_distance};
 use spamplan::mujoco::{Data, Model};
 use spamplan::push::actions::free_faces;
+use spamplan::push::local::Speculation;
 use spamplan::push::rrt::settled_state;
 use spamplan::push::{
-    build_rrt, sample_random_actions, simulate_action, Finger, PlanError, PushParams, PushWorld,
-    Pusher, RrtParams, RrtStatus, SimStatus,
+    build_rrt, local_push_planner, sample_random_actions, simulate_action, Finger, PlanError,
+    PushParams, PushWorld, Pusher, RrtParams, RrtStatus, SimStatus,
 };
 
 fn scene() -> (PushWorld, Finger) {
@@ -216,6 +217,77 @@ fn same_seed_same_plan_on_one_and_two_threads() {
     // lies between one worker (all steps) and a perfect split (half)
     assert_eq!(a.two_worker_steps, b.two_worker_steps);
     assert!(2 * a.two_worker_steps >= a.sim_steps && a.two_worker_steps < a.sim_steps);
+}
+
+/// The pipelined local planner (`spamplan::push::pipeline`) on two workers
+/// starts batches on guesses, and its plans are still exactly the one-worker
+/// plans, where no guess is ever made.
+#[test]
+fn guessed_batches_leave_every_local_plan_unchanged() {
+    let (world, finger) = scene();
+    let params = PushParams::default(); // N = 8, ζ2 = ζ3 = 3
+    let (near, _) = settled_state(&world, &finger, &start_pose(), &params).unwrap();
+    let targets = [
+        yawed(0.05, 0.0, 0.0, 45.0),
+        yawed(-0.1, 0.1, 0.0, 0.0),
+        yawed(-0.2, -0.05, 0.0, -30.0),
+    ];
+    let plans = |threads: usize| {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        pool.install(|| {
+            (0..6u64)
+                .map(|k| {
+                    let x_rand = &targets[k as usize % targets.len()];
+                    local_push_planner(&world, &finger, &near, x_rand, &params, 100 + k).unwrap()
+                })
+                .collect::<Vec<_>>()
+        })
+    };
+    let (one, two) = (plans(1), plans(2));
+    let (mut guessed, mut pushes) = (Speculation::default(), 0);
+    for (k, (a, b)) in one.iter().zip(&two).enumerate() {
+        let rhos =
+            |p: &spamplan::push::LocalPlan| p.steps.iter().map(|s| s.rho).collect::<Vec<_>>();
+        assert!(
+            a.steps == b.steps,
+            "local plan {k}: ρ along π {:?} on one worker, {:?} on two",
+            rhos(a),
+            rhos(b)
+        );
+        assert_eq!(
+            (
+                a.iterations,
+                a.failures,
+                a.candidates,
+                a.sim_steps,
+                a.two_worker_steps
+            ),
+            (
+                b.iterations,
+                b.failures,
+                b.candidates,
+                b.sim_steps,
+                b.two_worker_steps
+            )
+        );
+        assert_eq!(
+            a.speculation,
+            Speculation::default(),
+            "one worker never guesses"
+        );
+        assert!(b.speculation.kept <= b.speculation.batches);
+        assert!(b.iterations <= params.zeta2 + params.zeta3);
+        guessed += b.speculation;
+        pushes += a.steps.len();
+    }
+    assert!(pushes > 0, "no local plan found a useful push");
+    assert!(
+        guessed.batches > 0 && guessed.candidates > 0,
+        "two workers never started a batch on a guess: {guessed:?}"
+    );
 }
 
 #[test]

@@ -309,6 +309,16 @@ fn print_summary(run: &PushRunRow, report: &ExecReport) {
             steps as f64 / two as f64
         );
     }
+    let mut guessed = crate::push::local::Speculation::default();
+    for p in &report.plans {
+        guessed += p.speculation;
+    }
+    if guessed.batches > 0 {
+        println!(
+            "speculation     {} of {} next batches started on a guess held; {} candidates simulated on guesses, {} steps of dropped guesses",
+            guessed.kept, guessed.batches, guessed.candidates, guessed.wasted_steps
+        );
+    }
 }
 
 /// The start and every observed pose with the push that led there, drawn to `png`.

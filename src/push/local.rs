@@ -35,7 +35,7 @@ use crate::push::params::PushParams;
 use crate::push::pusher::Pusher;
 use crate::push::simulate::{simulate_action, SimOutcome};
 use crate::push::world::PushWorld;
-use crate::seed::{derive_rng, derive_seed};
+use crate::seed::derive_rng;
 
 /// One element of π: the push, the settled pose it led to and ρ to x_rand.
 #[derive(Debug, Clone, PartialEq)]
@@ -115,7 +115,11 @@ pub fn select_action(
 }
 
 /// ρ_best ← ∞; for all u: if ρ' < ρ_best then keep (ties: first index wins).
-fn select_best(candidates: Vec<Push>, outcomes: Vec<SimOutcome>, rho_now: f64) -> Selection {
+pub(crate) fn select_best(
+    candidates: Vec<Push>,
+    outcomes: Vec<SimOutcome>,
+    rho_now: f64,
+) -> Selection {
     let steps = outcomes.iter().map(|o| o.steps).sum();
     let step_time = outcomes.iter().map(|o| o.step_time).sum();
     let mut best: Option<usize> = None;
@@ -152,14 +156,7 @@ pub(crate) fn sample_and_select(
             .into_par_iter()
             .map(|i| {
                 world.with_data(|data| {
-                    let mut rng = derive_rng(seed, &[i as u64]);
-                    let Some(push) =
-                        sample_random_action(world, pusher, data, state, params, &mut rng)?
-                    else {
-                        return Ok(None);
-                    };
-                    let out = simulate_action(world, pusher, data, state, &push, x_rand, params);
-                    Ok(Some((push, out)))
+                    sample_and_simulate(world, pusher, data, state, x_rand, params, seed, i)
                 })?
             })
             .collect()
@@ -172,6 +169,28 @@ pub(crate) fn sample_and_select(
         }
     }
     Ok(select_best(candidates, outcomes, rho_now))
+}
+
+/// Slot `i` of a batch whose streams derive from `seed`: its candidate
+/// drawn from `derive_rng(seed, [i])` and simulated from `state` (`None`
+/// if no push could be sampled).
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn sample_and_simulate(
+    world: &PushWorld,
+    pusher: &dyn Pusher,
+    data: &mut crate::mujoco::Data,
+    state: &State,
+    x_rand: &Isometry3<f64>,
+    params: &PushParams,
+    seed: u64,
+    i: usize,
+) -> MjResult<Option<(Push, SimOutcome)>> {
+    let mut rng = derive_rng(seed, &[i as u64]);
+    let Some(push) = sample_random_action(world, pusher, data, state, params, &mut rng)? else {
+        return Ok(None);
+    };
+    let out = simulate_action(world, pusher, data, state, &push, x_rand, params);
+    Ok(Some((push, out)))
 }
 
 /// π and what it cost.
@@ -192,6 +211,32 @@ pub struct LocalPlan {
     /// Σ over the batches of their length on two workers, in steps
     /// ([`two_worker_steps`]).
     pub two_worker_steps: usize,
+    /// What the pipelined batches guessed ([`crate::push::pipeline`]).
+    pub speculation: Speculation,
+}
+
+/// Batches started before the batch they follow was complete
+/// ([`crate::push::pipeline`]): how many, and what they cost. Timing only:
+/// the plan is the same with or without them.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct Speculation {
+    /// Speculative batches started.
+    pub batches: usize,
+    /// Of those, the batches whose guess held.
+    pub kept: usize,
+    /// Candidates simulated speculatively (kept or not).
+    pub candidates: usize,
+    /// MuJoCo steps of the speculative candidates that were dropped.
+    pub wasted_steps: usize,
+}
+
+impl std::ops::AddAssign for Speculation {
+    fn add_assign(&mut self, o: Self) {
+        self.batches += o.batches;
+        self.kept += o.kept;
+        self.candidates += o.candidates;
+        self.wasted_steps += o.wasted_steps;
+    }
 }
 
 impl LocalPlan {
@@ -202,7 +247,10 @@ impl LocalPlan {
 }
 
 /// LOCAL_PUSH_PLANNER(x_near, x_rand, Δt) (Alg. 2) from the settled state
-/// `near` (object at x_near). `seed` names this extension's random streams.
+/// `near` (object at x_near). `seed` names this extension's random streams:
+/// iteration j's batch is [`sample_and_select`]'s with `derive_seed(seed,
+/// [j])`. The batches run pipelined ([`crate::push::pipeline`]), which
+/// leaves the plan unchanged.
 pub fn local_push_planner(
     world: &PushWorld,
     pusher: &dyn Pusher,
@@ -211,51 +259,7 @@ pub fn local_push_planner(
     params: &PushParams,
     seed: u64,
 ) -> MjResult<LocalPlan> {
-    let metric = world.metric();
-    let mut plan = LocalPlan::default();
-    // x ← x_near
-    let mut state = near.clone();
-    let mut rho = metric.rho(x_rand, &world.object_pose_in(&state));
-    loop {
-        if rho < params.epsilon || plan.steps.len() >= params.zeta2 || plan.failures >= params.zeta3
-        {
-            break;
-        }
-        let j = plan.iterations as u64;
-        plan.iterations += 1;
-        // Û ← SAMPLE_RANDOM_ACTIONS(x, N);
-        // x_best, u_best, ρ_best ← SELECT_ACTION(x, Û, x_rand, Δt)
-        let sel = sample_and_select(
-            world,
-            pusher,
-            &state,
-            x_rand,
-            rho,
-            params,
-            derive_seed(seed, &[j]),
-        )?;
-        plan.candidates += sel.outcomes.len();
-        plan.sim_steps += sel.steps;
-        plan.step_time += sel.step_time;
-        plan.two_worker_steps += sel.two_worker_steps();
-        // if u_best = ∅: store as failure and repeat
-        let Some((_, push, outcome)) = sel.best else {
-            plan.failures += 1;
-            continue;
-        };
-        // π.add(x_best, u_best, ρ_best); x ← x_best
-        rho = outcome.rho;
-        state = outcome.state.clone();
-        plan.steps.push(PushStep {
-            push,
-            pose: outcome.pose,
-            rho: outcome.rho,
-            state: outcome.state,
-            checkpoints: outcome.checkpoints,
-            finger_path: outcome.finger_path,
-        });
-    }
-    Ok(plan)
+    crate::push::pipeline::pipelined_local_plan(world, pusher, near, x_rand, params, seed)
 }
 
 #[cfg(test)]

@@ -8,6 +8,7 @@
 //! * [`simulate`] — SIMULATE_ACTION (Alg. 4);
 //! * [`local`] — LOCAL_PUSH_PLANNER and SELECT_ACTION (Alg. 2–3);
 //! * [`batches`] — where the candidate batches run (a shared pool for trials side by side);
+//! * [`pipeline`] — a local plan's batches, the next one started on a guess while the last candidates finish;
 //! * [`rrt`] — BUILD_RRT (Alg. 1);
 //! * [`execute`], [`tracking`] — execution with re-planning in a perturbed world;
 //! * [`task`] — start/goal tasks: the Fig. 5.3 example and random ones (§5.4);
@@ -23,6 +24,7 @@ pub mod katana;
 pub mod local;
 pub mod params;
 pub mod perturbation;
+pub mod pipeline;
 pub mod pusher;
 pub mod rrt;
 pub mod simulate;

@@ -36,7 +36,7 @@ use crate::mujoco::{MjError, State};
 
 use crate::planner_status::PlannerStatus;
 use crate::push::actions::Push;
-use crate::push::local::{local_push_planner, PushStep};
+use crate::push::local::{local_push_planner, PushStep, Speculation};
 use crate::push::params::{PushParams, RrtParams};
 use crate::push::pusher::Pusher;
 use crate::push::tracking::{track, PlannedPush};
@@ -163,6 +163,8 @@ pub struct Plan {
     /// `sim_steps / two_worker_steps` bounds the 2-thread speed-up that the
     /// batches' ends allow, independent of the machine.
     pub two_worker_steps: usize,
+    /// What the local planner's pipelined batches guessed (timing only).
+    pub speculation: Speculation,
     /// Wall time (s).
     pub elapsed: f64,
     /// Where a warm re-plan joined the previous plan's path: the index of the
@@ -265,6 +267,7 @@ struct Growth {
     sim_steps: usize,
     step_time: Duration,
     two_worker_steps: usize,
+    speculation: Speculation,
     clock: Instant,
 }
 
@@ -284,6 +287,7 @@ impl Growth {
             sim_steps: root.steps,
             step_time: root.step_time,
             two_worker_steps: root.steps,
+            speculation: Speculation::default(),
             clock,
         }
     }
@@ -323,6 +327,7 @@ impl Growth {
         self.sim_steps += local.sim_steps;
         self.step_time += local.step_time;
         self.two_worker_steps += local.two_worker_steps;
+        self.speculation += local.speculation;
         Ok(local.steps)
     }
 
@@ -447,6 +452,7 @@ impl Growth {
             sim_steps: self.sim_steps,
             step_time: self.step_time.as_secs_f64(),
             two_worker_steps: self.two_worker_steps,
+            speculation: self.speculation,
             elapsed: self.clock.elapsed().as_secs_f64(),
         }
     }
