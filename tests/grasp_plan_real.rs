@@ -289,3 +289,63 @@ fn finger_link_ig_cost_reads_the_update_s_finger_spheres() {
     assert!(j_grasp < 0.5, "J at the grasp {j_grasp}");
     assert_eq!(j_home, 1.0);
 }
+
+/// After a closing on nothing, the back-off (§7.3.3) goes back through the
+/// waypoint where the hand began to close before it looks for free space,
+/// so the next plan starts with the hand open (the contact detector is
+/// calibrated on approaches with open fingers; a hand reopening on the next
+/// approach made it report contacts that were not there). Without the
+/// closing, the back-off stops at the first free configuration: here the
+/// stop itself is free of the far estimate, so the hand would stay closed.
+#[test]
+fn a_back_off_after_a_closing_reopens_the_hand_first() {
+    use spamplan::grasp::execution::backoff::backoff_path;
+    let s = Scenario::truth_only("jug", mjcf(), 1).unwrap();
+    let r = s.plan(CostKind::Plain, &PlannerParams::default(), 1);
+    assert_eq!(r.status, PrmStatus::Exact);
+    let traj = &r.trajectory;
+    let c = r.closing_index.expect("a grasp plan closes");
+    assert!(c + 1 < traj.len() && traj[c] != traj[traj.len() - 1]);
+    let robot = GraspRobot::new(&s.world).unwrap();
+    let ranges = robot.ranges().unwrap();
+    // the belief says the jug is 30 cm away: the closed hand is free of it
+    let far = Isometry3::translation(0.3, 0.0, 0.0) * s.truth;
+    let back = |closing| backoff_path(&s.cloud, &robot, traj, &ranges, &far, false, closing);
+
+    let stays = back(None);
+    assert_eq!(
+        stays.first(),
+        traj.last(),
+        "the back-off starts at the stop"
+    );
+    assert!(!stays.contains(&traj[c]));
+    let fingers = |q: &[f64]| q[NUM_PLANNING - 15..].to_vec();
+    let closed = fingers(&traj[traj.len() - 1]);
+    let gap = |q: &[f64]| {
+        fingers(q)
+            .iter()
+            .zip(&closed)
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f64::max)
+    };
+    let open_gap = gap(&traj[c]);
+    assert!(
+        open_gap > 0.1,
+        "the closing moves a finger joint {open_gap} rad"
+    );
+    assert!(
+        gap(stays.last().unwrap()) < 0.5 * open_gap,
+        "without the closing waypoint the hand stays nearly closed"
+    );
+
+    let reopened = back(Some(c));
+    assert_eq!(reopened.first(), traj.last());
+    assert!(
+        reopened.contains(&traj[c]),
+        "the path passes the pre-closing waypoint"
+    );
+    assert!(
+        gap(reopened.last().unwrap()) >= 0.9 * open_gap,
+        "the next plan starts with the hand open"
+    );
+}

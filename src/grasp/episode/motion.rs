@@ -30,6 +30,7 @@ impl Episode<'_> {
             &self.ranges,
             est_after,
             params.replan_from == ReplanFrom::Safe,
+            plan.closing_index.filter(|&c| exec.progress > c as f64),
         );
         if back.len() >= 2 {
             let e = execute(

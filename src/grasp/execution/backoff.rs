@@ -36,10 +36,14 @@ pub fn executed_prefix(traj: &[Vec<f64>], progress: f64, q_end: &[f64]) -> Vec<V
     out
 }
 
-/// The withdrawal after an unexpected observation: the executed path in
-/// reverse, cut at the first configuration that is free of the cloud at the
-/// updated estimate `est`, or all the way back to its start (`to_start`, and
-/// when nothing on the way is free).
+/// The path back from the stop: along the executed path, reversed, to the
+/// first configuration (two resolution steps further, for clearance) in
+/// which the robot is free of `cloud` placed at `est`, or all the way if
+/// none is free or `to_start`. If the executed part went past waypoint
+/// `closing` (where the hand began to close), the path first goes back to
+/// that waypoint, so the hand is open again before the search begins and the
+/// next plan starts with the fingers as they approach (the contact detector
+/// watches approaches with open fingers, not fingers reopening).
 pub fn backoff_path(
     cloud: &Arc<CloudTree>,
     robot: &GraspRobot,
@@ -47,23 +51,42 @@ pub fn backoff_path(
     ranges: &[(f64, f64)],
     est: &Isometry3<f64>,
     to_start: bool,
+    closing: Option<usize>,
 ) -> Vec<Vec<f64>> {
     let mut rev: Vec<Vec<f64>> = executed.iter().rev().cloned().collect();
     rev.dedup();
     if rev.len() < 2 || to_start {
         return rev;
     }
+    // back to where the closing began: the hand reopens on the way
+    let (mut head, rest): (Vec<Vec<f64>>, Vec<Vec<f64>>) = match closing {
+        Some(c) if c + 1 < executed.len() => {
+            let mut head: Vec<Vec<f64>> = executed[c..].iter().rev().cloned().collect();
+            head.dedup();
+            let mut rest: Vec<Vec<f64>> = executed[..=c].iter().rev().cloned().collect();
+            rest.dedup();
+            (head, rest)
+        }
+        _ => (Vec::new(), rev.clone()),
+    };
     let params = CollisionParams::default();
     let Ok(mut valid) = robot.validity(cloud.clone(), est, &params) else {
         return rev;
     };
-    let dense = densify(&rev, ranges, BACKOFF_RESOLUTION);
-    // the first free configuration after leaving the contact (skip the stop itself)
-    for (k, q) in dense.iter().enumerate().skip(1) {
+    let dense = densify(&rest, ranges, BACKOFF_RESOLUTION);
+    // the first free configuration after leaving the contact (skip the stop
+    // itself; once reopened, the open hand may already be free)
+    let first = usize::from(head.is_empty());
+    for (k, q) in dense.iter().enumerate().skip(first) {
         if valid.valid(q) {
             // go a little further (two more resolution steps) for clearance
             let end = (k + 2).min(dense.len() - 1);
-            return vec![dense[0].clone(), dense[end].clone()];
+            if head.is_empty() {
+                return vec![dense[0].clone(), dense[end].clone()];
+            }
+            head.push(dense[end].clone());
+            head.dedup();
+            return head;
         }
     }
     rev
