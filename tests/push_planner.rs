@@ -177,6 +177,15 @@ fn small_budget() -> RrtParams {
     }
 }
 
+/// Runs `f` on a rayon pool of `threads` workers.
+fn on_threads<R: Send>(threads: usize, f: impl FnOnce() -> R + Send) -> R {
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .unwrap()
+        .install(f)
+}
+
 #[test]
 fn same_seed_same_plan_on_one_and_two_threads() {
     let (world, finger) = scene();
@@ -186,11 +195,7 @@ fn same_seed_same_plan_on_one_and_two_threads() {
     };
     let goal = yawed(0.05, 0.0, 0.0, 45.0);
     let run = |threads: usize| {
-        let pool = rayon::ThreadPoolBuilder::new()
-            .num_threads(threads)
-            .build()
-            .unwrap();
-        pool.install(|| {
+        on_threads(threads, || {
             build_rrt(
                 &world,
                 &finger,
@@ -233,11 +238,7 @@ fn guessed_batches_leave_every_local_plan_unchanged() {
         yawed(-0.2, -0.05, 0.0, -30.0),
     ];
     let plans = |threads: usize| {
-        let pool = rayon::ThreadPoolBuilder::new()
-            .num_threads(threads)
-            .build()
-            .unwrap();
-        pool.install(|| {
+        on_threads(threads, || {
             (0..6u64)
                 .map(|k| {
                     let x_rand = &targets[k as usize % targets.len()];

@@ -1,4 +1,6 @@
-//! LOCAL_PUSH_PLANNER (Alg. 2) and SELECT_ACTION (Alg. 3), thesis §5.3.2.
+//! SELECT_ACTION (Alg. 3) and the batches of LOCAL_PUSH_PLANNER (Alg. 2),
+//! thesis §5.3.2; the loop below runs in
+//! [`crate::push::pipeline::local_push_planner`].
 //!
 //! ```text
 //! x ← x_near; π ← ∅
@@ -244,22 +246,6 @@ impl LocalPlan {
     pub fn last(&self) -> Option<&PushStep> {
         self.steps.last()
     }
-}
-
-/// LOCAL_PUSH_PLANNER(x_near, x_rand, Δt) (Alg. 2) from the settled state
-/// `near` (object at x_near). `seed` names this extension's random streams:
-/// iteration j's batch is [`sample_and_select`]'s with `derive_seed(seed,
-/// [j])`. The batches run pipelined ([`crate::push::pipeline`]), which
-/// leaves the plan unchanged.
-pub fn local_push_planner(
-    world: &PushWorld,
-    pusher: &dyn Pusher,
-    near: &State,
-    x_rand: &Isometry3<f64>,
-    params: &PushParams,
-    seed: u64,
-) -> MjResult<LocalPlan> {
-    crate::push::pipeline::pipelined_local_plan(world, pusher, near, x_rand, params, seed)
 }
 
 #[cfg(test)]

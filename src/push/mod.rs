@@ -6,9 +6,9 @@
 //! * [`katana`] — the five-axis Katana arm as a [`Pusher`];
 //! * [`actions`] — SAMPLE_RANDOM_ACTIONS (§5.3.2);
 //! * [`simulate`] — SIMULATE_ACTION (Alg. 4);
-//! * [`local`] — LOCAL_PUSH_PLANNER and SELECT_ACTION (Alg. 2–3);
+//! * [`local`] — SELECT_ACTION and a local iteration's batch (Alg. 2–3);
 //! * [`batches`] — where the candidate batches run (a shared pool for trials side by side);
-//! * [`pipeline`] — a local plan's batches, the next one started on a guess while the last candidates finish;
+//! * [`pipeline`] — LOCAL_PUSH_PLANNER (Alg. 2), the next batch started on a guess while the last candidates finish;
 //! * [`rrt`] — BUILD_RRT (Alg. 1);
 //! * [`execute`], [`tracking`] — execution with re-planning in a perturbed world;
 //! * [`task`] — start/goal tasks: the Fig. 5.3 example and random ones (§5.4);
@@ -41,8 +41,9 @@ pub use execute::{
     plan_and_execute, ExecParams, ExecReport, ExecStatus, ExecTrial, Perturbation, ReplanMode,
 };
 pub use katana::Katana;
-pub use local::{local_push_planner, select_action, LocalPlan, PushStep};
+pub use local::{select_action, LocalPlan, PushStep};
 pub use params::{PushParams, RrtParams, SettleParams};
+pub use pipeline::local_push_planner;
 pub use pusher::Pusher;
 pub use rrt::{
     build_rrt, build_rrt_observed, Graft, NodeRecord, Plan, PlanError, RrtProblem, RrtStatus,

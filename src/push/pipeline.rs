@@ -357,8 +357,11 @@ fn token<'s>(scope: &rayon::Scope<'s>, shared: &'s Shared<'s>) {
 }
 
 /// LOCAL_PUSH_PLANNER(x_near, x_rand, Δt) (Alg. 2) from the settled state
-/// `near`, its batches pipelined as the module docs describe.
-pub(crate) fn pipelined_local_plan(
+/// `near` (object at x_near). `seed` names this extension's random streams:
+/// candidate i of iteration j draws from `derive_rng(derive_seed(seed, [j]),
+/// [i])`, the stream of the tracker's batches too. The batches run
+/// pipelined as the module docs describe, which leaves the plan unchanged.
+pub fn local_push_planner(
     world: &PushWorld,
     pusher: &dyn Pusher,
     near: &State,

@@ -36,8 +36,9 @@ use crate::mujoco::{MjError, State};
 
 use crate::planner_status::PlannerStatus;
 use crate::push::actions::Push;
-use crate::push::local::{local_push_planner, PushStep, Speculation};
+use crate::push::local::{PushStep, Speculation};
 use crate::push::params::{PushParams, RrtParams};
+use crate::push::pipeline::local_push_planner;
 use crate::push::pusher::Pusher;
 use crate::push::tracking::{track, PlannedPush};
 use crate::push::world::PushWorld;
