@@ -359,7 +359,7 @@ fn token<'s>(scope: &rayon::Scope<'s>, shared: &'s Shared<'s>) {
 /// LOCAL_PUSH_PLANNER(x_near, x_rand, Δt) (Alg. 2) from the settled state
 /// `near` (object at x_near). `seed` names this extension's random streams:
 /// candidate i of iteration j draws from `derive_rng(derive_seed(seed, [j]),
-/// [i])`, the stream of the tracker's batches too. The batches run
+/// [i])`, the scheme of the tracker's batches. The batches run
 /// pipelined as the module docs describe, which leaves the plan unchanged.
 pub fn local_push_planner(
     world: &PushWorld,
