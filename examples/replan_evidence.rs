@@ -10,9 +10,11 @@
 //! the object ended, where the object was when each run's last plan began
 //! (in place, moved more than the grasp tolerance, knocked over; runs
 //! written with the displacement columns), the (re)plan time of the
-//! re-planning strategies, and
+//! re-planning strategies,
 //! whether IR3ne's first plans gather more expected information Σ(1−J)
-//! than MYCROFT's on the same scenarios.
+//! than MYCROFT's on the same scenarios, and the approach stops with no
+//! MuJoCo contact before the closing (by the iteration before; how the
+//! strategy's one-finger updates on them moved the estimate).
 //!
 //! `cargo run --release --example replan_evidence -- DIR [STRATEGY [TRIALS]]`
 //! (e.g. `results/grasp_6cm_40 mycroft`; default mycroft); with TRIALS only
@@ -262,7 +264,58 @@ fn main() -> Result<()> {
         plans.len() as f64 / replanning.max(1) as f64
     );
     first_plan_information(&its);
+    stops_without_contact(&its, strategy);
     Ok(())
+}
+
+/// Approach stops (`end` = contact) of the re-planning strategies with no
+/// robot–object contact in MuJoCo before the closing (`truth_contact`
+/// false): how many, by how the run's iteration before ended, and for
+/// `strategy` how its one-finger ones moved the estimate.
+fn stops_without_contact(its: &[Row], strategy: &str) {
+    let run = |i: &Row| {
+        [
+            "object",
+            "views",
+            "pose_error_cm",
+            "estimator",
+            "trial",
+            "strategy",
+        ]
+        .map(|k| i[k].clone())
+    };
+    let (mut stops, mut by_before) = (0, BTreeMap::<String, usize>::new());
+    let (mut one, mut closer, mut change) = (0, 0, 0.0);
+    let mut before: Option<&Row> = None;
+    for i in its.iter().filter(|i| i["strategy"] != "elementary") {
+        let previous = before.filter(|b| run(b) == run(i));
+        before = Some(i);
+        if i["end"] != "contact" {
+            continue;
+        }
+        stops += 1;
+        if i["truth_contact"] == "true" {
+            continue;
+        }
+        let after = previous.map_or("start", |b| b["end"].as_str());
+        *by_before.entry(after.to_string()).or_default() += 1;
+        if i["strategy"] == strategy && i["updated"] == "true" && !i["fingers"].contains('+') {
+            let d = num(i, "error_after_linear_m") - num(i, "error_before_linear_m");
+            one += 1;
+            closer += usize::from(d < 0.0);
+            change += d;
+        }
+    }
+    let without: usize = by_before.values().sum();
+    let b: Vec<String> = by_before
+        .iter()
+        .map(|(k, n)| format!("after {k} {n}"))
+        .collect();
+    println!(
+        "approach stops of the re-planning strategies: {stops}, without a MuJoCo contact before the closing {without} ({}); {strategy}'s one-finger updates on them: {closer}/{one} closer, mean change {:+.1} mm",
+        b.join(", "),
+        1000.0 * change / one.max(1) as f64
+    );
 }
 
 /// IR3ne's first plan against MYCROFT's on the same scenario (same belief,
