@@ -53,37 +53,34 @@ pub fn backoff_path(
     to_start: bool,
     closing: Option<usize>,
 ) -> Vec<Vec<f64>> {
-    let mut rev: Vec<Vec<f64>> = executed.iter().rev().cloned().collect();
-    rev.dedup();
+    let reversed = |path: &[Vec<f64>]| {
+        let mut r: Vec<Vec<f64>> = path.iter().rev().cloned().collect();
+        r.dedup();
+        r
+    };
+    let rev = reversed(executed);
     if rev.len() < 2 || to_start {
         return rev;
     }
-    // back to where the closing began: the hand reopens on the way
-    let (mut head, rest): (Vec<Vec<f64>>, Vec<Vec<f64>>) = match closing {
+    // `head`: the part always gone back along (to where the closing began:
+    // the hand reopens on the way; else just the stop); `rest`: the part
+    // searched for a free configuration, from `first` on
+    let (mut head, rest, first) = match closing {
         Some(c) if c + 1 < executed.len() => {
-            let mut head: Vec<Vec<f64>> = executed[c..].iter().rev().cloned().collect();
-            head.dedup();
-            let mut rest: Vec<Vec<f64>> = executed[..=c].iter().rev().cloned().collect();
-            rest.dedup();
-            (head, rest)
+            (reversed(&executed[c..]), reversed(&executed[..=c]), 0)
         }
-        _ => (Vec::new(), rev.clone()),
+        // skip the stop itself
+        _ => (vec![rev[0].clone()], rev.clone(), 1),
     };
     let params = CollisionParams::default();
     let Ok(mut valid) = robot.validity(cloud.clone(), est, &params) else {
         return rev;
     };
     let dense = densify(&rest, ranges, BACKOFF_RESOLUTION);
-    // the first free configuration after leaving the contact (skip the stop
-    // itself; once reopened, the open hand may already be free)
-    let first = usize::from(head.is_empty());
     for (k, q) in dense.iter().enumerate().skip(first) {
         if valid.valid(q) {
             // go a little further (two more resolution steps) for clearance
             let end = (k + 2).min(dense.len() - 1);
-            if head.is_empty() {
-                return vec![dense[0].clone(), dense[end].clone()];
-            }
             head.push(dense[end].clone());
             head.dedup();
             return head;
