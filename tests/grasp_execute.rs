@@ -10,8 +10,10 @@ use std::time::Instant;
 use nalgebra::{Translation3, Vector3};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
+use spamplan::grasp::execution::contact::{ContactDetector, DetectorParams};
 use spamplan::grasp::execution::execute::{
-    execute, segment_steps, start_data, ExecParams, ExecStatus, NoMonitor, StepInfo, Verdict,
+    execute, segment_profile, segment_steps, start_data, ExecParams, ExecStatus, NoMonitor,
+    StepInfo, Verdict,
 };
 use spamplan::grasp::execution::lift::{finger_of_geom, fingers_touching, lift, LiftParams};
 use spamplan::grasp::execution::quality::{epsilon, grasp_quality, GraspContact, QualityParams};
@@ -195,6 +197,68 @@ fn contact_monitor_stops_the_arm_within_a_few_steps() {
     );
 }
 
+/// Planned reaches in free space read no contact: the torque detector
+/// (Alg. 5, calibrated on motions that start and end at rest) stays quiet
+/// through every start and waypoint corner of a PRM plan's approach, also
+/// for a motion that begins where the previous one stopped, as a re-plan
+/// does. The object is held 3 m above its pose, out of reach.
+#[test]
+fn planned_approaches_without_the_object_read_no_contact() {
+    for name in OBJECTS {
+        let s = Scenario::truth_only(name, mjcf(), 3).unwrap();
+        let r = s.plan(CostKind::Plain, &PlannerParams::default(), 1);
+        assert_eq!(r.status, PrmStatus::Exact, "{name}: {:?}", r.status);
+        let closing = r.closing_index.unwrap_or(r.trajectory.len() - 1);
+        let approach = r.trajectory[..=closing].to_vec();
+        let back: Vec<Vec<f64>> = approach.iter().rev().cloned().collect();
+        // there and back in one motion: a corner that reverses every joint
+        let round_trip: Vec<Vec<f64>> = approach.iter().chain(&back[1..]).cloned().collect();
+        let w = &s.world;
+        let p = ExecParams {
+            glued: true,
+            ..ExecParams::default()
+        };
+        let mut d = start_data(w, &approach[0]).unwrap();
+        let away = Translation3::new(0.0, 0.0, 3.0) * s.truth;
+        d.set_free_joint_pose(w.object_joint, &away).unwrap();
+        d.forward().unwrap();
+        // the servos settle under gravity first, as every episode does
+        let settle = (p.settle_time / w.model.timestep()).round() as usize;
+        d.step_n(settle).unwrap();
+        for (k, motion) in [&approach, &back, &round_trip].into_iter().enumerate() {
+            let mut detector = ContactDetector::new(DetectorParams::default());
+            let mut first = None;
+            let mut peak: f64 = 0.0;
+            let mut monitor = |i: &StepInfo| {
+                if let Some(det) = detector.push(&i.torques) {
+                    first.get_or_insert((i.step, i.progress, det.joint_names()));
+                }
+                peak = detector.response().iter().fold(peak, |m, x| m.max(x.abs()));
+                Verdict::Continue
+            };
+            let e = execute(w, &mut d, motion, &p, &mut monitor);
+            println!(
+                "{name} motion {k}: {} waypoints, {} steps, peak response {peak:.2e} N m",
+                motion.len(),
+                e.steps
+            );
+            assert_eq!(e.status, ExecStatus::Completed, "{name} motion {k}");
+            assert!(!e.touched_object(), "{name} motion {k} touched the object");
+            assert!(
+                first.is_none(),
+                "{name} motion {k}: a contact read at (step, progress, joints) {first:?}"
+            );
+            // and with a margin: the calibration's approaches respond ~1e-4
+            // N m; a velocity that jumps at starts and corners gives 1.4–2.9e-3
+            let margin = DetectorParams::default().threshold / 3.0;
+            assert!(
+                peak < margin,
+                "{name} motion {k}: the robot's own motion responds {peak:.2e} N m, within a factor 3 of the threshold"
+            );
+        }
+    }
+}
+
 #[test]
 fn timing_follows_the_speed_limits_and_bad_targets_are_a_status() {
     let (s, traj) = scenario("stapler");
@@ -214,17 +278,31 @@ fn timing_follows_the_speed_limits_and_bad_targets_are_a_status() {
     assert_eq!(e.status, ExecStatus::Completed);
     assert_eq!(e.steps, want);
     assert!((e.time - want as f64 * dt).abs() < 1e-9);
-    // the fastest joint of the longest segment runs at (not above) its limit
-    let v = traj
-        .windows(2)
-        .map(|q| {
-            let t = segment_steps(&q[0], &q[1], &p, dt) as f64 * dt;
-            (0..NUM_ARM)
-                .map(|j| (q[1][j] - q[0][j]).abs() / t)
-                .fold(0.0, f64::max)
-        })
-        .fold(0.0, f64::max);
-    assert!(v <= p.arm_speed + 1e-9 && v > 0.9 * p.arm_speed, "{v}");
+    // the commanded targets: the fastest arm joint peaks at (not above) its
+    // limit, and every segment starts and ends at rest
+    let mut v_peak: f64 = 0.0;
+    for q in traj.windows(2) {
+        let n = segment_steps(&q[0], &q[1], &p, dt);
+        let at = |k: usize| segment_profile(k as f64 / n as f64);
+        for k in 1..=n {
+            let ds = at(k) - at(k - 1);
+            let v = (0..NUM_ARM)
+                .map(|j| (q[1][j] - q[0][j]).abs() * ds / dt)
+                .fold(0.0, f64::max);
+            v_peak = v_peak.max(v);
+        }
+        let first = (0..NUM_ARM)
+            .map(|j| (q[1][j] - q[0][j]).abs() * at(1) / dt)
+            .fold(0.0, f64::max);
+        assert!(
+            n < 40 || first < 0.05 * p.arm_speed,
+            "a segment starts at {first} rad/s"
+        );
+    }
+    assert!(
+        v_peak <= p.arm_speed + 1e-9 && v_peak > 0.9 * p.arm_speed,
+        "{v_peak}"
+    );
     // a NaN target: MuJoCo's warning becomes a status, not a panic
     let mut bad = traj.clone();
     let k = bad.len() - 1;

@@ -3,14 +3,27 @@
 //! in MuJoCo, the execution step of §6.3.3–6.3.4 / §7.3.3.
 //!
 //! Time parameterisation: every straight joint-space segment `q_i → q_{i+1}`
-//! of the trajectory takes `T_i = max_j |Δq_j| / v_j` seconds, `v_j` =
+//! is followed with a smoothstep in time, `q(t) = q_i + σ(t/T_i)·Δq`,
+//! `σ(u) = 3u² − 2u³` ([`segment_profile`]): the targets start and end each
+//! segment at rest, so the commanded velocity never jumps, neither when a
+//! motion starts nor at a waypoint corner. `σ`'s peak slope is 1.5, so a
+//! segment takes `T_i = 1.5 · max_j |Δq_j| / v_j` seconds, `v_j` =
 //! [`ExecParams::arm_speed`] for arm joints and [`ExecParams::hand_speed`]
-//! for hand joints (so the fastest-moving joint runs at its limit and all
-//! joints arrive together); the servo targets (`ctrl`) are interpolated
-//! linearly once per **control step = one MuJoCo step** (2 ms). All arm
+//! for hand joints: the fastest-moving joint reaches its limit at
+//! mid-segment and all joints arrive together. The servo targets (`ctrl`)
+//! are set once per **control step = one MuJoCo step** (2 ms). All arm
 //! servos have the same damping/kp ratio (0.02 s, robot.xml), so the arm lags
 //! its target by a pure time delay and stays on the planned joint path.
 //! After the last waypoint the targets are held for [`ExecParams::settle_time`].
+//!
+//! Why the smoothstep: the torque detector (Alg. 5, `contact.rs`) reads a
+//! finger servo's torque *change*, and a step of the commanded velocity
+//! changes every servo's lag at once. Its threshold is calibrated on
+//! smoothstep motions (`tests/common/contact_record.rs`). With constant
+//! speed per segment (the velocity jumping at a start and at every corner),
+//! the start of a re-plan and the first corner after it read as contacts:
+//! a ring-finger "contact" 9 steps into a motion, with MuJoCo reporting
+//! none, stopped one jug trial's approach at the same place nine times.
 //!
 //! A [`Monitor`] sees every control step (the `Data`, the 15 hand torque
 //! sensors, where along the trajectory the targets are) and may stop the
@@ -348,14 +361,27 @@ fn speed_limits(p: &ExecParams) -> [f64; NUM_PLANNING] {
     })
 }
 
-/// Control steps for segment a → b at the speed limits (≥ 1).
+/// The fraction of a segment commanded at the fraction `u` ∈ [0, 1] of its
+/// time: the smoothstep `3u² − 2u³` (zero velocity at both ends, peak slope
+/// [`PEAK_SLOPE`] at `u = ½`).
+pub fn segment_profile(u: f64) -> f64 {
+    let u = u.clamp(0.0, 1.0);
+    u * u * (3.0 - 2.0 * u)
+}
+
+/// The peak of [`segment_profile`]'s slope: a segment's fastest joint moves
+/// at this many times its mean speed at mid-segment.
+pub const PEAK_SLOPE: f64 = 1.5;
+
+/// Control steps for segment a → b, with [`segment_profile`], at the
+/// speed limits (the fastest joint peaks at its limit; ≥ 1).
 pub fn segment_steps(a: &[f64], b: &[f64], params: &ExecParams, dt: f64) -> usize {
     let v = speed_limits(params);
     let t = a
         .iter()
         .zip(b)
         .zip(v.iter())
-        .map(|((x, y), v)| (y - x).abs() / v.max(1e-9))
+        .map(|((x, y), v)| PEAK_SLOPE * (y - x).abs() / v.max(1e-9))
         .fold(0.0, f64::max);
     ((t / dt).ceil() as usize).max(1)
 }
@@ -470,7 +496,7 @@ fn follow(
     'segments: for (i, w) in traj.windows(2).enumerate() {
         let n = segment_steps(&w[0], &w[1], params, dt);
         for k in 1..=n {
-            let s = k as f64 / n as f64;
+            let s = segment_profile(k as f64 / n as f64);
             let q: Vec<f64> = w[0]
                 .iter()
                 .zip(&w[1])
