@@ -12,8 +12,8 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use spamplan::grasp::execution::contact::{ContactDetector, DetectorParams};
 use spamplan::grasp::execution::execute::{
-    execute, segment_profile, segment_steps, start_data, ExecParams, ExecStatus, NoMonitor,
-    StepInfo, Verdict,
+    execute, ramp_share, segment_profile, segment_steps, start_data, ExecParams, ExecStatus,
+    NoMonitor, StepInfo, Verdict,
 };
 use spamplan::grasp::execution::lift::{finger_of_geom, fingers_touching, lift, LiftParams};
 use spamplan::grasp::execution::quality::{epsilon, grasp_quality, GraspContact, QualityParams};
@@ -283,7 +283,8 @@ fn timing_follows_the_speed_limits_and_bad_targets_are_a_status() {
     let mut v_peak: f64 = 0.0;
     for q in traj.windows(2) {
         let n = segment_steps(&q[0], &q[1], &p, dt);
-        let at = |k: usize| segment_profile(k as f64 / n as f64);
+        let ramp = ramp_share(n, &p, dt);
+        let at = |k: usize| segment_profile(k as f64 / n as f64, ramp);
         for k in 1..=n {
             let ds = at(k) - at(k - 1);
             let v = (0..NUM_ARM)

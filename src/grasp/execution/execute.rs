@@ -3,27 +3,30 @@
 //! in MuJoCo, the execution step of §6.3.3–6.3.4 / §7.3.3.
 //!
 //! Time parameterisation: every straight joint-space segment `q_i → q_{i+1}`
-//! is followed with a smoothstep in time, `q(t) = q_i + σ(t/T_i)·Δq`,
-//! `σ(u) = 3u² − 2u³` ([`segment_profile`]): the targets start and end each
-//! segment at rest, so the commanded velocity never jumps, neither when a
-//! motion starts nor at a waypoint corner. `σ`'s peak slope is 1.5, so a
-//! segment takes `T_i = 1.5 · max_j |Δq_j| / v_j` seconds, `v_j` =
-//! [`ExecParams::arm_speed`] for arm joints and [`ExecParams::hand_speed`]
-//! for hand joints: the fastest-moving joint reaches its limit at
-//! mid-segment and all joints arrive together. The servo targets (`ctrl`)
-//! are set once per **control step = one MuJoCo step** (2 ms). All arm
-//! servos have the same damping/kp ratio (0.02 s, robot.xml), so the arm lags
-//! its target by a pure time delay and stays on the planned joint path.
-//! After the last waypoint the targets are held for [`ExecParams::settle_time`].
+//! is followed with a trapezoidal speed profile ([`segment_profile`]): the
+//! commanded speed ramps up from rest over [`ExecParams::ramp_time`], runs
+//! at the speed limits, and ramps down to rest at the waypoint, so it never
+//! jumps, neither when a motion starts nor at a corner. The fastest-moving
+//! joint runs at its limit between the ramps (`v_j` =
+//! [`ExecParams::arm_speed`] for arm joints, [`ExecParams::hand_speed`] for
+//! hand joints) and all joints arrive together: a segment takes
+//! `T_i = max_j |Δq_j| / v_j + ramp_time` seconds (a triangle, peaking
+//! below the limit, when it is too short to reach it). The servo targets
+//! (`ctrl`) are set once per **control step = one MuJoCo step** (2 ms).
+//! All arm servos have the same damping/kp ratio (0.02 s, robot.xml), so
+//! the arm lags its target by a pure time delay and stays on the planned
+//! joint path. After the last waypoint the targets are held for
+//! [`ExecParams::settle_time`].
 //!
-//! Why the smoothstep: the torque detector (Alg. 5, `contact.rs`) reads a
-//! finger servo's torque *change*, and a step of the commanded velocity
-//! changes every servo's lag at once. Its threshold is calibrated on
-//! smoothstep motions (`tests/common/contact_record.rs`). With constant
-//! speed per segment (the velocity jumping at a start and at every corner),
-//! the start of a re-plan and the first corner after it read as contacts:
-//! a ring-finger "contact" 9 steps into a motion, with MuJoCo reporting
-//! none, stopped one jug trial's approach at the same place nine times.
+//! Why ramps: the torque detector (Alg. 5, `contact.rs`) reads a finger
+//! servo's torque *change*, and a step of the commanded velocity changes
+//! every servo's lag at once, which it reads as a contact (a ring-finger
+//! reading 9 steps into a motion, with MuJoCo reporting no contact). Why
+//! short ramps: the detector also reads a contact made at low speed as a
+//! slow torque ramp, and misses it; the hand then keeps pressing. With a
+//! smoothstep over each whole segment (slow for its first and last
+//! quarter), the jug was moved more than 2 cm before the last plan in 11 of
+//! 40 MYCROFT runs at 6 cm, against 2 with constant speed.
 //!
 //! A [`Monitor`] sees every control step (the `Data`, the 15 hand torque
 //! sensors, where along the trajectory the targets are) and may stop the
@@ -60,6 +63,14 @@ pub struct ExecParams {
     pub arm_speed: f64,
     /// Hand joint speed limit (rad/s); the DLR/HIT II closes at ~1–2 rad/s.
     pub hand_speed: f64,
+    /// Each segment's speed ramps from rest to the limits and back to rest
+    /// over this long (s). 0.1 s = 50 control steps against the detector's
+    /// 4-tap filter, so reaching full speed spreads the servos' torque
+    /// change over 50 readings (the planned approaches of
+    /// `planned_approaches_without_the_object_read_no_contact` respond
+    /// 3.5–5.3e-4 N m against the 3e-3 threshold; an instant start 1.4–2.9e-3),
+    /// while the fastest joint covers only 25 mrad in a ramp at 0.5 rad/s.
+    pub ramp_time: f64,
     /// Hold the final targets this long after the last waypoint (s).
     pub settle_time: f64,
     /// After a [`Monitor`] stop, simulate this long with frozen targets (s).
@@ -73,6 +84,7 @@ impl Default for ExecParams {
         ExecParams {
             arm_speed: 0.5,
             hand_speed: 1.0,
+            ramp_time: 0.1,
             settle_time: 0.5,
             stop_time: 0.05,
             glued: false,
@@ -362,27 +374,44 @@ fn speed_limits(p: &ExecParams) -> [f64; NUM_PLANNING] {
 }
 
 /// The fraction of a segment commanded at the fraction `u` ∈ [0, 1] of its
-/// time: the smoothstep `3u² − 2u³` (zero velocity at both ends, peak slope
-/// [`PEAK_SLOPE`] at `u = ½`).
-pub fn segment_profile(u: f64) -> f64 {
-    let u = u.clamp(0.0, 1.0);
-    u * u * (3.0 - 2.0 * u)
+/// time, for ramps taking the share `ramp` ∈ (0, ½] of it at each end: a
+/// trapezoidal speed profile (constant acceleration from rest, cruise,
+/// constant deceleration to rest; a triangle at `ramp` = ½).
+pub fn segment_profile(u: f64, ramp: f64) -> f64 {
+    let (u, r) = (u.clamp(0.0, 1.0), ramp.clamp(1e-9, 0.5));
+    let cruise = 1.0 / (1.0 - r); // the speed between the ramps, in segments per segment time
+    if u < r {
+        cruise * u * u / (2.0 * r)
+    } else if u > 1.0 - r {
+        1.0 - cruise * (1.0 - u).powi(2) / (2.0 * r)
+    } else {
+        cruise * (u - r / 2.0)
+    }
 }
 
-/// The peak of [`segment_profile`]'s slope: a segment's fastest joint moves
-/// at this many times its mean speed at mid-segment.
-pub const PEAK_SLOPE: f64 = 1.5;
+/// The share of an `n`-step segment's time that each of its ramps takes:
+/// [`ExecParams::ramp_time`], at most half of it.
+pub fn ramp_share(n: usize, params: &ExecParams, dt: f64) -> f64 {
+    (params.ramp_time / (n as f64 * dt)).min(0.5)
+}
 
-/// Control steps for segment a → b, with [`segment_profile`], at the
-/// speed limits (the fastest joint peaks at its limit; ≥ 1).
+/// Control steps for segment a → b with [`segment_profile`] at the speed
+/// limits (≥ 1): the fastest joint's time at its limit plus one ramp, or a
+/// triangle of two ramps that stays under the limit if that is shorter.
 pub fn segment_steps(a: &[f64], b: &[f64], params: &ExecParams, dt: f64) -> usize {
     let v = speed_limits(params);
-    let t = a
+    let at_limit = a
         .iter()
         .zip(b)
         .zip(v.iter())
-        .map(|((x, y), v)| PEAK_SLOPE * (y - x).abs() / v.max(1e-9))
+        .map(|((x, y), v)| (y - x).abs() / v.max(1e-9))
         .fold(0.0, f64::max);
+    let ramp = params.ramp_time.max(0.0);
+    let t = if at_limit >= ramp {
+        at_limit + ramp
+    } else {
+        2.0 * (at_limit * ramp).sqrt()
+    };
     ((t / dt).ceil() as usize).max(1)
 }
 
@@ -495,8 +524,9 @@ fn follow(
     let mut verdict = Verdict::Continue;
     'segments: for (i, w) in traj.windows(2).enumerate() {
         let n = segment_steps(&w[0], &w[1], params, dt);
+        let ramp = ramp_share(n, params, dt);
         for k in 1..=n {
-            let s = segment_profile(k as f64 / n as f64);
+            let s = segment_profile(k as f64 / n as f64, ramp);
             let q: Vec<f64> = w[0]
                 .iter()
                 .zip(&w[1])
