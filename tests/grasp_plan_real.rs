@@ -349,3 +349,51 @@ fn a_back_off_after_a_closing_reopens_the_hand_first() {
         "the next plan starts with the hand open"
     );
 }
+
+/// After an approach contact, the back-off returns at least to where the
+/// robot was just before it (`CLEAR_BEFORE_DETECTION`), a configuration it
+/// passed without touching, even when the updated estimate is so far off
+/// that the stop itself looks free.
+#[test]
+fn a_back_off_after_an_approach_contact_passes_where_the_robot_was_clear() {
+    use spamplan::grasp::execution::backoff::{backoff_path, executed_prefix};
+    let s = Scenario::truth_only("jug", mjcf(), 1).unwrap();
+    let r = s.plan(CostKind::Plain, &PlannerParams::default(), 1);
+    assert_eq!(r.status, PrmStatus::Exact);
+    let traj = &r.trajectory;
+    let c = r.closing_index.expect("a grasp plan closes");
+    assert!(c >= 1, "the approach has a segment before the closing");
+    let robot = GraspRobot::new(&s.world).unwrap();
+    let ranges = robot.ranges().unwrap();
+    let far = Isometry3::translation(0.3, 0.0, 0.0) * s.truth;
+    // stopped 80 % along the last approach segment; clear at 30 % of it
+    let (stop, clear) = ((c - 1) as f64 + 0.8, (c - 1) as f64 + 0.3);
+    let q_at = |p: f64| -> Vec<f64> {
+        let (i, f) = (p.floor() as usize, p.fract());
+        traj[i]
+            .iter()
+            .zip(&traj[i + 1])
+            .map(|(a, b)| a + f * (b - a))
+            .collect()
+    };
+    let (plain, none) = executed_prefix(traj, stop, &[], None);
+    assert_eq!(none, None);
+    assert_eq!(plain.last(), Some(&q_at(stop)));
+    let (marked, at) = executed_prefix(traj, stop, &[], Some(clear));
+    let at = at.expect("the mark is on the path");
+    assert_eq!(marked[at], q_at(clear));
+    assert_eq!(marked.len(), plain.len() + 1);
+    assert_eq!(marked[at + 1], q_at(stop), "the mark comes before the stop");
+
+    let near = backoff_path(&s.cloud, &robot, &plain, &ranges, &far, false, None);
+    assert!(
+        !near.contains(&q_at(clear)),
+        "with the stop free of the estimate, the old back-off stays by the stop"
+    );
+    let back = backoff_path(&s.cloud, &robot, &marked, &ranges, &far, false, Some(at));
+    assert_eq!(back.first(), Some(&q_at(stop)));
+    assert!(
+        back.contains(&q_at(clear)),
+        "the back-off passes where the robot was clear"
+    );
+}

@@ -145,12 +145,21 @@ enum Next {
 }
 
 /// What executing a plan left behind: the servo run, the detector's stop (if
-/// any) and the fingertip path while nothing was detected.
+/// any), the fingertip path while nothing was detected, and where along the
+/// trajectory the robot was [`CLEAR_BEFORE_DETECTION`] before the detection.
 struct Executed {
     exec: Execution,
     detection: Option<Detection>,
     path: Vec<Vec<Isometry3<f64>>>,
+    clear_progress: Option<f64>,
 }
+
+/// How long before a detection the robot is taken to have been clear of
+/// the object (s): the torque detector's latency from the first contact was
+/// at most 42 ms on its held-out calibration set (`contact.rs`), so 0.1 s
+/// before it the hand had not yet touched, whatever the belief says. A back-off
+/// after an approach contact returns at least to there.
+pub const CLEAR_BEFORE_DETECTION: f64 = 0.1;
 
 /// One strategy run between iterations: the belief, the robot's state in the
 /// world, and the outcome so far.
@@ -303,6 +312,7 @@ impl<'a> Episode<'a> {
             exec,
             detection,
             path,
+            clear_progress,
         } = self.execute(&plan, &mut it);
         if let ExecStatus::SimulationError(_) | ExecStatus::InvalidTrajectory(_) = exec.status {
             it.end = IterationEnd::Unstable;
@@ -328,7 +338,7 @@ impl<'a> Episode<'a> {
             }
             it.end = IterationEnd::EstimateMoved;
         }
-        if !self.back_off(&plan, &exec, &est_after, &mut it) {
+        if !self.back_off(&plan, &exec, clear_progress, &est_after, &mut it) {
             it.end = IterationEnd::Unstable;
             return self.stop(it, ti, observer, RunStatus::Unstable);
         }
@@ -431,6 +441,10 @@ impl<'a> Episode<'a> {
         let mut detector = ContactDetector::new(params.detector);
         let mut path: Vec<Vec<Isometry3<f64>>> = Vec::new();
         let mut detection: Option<Detection> = None;
+        // the targets' progress over the last CLEAR_BEFORE_DETECTION seconds
+        let lookback = (CLEAR_BEFORE_DETECTION / s.world.model.timestep()).round() as usize;
+        let mut recent: std::collections::VecDeque<f64> = std::collections::VecDeque::new();
+        let mut clear_progress = None;
         let exec = if self.strategy.replans() {
             let world = &s.world;
             let grasp_wrist = self.score.0 * s.object.grasp.wrist_pose();
@@ -443,6 +457,10 @@ impl<'a> Episode<'a> {
                 })
             };
             let mut monitor = |st: &StepInfo| -> Verdict {
+                if recent.len() > lookback {
+                    recent.pop_front();
+                }
+                recent.push_back(st.progress);
                 let d = detector.push(&st.torques);
                 if st.progress > closing {
                     return Verdict::Continue; // closing: contact is expected
@@ -452,6 +470,12 @@ impl<'a> Episode<'a> {
                         return Verdict::Continue; // at the grasp already: close
                     }
                     detection = Some(d);
+                    // the oldest kept, or the motion's start if it is younger
+                    clear_progress = Some(if recent.len() > lookback {
+                        recent[0]
+                    } else {
+                        0.0
+                    });
                     return Verdict::Stop;
                 }
                 if let Ok(tips) = world.fingertip_poses(st.data) {
@@ -484,6 +508,7 @@ impl<'a> Episode<'a> {
             exec,
             detection,
             path,
+            clear_progress,
         }
     }
 

@@ -13,16 +13,29 @@ use crate::grasp::strategy::{Iteration, ReplanFrom, RunStatus};
 
 impl Episode<'_> {
     /// Backs off along the executed path and sets where the next plan
-    /// starts; false when the simulation failed on the way.
+    /// starts; false when the simulation failed on the way. The path goes
+    /// back at least to where the closing began (after a closing) or to
+    /// `clear_progress`, where the robot was before an approach contact
+    /// ([`super::CLEAR_BEFORE_DETECTION`]).
     pub(super) fn back_off(
         &mut self,
         plan: &PlanResult,
         exec: &Execution,
+        clear_progress: Option<f64>,
         est_after: &Isometry3<f64>,
         it: &mut Iteration,
     ) -> bool {
         let (s, params) = (self.s, self.params);
-        let executed = executed_prefix(&plan.trajectory, exec.progress, &exec.final_q);
+        let closing = plan
+            .closing_index
+            .filter(|&c| exec.progress > c as f64)
+            .map(|c| c as f64);
+        let (executed, back_to) = executed_prefix(
+            &plan.trajectory,
+            exec.progress,
+            &exec.final_q,
+            closing.or(clear_progress),
+        );
         let back = backoff_path(
             &s.cloud,
             &self.robot,
@@ -30,7 +43,7 @@ impl Episode<'_> {
             &self.ranges,
             est_after,
             params.replan_from == ReplanFrom::Safe,
-            plan.closing_index.filter(|&c| exec.progress > c as f64),
+            back_to,
         );
         if back.len() >= 2 {
             let e = execute(

@@ -16,34 +16,64 @@ use crate::grasp::planning::space::ValidityChecker;
 const BACKOFF_RESOLUTION: f64 = 0.005;
 
 /// The executed part of `traj` up to `progress` (waypoint index + fraction),
-/// ending at the measured configuration `q_end`.
-pub fn executed_prefix(traj: &[Vec<f64>], progress: f64, q_end: &[f64]) -> Vec<Vec<f64>> {
-    let i = (progress.floor() as usize).min(traj.len() - 1);
-    let mut out: Vec<Vec<f64>> = traj[..=i].to_vec();
-    let f = progress - i as f64;
-    if f > 0.0 && i + 1 < traj.len() {
-        out.push(
+/// ending at the measured configuration `q_end`; with `mark` (a progress
+/// ≤ `progress`), the configuration there is on the path too, and its index
+/// is returned.
+pub fn executed_prefix(
+    traj: &[Vec<f64>],
+    progress: f64,
+    q_end: &[f64],
+    mark: Option<f64>,
+) -> (Vec<Vec<f64>>, Option<usize>) {
+    let last = traj.len() - 1;
+    let at = |p: f64| -> (usize, Option<Vec<f64>>) {
+        let i = (p.max(0.0).floor() as usize).min(last);
+        let f = p - i as f64;
+        let between = (f > 0.0 && i < last).then(|| {
             traj[i]
                 .iter()
                 .zip(&traj[i + 1])
                 .map(|(a, b)| a + f * (b - a))
-                .collect(),
-        );
+                .collect()
+        });
+        (i, between)
+    };
+    let (i, end) = at(progress);
+    let mut out: Vec<Vec<f64>> = Vec::with_capacity(i + 4);
+    let mut index = None;
+    let mark = mark.map(|m| m.min(progress));
+    for (k, q) in traj[..=i].iter().enumerate() {
+        out.push(q.clone());
+        if let Some(m) = mark.filter(|&m| at(m).0 == k) {
+            match at(m).1 {
+                // between waypoints k and k + 1 (the stop's own segment
+                // when k = i, so before the stop's point)
+                Some(q_mark) => {
+                    out.push(q_mark);
+                    index = Some(out.len() - 1);
+                }
+                None => index = Some(k),
+            }
+        }
     }
+    out.extend(end);
     if q_end.len() == traj[0].len() {
         out.push(q_end.to_vec());
     }
-    out
+    (out, index)
 }
 
 /// The path back from the stop: along the executed path, reversed, to the
 /// first configuration (two resolution steps further, for clearance) in
 /// which the robot is free of `cloud` placed at `est`, or all the way if
-/// none is free or `to_start`. If the executed part went past waypoint
-/// `closing` (where the hand began to close), the path first goes back to
-/// that waypoint, so the hand is open again before the search begins and the
-/// next plan starts with the fingers as they approach (the contact detector
-/// watches approaches with open fingers, not fingers reopening).
+/// none is free or `to_start`. With `back_to`, the path first goes back to
+/// `executed[back_to]` and searches from there:
+/// - where the closing began, so the hand is open again and the next plan
+///   starts with the fingers as they approach (the contact detector
+///   watches approaches with open fingers, not fingers reopening);
+/// - where the robot was just before an approach contact, which it passed
+///   without touching, so the next plan does not start on the object when
+///   the updated estimate is still off.
 pub fn backoff_path(
     cloud: &Arc<CloudTree>,
     robot: &GraspRobot,
@@ -51,7 +81,7 @@ pub fn backoff_path(
     ranges: &[(f64, f64)],
     est: &Isometry3<f64>,
     to_start: bool,
-    closing: Option<usize>,
+    back_to: Option<usize>,
 ) -> Vec<Vec<f64>> {
     let reversed = |path: &[Vec<f64>]| {
         let mut r: Vec<Vec<f64>> = path.iter().rev().cloned().collect();
@@ -62,10 +92,10 @@ pub fn backoff_path(
     if rev.len() < 2 || to_start {
         return rev;
     }
-    // `head`: the part always gone back along (to where the closing began:
-    // the hand reopens on the way; else just the stop); `rest`: the part
-    // searched for a free configuration, from `first` on
-    let (mut head, rest, first) = match closing {
+    // `head`: the part always gone back along (to `back_to`; else just the
+    // stop); `rest`: the part searched for a free configuration, from
+    // `first` on
+    let (mut head, rest, first) = match back_to {
         Some(c) if c + 1 < executed.len() => {
             (reversed(&executed[c..]), reversed(&executed[..=c]), 0)
         }
