@@ -12,7 +12,8 @@
 //!         stop; classify table / object by the finger's height;
 //!         gate the belief to 10 cm around p¹ (see update::gate);
 //!         update the belief with the contact and the quiet path (§6.4.4);
-//!         back off along the executed path (until clear of the new p¹, or
+//!         back off along the executed path: past where the robot was
+//!         0.1 s before the detection, then until clear of the new p¹ (or
 //!         to x_root with --replan-from safe); x ← there; next iteration
 //!     trajectory completed: fingers whose servos hold torque sense the object
 //!         thumb + another finger → target grasp reached (§7.3.6): lift → done
