@@ -20,13 +20,14 @@
 //!
 //! Why ramps: the torque detector (Alg. 5, `contact.rs`) reads a finger
 //! servo's torque *change*, and a step of the commanded velocity changes
-//! every servo's lag at once, which it reads as a contact (a ring-finger
-//! reading 9 steps into a motion, with MuJoCo reporting no contact). Why
+//! every servo's lag at once, which it reads as a contact (at the start of
+//! a motion or at its first corner, with MuJoCo reporting no contact). Why
 //! short ramps: the detector also reads a contact made at low speed as a
 //! slow torque ramp, and misses it; the hand then keeps pressing. With a
 //! smoothstep over each whole segment (slow for its first and last
 //! quarter), the jug was moved more than 2 cm before the last plan in 11 of
-//! 40 MYCROFT runs at 6 cm, against 2 with constant speed.
+//! 40 MYCROFT runs at 6 cm, against 2 with constant speed (README, "Motions
+//! start and stop at rest").
 //!
 //! A [`Monitor`] sees every control step (the `Data`, the 15 hand torque
 //! sensors, where along the trajectory the targets are) and may stop the
