@@ -290,6 +290,37 @@ fn finger_link_ig_cost_reads_the_update_s_finger_spheres() {
     assert_eq!(j_home, 1.0);
 }
 
+/// The back-off tests' fixture: the jug at its true pose, a plain plan to
+/// its grasp and the plan's closing waypoint, the robot and its joint
+/// ranges, and an estimate 30 cm away (the hand is free of it anywhere
+/// near the jug).
+struct JugPlan {
+    s: Scenario,
+    traj: Vec<Vec<f64>>,
+    closing: usize,
+    robot: GraspRobot,
+    ranges: Vec<(f64, f64)>,
+    far: Isometry3<f64>,
+}
+
+fn jug_plan() -> JugPlan {
+    let s = Scenario::truth_only("jug", mjcf(), 1).unwrap();
+    let r = s.plan(CostKind::Plain, &PlannerParams::default(), 1);
+    assert_eq!(r.status, PrmStatus::Exact);
+    let closing = r.closing_index.expect("a grasp plan closes");
+    let robot = GraspRobot::new(&s.world).unwrap();
+    let ranges = robot.ranges().unwrap();
+    let far = Isometry3::translation(0.3, 0.0, 0.0) * s.truth;
+    JugPlan {
+        s,
+        traj: r.trajectory,
+        closing,
+        robot,
+        ranges,
+        far,
+    }
+}
+
 /// After a closing on nothing, the back-off (§7.3.3) goes back through the
 /// waypoint where the hand began to close before it looks for free space,
 /// so the next plan starts with the hand open (the contact detector is
@@ -300,16 +331,16 @@ fn finger_link_ig_cost_reads_the_update_s_finger_spheres() {
 #[test]
 fn a_back_off_after_a_closing_reopens_the_hand_first() {
     use spamplan::grasp::execution::backoff::backoff_path;
-    let s = Scenario::truth_only("jug", mjcf(), 1).unwrap();
-    let r = s.plan(CostKind::Plain, &PlannerParams::default(), 1);
-    assert_eq!(r.status, PrmStatus::Exact);
-    let traj = &r.trajectory;
-    let c = r.closing_index.expect("a grasp plan closes");
+    let JugPlan {
+        s,
+        traj,
+        closing: c,
+        robot,
+        ranges,
+        far,
+    } = jug_plan();
+    let traj = &traj;
     assert!(c + 1 < traj.len() && traj[c] != traj[traj.len() - 1]);
-    let robot = GraspRobot::new(&s.world).unwrap();
-    let ranges = robot.ranges().unwrap();
-    // the belief says the jug is 30 cm away: the closed hand is free of it
-    let far = Isometry3::translation(0.3, 0.0, 0.0) * s.truth;
     let back = |closing| backoff_path(&s.cloud, &robot, traj, &ranges, &far, false, closing);
 
     let stays = back(None);
@@ -357,15 +388,16 @@ fn a_back_off_after_a_closing_reopens_the_hand_first() {
 #[test]
 fn a_back_off_after_an_approach_contact_passes_where_the_robot_was_clear() {
     use spamplan::grasp::execution::backoff::{backoff_path, executed_prefix};
-    let s = Scenario::truth_only("jug", mjcf(), 1).unwrap();
-    let r = s.plan(CostKind::Plain, &PlannerParams::default(), 1);
-    assert_eq!(r.status, PrmStatus::Exact);
-    let traj = &r.trajectory;
-    let c = r.closing_index.expect("a grasp plan closes");
+    let JugPlan {
+        s,
+        traj,
+        closing: c,
+        robot,
+        ranges,
+        far,
+    } = jug_plan();
+    let traj = &traj;
     assert!(c >= 1, "the approach has a segment before the closing");
-    let robot = GraspRobot::new(&s.world).unwrap();
-    let ranges = robot.ranges().unwrap();
-    let far = Isometry3::translation(0.3, 0.0, 0.0) * s.truth;
     // stopped 80 % along the last approach segment; clear at 30 % of it
     let (stop, clear) = ((c - 1) as f64 + 0.8, (c - 1) as f64 + 0.3);
     let q_at = |p: f64| -> Vec<f64> {
