@@ -331,17 +331,11 @@ fn jug_plan() -> JugPlan {
 #[test]
 fn a_back_off_after_a_closing_reopens_the_hand_first() {
     use spamplan::grasp::execution::backoff::backoff_path;
-    let JugPlan {
-        s,
-        traj,
-        closing: c,
-        robot,
-        ranges,
-        far,
-    } = jug_plan();
-    let traj = &traj;
+    let p = jug_plan();
+    let (s, traj, c) = (&p.s, &p.traj, p.closing);
+    let (robot, ranges, far) = (&p.robot, &p.ranges, &p.far);
     assert!(c + 1 < traj.len() && traj[c] != traj[traj.len() - 1]);
-    let back = |closing| backoff_path(&s.cloud, &robot, traj, &ranges, &far, false, closing);
+    let back = |closing| backoff_path(&s.cloud, robot, traj, ranges, far, false, closing);
 
     let stays = back(None);
     assert_eq!(
@@ -388,15 +382,9 @@ fn a_back_off_after_a_closing_reopens_the_hand_first() {
 #[test]
 fn a_back_off_after_an_approach_contact_passes_where_the_robot_was_clear() {
     use spamplan::grasp::execution::backoff::{backoff_path, executed_prefix};
-    let JugPlan {
-        s,
-        traj,
-        closing: c,
-        robot,
-        ranges,
-        far,
-    } = jug_plan();
-    let traj = &traj;
+    let p = jug_plan();
+    let (s, traj, c) = (&p.s, &p.traj, p.closing);
+    let (robot, ranges, far) = (&p.robot, &p.ranges, &p.far);
     assert!(c >= 1, "the approach has a segment before the closing");
     // stopped 80 % along the last approach segment; clear at 30 % of it
     let (stop, clear) = ((c - 1) as f64 + 0.8, (c - 1) as f64 + 0.3);
@@ -417,12 +405,12 @@ fn a_back_off_after_an_approach_contact_passes_where_the_robot_was_clear() {
     assert_eq!(marked.len(), plain.len() + 1);
     assert_eq!(marked[at + 1], q_at(stop), "the mark comes before the stop");
 
-    let near = backoff_path(&s.cloud, &robot, &plain, &ranges, &far, false, None);
+    let near = backoff_path(&s.cloud, robot, &plain, ranges, far, false, None);
     assert!(
         !near.contains(&q_at(clear)),
         "with the stop free of the estimate, the old back-off stays by the stop"
     );
-    let back = backoff_path(&s.cloud, &robot, &marked, &ranges, &far, false, Some(at));
+    let back = backoff_path(&s.cloud, robot, &marked, ranges, far, false, Some(at));
     assert_eq!(back.first(), Some(&q_at(stop)));
     assert!(
         back.contains(&q_at(clear)),
