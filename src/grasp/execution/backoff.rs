@@ -39,21 +39,16 @@ pub fn executed_prefix(
         (i, between)
     };
     let (i, end) = at(progress);
+    let mut mark = mark.map(|m| at(m.min(progress)));
     let mut out: Vec<Vec<f64>> = Vec::with_capacity(i + 4);
     let mut index = None;
-    let mark = mark.map(|m| m.min(progress));
     for (k, q) in traj[..=i].iter().enumerate() {
         out.push(q.clone());
-        if let Some(m) = mark.filter(|&m| at(m).0 == k) {
-            match at(m).1 {
-                // between waypoints k and k + 1 (the stop's own segment
-                // when k = i, so before the stop's point)
-                Some(q_mark) => {
-                    out.push(q_mark);
-                    index = Some(out.len() - 1);
-                }
-                None => index = Some(k),
-            }
+        if let Some((_, between)) = mark.take_if(|(j, _)| *j == k) {
+            // at waypoint k, or between k and k + 1 (the stop's own
+            // segment when k = i, so before the stop's point)
+            out.extend(between);
+            index = Some(out.len() - 1);
         }
     }
     out.extend(end);
