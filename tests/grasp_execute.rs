@@ -213,19 +213,57 @@ fn planned_approaches_without_the_object_read_no_contact() {
         let back: Vec<Vec<f64>> = approach.iter().rev().cloned().collect();
         // there and back in one motion: a corner that reverses every joint
         let round_trip: Vec<Vec<f64>> = approach.iter().chain(&back[1..]).cloned().collect();
-        let w = &s.world;
-        let p = ExecParams {
-            glued: true,
-            ..ExecParams::default()
-        };
-        let mut d = start_data(w, &approach[0]).unwrap();
-        let away = Translation3::new(0.0, 0.0, 3.0) * s.truth;
-        d.set_free_joint_pose(w.object_joint, &away).unwrap();
-        d.forward().unwrap();
-        // the servos settle under gravity first, as every episode does
-        let settle = (p.settle_time / w.model.timestep()).round() as usize;
-        d.step_n(settle).unwrap();
-        for (k, motion) in [&approach, &back, &round_trip].into_iter().enumerate() {
+        let margin = DetectorParams::default().threshold / 3.0;
+        let motions = [&approach, &back, &round_trip];
+        for (k, (peak, first)) in free_motion_responses(&s, &motions, 0.1).iter().enumerate() {
+            assert!(
+                first.is_none(),
+                "{name} motion {k}: a contact read at (step, progress, joints) {first:?}"
+            );
+            // and with a margin: the calibration's approaches respond ~1e-4 N m
+            assert!(
+                *peak < margin,
+                "{name} motion {k}: the robot's own motion responds {peak:.2e} N m, within a factor 3 of the threshold"
+            );
+        }
+        // without ramps (constant speed, the velocity jumping at starts and
+        // corners) the same motions come within that factor
+        let jumps = free_motion_responses(&s, &motions, 0.0);
+        let peak = jumps.iter().map(|(p, _)| *p).fold(0.0, f64::max);
+        assert!(
+            peak > margin,
+            "{name}: without ramps the motion responds only {peak:.2e} N m"
+        );
+    }
+}
+
+/// Runs `motions` one after the other with the object 3 m above its pose
+/// and ramps of `ramp_time` s, after the servos settle under gravity (as
+/// every episode does); per motion the detector's peak |response| and its
+/// first detection. Asserts the motions complete without touching the object.
+#[allow(clippy::type_complexity)]
+fn free_motion_responses(
+    s: &Scenario,
+    motions: &[&Vec<Vec<f64>>],
+    ramp_time: f64,
+) -> Vec<(f64, Option<(usize, f64, Vec<&'static str>)>)> {
+    let w = &s.world;
+    let p = ExecParams {
+        glued: true,
+        ramp_time,
+        ..ExecParams::default()
+    };
+    let mut d = start_data(w, &motions[0][0]).unwrap();
+    let away = Translation3::new(0.0, 0.0, 3.0) * s.truth;
+    d.set_free_joint_pose(w.object_joint, &away).unwrap();
+    d.forward().unwrap();
+    let settle = (p.settle_time / w.model.timestep()).round() as usize;
+    d.step_n(settle).unwrap();
+    let name = &s.object.name;
+    motions
+        .iter()
+        .enumerate()
+        .map(|(k, motion)| {
             let mut detector = ContactDetector::new(DetectorParams::default());
             let mut first = None;
             let mut peak: f64 = 0.0;
@@ -238,25 +276,15 @@ fn planned_approaches_without_the_object_read_no_contact() {
             };
             let e = execute(w, &mut d, motion, &p, &mut monitor);
             println!(
-                "{name} motion {k}: {} waypoints, {} steps, peak response {peak:.2e} N m",
+                "{name} motion {k}, ramps {ramp_time} s: {} waypoints, {} steps, peak response {peak:.2e} N m",
                 motion.len(),
                 e.steps
             );
             assert_eq!(e.status, ExecStatus::Completed, "{name} motion {k}");
             assert!(!e.touched_object(), "{name} motion {k} touched the object");
-            assert!(
-                first.is_none(),
-                "{name} motion {k}: a contact read at (step, progress, joints) {first:?}"
-            );
-            // and with a margin: the calibration's approaches respond ~1e-4
-            // N m; a velocity that jumps at starts and corners gives 1.4–2.9e-3
-            let margin = DetectorParams::default().threshold / 3.0;
-            assert!(
-                peak < margin,
-                "{name} motion {k}: the robot's own motion responds {peak:.2e} N m, within a factor 3 of the threshold"
-            );
-        }
-    }
+            (peak, first)
+        })
+        .collect()
 }
 
 #[test]

@@ -69,7 +69,8 @@ pub struct ExecParams {
     /// 4-tap filter, so reaching full speed spreads the servos' torque
     /// change over 50 readings (the planned approaches of
     /// `planned_approaches_without_the_object_read_no_contact` respond
-    /// 3.5–5.3e-4 N m against the 3e-3 threshold; an instant start 1.4–2.9e-3),
+    /// 3.5–5.3e-4 N m against the 3e-3 threshold; with 0, constant speed
+    /// per segment, 1.4–2.9e-3),
     /// while the fastest joint covers only 25 mrad in a ramp at 0.5 rad/s.
     pub ramp_time: f64,
     /// Hold the final targets this long after the last waypoint (s).
