@@ -285,6 +285,7 @@ fn stops_without_contact(its: &[Row], strategy: &str) {
         .map(|k| i[k].clone())
     };
     let (mut stops, mut by_before) = (0, BTreeMap::<String, usize>::new());
+    let mut by_object = BTreeMap::<String, usize>::new();
     let (mut one, mut closer, mut change) = (0, 0, 0.0);
     let mut before: Option<&Row> = None;
     for i in its.iter().filter(|i| i["strategy"] != "elementary") {
@@ -294,6 +295,7 @@ fn stops_without_contact(its: &[Row], strategy: &str) {
             continue;
         }
         stops += 1;
+        *by_object.entry(i["object"].clone()).or_default() += 1;
         if i["truth_contact"] == "true" {
             continue;
         }
@@ -311,8 +313,10 @@ fn stops_without_contact(its: &[Row], strategy: &str) {
         .iter()
         .map(|(k, n)| format!("after {k} {n}"))
         .collect();
+    let per: Vec<String> = by_object.iter().map(|(k, n)| format!("{k} {n}")).collect();
     println!(
-        "approach stops of the re-planning strategies: {stops}, without a MuJoCo contact before the closing {without} ({}); {strategy}'s one-finger updates on them: {closer}/{one} closer, mean change {:+.1} mm",
+        "approach stops of the re-planning strategies: {stops} ({}), without a MuJoCo contact before the closing {without} ({}); {strategy}'s one-finger updates on them: {closer}/{one} closer, mean change {:+.1} mm",
+        per.join(", "),
         b.join(", "),
         1000.0 * change / one.max(1) as f64
     );
