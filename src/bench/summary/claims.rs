@@ -14,7 +14,7 @@
 use super::*;
 use crate::bench::paired::{
     hodges_lehmann_ci95, mcnemar_exact, paired_proportion_diff_ci95, sign_test, verdict,
-    wilcoxon_signed_rank,
+    wilcoxon_signed_rank, SignResult,
 };
 
 /// Significance level of every claim.
@@ -98,7 +98,7 @@ pub(crate) fn claims(
     success_claim(s, &all, &objects);
     iteration_claim(s, &all, &objects);
     first_attempt_claim(s, &all, &objects);
-    update_claim(s, iters);
+    update_claim(s, iters, &objects);
     let _ = writeln!(s);
 }
 
@@ -198,8 +198,12 @@ fn first_attempt_claim(s: &mut String, all: &[&GraspRunRow], objects: &[String])
 }
 
 /// Claim 4: a contact update leaves the estimate closer to the truth (sign
-/// test on the linear error before vs after each update).
-fn update_claim(s: &mut String, iters: &[GraspIterationRow]) {
+/// test on the linear error before vs after each update; the verdict). The
+/// rotational error gets the same test beside it, and each object a line of
+/// both: a solid of revolution's rotational error is its tilt alone, which
+/// the table holds within the visual fit's degree or two, so pooled counts
+/// of it would mix that noise with the headings of the other objects.
+fn update_claim(s: &mut String, iters: &[GraspIterationRow], objects: &[String]) {
     let events: Vec<&GraspIterationRow> = iters.iter().filter(|r| r.contact && r.updated).collect();
     if events.is_empty() {
         let _ = writeln!(
@@ -208,22 +212,18 @@ fn update_claim(s: &mut String, iters: &[GraspIterationRow]) {
         );
         return;
     }
-    let before: Vec<f64> = events.iter().map(|r| r.error_before_linear_m).collect();
-    let after: Vec<f64> = events.iter().map(|r| r.error_after_linear_m).collect();
-    let t = sign_test(&before, &after);
-    let rot = events
-        .iter()
-        .filter(|r| r.error_after_quat < r.error_before_quat)
-        .count();
+    let (lin, rot) = update_tests(&events);
     let ne = events.len();
     let _ = writeln!(
         s,
-        "4. **a contact update leaves the estimate closer to the truth** — {}: linear error smaller after {} of the {ne} contact updates, larger after {} (sign test p = {}); rotational (quaternion distance) smaller after {}",
-        judged(t.p_value, t.n_pos as f64 - t.n_neg as f64, 1.0),
-        pct(t.n_pos, ne),
-        t.n_neg,
-        p_text(t.p_value),
-        pct(rot, ne)
+        "4. **a contact update leaves the estimate closer to the truth** — {}: linear error smaller after {} of the {ne} contact updates, larger after {} (sign test p = {}); rotational (quaternion distance) smaller after {}, larger after {} (sign test p = {})",
+        judged(lin.p_value, lin.n_pos as f64 - lin.n_neg as f64, 1.0),
+        pct(lin.n_pos, ne),
+        lin.n_neg,
+        p_text(lin.p_value),
+        pct(rot.n_pos, ne),
+        rot.n_neg,
+        p_text(rot.p_value),
     );
     for st in [Strategy::MYCROFT, Strategy::IR3NE] {
         let ev: Vec<_> = events.iter().filter(|r| r.strategy == st.name()).collect();
@@ -239,4 +239,37 @@ fn update_claim(s: &mut String, iters: &[GraspIterationRow]) {
             pct(l, ev.len())
         );
     }
+    for o in objects {
+        let ev: Vec<&GraspIterationRow> =
+            events.iter().copied().filter(|r| &r.object == o).collect();
+        if ev.is_empty() {
+            continue;
+        }
+        let (lin, rot) = update_tests(&ev);
+        let _ = writeln!(
+            s,
+            "  - {o}: {} updates; linear smaller {}, larger {} (p = {}); rotational smaller {}, larger {} (p = {})",
+            ev.len(),
+            pct(lin.n_pos, ev.len()),
+            lin.n_neg,
+            p_text(lin.p_value),
+            pct(rot.n_pos, ev.len()),
+            rot.n_neg,
+            p_text(rot.p_value),
+        );
+    }
+}
+
+/// Sign tests of the linear and the rotational error before vs after each
+/// update (a positive difference: the update made it smaller).
+fn update_tests(events: &[&GraspIterationRow]) -> (SignResult, SignResult) {
+    let col =
+        |f: fn(&GraspIterationRow) -> f64| -> Vec<f64> { events.iter().map(|r| f(r)).collect() };
+    (
+        sign_test(
+            &col(|r| r.error_before_linear_m),
+            &col(|r| r.error_after_linear_m),
+        ),
+        sign_test(&col(|r| r.error_before_quat), &col(|r| r.error_after_quat)),
+    )
 }

@@ -207,6 +207,39 @@ fn claims_are_judged_from_the_rows() {
 }
 
 #[test]
+fn the_update_claim_tests_the_rotation_and_each_object_apart() {
+    // the stapler's updates pull the position in and turn the heading away
+    let turned = |strategy| GraspIterationRow {
+        object: "stapler".into(),
+        error_before_quat: 0.001,
+        error_after_quat: 0.01,
+        ..update(strategy, true)
+    };
+    let iters = vec![
+        update(Strategy::MYCROFT, true),
+        turned(Strategy::MYCROFT),
+        turned(Strategy::MYCROFT),
+        turned(Strategy::IR3NE),
+    ];
+    let md = render(&sample_runs(), &iters, &[], &sample_order(), "");
+    let c4 = claim(&md, "4");
+    // linear 4 vs 0: 2/16; rotation 1 vs 3: p = 0.625
+    assert!(
+        c4.contains("linear error smaller after 4/4 (100 %) of the 4 contact updates, larger after 0 (sign test p = 0.125)")
+            && c4.contains("rotational (quaternion distance) smaller after 1/4 (25 %), larger after 3 (sign test p = 0.625)"),
+        "{c4}"
+    );
+    assert!(
+        md.contains("  - jug: 1 updates; linear smaller 1/1 (100 %), larger 0 (p = 1.000); rotational smaller 1/1 (100 %), larger 0 (p = 1.000)"),
+        "{md}"
+    );
+    assert!(
+        md.contains("  - stapler: 3 updates; linear smaller 3/3 (100 %), larger 0 (p = 0.250); rotational smaller 0/3 (0 %), larger 3 (p = 0.250)"),
+        "{md}"
+    );
+}
+
+#[test]
 fn a_second_estimator_gets_its_paired_section_and_leaves_the_rest_alone() {
     let runs = sample_runs();
     let order = Order {
