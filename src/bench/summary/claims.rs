@@ -134,7 +134,8 @@ fn paired_iterations(rows: &[&GraspRunRow]) -> (Vec<f64>, Vec<f64>) {
 }
 
 /// Wilcoxon (or the sign test when most pairs tie) on IR3ne − MYCROFT
-/// iterations: the text and p, and the median difference.
+/// iterations: the text, p, and the test's direction (> 0: IR3ne needed
+/// more).
 fn iteration_test(rows: &[&GraspRunRow]) -> (String, f64, f64) {
     let (i, m) = paired_iterations(rows);
     let n = i.len();
@@ -142,10 +143,14 @@ fn iteration_test(rows: &[&GraspRunRow]) -> (String, f64, f64) {
         return ("no scenario ran both".into(), 1.0, 0.0);
     }
     let ties = i.iter().zip(&m).filter(|(a, b)| a == b).count();
-    let (test, p) = if 2 * ties > n {
-        ("sign test", sign_test(&i, &m).p_value)
+    // the direction is the test's own: with most pairs tied the median
+    // difference is 0 whatever the untied pairs say
+    let (test, p, direction) = if 2 * ties > n {
+        let t = sign_test(&i, &m);
+        ("sign test", t.p_value, t.n_pos as f64 - t.n_neg as f64)
     } else {
-        ("Wilcoxon", wilcoxon_signed_rank(&i, &m).p_value)
+        let w = wilcoxon_signed_rank(&i, &m);
+        ("Wilcoxon", w.p_value, w.w_plus - w.w_minus)
     };
     let hl = hodges_lehmann_ci95(&i, &m);
     let (d, ci) = hl.map_or((0.0, "–".to_string()), |h| {
@@ -157,7 +162,7 @@ fn iteration_test(rows: &[&GraspRunRow]) -> (String, f64, f64) {
         mean(&m).unwrap_or(0.0),
         p_text(p)
     );
-    (text, p, d)
+    (text, p, direction)
 }
 
 /// Claim 2: iterations(IR3ne) ≤ iterations(MYCROFT).

@@ -233,7 +233,15 @@ fn paired_push(s: &mut String, push: &[PushRunRow]) {
             let y: Vec<f64> = common.iter().map(|k| f(rb[k])).collect();
             let w = wilcoxon_signed_rank(&x, &y);
             let hl = hodges_lehmann_ci95(&x, &y);
-            lines.push((a, b, what, common.len(), w.p_value, hl));
+            lines.push((
+                a,
+                b,
+                what,
+                common.len(),
+                w.p_value,
+                w.w_plus - w.w_minus,
+                hl,
+            ));
         }
     }
     if lines.is_empty() {
@@ -247,17 +255,14 @@ fn paired_push(s: &mut String, push: &[PushRunRow]) {
     );
     let _ = writeln!(s, "| comparison | measure | tasks | median difference [95 % CI] | p | Holm p | verdict on \"first > second\" |");
     let _ = writeln!(s, "|---|---|---|---|---|---|---|");
-    for ((a, b, what, n, p, hl), ph) in lines.into_iter().zip(adjusted) {
-        let (d, ci) = hl.map_or((0.0, "–".to_string()), |h| {
-            (
-                h.estimate,
-                format!("{:+.1} [{:+.1}, {:+.1}]", h.estimate, h.low, h.high),
-            )
+    for ((a, b, what, n, p, direction, hl), ph) in lines.into_iter().zip(adjusted) {
+        let ci = hl.map_or("–".to_string(), |h| {
+            format!("{:+.1} [{:+.1}, {:+.1}]", h.estimate, h.low, h.high)
         });
         let _ = writeln!(
             s,
             "| {a} vs {b} | {what} | {n} | {ci} | {p:.3} | {ph:.3} | {} |",
-            verdict(ph, d, crate::bench::summary::claims::ALPHA)
+            verdict(ph, direction, crate::bench::summary::claims::ALPHA)
         );
     }
     let _ = writeln!(s);

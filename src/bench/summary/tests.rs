@@ -207,6 +207,38 @@ fn claims_are_judged_from_the_rows() {
 }
 
 #[test]
+fn an_iteration_difference_in_few_untied_pairs_is_judged_by_its_sign_test() {
+    // 40 scenarios, 32 tied; IR3ne needs one more iteration in the other 8:
+    // 528 of the 820 Walsh averages are 0, so the median difference is 0,
+    // and the sign test gives 2/256 = 0.008
+    let mut runs = Vec::new();
+    for t in 0..40 {
+        runs.push(row("jug", 1, t, Strategy::ELEMENTARY, false, 1));
+        runs.push(row("jug", 1, t, Strategy::MYCROFT, true, 2));
+        runs.push(row(
+            "jug",
+            1,
+            t,
+            Strategy::IR3NE,
+            true,
+            if t < 8 { 3 } else { 2 },
+        ));
+    }
+    let order = Order {
+        objects: vec!["jug".into()],
+        views: vec![1],
+        ..sample_order()
+    };
+    let c2 = claim(&render(&runs, &[], &[], &order, ""), "2");
+    assert!(
+        c2.contains("(32 tied); median difference +0.00")
+            && c2.contains("sign test p = 0.008")
+            && c2.contains("**contradicted (p < 0.05)**"),
+        "{c2}"
+    );
+}
+
+#[test]
 fn the_update_claim_tests_the_rotation_and_each_object_apart() {
     // the stapler's updates pull the position in and turn the heading away
     let turned = |strategy| GraspIterationRow {
