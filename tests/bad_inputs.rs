@@ -456,3 +456,37 @@ fn every_bad_input_is_one_error_line_naming_it_and_leaves_nothing_to_resume() {
         nothing_trusted(&out);
     }
 }
+
+#[test]
+fn plot_on_a_stale_csv_redraws_nothing() {
+    // the committed quick run's trials with an iteration file of an older
+    // layout (no `retreated` column): the error names the file, and no chart
+    // or summary is written from the half that parses
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path();
+    let results = Path::new(env!("CARGO_MANIFEST_DIR")).join("results");
+    std::fs::copy(results.join("grasp_runs.csv"), dir.join("grasp_runs.csv")).unwrap();
+    let iterations = std::fs::read_to_string(results.join("grasp_iterations.csv")).unwrap();
+    let stale: String = iterations
+        .lines()
+        .take(3)
+        .map(|l| {
+            let mut cells: Vec<&str> = l.split(',').collect();
+            cells.truncate(cells.len() - 5);
+            cells.join(",") + "\n"
+        })
+        .collect();
+    std::fs::write(dir.join("grasp_iterations.csv"), stale).unwrap();
+    let out = spamplan(dir)
+        .args(["plot", dir.to_str().unwrap()])
+        .output()
+        .unwrap();
+    let err = one_error_line(&out);
+    assert!(err.contains("grasp_iterations.csv"), "{err}");
+    let mut written: Vec<String> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    written.sort();
+    assert_eq!(written, ["grasp_iterations.csv", "grasp_runs.csv"]);
+}

@@ -93,6 +93,8 @@ pub fn replot(dir: &std::path::Path) -> Result<()> {
         "results directory {} not found",
         dir.display()
     );
+    // every CSV the summary reads parses before anything is redrawn
+    let summary = summary::compose(dir)?;
     let mut drawn = 0;
     if physics::replot(dir)? {
         drawn += 1;
@@ -104,7 +106,9 @@ pub fn replot(dir: &std::path::Path) -> Result<()> {
         drawn += 1;
     }
     anyhow::ensure!(drawn > 0, "no benchmark CSVs in {}", dir.display());
-    summary::write(dir)?;
+    if let Some(text) = summary {
+        summary::write_text(dir, &text)?;
+    }
     if std::fs::read_dir(dir)?
         .filter_map(|e| e.ok())
         .any(|e| e.file_name().to_string_lossy().ends_with("_meta.json"))

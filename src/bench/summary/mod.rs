@@ -46,11 +46,20 @@ pub const SUMMARY_MD: &str = "summary.md";
 
 /// Writes `dir/summary.md` from the CSVs in `dir`; nothing when there are none.
 pub fn write(dir: &Path) -> Result<()> {
+    match compose(dir)? {
+        Some(text) => write_text(dir, &text),
+        None => Ok(()),
+    }
+}
+
+/// The summary of the CSVs in `dir`, not yet written (None without runs):
+/// every CSV it reads has parsed once this returns.
+pub fn compose(dir: &Path) -> Result<Option<String>> {
     let grasp_runs: Vec<GraspRunRow> = read_rows(&dir.join(RUNS_CSV))?;
     let grasp_iters: Vec<GraspIterationRow> = read_rows(&dir.join(ITERATIONS_CSV))?;
     let push_runs: Vec<PushRunRow> = read_rows(&dir.join(PUSH_RUNS_CSV))?;
     if grasp_runs.is_empty() && push_runs.is_empty() {
-        return Ok(());
+        return Ok(None);
     }
     let order = Order::of_dir(dir).unwrap_or_else(Order::none);
     let mut text = render(&grasp_runs, &grasp_iters, &push_runs, &order, &header(dir));
@@ -59,6 +68,11 @@ pub fn write(dir: &Path) -> Result<()> {
     if !push_runs.is_empty() && tasks.iter().any(|t| !t.task.starts_with("random_")) {
         push_task_section(&mut text, &push_runs, &tasks);
     }
+    Ok(Some(text))
+}
+
+/// Writes `text` (from [`compose`]) as `dir`'s summary.
+pub fn write_text(dir: &Path, text: &str) -> Result<()> {
     let p = dir.join(SUMMARY_MD);
     std::fs::write(&p, text).with_context(|| format!("cannot write {}", p.display()))?;
     Ok(())
