@@ -90,7 +90,7 @@ fn fit(readings: &[Reading], links: bool, eps: f64) -> (ObservationParams, f64) 
 
 fn main() -> Result<()> {
     let trials: usize = std::env::args().nth(1).map_or(Ok(24), |s| s.parse())?;
-    let calibration = Calibration { pose_error_cm: 6.0 };
+    let calibration = Calibration::new(6.0);
     let params = StrategyParams {
         keep_beliefs: true,
         ..StrategyParams::default()

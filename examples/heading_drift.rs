@@ -41,7 +41,7 @@ fn main() -> Result<()> {
     let trials: usize = a.get(2).map_or(Ok(10), |s| s.parse())?;
     let cm: f64 = a.get(3).map_or(Ok(6.0), |s| s.parse())?;
     let mut m = ObjectModel::new(&name, Path::new("mjcf"), model_seed(1, &name))?;
-    let calibration = Calibration { pose_error_cm: cm };
+    let calibration = Calibration::new(cm);
     let model = match a.get(4).map_or("links", |s| s.as_str()) {
         "links" => ContactModel::FingerLinks,
         "fingertip" => ContactModel::Fingertip,

@@ -81,7 +81,7 @@ fn main() -> Result<()> {
         "least" => MahalanobisScale::Least,
         _ => anyhow::bail!("unknown d_A scale {scale:?}: mean or least"),
     };
-    let calibration = Calibration { pose_error_cm: cm };
+    let calibration = Calibration::new(cm);
     println!("# The information-gain cost's leverage on the first plan\n");
     println!(
         "`cargo run --release --example ig_leverage -- {trials} {cm} {scale}`: the grasp bench's first {trials} one-view scenarios per object at {cm} cm, d_A normalised by the {scale} variance; travel and discount in m along each plan.\n"

@@ -32,7 +32,7 @@ fn main() -> anyhow::Result<()> {
             .to_vec()
     };
     let mjcf = std::path::Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/mjcf"));
-    let cal = Calibration { pose_error_cm: pe };
+    let cal = Calibration::new(pe);
     println!(
         "object,trial,calibration_cm,fit_exact_cm,fit_moved_cm,belief_estimate_cm,truth_in_belief"
     );

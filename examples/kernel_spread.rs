@@ -19,7 +19,7 @@ fn main() -> Result<()> {
     let trials: usize = a.get(2).map_or(Ok(6), |s| s.parse())?;
     let cm: f64 = a.get(3).map_or(Ok(6.0), |s| s.parse())?;
     let m = ObjectModel::new(name, Path::new("mjcf"), model_seed(1, name))?;
-    let calibration = Calibration { pose_error_cm: cm };
+    let calibration = Calibration::new(cm);
     for t in 0..trials {
         let seed = trial_seed(1, name, 1, t);
         let s = Scenario::perceive_with(&m, Some(1), &calibration, seed)?;

@@ -111,7 +111,7 @@ fn main() -> Result<()> {
         .map_or("jug,coke_bottle,stapler,spray_bottle", |s| s.as_str());
     let trials: usize = a.get(2).map_or(Ok(10), |s| s.parse())?;
     let cm: f64 = a.get(3).map_or(Ok(6.0), |s| s.parse())?;
-    let calibration = Calibration { pose_error_cm: cm };
+    let calibration = Calibration::new(cm);
     let mut params = StrategyParams {
         keep_beliefs: true,
         ..StrategyParams::default()

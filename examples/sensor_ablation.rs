@@ -539,7 +539,7 @@ fn main() -> Result<()> {
         .collect();
     let mjcf = Path::new("mjcf");
     let variants = variants(study.name);
-    let calibration = Calibration { pose_error_cm: cm };
+    let calibration = Calibration::new(cm);
     // one row per scenario: the runs of every variant, None when perception failed
     let mut rows: Vec<(String, Vec<Run>)> = Vec::new();
     for name in &objects {

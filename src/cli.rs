@@ -131,6 +131,9 @@ pub struct GraspArgs {
     /// Camera-to-robot calibration error: median translational pose error in cm (0-20; 0 = exact).
     #[arg(long, default_value_t = 0.0, value_parser = pose_error_cm, allow_hyphen_values = true)]
     pub pose_error: f64,
+    /// Calibration draws composed with each fitted particle (1-16): the belief holds this many times 500 particles (no effect at --pose-error 0).
+    #[arg(long, default_value_t = 1, value_parser = belief_draws, allow_hyphen_values = true)]
+    pub belief_draws: usize,
     /// Pose estimator behind every estimate and hypothesis set.
     #[arg(long, value_enum, default_value_t = EstimatorName::Cluster)]
     pub estimator: EstimatorName,
@@ -389,6 +392,9 @@ pub struct BenchArgs {
     /// Grasp suite: comma-separated calibration conditions, median camera-to-robot pose error in cm, each 0-20 (default 0,6).
     #[arg(long, value_parser = pose_error_list, allow_hyphen_values = true)]
     pub pose_error: Option<PoseErrorList>,
+    /// Grasp suite: calibration draws composed with each fitted particle (1-16): the belief holds this many times 500 particles (default 1; no effect at pose error 0).
+    #[arg(long, value_parser = belief_draws, allow_hyphen_values = true)]
+    pub belief_draws: Option<usize>,
     /// Grasp suite: comma-separated pose estimators, meanshift (§6.3.2) and/or cluster (§7.3.1), each run on the same scenarios (default cluster).
     #[arg(long, value_enum, value_delimiter = ',')]
     pub estimator: Option<Vec<EstimatorName>>,
@@ -507,6 +513,16 @@ fn pose_error_cm(s: &str) -> Result<f64, String> {
         Err(format!(
             "pose error {s} cm must lie in 0-{MAX_POSE_ERROR_CM} cm"
         ))
+    }
+}
+
+fn belief_draws(s: &str) -> Result<usize, String> {
+    use crate::perception::calibration::MAX_DRAWS;
+    match s.trim().parse::<usize>() {
+        Ok(k) if (1..=MAX_DRAWS).contains(&k) => Ok(k),
+        _ => Err(format!(
+            "belief draws '{s}' must be a whole number of draws per fitted particle in 1-{MAX_DRAWS}"
+        )),
     }
 }
 

@@ -192,6 +192,8 @@ fn flags(dir: &Path, obj: &Path) -> Vec<(Vec<String>, String)> {
         (grasp(&["--pose-error", "-1"]), s("pose error -1 cm")),
         (grasp(&["--pose-error", "50"]), s("pose error 50 cm")),
         (grasp(&["--pose-error", "nan"]), s("--pose-error")),
+        (grasp(&["--belief-draws", "0"]), s("belief draws '0'")),
+        (grasp(&["--belief-draws", "17"]), s("belief draws '17'")),
         (grasp(&["--trials", "0"]), s("--trials")),
         (grasp(&["--trials", "99999999999"]), s("--trials")),
         (grasp(&["--threads", "0"]), s("--threads")),

@@ -23,7 +23,7 @@ fn an_exact_calibration_reproduces_the_plain_perception() {
 #[test]
 fn the_error_is_drawn_once_per_trial_and_moves_the_estimate() {
     let m = model();
-    let cal = Calibration { pose_error_cm: 6.0 };
+    let cal = Calibration::new(6.0);
     let one = Scenario::perceive_with(&m, Some(1), &cal, 11).unwrap();
     let three = Scenario::perceive_with(&m, Some(3), &cal, 11).unwrap();
     // one draw per trial, whatever the number of views
@@ -46,7 +46,7 @@ fn the_error_is_drawn_once_per_trial_and_moves_the_estimate() {
 #[test]
 fn every_perceived_particle_rests_on_the_table() {
     let m = model();
-    let s = Scenario::perceive_with(&m, Some(1), &Calibration { pose_error_cm: 6.0 }, 11).unwrap();
+    let s = Scenario::perceive_with(&m, Some(1), &Calibration::new(6.0), 11).unwrap();
     // the truth itself rests there: its lowest model point is at the rest height
     assert!((s.rest.lowest_at(&s.truth) - s.rest.lowest).abs() < 0.005);
     for p in &s.belief.particles {
@@ -72,8 +72,7 @@ fn every_particle_rests_on_the_table_after_a_contact_update() {
     };
     let mut updates = 0;
     for seed in [11u64, 12, 13] {
-        let s = Scenario::perceive_with(&m, Some(1), &Calibration { pose_error_cm: 6.0 }, seed)
-            .unwrap();
+        let s = Scenario::perceive_with(&m, Some(1), &Calibration::new(6.0), seed).unwrap();
         let out = run_strategy(&s, Strategy::MYCROFT, &params, seed);
         for it in out.iterations.iter().filter(|i| i.updated) {
             let snap = it.snapshot.as_ref().expect("kept beliefs");

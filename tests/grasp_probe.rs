@@ -58,7 +58,7 @@ fn a_run_with_probes_closes_away_from_the_grasp_updates_and_goes_on() {
     holding::prepare(&mut m, &params, model_seed(1, "stapler"))
         .unwrap()
         .unwrap();
-    let cal = Calibration { pose_error_cm: 6.0 };
+    let cal = Calibration::new(6.0);
     let mut probed = 0;
     for t in [0, 5] {
         let seed = trial_seed(1, "stapler", 1, t);

@@ -453,8 +453,7 @@ fn a_confirmed_grasp_replans_when_its_closing_moves_the_estimate() {
     let o = (0..10)
         .find_map(|t| {
             let seed = trial_seed(1, "jug", 1, t);
-            let s = Scenario::perceive_with(&m, Some(1), &Calibration { pose_error_cm: 6.0 }, seed)
-                .ok()?;
+            let s = Scenario::perceive_with(&m, Some(1), &Calibration::new(6.0), seed).ok()?;
             let o = run_strategy(&s, Strategy::MYCROFT, &p, seed);
             println!(
                 "trial {t}: {:?}, ends {:?}",

@@ -123,6 +123,10 @@ fn grasp_options(a: &BenchArgs, shard: sweep::Shard) -> grasp::GraspOptions {
         },
         None => grasp,
     };
+    let grasp = grasp::GraspOptions {
+        belief_draws: a.belief_draws.unwrap_or(grasp.belief_draws),
+        ..grasp
+    };
     match &a.estimator {
         Some(e) => {
             let mut estimators = Vec::new();

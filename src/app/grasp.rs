@@ -82,7 +82,8 @@ pub fn run(a: GraspArgs) -> Result<()> {
     let condition = TrialCondition {
         views,
         calibration: Calibration {
-            pose_error_cm: a.pose_error,
+            draws: a.belief_draws,
+            ..Calibration::new(a.pose_error)
         },
         estimator: super::perceive::estimator(a.estimator),
     };

@@ -37,16 +37,42 @@ pub const MAXWELL_MEDIAN: f64 = 1.538_172;
 pub const ROT_DEG_PER_CM: f64 = 2.0;
 
 /// The calibration-error distribution of one condition.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Calibration {
     /// Median translational magnitude `m` (cm).
     pub pose_error_cm: f64,
+    /// Draws of `E⁻¹` composed with each fitted particle in
+    /// [`Calibration::spread`]: the belief holds this many times the fitted
+    /// particles ([`DEFAULT_DRAWS`]; no effect at an exact calibration).
+    pub draws: usize,
+}
+
+/// One calibration draw per fitted particle: the belief holds the 500 fitted
+/// particles ([`crate::perception::params::FittingParams::particles`]).
+pub const DEFAULT_DRAWS: usize = 1;
+
+/// Most draws per fitted particle `--belief-draws` accepts.
+pub const MAX_DRAWS: usize = 16;
+
+impl Default for Calibration {
+    fn default() -> Self {
+        Calibration::exact()
+    }
 }
 
 impl Calibration {
+    /// The distribution of median magnitude `pose_error_cm`, one draw per
+    /// fitted particle.
+    pub fn new(pose_error_cm: f64) -> Calibration {
+        Calibration {
+            pose_error_cm,
+            draws: DEFAULT_DRAWS,
+        }
+    }
+
     /// An exact calibration.
     pub fn exact() -> Calibration {
-        Calibration { pose_error_cm: 0.0 }
+        Calibration::new(0.0)
     }
 
     /// σ of each translation component (m).
@@ -73,20 +99,22 @@ impl Calibration {
     }
 
     /// The belief the robot holds given the calibration's distribution: each
-    /// particle `p` composed with its own draw `E_i⁻¹` about the particle's
-    /// `centre` (object frame), weights kept. Unchanged for an exact calibration.
+    /// particle `p` composed with [`Calibration::draws`] draws `E_i⁻¹` of its
+    /// own about the particle's `centre` (object frame), each keeping `p`'s
+    /// weight. Unchanged for an exact calibration.
     pub fn spread(&self, belief: &Belief, centre: &Point3<f64>, rng: &mut impl Rng) -> Belief {
         if self.pose_error_cm == 0.0 {
             return belief.clone();
         }
-        let particles = belief
-            .particles
-            .iter()
-            .map(|p| Particle {
-                pose: self.sample(&(p.pose * centre), rng).inverse() * p.pose,
-                weight: p.weight,
-            })
-            .collect();
+        let mut particles = Vec::with_capacity(belief.len() * self.draws.max(1));
+        for p in &belief.particles {
+            for _ in 0..self.draws.max(1) {
+                particles.push(Particle {
+                    pose: self.sample(&(p.pose * centre), rng).inverse() * p.pose,
+                    weight: p.weight,
+                });
+            }
+        }
         Belief::new(particles)
     }
 }
@@ -99,7 +127,7 @@ mod tests {
 
     #[test]
     fn the_median_displacement_of_the_centre_is_the_nominal_magnitude() {
-        let cal = Calibration { pose_error_cm: 6.0 };
+        let cal = Calibration::new(6.0);
         let centre = Point3::new(0.5, 0.1, 0.8);
         let mut rng = ChaCha8Rng::seed_from_u64(7);
         let mut d: Vec<f64> = (0..4001)
@@ -131,5 +159,46 @@ mod tests {
             cal.spread(&b, &Point3::origin(), &mut rng).particles,
             b.particles
         );
+    }
+
+    #[test]
+    fn each_fitted_particle_gets_its_own_draws() {
+        let fitted = Belief::new(
+            (0..3)
+                .map(|i| Particle {
+                    pose: Isometry3::translation(0.1 * i as f64, 0.0, 0.0),
+                    weight: 1.0 + i as f64,
+                })
+                .collect(),
+        );
+        let one = Calibration::new(6.0);
+        let four = Calibration { draws: 4, ..one };
+        let spread = |cal: &Calibration| {
+            cal.spread(
+                &fitted,
+                &Point3::origin(),
+                &mut ChaCha8Rng::seed_from_u64(3),
+            )
+        };
+        let (b1, b4) = (spread(&one), spread(&four));
+        assert_eq!((b1.len(), b4.len()), (3, 12));
+        // the first draw of the first particle is the same; its others differ
+        assert_eq!(b1.particles[0].pose, b4.particles[0].pose);
+        assert_ne!(b4.particles[0].pose, b4.particles[1].pose);
+        // every draw keeps its particle's (normalised) weight, in order
+        for (k, p) in b4.particles.iter().enumerate() {
+            let w = b1.particles[k / 4].weight / 4.0;
+            assert!(
+                (p.weight - w).abs() < 1e-12,
+                "draw {k}: {} vs {w}",
+                p.weight
+            );
+            let off = p.pose.translation.vector - fitted.particles[k / 4].pose.translation.vector;
+            assert!(
+                off.norm() < 0.3,
+                "draw {k} is {} m from its particle",
+                off.norm()
+            );
+        }
     }
 }

@@ -81,6 +81,9 @@ pub struct GraspOptions {
     pub views: Vec<usize>,
     /// Calibration conditions: median pose error (cm), [`DEFAULT_POSE_ERRORS`].
     pub pose_errors: Vec<f64>,
+    /// Calibration draws per fitted particle ([`Calibration::draws`];
+    /// `--belief-draws`).
+    pub belief_draws: usize,
     /// Pose estimators, each run on the same scenarios (default: mean-shift
     /// + clustering, §7.3.1).
     pub estimators: Vec<Estimator>,
@@ -101,6 +104,7 @@ impl GraspOptions {
             objects: objects.unwrap_or_else(|| DEFAULT_OBJECTS.map(String::from).to_vec()),
             views: views.unwrap_or_else(|| DEFAULT_VIEWS.to_vec()),
             pose_errors: DEFAULT_POSE_ERRORS.to_vec(),
+            belief_draws: crate::perception::calibration::DEFAULT_DRAWS,
             estimators: vec![Estimator::MeanShiftClustering],
             trials,
             resume: false,
@@ -123,6 +127,7 @@ pub(crate) struct Job {
     object: String,
     views: usize,
     pose_error_cm: f64,
+    belief_draws: usize,
     estimator: Estimator,
     trial: usize,
     seed: u64,
@@ -239,6 +244,7 @@ fn all_jobs(seed: u64, opts: &GraspOptions) -> Vec<Job> {
                             object: name.clone(),
                             views: v,
                             pose_error_cm: pe,
+                            belief_draws: opts.belief_draws,
                             estimator,
                             trial: t,
                             seed: trial_seed(seed, &name, v, t),

@@ -17,7 +17,8 @@ pub(crate) fn run_job(
             &TrialCondition {
                 views: Some(job.views),
                 calibration: Calibration {
-                    pose_error_cm: job.pose_error_cm,
+                    draws: job.belief_draws,
+                    ..Calibration::new(job.pose_error_cm)
                 },
                 estimator: job.estimator,
             },
@@ -318,6 +319,11 @@ pub(crate) fn identity(
         content_hash(format!("{:?}", opts.params).as_bytes()).into(),
     );
     id.insert("mjcf".into(), tree_hash(&ctx.mjcf)?.into());
+    // recorded only when not the default, so directories written before the
+    // option existed keep their identity
+    if opts.belief_draws != crate::perception::calibration::DEFAULT_DRAWS {
+        id.insert("belief_draws".into(), opts.belief_draws.into());
+    }
     for o in opts.objects.iter().filter(|o| looks_like_path(o)) {
         let xml = Path::new(o);
         let both = format!(
@@ -347,6 +353,7 @@ pub(crate) fn write_meta(
         "pose_errors": opts.pose_errors,
         "estimators": opts.estimators.iter().map(|e| e.name()).collect::<Vec<_>>(),
         "calibration": "per trial, believed = E · true; t ~ N(0, σ²I), σ = m/1.5382 cm; rotation vector ~ N(0, σ_r²I) about the object centre, σ_r = 2°/cm · σ (perception::calibration)",
+        "belief_draws": opts.belief_draws,
         "success_tolerance": {"linear_m": GRASP_TOLERANCE_M, "deg": GRASP_TOLERANCE_DEG},
         "trials_per_condition": opts.trials,
         "trials_total": total_jobs,
