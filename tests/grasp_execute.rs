@@ -215,7 +215,11 @@ fn planned_approaches_without_the_object_read_no_contact() {
         let round_trip: Vec<Vec<f64>> = approach.iter().chain(&back[1..]).cloned().collect();
         let margin = DetectorParams::default().threshold / 3.0;
         let motions = [&approach, &back, &round_trip];
-        for (k, (peak, first)) in free_motion_responses(&s, &motions, 0.1).iter().enumerate() {
+        for (k, (peak, first)) in
+            free_motion_responses(&s, &motions, ExecParams::default().ramp_time)
+                .iter()
+                .enumerate()
+        {
             assert!(
                 first.is_none(),
                 "{name} motion {k}: a contact read at (step, progress, joints) {first:?}"

@@ -405,10 +405,19 @@ fn a_back_off_after_an_approach_contact_passes_where_the_robot_was_clear() {
     assert_eq!(marked.len(), plain.len() + 1);
     assert_eq!(marked[at + 1], q_at(stop), "the mark comes before the stop");
 
+    // where along the stop's segment a configuration lies (0 at waypoint
+    // c − 1, 1 at c)
+    let along = |q: &[f64]| -> f64 {
+        let (a, b) = (&traj[c - 1], &traj[c]);
+        let d: Vec<f64> = a.iter().zip(b).map(|(x, y)| y - x).collect();
+        let dot: f64 = q.iter().zip(a).zip(&d).map(|((q, a), d)| (q - a) * d).sum();
+        dot / d.iter().map(|d| d * d).sum::<f64>()
+    };
     let near = backoff_path(&s.cloud, robot, &plain, ranges, far, false, None);
+    let end = along(near.last().expect("a back-off path"));
     assert!(
-        !near.contains(&q_at(clear)),
-        "with the stop free of the estimate, the old back-off stays by the stop"
+        end > 0.3 + 1e-6,
+        "with the stop free of the estimate, the old back-off stays by the stop (it ends at {end:.3} of the segment)"
     );
     let back = backoff_path(&s.cloud, robot, &marked, ranges, far, false, Some(at));
     assert_eq!(back.first(), Some(&q_at(stop)));
