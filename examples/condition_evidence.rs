@@ -17,33 +17,9 @@ use std::collections::{BTreeMap, BTreeSet};
 use anyhow::{Context, Result};
 use spamplan::bench::paired::sign_test;
 
-type Row = BTreeMap<String, String>;
-
-fn read(path: &str) -> Result<Vec<Row>> {
-    let mut r = csv::Reader::from_path(path).with_context(|| path.to_string())?;
-    r.deserialize().map(|x| x.map_err(Into::into)).collect()
-}
-
-fn num(r: &Row, k: &str) -> f64 {
-    r.get(k).and_then(|v| v.parse().ok()).unwrap_or(f64::NAN)
-}
-
-fn median(v: Vec<f64>) -> f64 {
-    spamplan::bench::stats::median(v).unwrap_or(f64::NAN)
-}
-
-/// A run: object, views, pose error, estimator, trial, strategy.
-fn run_key(r: &Row) -> [String; 6] {
-    [
-        "object",
-        "views",
-        "pose_error_cm",
-        "estimator",
-        "trial",
-        "strategy",
-    ]
-    .map(|k| r[k].clone())
-}
+#[path = "common/csv_rows.rs"]
+mod csv_rows;
+use csv_rows::{median, num, read, run_key, Row};
 
 fn main() -> Result<()> {
     let dir = std::env::args()

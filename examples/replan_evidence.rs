@@ -26,20 +26,9 @@ use anyhow::{Context, Result};
 use spamplan::bench::paired::sign_test;
 use spamplan::grasp::scoring::{GRASP_TOLERANCE_DEG, GRASP_TOLERANCE_M};
 
-type Row = BTreeMap<String, String>;
-
-fn read(path: &str) -> Result<Vec<Row>> {
-    let mut r = csv::Reader::from_path(path).with_context(|| path.to_string())?;
-    r.deserialize().map(|x| x.map_err(Into::into)).collect()
-}
-
-fn num(r: &Row, k: &str) -> f64 {
-    r.get(k).and_then(|v| v.parse().ok()).unwrap_or(f64::NAN)
-}
-
-fn median(v: Vec<f64>) -> f64 {
-    spamplan::bench::stats::median(v).unwrap_or(f64::NAN)
-}
+#[path = "common/csv_rows.rs"]
+mod csv_rows;
+use csv_rows::{median, num, read, run_key, Row};
 
 fn main() -> Result<()> {
     let a: Vec<String> = std::env::args().collect();
@@ -273,17 +262,7 @@ fn main() -> Result<()> {
 /// false): how many, by how the run's iteration before ended, and for
 /// `strategy` how its one-finger ones moved the estimate.
 fn stops_without_contact(its: &[Row], strategy: &str) {
-    let run = |i: &Row| {
-        [
-            "object",
-            "views",
-            "pose_error_cm",
-            "estimator",
-            "trial",
-            "strategy",
-        ]
-        .map(|k| i[k].clone())
-    };
+    let run = run_key;
     let (mut stops, mut by_before) = (0, BTreeMap::<String, usize>::new());
     let mut by_object = BTreeMap::<String, usize>::new();
     let (mut one, mut closer, mut change) = (0, 0, 0.0);
