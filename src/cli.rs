@@ -184,6 +184,9 @@ pub struct PerceiveArgs {
     /// Camera-to-robot calibration error: median translational pose error in cm (0-20; 0 = exact).
     #[arg(long, default_value_t = 0.0, value_parser = pose_error_cm, allow_hyphen_values = true)]
     pub pose_error: f64,
+    /// Calibration draws composed with each fitted particle (1-16): the belief holds this many times --particles particles (no effect at --pose-error 0).
+    #[arg(long, default_value_t = 1, value_parser = belief_draws, allow_hyphen_values = true)]
+    pub belief_draws: usize,
     /// Seed of the trial (placement, views, depth noise, belief).
     #[arg(long, default_value_t = 1, allow_hyphen_values = true)]
     pub seed: u64,

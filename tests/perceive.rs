@@ -151,6 +151,10 @@ fn cli_perceives_an_object_copied_outside_mjcf_by_its_path() {
             "40",
             "--estimator",
             "meanshift",
+            "--pose-error",
+            "4",
+            "--belief-draws",
+            "3",
         ])
         .args(["--out", "res", "--ply", "ply"])
         .output()
@@ -165,7 +169,8 @@ fn cli_perceives_an_object_copied_outside_mjcf_by_its_path() {
         "object       my_stapler",
         "coverage",
         "estimate",
-        "belief       ",
+        // 40 fitted particles, each composed with 3 calibration draws
+        "belief       120 particles",
         "ray casting",
         "wrote",
     ] {
@@ -211,6 +216,8 @@ fn cli_bad_inputs_give_one_line() {
         ("--views", "8"),
         ("--particles", "0"),
         ("--particles", "-5"),
+        ("--belief-draws", "0"),
+        ("--belief-draws", "17"),
     ] {
         let e = one_error_line(d, &["--object", "jug", flag, v]);
         assert!(e.contains(v) || e.contains(flag), "{e}");

@@ -38,6 +38,7 @@ pub fn run(a: PerceiveArgs) -> Result<()> {
     let mut params = PerceptionParams::default();
     params.fitting.particles = a.particles as usize;
     params.calibration.pose_error_cm = a.pose_error;
+    params.calibration.draws = a.belief_draws;
     let est = estimator(a.estimator);
     std::fs::create_dir_all(&a.out)
         .with_context(|| format!("cannot create {}", a.out.display()))?;
