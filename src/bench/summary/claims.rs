@@ -55,7 +55,7 @@ fn binary_line(
     let pv = mcnemar_exact(ab, ba);
     let (d, lo, hi) = paired_proportion_diff_ci95(n, ab, ba);
     let text = format!(
-        "{} {}, {} {}; discordant {ab} vs {ba}, difference {:+.0} pp [{:+.0}, {:+.0}], McNemar p = {}",
+        "{} {}, {} {}; discordant {ab} vs {ba}, difference {:+.0} pp [{:+.0}, {:+.0}], McNemar {}",
         a.label(),
         pct(ka, n),
         b.label(),
@@ -63,16 +63,26 @@ fn binary_line(
         100.0 * d,
         100.0 * lo,
         100.0 * hi,
-        p_text(pv)
+        p_is(pv)
     );
     (text, pv, d)
 }
 
+/// A p-value for a table cell: three decimals, or "< 0.001".
 pub(crate) fn p_text(p: f64) -> String {
     if p < 0.001 {
         "< 0.001".into()
     } else {
         format!("{p:.3}")
+    }
+}
+
+/// A p-value in a sentence: "p = 0.031", or "p < 0.001".
+pub(crate) fn p_is(p: f64) -> String {
+    if p < 0.001 {
+        "p < 0.001".into()
+    } else {
+        format!("p = {p:.3}")
     }
 }
 
@@ -157,10 +167,10 @@ fn iteration_test(rows: &[&GraspRunRow]) -> (String, f64, f64) {
         (h.estimate, format!("[{:+.2}, {:+.2}]", h.low, h.high))
     });
     let text = format!(
-        "IR3ne {:.2}, MYCROFT {:.2} mean iterations over {n} pairs ({ties} tied); median difference {d:+.2} {ci}, {test} p = {}",
+        "IR3ne {:.2}, MYCROFT {:.2} mean iterations over {n} pairs ({ties} tied); median difference {d:+.2} {ci}, {test} {}",
         mean(&i).unwrap_or(0.0),
         mean(&m).unwrap_or(0.0),
-        p_text(p)
+        p_is(p)
     );
     (text, p, direction)
 }
@@ -221,14 +231,14 @@ fn update_claim(s: &mut String, iters: &[GraspIterationRow], objects: &[String])
     let ne = events.len();
     let _ = writeln!(
         s,
-        "4. **a contact update leaves the estimate closer to the truth** — {}: linear error smaller after {} of the {ne} contact updates, larger after {} (sign test p = {}); rotational (quaternion distance) smaller after {}, larger after {} (sign test p = {})",
+        "4. **a contact update leaves the estimate closer to the truth** — {}: linear error smaller after {} of the {ne} contact updates, larger after {} (sign test {}); rotational (quaternion distance) smaller after {}, larger after {} (sign test {})",
         judged(lin.p_value, lin.n_pos as f64 - lin.n_neg as f64, 1.0),
         pct(lin.n_pos, ne),
         lin.n_neg,
-        p_text(lin.p_value),
+        p_is(lin.p_value),
         pct(rot.n_pos, ne),
         rot.n_neg,
-        p_text(rot.p_value),
+        p_is(rot.p_value),
     );
     for st in [Strategy::MYCROFT, Strategy::IR3NE] {
         let ev: Vec<_> = events.iter().filter(|r| r.strategy == st.name()).collect();
@@ -253,14 +263,14 @@ fn update_claim(s: &mut String, iters: &[GraspIterationRow], objects: &[String])
         let (lin, rot) = update_tests(&ev);
         let _ = writeln!(
             s,
-            "  - {o}: {} updates; linear smaller {}, larger {} (p = {}); rotational smaller {}, larger {} (p = {})",
+            "  - {o}: {} updates; linear smaller {}, larger {} ({}); rotational smaller {}, larger {} ({})",
             ev.len(),
             pct(lin.n_pos, ev.len()),
             lin.n_neg,
-            p_text(lin.p_value),
+            p_is(lin.p_value),
             pct(rot.n_pos, ev.len()),
             rot.n_neg,
-            p_text(rot.p_value),
+            p_is(rot.p_value),
         );
     }
 }

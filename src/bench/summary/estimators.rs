@@ -66,11 +66,11 @@ fn error_line(
         format!("{:+.4} [{:+.4}, {:+.4}]{unit}", h.estimate, h.low, h.high)
     });
     format!(
-        "median {:.4} vs {:.4}{unit} over {} trials; difference (Hodges–Lehmann) {hl}; Wilcoxon p = {}",
+        "median {:.4} vs {:.4}{unit} over {} trials; difference (Hodges–Lehmann) {hl}; Wilcoxon {}",
         med(&xa),
         med(&xb),
         xa.len(),
-        p_text(w.p_value)
+        p_is(w.p_value)
     )
 }
 
@@ -119,14 +119,14 @@ pub(crate) fn estimator_section(s: &mut String, runs: &[GraspRunRow], order: &Or
             let pv = mcnemar_exact(ab, ba);
             let _ = writeln!(
                 s,
-                "- {} success: {first} {}, {other} {}; discordant {ab} vs {ba}, difference {:+.0} pp [{:+.0}, {:+.0}], McNemar p = {} — {}",
+                "- {} success: {first} {}, {other} {}; discordant {ab} vs {ba}, difference {:+.0} pp [{:+.0}, {:+.0}], McNemar {} — {}",
                 st.label(),
                 pct(ka, n),
                 pct(kb, n),
                 100.0 * d,
                 100.0 * lo,
                 100.0 * hi,
-                p_text(pv),
+                p_is(pv),
                 if pv < ALPHA { "a detectable difference" } else { "no detectable difference" }
             );
         }

@@ -62,12 +62,12 @@ pub(crate) fn pose_error_overview(s: &mut String, runs: &[GraspRunRow], conditio
             let (d, lo, hi) = paired_proportion_diff_ci95(n, b, c);
             let _ = writeln!(
                 s,
-                "| {pe} | {} vs ELEMENTARY | {b} vs {c} | {:+.0} [{:+.0}, {:+.0}] | {:.3} |",
+                "| {pe} | {} vs ELEMENTARY | {b} vs {c} | {:+.0} [{:+.0}, {:+.0}] | {} |",
                 st.label(),
                 100.0 * d,
                 100.0 * lo,
                 100.0 * hi,
-                mcnemar_exact(b, c)
+                crate::bench::summary::claims::p_text(mcnemar_exact(b, c))
             );
         }
     }

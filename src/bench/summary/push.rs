@@ -74,10 +74,11 @@ pub(crate) fn push_section(s: &mut String, push: &[PushRunRow]) {
         let p_value = binomial_tail(executed, n, 0.9);
         let _ = writeln!(
             s,
-            "Thesis (§5.4.3): every planned and executed trial of N = 4, 8, 12 reaches the goal (30/30). This run ({world}): execution with re-planning reached it in {} {}, the first plan alone in {}. Exact binomial test of H0 \"the executed success rate is at most 90 %\": p = {p_value:.3} — {}.\n",
+            "Thesis (§5.4.3): every planned and executed trial of N = 4, 8, 12 reaches the goal (30/30). This run ({world}): execution with re-planning reached it in {} {}, the first plan alone in {}. Exact binomial test of H0 \"the executed success rate is at most 90 %\": {} — {}.\n",
             pct(executed, n),
             wilson_text(executed, n),
             pct(planned, n),
+            crate::bench::summary::claims::p_is(p_value),
             if p_value < crate::bench::summary::claims::ALPHA {
                 "supported (p < 0.05)"
             } else {
@@ -192,7 +193,8 @@ fn friedman_push(s: &mut String, push: &[PushRunRow], configs: &[&str]) {
         let (chi2, df, p) = friedman(&blocks);
         let _ = writeln!(
             s,
-            "- {what}: χ² = {chi2:.2}, df = {df}, p = {p:.3} — {}",
+            "- {what}: χ² = {chi2:.2}, df = {df}, {} — {}",
+            crate::bench::summary::claims::p_is(p),
             if p < crate::bench::summary::claims::ALPHA {
                 "the configurations differ (p < 0.05)"
             } else {
@@ -261,7 +263,9 @@ fn paired_push(s: &mut String, push: &[PushRunRow]) {
         });
         let _ = writeln!(
             s,
-            "| {a} vs {b} | {what} | {n} | {ci} | {p:.3} | {ph:.3} | {} |",
+            "| {a} vs {b} | {what} | {n} | {ci} | {} | {} | {} |",
+            crate::bench::summary::claims::p_text(p),
+            crate::bench::summary::claims::p_text(ph),
             verdict(ph, direction, crate::bench::summary::claims::ALPHA)
         );
     }

@@ -229,7 +229,15 @@ fn an_iteration_difference_in_few_untied_pairs_is_judged_by_its_sign_test() {
         views: vec![1],
         ..sample_order()
     };
-    let c2 = claim(&render(&runs, &[], &[], &order, ""), "2");
+    let md = render(&runs, &[], &[], &order, "");
+    // MYCROFT lifts in all 40, ELEMENTARY in none: 2 · 2⁻⁴⁰, written as a bound
+    let c1 = claim(&md, "1");
+    assert!(
+        c1.contains("discordant 40 vs 0") && c1.contains("McNemar p < 0.001"),
+        "{c1}"
+    );
+    assert!(!md.contains("p = <"), "{md}");
+    let c2 = claim(&md, "2");
     assert!(
         c2.contains("(32 tied); median difference +0.00")
             && c2.contains("sign test p = 0.008")
