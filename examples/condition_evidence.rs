@@ -15,7 +15,7 @@
 use std::collections::{BTreeMap, BTreeSet};
 
 use anyhow::{Context, Result};
-use spamplan::bench::paired::sign_test;
+use spamplan::bench::paired::{p_is, sign_test};
 
 #[path = "common/csv_rows.rs"]
 mod csv_rows;
@@ -75,8 +75,11 @@ fn iterations_paired(rs: &[&Row]) {
         .unzip();
     let t = sign_test(&i, &m);
     println!(
-        "  IR3ne against MYCROFT iterations: more in {}, fewer in {}, tied {} (sign test p = {:.3})",
-        t.n_pos, t.n_neg, t.n_zero, t.p_value
+        "  IR3ne against MYCROFT iterations: more in {}, fewer in {}, tied {} (sign test {})",
+        t.n_pos,
+        t.n_neg,
+        t.n_zero,
+        p_is(t.p_value)
     );
 }
 

@@ -12,7 +12,7 @@
 use std::collections::BTreeMap;
 
 use anyhow::{bail, Context, Result};
-use spamplan::bench::paired::{mcnemar_exact, paired_proportion_diff_ci95, sign_test};
+use spamplan::bench::paired::{mcnemar_exact, p_is, paired_proportion_diff_ci95, sign_test};
 
 type Row = BTreeMap<String, String>;
 
@@ -79,14 +79,14 @@ fn main() -> Result<()> {
         let s = sign_test(&ia, &ib);
         let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len() as f64;
         println!(
-            "{st}: success A {sa}/{n}, B {sb}/{n}; discordant {b} vs {c}, {:+.0} pp [{:+.0}, {:+.0}], McNemar p = {:.4}; mean iterations A {:.2}, B {:.2}, sign test p = {:.3}",
+            "{st}: success A {sa}/{n}, B {sb}/{n}; discordant {b} vs {c}, {:+.0} pp [{:+.0}, {:+.0}], McNemar p = {:.4}; mean iterations A {:.2}, B {:.2}, sign test {}",
             d * 100.0,
             lo * 100.0,
             hi * 100.0,
             mcnemar_exact(b, c),
             mean(&ia),
             mean(&ib),
-            s.p_value
+            p_is(s.p_value)
         );
         let mut objects: Vec<&str> = pairs.iter().map(|p| p.0["object"].as_str()).collect();
         objects.dedup();

@@ -9,7 +9,9 @@
 use std::path::Path;
 
 use anyhow::{bail, Result};
-use spamplan::bench::paired::{mcnemar_exact, paired_proportion_diff_ci95, wilcoxon_signed_rank};
+use spamplan::bench::paired::{
+    mcnemar_exact, p_is, paired_proportion_diff_ci95, wilcoxon_signed_rank,
+};
 use spamplan::bench::push::PushRunRow;
 use spamplan::bench::sweep::read_rows;
 
@@ -51,7 +53,7 @@ fn main() -> Result<()> {
         let (d, lo, hi) = paired_proportion_diff_ci95(n, only_warm, only_cold);
         println!(
             "{:<5} trials {n:>2}  reached warm {} cold {} (discordant {only_warm} vs {only_cold}, \
-             {:+.0} pp [{:+.0}, {:+.0}], McNemar p = {:.3})  mean nodes warm {:.0} cold {:.0}  \
+             {:+.0} pp [{:+.0}, {:+.0}], McNemar {})  mean nodes warm {:.0} cold {:.0}  \
              fewer with warm {}/{n}  Wilcoxon p = {:.4} ({:?}, {} non-zero)  re-plans warm {} (joined {}) cold {}",
             c.unwrap_or("all"),
             pairs.iter().filter(|p| p.0.success).count(),
@@ -59,7 +61,7 @@ fn main() -> Result<()> {
             100.0 * d,
             100.0 * lo,
             100.0 * hi,
-            mcnemar_exact(only_warm, only_cold),
+            p_is(mcnemar_exact(only_warm, only_cold)),
             mean(&wn),
             mean(&cn),
             wn.iter().zip(&cn).filter(|(w, c)| w < c).count(),

@@ -23,7 +23,7 @@
 use std::collections::BTreeMap;
 
 use anyhow::{Context, Result};
-use spamplan::bench::paired::sign_test;
+use spamplan::bench::paired::{p_is, sign_test};
 use spamplan::grasp::scoring::{GRASP_TOLERANCE_DEG, GRASP_TOLERANCE_M};
 
 #[path = "common/csv_rows.rs"]
@@ -333,13 +333,13 @@ fn first_plan_information(its: &[Row]) {
     let s = sign_test(&ir3ne, &mycroft);
     let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len().max(1) as f64;
     println!(
-        "first plans, IR3ne against MYCROFT on the same scenario: {} of {} differ; where they do, Σ(1−J) IR3ne {:.2} against MYCROFT {:.2} (mean), IR3ne more in {}, less in {}, sign test p = {:.3}",
+        "first plans, IR3ne against MYCROFT on the same scenario: {} of {} differ; where they do, Σ(1−J) IR3ne {:.2} against MYCROFT {:.2} (mean), IR3ne more in {}, less in {}, sign test {}",
         differ.len(),
         pairs.len(),
         mean(&ir3ne),
         mean(&mycroft),
         s.n_pos,
         s.n_neg,
-        s.p_value
+        p_is(s.p_value)
     );
 }

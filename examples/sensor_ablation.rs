@@ -73,7 +73,7 @@ const MOVE_SWEEPS: usize = 5;
 /// the estimate; the tighter one is the library's `GRASP_CHECK_M` (4 mm).
 const GRASP_CHECK_LOOSE_M: f64 = 0.01;
 use spamplan::bench::grasp::{model_seed, trial_seed, GRASP_TOLERANCE_DEG, GRASP_TOLERANCE_M};
-use spamplan::bench::paired::{mcnemar_exact, paired_proportion_diff_ci95, sign_test};
+use spamplan::bench::paired::{mcnemar_exact, p_is, paired_proportion_diff_ci95, sign_test};
 use spamplan::bench::summary::KNOCKED_OVER_DEG;
 use spamplan::grasp::episode::run_strategy;
 use spamplan::grasp::holding;
@@ -629,15 +629,18 @@ fn report(
             let st = sign_test(&its, &b_its);
             (
                 format!(
-                    "discordant {ab} vs {ba}, {:+.0} pp [{:+.0}, {:+.0}], p = {:.3}",
+                    "discordant {ab} vs {ba}, {:+.0} pp [{:+.0}, {:+.0}], {}",
                     100.0 * d,
                     100.0 * lo,
                     100.0 * hi,
-                    mcnemar_exact(ab, ba)
+                    p_is(mcnemar_exact(ab, ba))
                 ),
                 format!(
-                    "more {} / fewer {} / tied {}, p = {:.3}",
-                    st.n_pos, st.n_neg, st.n_zero, st.p_value
+                    "more {} / fewer {} / tied {}, {}",
+                    st.n_pos,
+                    st.n_neg,
+                    st.n_zero,
+                    p_is(st.p_value)
                 ),
             )
         };
@@ -669,11 +672,11 @@ fn report(
                 .count();
             let (d, lo, hi) = paired_proportion_diff_ci95(n, ab, ba);
             println!(
-                "- {name}: discordant {ab} vs {ba}, {:+.0} pp [{:+.0}, {:+.0}], p = {:.3}",
+                "- {name}: discordant {ab} vs {ba}, {:+.0} pp [{:+.0}, {:+.0}], {}",
                 100.0 * d,
                 100.0 * lo,
                 100.0 * hi,
-                mcnemar_exact(ab, ba)
+                p_is(mcnemar_exact(ab, ba))
             );
         }
     }
@@ -725,9 +728,9 @@ fn report(
                     .filter(|r| !r[k].success && r[k - 1].success)
                     .count();
                 println!(
-                    "  - {}: discordant {ab} vs {ba}, McNemar p = {:.3}",
+                    "  - {}: discordant {ab} vs {ba}, McNemar {}",
                     variants[k].0,
-                    mcnemar_exact(ab, ba)
+                    p_is(mcnemar_exact(ab, ba))
                 );
             }
         }

@@ -6,7 +6,7 @@
 //! * continuous outcomes (cost, time, ...): [`wilcoxon_signed_rank`],
 //!   [`sign_test`] and [`hodges_lehmann_ci95`];
 //! * more than two strategies: [`friedman`]; many comparisons: [`holm`];
-//! * reporting: [`verdict`].
+//! * reporting: [`verdict`], [`p_text`] and [`p_is`].
 //!
 //! Conventions shared by every function:
 //! * all p-values are two-sided and lie in `[0, 1]`;
@@ -479,6 +479,24 @@ pub fn verdict(p: f64, effect_sign: f64, alpha: f64) -> Verdict {
         Verdict::Contradicted { alpha }
     } else {
         Verdict::NoDetectableDifference
+    }
+}
+
+/// A p-value for a table cell: three decimals, or "< 0.001".
+pub fn p_text(p: f64) -> String {
+    if p < 0.001 {
+        "< 0.001".into()
+    } else {
+        format!("{p:.3}")
+    }
+}
+
+/// A p-value in a sentence: "p = 0.031", or "p < 0.001".
+pub fn p_is(p: f64) -> String {
+    if p < 0.001 {
+        "p < 0.001".into()
+    } else {
+        format!("p = {p:.3}")
     }
 }
 

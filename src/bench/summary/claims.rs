@@ -13,7 +13,7 @@
 
 use super::*;
 use crate::bench::paired::{
-    hodges_lehmann_ci95, mcnemar_exact, paired_proportion_diff_ci95, sign_test, verdict,
+    hodges_lehmann_ci95, mcnemar_exact, p_is, paired_proportion_diff_ci95, sign_test, verdict,
     wilcoxon_signed_rank, SignResult,
 };
 
@@ -66,24 +66,6 @@ fn binary_line(
         p_is(pv)
     );
     (text, pv, d)
-}
-
-/// A p-value for a table cell: three decimals, or "< 0.001".
-pub(crate) fn p_text(p: f64) -> String {
-    if p < 0.001 {
-        "< 0.001".into()
-    } else {
-        format!("{p:.3}")
-    }
-}
-
-/// A p-value in a sentence: "p = 0.031", or "p < 0.001".
-pub(crate) fn p_is(p: f64) -> String {
-    if p < 0.001 {
-        "p < 0.001".into()
-    } else {
-        format!("p = {p:.3}")
-    }
 }
 
 /// Verdict on "a > b" (or "a < b" with `sign` = −1) from p and the effect.

@@ -7,7 +7,7 @@
 
 use super::*;
 use crate::bench::paired::{
-    hodges_lehmann_ci95, mcnemar_exact, paired_proportion_diff_ci95, wilcoxon_signed_rank,
+    hodges_lehmann_ci95, mcnemar_exact, p_is, paired_proportion_diff_ci95, wilcoxon_signed_rank,
 };
 
 /// A scenario and strategy: object, views, pose-error condition, trial, strategy.

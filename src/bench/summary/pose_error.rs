@@ -67,7 +67,7 @@ pub(crate) fn pose_error_overview(s: &mut String, runs: &[GraspRunRow], conditio
                 100.0 * d,
                 100.0 * lo,
                 100.0 * hi,
-                crate::bench::summary::claims::p_text(mcnemar_exact(b, c))
+                crate::bench::paired::p_text(mcnemar_exact(b, c))
             );
         }
     }

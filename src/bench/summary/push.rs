@@ -78,7 +78,7 @@ pub(crate) fn push_section(s: &mut String, push: &[PushRunRow]) {
             pct(executed, n),
             wilson_text(executed, n),
             pct(planned, n),
-            crate::bench::summary::claims::p_is(p_value),
+            crate::bench::paired::p_is(p_value),
             if p_value < crate::bench::summary::claims::ALPHA {
                 "supported (p < 0.05)"
             } else {
@@ -194,7 +194,7 @@ fn friedman_push(s: &mut String, push: &[PushRunRow], configs: &[&str]) {
         let _ = writeln!(
             s,
             "- {what}: χ² = {chi2:.2}, df = {df}, {} — {}",
-            crate::bench::summary::claims::p_is(p),
+            crate::bench::paired::p_is(p),
             if p < crate::bench::summary::claims::ALPHA {
                 "the configurations differ (p < 0.05)"
             } else {
@@ -264,8 +264,8 @@ fn paired_push(s: &mut String, push: &[PushRunRow]) {
         let _ = writeln!(
             s,
             "| {a} vs {b} | {what} | {n} | {ci} | {} | {} | {} |",
-            crate::bench::summary::claims::p_text(p),
-            crate::bench::summary::claims::p_text(ph),
+            crate::bench::paired::p_text(p),
+            crate::bench::paired::p_text(ph),
             verdict(ph, direction, crate::bench::summary::claims::ALPHA)
         );
     }
