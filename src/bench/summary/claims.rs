@@ -213,8 +213,9 @@ fn update_claim(s: &mut String, iters: &[GraspIterationRow], objects: &[String])
     let ne = events.len();
     let _ = writeln!(
         s,
-        "4. **a contact update leaves the estimate closer to the truth** — {}: linear error smaller after {} of the {ne} contact updates, larger after {} (sign test {}); rotational (quaternion distance) smaller after {}, larger after {} (sign test {})",
+        "4. **a contact update leaves the estimate closer to the truth** — position {}, rotation {}: linear error smaller after {} of the {ne} contact updates, larger after {} (sign test {}); rotational (quaternion distance) smaller after {}, larger after {} (sign test {})",
         judged(lin.p_value, lin.n_pos as f64 - lin.n_neg as f64, 1.0),
+        judged(rot.p_value, rot.n_pos as f64 - rot.n_neg as f64, 1.0),
         pct(lin.n_pos, ne),
         lin.n_neg,
         p_is(lin.p_value),

@@ -280,6 +280,29 @@ fn the_update_claim_tests_the_rotation_and_each_object_apart() {
 }
 
 #[test]
+fn the_update_claim_judges_the_position_and_the_rotation_each_by_its_own_test() {
+    // twelve updates that pull the position in and turn the estimate away:
+    // both sign tests 12 vs 0, p = 2 · 2⁻¹² < 0.001, in opposite directions
+    let turned = |trial| GraspIterationRow {
+        trial,
+        error_before_quat: 0.001,
+        error_after_quat: 0.01,
+        ..update(Strategy::MYCROFT, true)
+    };
+    let iters: Vec<GraspIterationRow> = (0..12).map(turned).collect();
+    let c4 = claim(
+        &render(&sample_runs(), &iters, &[], &sample_order(), ""),
+        "4",
+    );
+    assert!(
+        c4.contains("position **supported (p < 0.05)**, rotation **contradicted (p < 0.05)**")
+            && c4.contains("larger after 0 (sign test p < 0.001)")
+            && c4.contains("smaller after 0/12 (0 %), larger after 12 (sign test p < 0.001)"),
+        "{c4}"
+    );
+}
+
+#[test]
 fn a_second_estimator_gets_its_paired_section_and_leaves_the_rest_alone() {
     let runs = sample_runs();
     let order = Order {
