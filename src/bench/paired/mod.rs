@@ -6,7 +6,7 @@
 //! * continuous outcomes (cost, time, ...): [`wilcoxon_signed_rank`],
 //!   [`sign_test`] and [`hodges_lehmann_ci95`];
 //! * more than two strategies: [`friedman`]; many comparisons: [`holm`];
-//! * reporting: [`verdict`], [`p_text`] and [`p_is`].
+//! * reporting: [`verdict`], [`p_text`], [`p_is`] and [`pp_diff`].
 //!
 //! Conventions shared by every function:
 //! * all p-values are two-sided and lie in `[0, 1]`;
@@ -497,6 +497,19 @@ pub fn p_is(p: f64) -> String {
         "p < 0.001".into()
     } else {
         format!("p = {p:.3}")
+    }
+}
+
+/// A paired difference of proportions `d` and its interval `[lo, hi]`
+/// (fractions) in percentage points: "+47{unit} [+42, +51]", or with one
+/// decimal, "+0.0{unit} [-0.4, +0.4]", when the whole interval lies within
+/// 1 pp of 0 and whole points would print it as "[-0, +0]".
+pub fn pp_diff(d: f64, lo: f64, hi: f64, unit: &str) -> String {
+    let (d, lo, hi) = (100.0 * d, 100.0 * lo, 100.0 * hi);
+    if lo.abs() < 1.0 && hi.abs() < 1.0 {
+        format!("{d:+.1}{unit} [{lo:+.1}, {hi:+.1}]")
+    } else {
+        format!("{d:+.0}{unit} [{lo:+.0}, {hi:+.0}]")
     }
 }
 

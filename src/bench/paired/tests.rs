@@ -220,3 +220,18 @@ fn verdict_and_display() {
         assert_eq!(verdict(p, effect, alpha).to_string(), text);
     }
 }
+
+#[test]
+fn differences_within_a_point_of_zero_keep_a_decimal() {
+    assert_eq!(pp_diff(0.47, 0.42, 0.51, " pp"), "+47 pp [+42, +51]");
+    assert_eq!(pp_diff(-0.02, -0.09, 0.04, ""), "-2 [-9, +4]");
+    // 0 vs 0 discordant of 480: the interval is a fraction of a point wide,
+    // which whole points would print as "[-0, +0]"
+    let (d, lo, hi) = paired_proportion_diff_ci95(480, 0, 0);
+    assert!(lo < 0.0 && hi > 0.0 && hi < 0.01, "{lo} {hi}");
+    let s = pp_diff(d, lo, hi, " pp");
+    assert!(s.starts_with("+0.0 pp [-0.") && s.contains(", +0."), "{s}");
+    assert_eq!(p_is(0.0004), "p < 0.001");
+    assert_eq!(p_is(0.031), "p = 0.031");
+    assert_eq!(p_text(0.0004), "< 0.001");
+}

@@ -13,8 +13,8 @@
 
 use super::*;
 use crate::bench::paired::{
-    hodges_lehmann_ci95, mcnemar_exact, p_is, paired_proportion_diff_ci95, sign_test, verdict,
-    wilcoxon_signed_rank, SignResult,
+    hodges_lehmann_ci95, mcnemar_exact, p_is, paired_proportion_diff_ci95, pp_diff, sign_test,
+    verdict, wilcoxon_signed_rank, SignResult,
 };
 
 /// Significance level of every claim.
@@ -55,14 +55,12 @@ fn binary_line(
     let pv = mcnemar_exact(ab, ba);
     let (d, lo, hi) = paired_proportion_diff_ci95(n, ab, ba);
     let text = format!(
-        "{} {}, {} {}; discordant {ab} vs {ba}, difference {:+.0} pp [{:+.0}, {:+.0}], McNemar {}",
+        "{} {}, {} {}; discordant {ab} vs {ba}, difference {}, McNemar {}",
         a.label(),
         pct(ka, n),
         b.label(),
         pct(kb, n),
-        100.0 * d,
-        100.0 * lo,
-        100.0 * hi,
+        pp_diff(d, lo, hi, " pp"),
         p_is(pv)
     );
     (text, pv, d)

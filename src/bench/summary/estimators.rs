@@ -7,7 +7,8 @@
 
 use super::*;
 use crate::bench::paired::{
-    hodges_lehmann_ci95, mcnemar_exact, p_is, paired_proportion_diff_ci95, wilcoxon_signed_rank,
+    hodges_lehmann_ci95, mcnemar_exact, p_is, paired_proportion_diff_ci95, pp_diff,
+    wilcoxon_signed_rank,
 };
 
 /// A scenario and strategy: object, views, pose-error condition, trial, strategy.
@@ -119,13 +120,11 @@ pub(crate) fn estimator_section(s: &mut String, runs: &[GraspRunRow], order: &Or
             let pv = mcnemar_exact(ab, ba);
             let _ = writeln!(
                 s,
-                "- {} success: {first} {}, {other} {}; discordant {ab} vs {ba}, difference {:+.0} pp [{:+.0}, {:+.0}], McNemar {} — {}",
+                "- {} success: {first} {}, {other} {}; discordant {ab} vs {ba}, difference {}, McNemar {} — {}",
                 st.label(),
                 pct(ka, n),
                 pct(kb, n),
-                100.0 * d,
-                100.0 * lo,
-                100.0 * hi,
+                pp_diff(d, lo, hi, " pp"),
                 p_is(pv),
                 if pv < ALPHA { "a detectable difference" } else { "no detectable difference" }
             );

@@ -62,11 +62,9 @@ pub(crate) fn pose_error_overview(s: &mut String, runs: &[GraspRunRow], conditio
             let (d, lo, hi) = paired_proportion_diff_ci95(n, b, c);
             let _ = writeln!(
                 s,
-                "| {pe} | {} vs ELEMENTARY | {b} vs {c} | {:+.0} [{:+.0}, {:+.0}] | {} |",
+                "| {pe} | {} vs ELEMENTARY | {b} vs {c} | {} | {} |",
                 st.label(),
-                100.0 * d,
-                100.0 * lo,
-                100.0 * hi,
+                crate::bench::paired::pp_diff(d, lo, hi, ""),
                 crate::bench::paired::p_text(mcnemar_exact(b, c))
             );
         }
