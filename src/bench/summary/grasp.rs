@@ -141,7 +141,7 @@ pub(crate) fn table_6_1(s: &mut String, runs: &[GraspRunRow], order: &Order) {
     let _ = writeln!(s, "### Table 6.1-style listing ({} trials)\n", keys.len());
     let _ = writeln!(
         s,
-        "Single attempt = ELEMENTARY; re-planning without / with information gain = MYCROFT / IR3ne (the thesis's ReGrasp / ReGrasp+IG, here re-planning from the current pose as in Ch. 7). ε = Ferrari–Canny grasp quality of the reached grasp (thesis nominal 0.006920); ✓ = lifted.\n"
+        "Single attempt = ELEMENTARY; re-planning without / with information gain = MYCROFT / IR3ne (the thesis's ReGrasp / ReGrasp+IG, here re-planning from the current pose as in Ch. 7). ε = Ferrari–Canny grasp quality of the reached grasp (thesis nominal 0.006920); ✓ = success (converged to the target grasp and lifted), ✗ = not.\n"
     );
     let _ = writeln!(
         s,

@@ -475,3 +475,28 @@ fn the_displacement_section_reads_each_run_s_last_iteration() {
     let md = render(&runs, &old, &[], &order, "");
     assert!(!md.contains("under the robot's hand"), "{md}");
 }
+
+#[test]
+fn the_table_6_1_listing_marks_success_not_a_lift_elsewhere() {
+    // MYCROFT's trial 0 lifts the jug off the target grasp: lifted, no success
+    let runs: Vec<GraspRunRow> = sample_runs()
+        .into_iter()
+        .map(|r| GraspRunRow {
+            lifted: r.lifted || r.strategy == "mycroft",
+            ..r
+        })
+        .collect();
+    let md = render(&runs, &[], &[], &sample_order(), "");
+    assert!(
+        md.contains("✓ = success (converged to the target grasp and lifted)"),
+        "{md}"
+    );
+    let first = md
+        .lines()
+        .find(|l| l.starts_with("| 1 | jug | 1 |"))
+        .expect("the listing's first trial");
+    let cells: Vec<&str> = first.split('|').map(str::trim).collect();
+    // | # | object | views | seed | error | single | MYCROFT its | ε | IR3ne its | ε |
+    assert_eq!(cells[7], "2 ✗", "{first}");
+    assert_eq!(cells[9], "1 ✓", "{first}");
+}
