@@ -318,6 +318,33 @@ mod tests {
     }
 
     #[test]
+    fn the_progress_line_tells_a_lift_off_target_from_a_success() {
+        // one committed row of the main job, its outcome set three ways
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("results/grasp_runs.csv");
+        let rows: Vec<GraspRunRow> = crate::bench::sweep::read_rows(&path).unwrap();
+        let r = GraspRunRow {
+            strategy: "mycroft".into(),
+            status: "success".into(),
+            coverage_pct: Some(50.0),
+            ..rows[0].clone()
+        };
+        let line = |success, lifted, status: &str| {
+            progress_line(&[GraspRunRow {
+                success,
+                lifted,
+                status: status.into(),
+                ..r.clone()
+            }])
+        };
+        let ok = line(true, true, "success");
+        assert!(ok.contains("MYCROFT ok ("), "{ok}");
+        let off = line(false, true, "success");
+        assert!(off.contains("MYCROFT lifted off target ("), "{off}");
+        let failed = line(false, false, "lift_failed");
+        assert!(failed.contains("MYCROFT lift_failed ("), "{failed}");
+    }
+
+    #[test]
     fn durations_read_like_a_clock() {
         assert_eq!(fmt_duration(35.2), "35s");
         assert_eq!(fmt_duration(100.0), "1m40s");

@@ -100,7 +100,14 @@ pub(crate) fn progress_line(runs: &[GraspRunRow]) -> String {
                         .map_or(r.strategy.clone(), |s| s.label().to_string());
                     format!(
                         "{label} {} ({} it)",
-                        if r.success { "ok" } else { r.status.as_str() },
+                        if r.success {
+                            "ok"
+                        } else if r.lifted {
+                            // the executor's `success`: lifted, but not at the target grasp
+                            "lifted off target"
+                        } else {
+                            r.status.as_str()
+                        },
                         r.iterations
                     )
                 })
