@@ -55,6 +55,23 @@ fn main() -> Result<()> {
     let mut strategies: Vec<String> = ra.iter().map(|r| r["strategy"].clone()).collect();
     strategies.sort();
     strategies.dedup();
+    // the same trial number is the same scenario only under the same seed:
+    // checked on every matched row before anything is printed
+    let matched = ra.iter().filter_map(|r| b_of.get(&key(r)).map(|b| (r, *b)));
+    if let Some((x, y)) = matched
+        .into_iter()
+        .find(|(x, y)| x.get("seed") != y.get("seed"))
+    {
+        bail!(
+            "{} {} view(s) {} cm trial {}: scenario seed {} in {da} but {} in {db}: the runs are not on the same scenarios (run them with the same --seed)",
+            x["object"],
+            x["views"],
+            x["pose_error_cm"],
+            x["trial"],
+            x.get("seed").map_or("(none)", |s| s.as_str()),
+            y.get("seed").map_or("(none)", |s| s.as_str()),
+        );
+    }
     println!("A = {da}, B = {db}; pairs matched by object, views, pose error, estimator and trial; trials from {first} on");
     for st in strategies {
         let pairs: Vec<(&Row, &Row)> = ra

@@ -22,6 +22,24 @@ fn main() -> Result<()> {
     };
     let warm: Vec<PushRunRow> = read_rows(&Path::new(warm).join("push_runs.csv"))?;
     let cold: Vec<PushRunRow> = read_rows(&Path::new(cold).join("push_runs.csv"))?;
+    // the same trial number is the same task only under the same seed:
+    // checked on every matched row before anything is printed
+    for w in &warm {
+        if let Some(k) = cold
+            .iter()
+            .find(|k| k.config == w.config && k.trial == w.trial)
+        {
+            if w.seed != k.seed {
+                bail!(
+                    "{} trial {}: task seed {} in the warm run but {} in the cold one: the runs are not on the same tasks (run them with the same --seed)",
+                    w.config,
+                    w.trial,
+                    w.seed,
+                    k.seed
+                );
+            }
+        }
+    }
     let mut configs: Vec<Option<&str>> = Vec::new();
     for r in &warm {
         if !configs.contains(&Some(r.config.as_str())) {
