@@ -128,10 +128,23 @@ fn draw_particles_and_tips(chart: &mut Chart, ax: usize, snap: &BeliefSnapshot) 
             .legend(move |(x, y)| Cross::new((x, y), 4, col.stroke_width(2)));
     }
     // fingertips: red = read contact, green = no contact
-    chart.draw_series(snap.tips.iter().zip(&snap.contact).map(|(t, &y)| {
-        let o = Point3::from(t.translation.vector);
-        let col = if y { RED } else { RGBColor(0, 150, 0) };
-        Circle::new(proj(&o), 6, col.filled())
-    }))?;
+    for (label, read, col) in [
+        ("fingertip, contact read", true, RED),
+        ("fingertip, no contact", false, RGBColor(0, 150, 0)),
+    ] {
+        let tips: Vec<_> = snap
+            .tips
+            .iter()
+            .zip(&snap.contact)
+            .filter(|&(_, &c)| c == read)
+            .map(|(t, _)| Circle::new(proj(&Point3::from(t.translation.vector)), 6, col.filled()))
+            .collect();
+        if !tips.is_empty() {
+            chart
+                .draw_series(tips)?
+                .label(label)
+                .legend(move |(x, y)| Circle::new((x, y), 5, col.filled()));
+        }
+    }
     Ok(())
 }
