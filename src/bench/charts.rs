@@ -64,12 +64,28 @@ fn draw_panel(area: &DrawingArea<BitMapBackend, Shift>, panel: &Panel) -> Result
         .x_label_area_size(40)
         .y_label_area_size(60)
         .build_cartesian_2d(x0..x1, y0..y1)?;
-    chart
-        .configure_mesh()
-        .x_desc(&panel.x_label)
+    // whole-number x values (views, budgets, node indices, cm) get whole-number
+    // tick labels ("3", not "3.0"); a tick between them keeps its decimal
+    let whole_x = panel
+        .series
+        .iter()
+        .flat_map(|s| s.points.iter())
+        .all(|p| p.0.fract() == 0.0);
+    let x_tick = |x: &f64| {
+        if x.fract() == 0.0 {
+            format!("{x:.0}")
+        } else {
+            format!("{x:.1}")
+        }
+    };
+    let mut mesh = chart.configure_mesh();
+    mesh.x_desc(&panel.x_label)
         .y_desc(&panel.y_label)
-        .label_style(("sans-serif", 13))
-        .draw()?;
+        .label_style(("sans-serif", 13));
+    if whole_x {
+        mesh.x_label_formatter(&x_tick);
+    }
+    mesh.draw()?;
     for (i, s) in panel.series.iter().enumerate() {
         let color = PALETTE[s.color.unwrap_or(i) % PALETTE.len()];
         let width = 2 + covered(&panel.series, i).min(3) as u32;
