@@ -55,6 +55,30 @@ pub(crate) fn figure_panels(rows: &[&GraspRunRow], order: &Order) -> Vec<Panel> 
     ]
 }
 
+/// [`figure_panels`] for each calibration condition of `rows`, one block of
+/// four after the other, each panel's title naming its condition; a run of
+/// one condition gets its four panels as they are. Pooling conditions would
+/// mix an exact calibration's success and errors with the 6 cm regime's.
+pub(crate) fn condition_panels(rows: &[&GraspRunRow], order: &Order) -> Vec<Panel> {
+    let pes = conditions(rows, order);
+    if pes.len() <= 1 {
+        return figure_panels(rows, order);
+    }
+    pes.iter()
+        .flat_map(|&pe| {
+            let at: Vec<&GraspRunRow> = rows
+                .iter()
+                .copied()
+                .filter(|r| pe_key(r.pose_error_cm) == pe_key(pe))
+                .collect();
+            figure_panels(&at, order).into_iter().map(move |p| Panel {
+                title: format!("{}, {pe} cm calibration error", p.title),
+                ..p
+            })
+        })
+        .collect()
+}
+
 /// The strategies that re-plan, whose iterations and final errors are drawn.
 const REPLANNING: [Strategy; 2] = [Strategy::MYCROFT, Strategy::IR3NE];
 
@@ -197,7 +221,7 @@ fn initial(g: fn(&GraspRunRow) -> Option<f64>) -> impl Fn(&[&GraspRunRow]) -> Ve
     move |rs: &[&GraspRunRow]| -> Vec<f64> {
         let mut seen = BTreeSet::new();
         rs.iter()
-            .filter(|r| seen.insert((r.object.clone(), r.views, r.trial)))
+            .filter(|r| seen.insert(r.key()))
             .filter_map(|r| g(r))
             .collect()
     }
@@ -224,7 +248,7 @@ pub fn charts(out: &Path, runs: &[GraspRunRow], order: &Order) -> Result<()> {
                 "{object}: ELEMENTARY, MYCROFT, IR3ne vs model coverage ({} trials; means/rates with 95 % CI) — thesis Figs. 7.9–7.12",
                 trials_of(&rows)
             ),
-            &figure_panels(&rows, order),
+            &condition_panels(&rows, order),
             2,
         )?;
     }
@@ -236,7 +260,7 @@ pub fn charts(out: &Path, runs: &[GraspRunRow], order: &Order) -> Result<()> {
             objects_in(runs, order).join(", "),
             trials_of(&all)
         ),
-        &figure_panels(&all, order),
+        &condition_panels(&all, order),
         2,
     )?;
     pose_error_chart(out, &all, order)?;

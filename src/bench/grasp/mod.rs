@@ -345,6 +345,57 @@ mod tests {
     }
 
     #[test]
+    fn each_calibration_condition_gets_its_own_coverage_panels() {
+        // the main job's committed rows: 0 and 6 cm on the same scenarios
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("results/grasp_runs.csv");
+        let rows: Vec<GraspRunRow> = crate::bench::sweep::read_rows(&path).unwrap();
+        let jug: Vec<&GraspRunRow> = rows.iter().filter(|r| r.object == "jug").collect();
+        let order = Order {
+            objects: vec!["jug".into()],
+            views: vec![1, 3, 5, 7],
+            pose_errors: vec![0.0, 6.0],
+            estimators: vec!["cluster".into()],
+        };
+        let panels = charts::condition_panels(&jug, &order);
+        assert_eq!(panels.len(), 8);
+        assert!(panels[..4]
+            .iter()
+            .all(|p| p.title.ends_with(", 0 cm calibration error")));
+        assert!(panels[4..]
+            .iter()
+            .all(|p| p.title.ends_with(", 6 cm calibration error")));
+        // the initial estimate's mean linear error (mm) in each block is its
+        // own condition's: about 1 mm at 0 cm, centimetres at 6 cm
+        let initial = |p: &crate::bench::charts::Panel| -> Vec<f64> {
+            let s = p
+                .series
+                .iter()
+                .find(|s| s.label == "initial estimate")
+                .unwrap();
+            s.points.iter().map(|q| q.1).collect()
+        };
+        assert!(
+            initial(&panels[2]).iter().all(|&m| m < 10.0),
+            "{:?}",
+            initial(&panels[2])
+        );
+        assert!(
+            initial(&panels[6]).iter().all(|&m| m > 20.0),
+            "{:?}",
+            initial(&panels[6])
+        );
+        // one condition: the four panels as they were
+        let at6: Vec<&GraspRunRow> = jug
+            .iter()
+            .copied()
+            .filter(|r| r.pose_error_cm == 6.0)
+            .collect();
+        let one = charts::condition_panels(&at6, &order);
+        assert_eq!(one.len(), 4);
+        assert_eq!(one[0].title, "(a) mean iterations");
+    }
+
+    #[test]
     fn durations_read_like_a_clock() {
         assert_eq!(fmt_duration(35.2), "35s");
         assert_eq!(fmt_duration(100.0), "1m40s");
