@@ -245,7 +245,7 @@ pub fn charts(out: &Path, runs: &[GraspRunRow], order: &Order) -> Result<()> {
         band_grid(
             &out.join(chart_name(&object)),
             &format!(
-                "{object}: ELEMENTARY, MYCROFT, IR3ne vs model coverage ({} trials; means/rates with 95 % CI) — thesis Figs. 7.9–7.12",
+                "{object} against model coverage ({} trials, 95 % CI): thesis Figs. 7.9–7.12",
                 trials_of(&rows)
             ),
             &condition_panels(&rows, order),
