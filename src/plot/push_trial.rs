@@ -1,6 +1,6 @@
 //! A picture of a push solution (cf. thesis Fig. 5.3): top and side views of
 //! the polyflap outline at every node, the pushes as arrows, the goal as a
-//! phantom.
+//! phantom, and a legend saying which is which.
 
 use std::path::Path;
 
@@ -150,7 +150,11 @@ impl Solution<'_> {
             )))?;
         }
         self.draw_frames(&mut chart, axis)?;
-        self.draw_goal(&mut chart, axis)
+        self.draw_goal(&mut chart, axis)?;
+        if axis == 1 {
+            legend(&mut chart)?;
+        }
+        Ok(())
     }
 
     /// Bounds `(x0, x1, y0, y1)` of every flange corner and push in the view.
@@ -232,6 +236,32 @@ impl Solution<'_> {
         )))?;
         Ok(())
     }
+}
+
+/// What the colours mean, in the top view's corner: an empty series per entry.
+fn legend<'a, 'b: 'a>(chart: &mut Chart<'a, 'b>) -> Result<()> {
+    let none = || std::iter::empty::<Circle<(f64, f64), i32>>();
+    for (k, name) in ["flange 1", "flange 2"].into_iter().enumerate() {
+        let col = FLANGE_COLOURS[k];
+        chart
+            .draw_series(none())?
+            .label(format!("{name} at each node (fainter = earlier)"))
+            .legend(move |(x, y)| {
+                Rectangle::new([(x - 7, y - 4), (x + 7, y + 4)], col.mix(0.5).filled())
+            });
+    }
+    let push = RGBColor(0, 140, 90);
+    chart
+        .draw_series(none())?
+        .label("push (fingertip path)")
+        .legend(move |(x, y)| PathElement::new(vec![(x - 7, y), (x + 7, y)], push.stroke_width(2)));
+    chart
+        .draw_series(none())?
+        .label("goal pose")
+        .legend(|(x, y)| {
+            PathElement::new(vec![(x - 7, y), (x + 7, y)], BLACK.mix(0.6).stroke_width(2))
+        });
+    crate::plot::style::legend_upper_left(chart)
 }
 
 fn bounds(v: &[f64]) -> (f64, f64) {
