@@ -75,25 +75,25 @@ pub fn draw_plan(path: &Path, s: &Scenario, r: &PlanResult, kind: CostKind) -> R
     let root = root.titled(&title, ("sans-serif", 24))?;
     let panels = root.split_evenly((1, 2));
     let j_lo = paths.j.iter().copied().fold(1.0, f64::min);
-    // world extents: object region + robot reach towards it
-    let c = s.truth.translation.vector;
+    // everything drawn: the paths and the object at every hypothesis
+    let mut drawn: Vec<Point3<f64>> = paths.wrist.clone();
+    drawn.extend(paths.tips.iter().flatten().copied());
+    for h in &s.hypotheses.poses {
+        drawn.extend(s.model.points.iter().step_by(3).map(|p| h * p));
+    }
     for (k, area) in panels.iter().enumerate() {
         let (label, ax) = if k == 0 {
             ("top view (x–y)", 1)
         } else {
             ("side view (x–z)", 2)
         };
-        let (ylo, yhi) = if ax == 1 {
-            (c.y - 0.45, c.y + 0.45)
-        } else {
-            (-0.05, 0.85)
-        };
+        let (xr, yr) = view_extent(&drawn, ax);
         let mut chart = ChartBuilder::on(area)
             .caption(label, ("sans-serif", 20))
             .margin(12)
             .x_label_area_size(40)
             .y_label_area_size(50)
-            .build_cartesian_2d((c.x - 0.75)..(c.x + 0.15), ylo..yhi)?;
+            .build_cartesian_2d(xr, yr)?;
         chart
             .configure_mesh()
             .x_desc("x (m)")
@@ -126,16 +126,55 @@ pub fn draw_plan(path: &Path, s: &Scenario, r: &PlanResult, kind: CostKind) -> R
             }))?;
         }
         if let (Some(a), Some(b)) = (paths.wrist.first(), paths.wrist.last()) {
-            chart.draw_series([
-                Circle::new(proj(a), 5, BLACK.filled()),
-                Circle::new(proj(b), 5, RED.filled()),
-            ])?;
+            chart
+                .draw_series([Circle::new(proj(a), 5, BLACK.filled())])?
+                .label("wrist at the start")
+                .legend(|(x, y)| Circle::new((x, y), 4, BLACK.filled()));
+            chart
+                .draw_series([Circle::new(proj(b), 5, RED.filled())])?
+                .label("wrist at the grasp")
+                .legend(|(x, y)| Circle::new((x, y), 4, RED.filled()));
         }
         if k == 0 {
+            for (name, j) in [
+                ("wrist, fingertip paths: J = 1 (nothing to learn)", 1.0),
+                ("… the smallest J along the path", j_lo),
+            ] {
+                let col = j_colour(j, j_lo);
+                chart
+                    .draw_series(std::iter::empty::<Circle<(f64, f64), i32>>())?
+                    .label(name)
+                    .legend(move |(x, y)| {
+                        PathElement::new(vec![(x - 7, y), (x + 7, y)], col.stroke_width(2))
+                    });
+            }
             legend_upper_left(&mut chart)?;
         }
     }
     root.present()
         .with_context(|| format!("writing {}", path.display()))?;
     Ok(())
+}
+
+/// Equal-scale x and `ax` ranges (m) holding every point, padded by 5 cm;
+/// the side view starts at the table.
+fn view_extent(points: &[Point3<f64>], ax: usize) -> (std::ops::Range<f64>, std::ops::Range<f64>) {
+    let (mut x0, mut x1, mut y0, mut y1) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
+    for p in points
+        .iter()
+        .filter(|p| p.x.is_finite() && p[ax].is_finite())
+    {
+        (x0, x1) = (x0.min(p.x), x1.max(p.x));
+        (y0, y1) = (y0.min(p[ax]), y1.max(p[ax]));
+    }
+    if x0 > x1 {
+        (x0, x1, y0, y1) = (-0.5, 0.5, -0.5, 0.5);
+    }
+    if ax == 2 {
+        y0 = y0.min(0.0);
+    }
+    let half = 0.5 * (x1 - x0).max(y1 - y0) + 0.05;
+    let (cx, cy) = (0.5 * (x0 + x1), 0.5 * (y0 + y1));
+    let ylo = if ax == 2 { y0 - 0.05 } else { cy - half };
+    (cx - half..cx + half, ylo..ylo + 2.0 * half)
 }
