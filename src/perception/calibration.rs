@@ -106,9 +106,10 @@ impl Calibration {
         if self.pose_error_cm == 0.0 {
             return belief.clone();
         }
-        let mut particles = Vec::with_capacity(belief.len() * self.draws.max(1));
+        let draws = self.draws.max(1);
+        let mut particles = Vec::with_capacity(belief.len() * draws);
         for p in &belief.particles {
-            for _ in 0..self.draws.max(1) {
+            for _ in 0..draws {
                 particles.push(Particle {
                     pose: self.sample(&(p.pose * centre), rng).inverse() * p.pose,
                     weight: p.weight,

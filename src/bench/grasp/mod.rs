@@ -127,7 +127,6 @@ pub(crate) struct Job {
     object: String,
     views: usize,
     pose_error_cm: f64,
-    belief_draws: usize,
     estimator: Estimator,
     trial: usize,
     seed: u64,
@@ -244,7 +243,6 @@ fn all_jobs(seed: u64, opts: &GraspOptions) -> Vec<Job> {
                             object: name.clone(),
                             views: v,
                             pose_error_cm: pe,
-                            belief_draws: opts.belief_draws,
                             estimator,
                             trial: t,
                             seed: trial_seed(seed, &name, v, t),
@@ -317,11 +315,18 @@ mod tests {
         assert_eq!(object_name("jug"), "jug");
     }
 
+    /// The committed main job's `grasp_runs.csv` (`results/`).
+    fn main_job_rows() -> Vec<GraspRunRow> {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("results")
+            .join(RUNS_CSV);
+        crate::bench::sweep::read_rows(&path).unwrap()
+    }
+
     #[test]
     fn the_progress_line_tells_a_lift_off_target_from_a_success() {
         // one committed row of the main job, its outcome set three ways
-        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("results/grasp_runs.csv");
-        let rows: Vec<GraspRunRow> = crate::bench::sweep::read_rows(&path).unwrap();
+        let rows = main_job_rows();
         let r = GraspRunRow {
             strategy: "mycroft".into(),
             status: "success".into(),
@@ -347,8 +352,7 @@ mod tests {
     #[test]
     fn each_calibration_condition_gets_its_own_coverage_panels() {
         // the main job's committed rows: 0 and 6 cm on the same scenarios
-        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("results/grasp_runs.csv");
-        let rows: Vec<GraspRunRow> = crate::bench::sweep::read_rows(&path).unwrap();
+        let rows = main_job_rows();
         let jug: Vec<&GraspRunRow> = rows.iter().filter(|r| r.object == "jug").collect();
         let order = Order {
             objects: vec!["jug".into()],

@@ -5,11 +5,13 @@
 use super::*;
 use crate::grasp::holding;
 
-/// Runs one trial; every failure becomes rows with a status.
+/// Runs one trial with the run's `params` and belief size (`belief_draws`);
+/// every failure becomes rows with a status.
 pub(crate) fn run_job(
     model: &ObjectModel,
     job: &Job,
     params: &StrategyParams,
+    belief_draws: usize,
 ) -> (Vec<GraspRunRow>, Vec<GraspIterationRow>) {
     let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
         run_trial(
@@ -17,7 +19,7 @@ pub(crate) fn run_job(
             &TrialCondition {
                 views: Some(job.views),
                 calibration: Calibration {
-                    draws: job.belief_draws,
+                    draws: belief_draws,
                     ..Calibration::new(job.pose_error_cm)
                 },
                 estimator: job.estimator,
@@ -283,7 +285,7 @@ fn run_pending(
     let workers = ctx.threads.min(pending.len());
     let run = |job: &Job| {
         let t0 = Instant::now();
-        let (runs, iters) = run_job(&models[&job.object], job, &opts.params);
+        let (runs, iters) = run_job(&models[&job.object], job, &opts.params, opts.belief_draws);
         (runs, iters, t0.elapsed().as_secs_f64())
     };
     let finish = |(runs, iters, secs): (Vec<GraspRunRow>, Vec<GraspIterationRow>, f64)| {

@@ -491,12 +491,14 @@ pub fn p_text(p: f64) -> String {
     }
 }
 
-/// A p-value in a sentence: "p = 0.031", or "p < 0.001".
+/// A p-value in a sentence: "p = 0.031", or "p < 0.001" ([`p_text`]'s
+/// bound).
 pub fn p_is(p: f64) -> String {
-    if p < 0.001 {
-        "p < 0.001".into()
+    let t = p_text(p);
+    if t.starts_with('<') {
+        format!("p {t}")
     } else {
-        format!("p = {p:.3}")
+        format!("p = {t}")
     }
 }
 
