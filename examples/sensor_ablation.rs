@@ -50,6 +50,8 @@
 //! `… bandwidth` runs both with the kernel's bandwidth by Silverman's rule
 //! (the default) and by Liu & West's discount (`Bandwidth::Discount`);
 //! `… rot-bandwidth` with the discount on the rotation block only.
+//! `… resample-move` runs both with today's defaults, the sequential filter
+//! against resample-move (`UpdateParams::moves` = 5 sweeps).
 //! A sixth argument starts at that trial index of the bench's scenarios
 //! (`… 20 6 1 stapler probe 20`: its trials 20–39), for a confirmation on
 //! scenarios a study's first run has not seen.
@@ -185,6 +187,11 @@ const STUDIES: &[Study] = &[
     Study {
         name: "bandwidth",
         title: "The resampling kernel's bandwidth: h by Silverman's rule (≈ 0.50 for 500 particles), or by Liu & West's discount δ = 0.98 (h ≈ 0.14)",
+        paired: true,
+    },
+    Study {
+        name: "resample-move",
+        title: "The belief update with the current defaults: the sequential filter, or resample-move against the prior and every reading",
         paired: true,
     },
     Study {
@@ -337,6 +344,15 @@ fn variants(study: &str) -> Vec<Variant> {
             ("kernel h by Silverman's rule", silverman),
             (label, discount),
         );
+    }
+    if study == "resample-move" {
+        // the defaults (fitted finger links, finger test), with the
+        // sequential filter or with resample-move
+        let seq = StrategyParams::default();
+        assert_eq!(seq.update.moves, 0, "default: the sequential filter");
+        let mut rm = seq;
+        rm.update.moves = MOVE_SWEEPS;
+        return per_strategy(("sequential filter", seq), ("resample-move", rm));
     }
     if study == "probe" {
         // the defaults, with and without probing closings

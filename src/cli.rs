@@ -310,6 +310,17 @@ pub struct SensingArgs {
     /// MYCROFT and IR3ne may first close the hand away from the target grasp, where the belief's poses disagree most about which links the closing would touch and more than at the grasp itself (the target grasp shifted 3, 6 or 9 cm along the object's x or y), update the belief and back off: up to 2 probing closings per run, CSV end `probe` (off by default).
     #[arg(long)]
     pub probe: bool,
+    /// Resample-move sweeps after each contact update, 0-20 (belief::moves): every particle takes Metropolis–Hastings steps against the perception prior times every reading so far; 0 is the sequential filter with its jitter kernel.
+    #[arg(long, default_value_t = 0, value_parser = move_sweeps, allow_hyphen_values = true)]
+    pub moves: usize,
+}
+
+/// `--moves K`: resample-move sweeps per update, 0-20.
+fn move_sweeps(s: &str) -> Result<usize, String> {
+    match s.parse::<usize>() {
+        Ok(k) if k <= 20 => Ok(k),
+        _ => Err(format!("'{s}' must be a whole number of sweeps in 0-20")),
+    }
 }
 
 /// `--contact-model`, `--ig-model`.

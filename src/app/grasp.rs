@@ -54,8 +54,8 @@ pub(super) fn terminal(p: &mut StrategyParams, t: &TerminalArgs) {
     }
 }
 
-/// `--contact-model`, `--ig-model`, `--approach-choice` and `--probe` onto `p` (`grasp` and `bench`), each
-/// model with its own parameters.
+/// `--contact-model`, `--ig-model`, `--approach-choice`, `--probe` and `--moves` onto `p` (`grasp` and
+/// `bench`), each model with its own parameters.
 pub(super) fn sensing(p: &mut StrategyParams, s: &SensingArgs) {
     let model = |m: ContactModelName| match m {
         ContactModelName::Fingertip => ContactModel::Fingertip,
@@ -68,6 +68,7 @@ pub(super) fn sensing(p: &mut StrategyParams, s: &SensingArgs) {
     if s.probe {
         p.probe = Some(ProbeParams::default());
     }
+    p.update.moves = s.moves;
 }
 
 pub fn run(a: GraspArgs) -> Result<()> {
