@@ -194,6 +194,11 @@ fn flags(dir: &Path, obj: &Path) -> Vec<(Vec<String>, String)> {
         (grasp(&["--pose-error", "nan"]), s("--pose-error")),
         (grasp(&["--belief-draws", "0"]), s("belief draws '0'")),
         (grasp(&["--belief-draws", "17"]), s("belief draws '17'")),
+        (
+            grasp(&["--moves", "21"]),
+            s("'21' must be a whole number of sweeps"),
+        ),
+        (grasp(&["--moves", "-1"]), s("--moves")),
         (grasp(&["--trials", "0"]), s("--trials")),
         (grasp(&["--trials", "99999999999"]), s("--trials")),
         (grasp(&["--threads", "0"]), s("--threads")),

@@ -547,6 +547,40 @@ fn resample_move_pulls_particles_onto_the_contact_and_keeps_them_on_the_table() 
 }
 
 #[test]
+fn the_bounded_history_likelihood_gives_up_only_below_its_bound_and_else_equals_the_full_one() {
+    use spamplan::belief::history::ObservationHistory;
+    let m = cube_model();
+    let centre = Point3::new(0.0, 0.0, 0.05);
+    let params = UpdateParams::default();
+    let mut history = ObservationHistory::new(&m, &centre);
+    history.push(&side_touch(), &params);
+    history.push(&side_touch(), &params);
+    let mut gave_up = 0;
+    for i in -4..=4 {
+        let pose = at(0.01 * i as f64, 0.0, 0.0);
+        let full = history.log_likelihood(&m, &pose, &params);
+        assert!(full.is_finite() && full < 0.0, "{full}");
+        // never giving up: the same number, bit for bit
+        let all = history.log_likelihood_unless(&m, &pose, &params, |_| false);
+        assert_eq!(all.map(f64::to_bits), Some(full.to_bits()));
+        // giving up below a floor: only when the full total is below it too
+        for floor in [full - 1.0, full - 1e-9, full + 1e-9, full + 1.0] {
+            match history.log_likelihood_unless(&m, &pose, &params, |b| b < floor) {
+                None => {
+                    assert!(full < floor, "gave up at {floor} on {full}");
+                    gave_up += 1;
+                }
+                Some(l) => assert_eq!(l.to_bits(), full.to_bits()),
+            }
+        }
+    }
+    assert!(
+        gave_up >= 9,
+        "the floors above the total give up: {gave_up}"
+    );
+}
+
+#[test]
 fn a_fingers_signed_gap_is_negative_inside_the_object() {
     let m = cube_model();
     let pose = at(0.0, 0.0, 0.0);

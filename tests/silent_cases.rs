@@ -59,6 +59,13 @@ fn resume_and_merge_refuse_rows_of_another_seed() {
         "{err}"
     );
     assert_eq!(std::fs::read(a.join("grasp_runs.csv")).unwrap(), before);
+    // resume with the other belief update: refused too
+    let err = one_error_line(&grasp_run(&a, "1", &["--resume", "--moves", "5"]));
+    assert!(
+        err.contains("moves = (absent)") && err.contains("moves = 5"),
+        "{err}"
+    );
+    assert_eq!(std::fs::read(a.join("grasp_runs.csv")).unwrap(), before);
     // merge of a seed-1 and a seed-2 directory: refused, nothing written
     assert!(grasp_run(&b, "2", &[]).status.success());
     let merged = dir.path().join("merged");

@@ -85,6 +85,25 @@ impl ObservationHistory {
         pose: &Isometry3<f64>,
         params: &UpdateParams,
     ) -> f64 {
+        self.log_likelihood_unless(model, pose, params, |_| false)
+            .unwrap_or(f64::NEG_INFINITY)
+    }
+
+    /// [`ObservationHistory::log_likelihood`], or None as soon as `give_up`
+    /// holds for a bound it cannot exceed. Every reading's factor is a
+    /// clamped probability below 1, so each partial sum, in the order the
+    /// full sum takes (finger readings, then the fingertip and path
+    /// readings, added to the fingers' total), bounds the total from above;
+    /// floating-point addition of a non-positive term never raises a sum,
+    /// so the bound holds as computed. A total that is returned is the
+    /// same number [`ObservationHistory::log_likelihood`] computes.
+    pub fn log_likelihood_unless(
+        &self,
+        model: &ObservationModel,
+        pose: &Isometry3<f64>,
+        params: &UpdateParams,
+        give_up: impl Fn(f64) -> bool,
+    ) -> Option<f64> {
         let c = (pose * self.centre).coords;
         let reach = self.radius + model.params.d_max;
         let far_ok = !params.free_space_depth.is_finite();
@@ -93,48 +112,35 @@ impl ObservationHistory {
             let reach = reach + r;
             (p.coords - c).norm_squared() > reach * reach
         };
-        let fingers: f64 = self
-            .fingers
-            .iter()
-            .map(|(f, y)| {
-                if f.iter().all(|(p, r)| far(p, *r)) {
-                    if *y {
-                        ln_eps
-                    } else {
-                        ln_one
-                    }
-                } else {
-                    finger_log_likelihood(
-                        model,
-                        slice::from_ref(f),
-                        slice::from_ref(y),
-                        pose,
-                        params,
-                    )
-                }
-            })
-            .sum();
-        fingers
-            + self
-                .readings
-                .iter()
-                .map(|(tip, y)| {
-                    if far_ok && (tip.translation.vector - c).norm_squared() > reach * reach {
-                        if *y {
-                            ln_eps
-                        } else {
-                            ln_one
-                        }
-                    } else {
-                        log_likelihood(
-                            model,
-                            slice::from_ref(tip),
-                            slice::from_ref(y),
-                            pose,
-                            params,
-                        )
-                    }
-                })
-                .sum::<f64>()
+        let clamp_only = |y: bool| if y { ln_eps } else { ln_one };
+        let mut fingers = -0.0;
+        for (f, y) in &self.fingers {
+            fingers += if f.iter().all(|(p, r)| far(p, *r)) {
+                clamp_only(*y)
+            } else {
+                finger_log_likelihood(model, slice::from_ref(f), slice::from_ref(y), pose, params)
+            };
+            if give_up(fingers) {
+                return None;
+            }
+        }
+        let mut readings = -0.0;
+        for (tip, y) in &self.readings {
+            readings += if far_ok && (tip.translation.vector - c).norm_squared() > reach * reach {
+                clamp_only(*y)
+            } else {
+                log_likelihood(
+                    model,
+                    slice::from_ref(tip),
+                    slice::from_ref(y),
+                    pose,
+                    params,
+                )
+            };
+            if give_up(fingers + readings) {
+                return None;
+            }
+        }
+        Some(fingers + readings)
     }
 }

@@ -77,6 +77,18 @@ pub fn rejuvenate(
     let target = |pose: &Isometry3<f64>| {
         prior.log_density(pose) + history.log_likelihood(model, pose, params)
     };
+    // the log target of a proposal, or None once it certainly loses to
+    // `lt` at the draw `ln_u` ([`accept`])
+    let proposal_target = |pose: &Isometry3<f64>, lt: f64, ln_u: f64| {
+        let p0 = prior.log_density(pose);
+        let loses = |bound: f64| {
+            let d = (p0 + bound) - lt;
+            d < 0.0 && ln_u >= d
+        };
+        history
+            .log_likelihood_unless(model, pose, params, loses)
+            .map(|h| p0 + h)
+    };
     let centre = &prior.centre();
     let (_, sigma_r) = prior.sigmas();
     let mut step_t = (0.5 * horizontal_spread(belief, centre)).max(MIN_STEP_M);
@@ -91,7 +103,7 @@ pub fn rejuvenate(
                 0.0,
             );
             let moved = Translation3::from(d) * p.pose;
-            if accept(&moved, &mut p.pose, lt, &target, rng) {
+            if accept(&moved, &mut p.pose, lt, &proposal_target, rng) {
                 acc_t += 1;
             }
             let c = p.pose * centre;
@@ -100,7 +112,7 @@ pub fn rejuvenate(
                 * UnitQuaternion::from_axis_angle(&Vector3::z_axis(), yaw)
                 * Translation3::from(-c.coords);
             let turned = turn * p.pose;
-            if accept(&turned, &mut p.pose, lt, &target, rng) {
+            if accept(&turned, &mut p.pose, lt, &proposal_target, rng) {
                 acc_r += 1;
             }
         }
@@ -114,16 +126,22 @@ pub fn rejuvenate(
 }
 
 /// One Metropolis–Hastings decision for a symmetric proposal: `pose` and
-/// its log target `lt` become the proposal's if accepted.
+/// its log target `lt` become the proposal's if accepted. `target` gets the
+/// current `lt` and the draw's `ln u` and may give up (None) once the
+/// proposal's log target is bounded below what acceptance needs
+/// (`l − lt ≥ 0` or `ln u < l − lt`); the decision is the one the full
+/// target would give.
 fn accept(
     proposal: &Isometry3<f64>,
     pose: &mut Isometry3<f64>,
     lt: &mut f64,
-    target: &impl Fn(&Isometry3<f64>) -> f64,
+    target: &impl Fn(&Isometry3<f64>, f64, f64) -> Option<f64>,
     rng: &mut impl Rng,
 ) -> bool {
-    let l = target(proposal);
     let u: f64 = rng.gen();
+    let Some(l) = target(proposal, *lt, u.ln()) else {
+        return false;
+    };
     if l.is_finite() && (l - *lt >= 0.0 || u.ln() < l - *lt) {
         *pose = *proposal;
         *lt = l;

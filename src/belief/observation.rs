@@ -74,6 +74,10 @@ pub const FITTED_FINGER_OBSERVATION: ObservationParams = ObservationParams {
     d_max: 0.01,
 };
 
+/// Slack (m) of [`ObservationModel::finger_likelihood`]'s bound on a
+/// sphere's gap: far above the rounding of a distance of a metre or less.
+const BOUND_MARGIN: f64 = 1e-9;
+
 impl ObservationParams {
     /// `Pr(y = 1)` at distance `d` (m) from the surface, the facing
     /// condition aside: `η·exp(−λ·max(d, 0))` if `d ≤ d_max`, else 0 (a
@@ -221,7 +225,42 @@ impl ObservationModel {
             return 0.0;
         }
         self.params
-            .hit_probability(self.finger_gap(spheres, pose).0)
+            .hit_probability(self.finger_gap_within(spheres, pose, self.params.d_max))
+    }
+
+    /// The finger's gap [`ObservationModel::finger_gap`] when it is at most
+    /// `limit` (m); otherwise some value above `limit`. A sphere is queried
+    /// only if it could still lower the gap below both `limit` and the
+    /// least gap found: the distance to the cloud is 1-Lipschitz, so a
+    /// sphere's gap is at least the previous sphere's (found or bounded)
+    /// less the distance between their centres and the growth of the radius.
+    /// [`BOUND_MARGIN`] keeps the bound below the computed distances.
+    fn finger_gap_within(
+        &self,
+        spheres: &[(Point3<f64>, f64)],
+        pose: &Isometry3<f64>,
+        limit: f64,
+    ) -> f64 {
+        let mut best = f64::INFINITY;
+        let mut bound = f64::NEG_INFINITY;
+        let mut prev: Option<&(Point3<f64>, f64)> = None;
+        for sphere in spheres {
+            let (c, r) = sphere;
+            if let Some((pc, pr)) = prev {
+                bound -= (c - pc).norm() + (r - pr);
+            }
+            prev = Some(sphere);
+            if bound - BOUND_MARGIN >= best.min(limit) {
+                continue;
+            }
+            let (_, d) = self.cloud.nearest(&pose.inverse_transform_point(c));
+            let gap = d - r;
+            if gap < best {
+                best = gap;
+            }
+            bound = gap;
+        }
+        best
     }
 
     /// The finger's gap (m) to the cloud at `pose` and which sphere and

@@ -333,6 +333,11 @@ pub(crate) fn identity(
     if opts.belief_draws != crate::perception::calibration::DEFAULT_DRAWS {
         id.insert("belief_draws".into(), opts.belief_draws.into());
     }
+    // the belief update (`--moves`): absent is the sequential filter, the
+    // only update of the directories written before the option existed
+    if opts.params.update.moves != 0 {
+        id.insert("moves".into(), opts.params.update.moves.into());
+    }
     for o in opts.objects.iter().filter(|o| looks_like_path(o)) {
         let xml = Path::new(o);
         let both = format!(
@@ -363,6 +368,11 @@ pub(crate) fn write_meta(
         "estimators": opts.estimators.iter().map(|e| e.name()).collect::<Vec<_>>(),
         "calibration": "per trial, believed = E · true; t ~ N(0, σ²I), σ = m/1.5382 cm; rotation vector ~ N(0, σ_r²I) about the object centre, σ_r = 2°/cm · σ (perception::calibration)",
         "belief_draws": opts.belief_draws,
+        "belief_update": if opts.params.update.moves == 0 {
+            "sequential filter".to_string()
+        } else {
+            format!("resample-move, {} sweeps per update", opts.params.update.moves)
+        },
         "success_tolerance": {"linear_m": GRASP_TOLERANCE_M, "deg": GRASP_TOLERANCE_DEG},
         "trials_per_condition": opts.trials,
         "trials_total": total_jobs,
