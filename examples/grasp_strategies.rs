@@ -23,7 +23,9 @@ fn main() -> Result<()> {
         .and_then(|v| v.parse().ok())
         .unwrap_or(7);
     let mut m = ObjectModel::new(name, mjcf, model_seed)?;
-    let params = StrategyParams::default();
+    let mut params = StrategyParams::default();
+    // the sequential filter, as its quoted figures were measured (`DEFAULT_MOVES`)
+    params.update.moves = 0;
     // the finger test's holding fingers, measured as the bench measures them
     if let Some(r) = holding::prepare(&mut m, &params, model_seed) {
         eprintln!("{}", holding::report(name, &r));

@@ -47,12 +47,14 @@ fn main() -> Result<()> {
         "fingertip" => ContactModel::Fingertip,
         other => anyhow::bail!("unknown contact model {other:?} (links or fingertip)"),
     };
-    let params = StrategyParams {
+    let mut params = StrategyParams {
         keep_beliefs: true,
         ..StrategyParams::default()
             .with_contact_model(model)
             .with_information_model(model)
     };
+    // the sequential filter, as its quoted figures were measured (`DEFAULT_MOVES`)
+    params.update.moves = 0;
     // the finger test's holding fingers, measured as the bench measures them
     if let Some(r) = holding::prepare(&mut m, &params, model_seed(1, &name)) {
         eprintln!("{}", holding::report(&name, &r));

@@ -116,6 +116,8 @@ fn main() -> Result<()> {
         keep_beliefs: true,
         ..StrategyParams::default()
     };
+    // the sequential filter, as its quoted figures were measured (`DEFAULT_MOVES`)
+    params.update.moves = 0;
     if let Some(k) = a.get(4) {
         for part in k.split(',') {
             match part.split_once('=') {

@@ -90,6 +90,16 @@ use spamplan::perception::calibration::Calibration;
 /// One variant: its name, strategy and parameters.
 type Variant = (String, Strategy, StrategyParams);
 
+/// The strategies' defaults with the sequential filter, the belief update
+/// every study here was measured with (`spamplan::grasp::strategy::DEFAULT_MOVES`
+/// turned resample-move on afterwards, by the `resample-move` study's
+/// result), so each committed table stays what its command prints.
+fn sequential_defaults() -> StrategyParams {
+    let mut p = StrategyParams::default();
+    p.update.moves = 0;
+    p
+}
+
 /// The paired studies' four variants: MYCROFT then IR3ne, each with `a`
 /// (the one its other variant is compared with) and then `b`, named
 /// "STRATEGY, label".
@@ -208,7 +218,7 @@ const STUDIES: &[Study] = &[
 fn variants(study: &str) -> Vec<Variant> {
     // every study but `fitted` was measured with the fingertip model, the
     // default until that study
-    let tips = StrategyParams::default()
+    let tips = sequential_defaults()
         .with_contact_model(ContactModel::Fingertip)
         .with_information_model(ContactModel::Fingertip);
     let mut split = tips;
@@ -230,7 +240,7 @@ fn variants(study: &str) -> Vec<Variant> {
     if study == "mode-kernel" {
         // the current defaults (fitted finger links, finger test), with one
         // kernel or a kernel per mode
-        let global = StrategyParams::default();
+        let global = sequential_defaults();
         assert!(
             global.update.kernel_mode_deg.is_infinite(),
             "default: one kernel"
@@ -310,7 +320,7 @@ fn variants(study: &str) -> Vec<Variant> {
     if study == "ig-model" {
         // the default update (fitted finger links); the IG cost's fingertip
         // model with its own parameters or with the update's fitted ones
-        let own = StrategyParams::default().with_information_model(ContactModel::Fingertip);
+        let own = sequential_defaults().with_information_model(ContactModel::Fingertip);
         let mut fitted = own;
         fitted.planner.observation = own.observation;
         return named(vec![
@@ -324,7 +334,7 @@ fn variants(study: &str) -> Vec<Variant> {
     }
     if study == "bandwidth" || study == "rot-bandwidth" {
         // the defaults, with Liu & West's discount on both blocks or on rotation only
-        let silverman = StrategyParams::default();
+        let silverman = sequential_defaults();
         assert_eq!(
             (
                 silverman.update.kernel_bandwidth,
@@ -348,15 +358,14 @@ fn variants(study: &str) -> Vec<Variant> {
     if study == "resample-move" {
         // the defaults (fitted finger links, finger test), with the
         // sequential filter or with resample-move
-        let seq = StrategyParams::default();
-        assert_eq!(seq.update.moves, 0, "default: the sequential filter");
+        let seq = sequential_defaults();
         let mut rm = seq;
         rm.update.moves = MOVE_SWEEPS;
         return per_strategy(("sequential filter", seq), ("resample-move", rm));
     }
     if study == "probe" {
         // the defaults, with and without probing closings
-        let plain = StrategyParams::default();
+        let plain = sequential_defaults();
         let probe = StrategyParams {
             probe: Some(ProbeParams::default()),
             ..plain
@@ -368,7 +377,7 @@ fn variants(study: &str) -> Vec<Variant> {
     }
     if study == "reset" {
         // the defaults, with and without the check against prior × readings
-        let plain = StrategyParams::default();
+        let plain = sequential_defaults();
         let reset = StrategyParams {
             update: UpdateParams {
                 prior_reset: true,
@@ -384,7 +393,7 @@ fn variants(study: &str) -> Vec<Variant> {
     if study == "confirm" {
         // the defaults, lifting after the finger test or only when the belief
         // updated with the closing keeps the estimate within the grasp tolerance
-        let lift = StrategyParams::default();
+        let lift = sequential_defaults();
         let confirm = StrategyParams {
             confirm_grasp: Some((GRASP_TOLERANCE_M, GRASP_TOLERANCE_DEG)),
             ..lift
@@ -397,7 +406,7 @@ fn variants(study: &str) -> Vec<Variant> {
     if study == "first-contact" {
         // the defaults; IR3ne's approach by the A* cost, or by the entropy of
         // the predicted first contact, and MYCROFT beside them
-        let cost = StrategyParams::default();
+        let cost = sequential_defaults();
         let mut contact = cost;
         contact.planner.approach_choice = ApproachChoice::FirstContact;
         return named(vec![
@@ -409,7 +418,7 @@ fn variants(study: &str) -> Vec<Variant> {
     if study == "ig-links" {
         // the default update (fitted finger links); the IG cost's fingertip
         // model, or the update's finger-link model with its fitted parameters
-        let tips_ig = StrategyParams::default().with_information_model(ContactModel::Fingertip);
+        let tips_ig = sequential_defaults().with_information_model(ContactModel::Fingertip);
         let links_ig = tips_ig.with_information_model(ContactModel::FingerLinks);
         return named(vec![
             ("IR3ne, IG fingertip model", Strategy::IR3NE, tips_ig),
@@ -561,7 +570,7 @@ fn main() -> Result<()> {
     for name in &objects {
         let mut m = ObjectModel::new(name, mjcf, model_seed(1, name))?;
         // the finger test's holding fingers, measured as the bench measures them
-        if let Some(r) = holding::prepare(&mut m, &StrategyParams::default(), model_seed(1, name)) {
+        if let Some(r) = holding::prepare(&mut m, &sequential_defaults(), model_seed(1, name)) {
             eprintln!("{}", holding::report(name, &r));
         }
         let done: Vec<Option<Vec<Run>>> = (first..first + trials)

@@ -311,7 +311,7 @@ pub struct SensingArgs {
     #[arg(long)]
     pub probe: bool,
     /// Resample-move sweeps after each contact update, 0-20 (belief::moves): every particle takes Metropolis–Hastings steps against the perception prior times every reading so far; 0 is the sequential filter with its jitter kernel.
-    #[arg(long, default_value_t = 0, value_parser = move_sweeps, allow_hyphen_values = true)]
+    #[arg(long, default_value_t = crate::grasp::strategy::DEFAULT_MOVES, value_parser = move_sweeps, allow_hyphen_values = true)]
     pub moves: usize,
 }
 

@@ -291,6 +291,24 @@ pub struct StrategyParams {
 /// [`StrategyParams::check_holding`], which needs no tolerance.
 pub const GRASP_CHECK_M: f64 = 0.004;
 
+/// The strategies' belief update: resample-move with this many
+/// Metropolis–Hastings sweeps per update ([`crate::belief::moves`]), against
+/// the perception prior times every reading so far; `--moves 0` is the
+/// sequential filter with its jitter kernel ([`crate::belief::update`]).
+///
+/// Why: the sequential filter keeps what the camera said only as particle
+/// counts, and its kernel then spreads the few survivors where no reading
+/// constrains them (the jug's heading, the stapler's position along its
+/// length). On the bench's 160 scenarios at 6 cm, 1 view
+/// (`results/grasp_6cm_40` against `results/grasp_6cm_40_moves`, `cargo
+/// run --release --example grasp_runs_paired -- results/grasp_6cm_40
+/// results/grasp_6cm_40_moves`), MYCROFT succeeded in 93 against 79
+/// (discordant 25 vs 11, exact McNemar p = 0.029) with fewer iterations
+/// (4.35 against 4.89, sign test p = 0.008), IR3ne in 97 against 81
+/// (26 vs 10, p = 0.011); first measured on the bench's first 20 scenarios
+/// per object (`results/resample_move_ablation.md`).
+pub const DEFAULT_MOVES: usize = 5;
+
 impl Default for StrategyParams {
     fn default() -> Self {
         StrategyParams {
@@ -299,7 +317,10 @@ impl Default for StrategyParams {
             planner: PlannerParams::default(),
             exec: ExecParams::default(),
             detector: DetectorParams::default(),
-            update: UpdateParams::default(),
+            update: UpdateParams {
+                moves: DEFAULT_MOVES,
+                ..UpdateParams::default()
+            },
             observation: ObservationParams::default(),
             lift: LiftParams::default(),
             quality: QualityParams::default(),
