@@ -86,21 +86,21 @@
 //! explains the readings better ([`crate::belief::reset`]; measured: no
 //! detectable difference, `results/reset_ablation.md`).
 //!
-//! **Resample-move (opt-in, [`UpdateParams::moves`] > 0).** Systematic
-//! resampling without the kernel, then Metropolis–Hastings moves of every
-//! copy against the prior and *every* reading so far
-//! ([`crate::belief::moves`], [`crate::belief::history`]): the belief
-//! targets the posterior of the whole contact history, not the last
-//! update's reweighting of a jittered cloud.
+//! **Resample-move ([`UpdateParams::moves`] > 0; the strategies' default,
+//! [`crate::grasp::strategy::DEFAULT_MOVES`]).** Systematic resampling
+//! without the kernel, then Metropolis–Hastings moves of every copy against
+//! the prior and *every* reading so far ([`crate::belief::moves`],
+//! [`crate::belief::history`]): the belief targets the posterior of the
+//! whole contact history, not the last update's reweighting of a jittered
+//! cloud. `UpdateParams::default()` is the sequential filter (0 moves).
 //!
-//! Measured at the 6 cm condition (`examples/sensor_ablation.rs`, study
-//! `moves`: MYCROFT, jug and stapler, 10 trials each, 20 paired scenarios):
-//! fingertip + sequential 5/20, finger links 1/20 (McNemar p = 0.125),
-//! resample-move 4/20 (p = 1.0), both 2/20 (p = 0.375)
-//! (`results/moves_ablation.md`), so the sequential filter stays. That link
-//! model had the fingertip model's η = 1, λ = 200 /m, d_max = 3 cm; with the
-//! parameters fitted to the detector it is the strategies' default
-//! ([`crate::grasp::strategy::StrategyParams::with_contact_model`]).
+//! Measured at the 6 cm condition with the fitted finger-link model and the
+//! finger test, on the bench's 160 one-view scenarios
+//! (`results/grasp_6cm_40` against `results/grasp_6cm_40_moves`): MYCROFT
+//! 93 against 79 successes (exact McNemar p = 0.029), IR3ne 97 against 81
+//! (p = 0.011). With the fingertip model's parameters of an earlier
+//! default (η = 1, λ = 200 /m, d_max = 3 cm), MYCROFT on 20 jug and stapler
+//! scenarios had shown no detectable difference (`results/moves_ablation.md`).
 
 use crate::geometry::Spheres;
 use nalgebra::{Isometry3, Translation3, Vector3};
