@@ -59,8 +59,8 @@ fn resume_and_merge_refuse_rows_of_another_seed() {
         "{err}"
     );
     assert_eq!(std::fs::read(a.join("grasp_runs.csv")).unwrap(), before);
-    // resume with the other belief update: refused too
-    let err = one_error_line(&grasp_run(&a, "1", &["--resume", "--moves", "5"]));
+    // resume with the other belief update (the sequential filter): refused too
+    let err = one_error_line(&grasp_run(&a, "1", &["--resume", "--moves", "0"]));
     assert!(
         err.contains("moves = (absent)") && err.contains("moves = 5"),
         "{err}"
