@@ -16,7 +16,8 @@
 //! update kernel's bandwidth: `silverman` (the default), `delta=0.98` (a
 //! Liu–West discount factor on both blocks) or `rot-delta=0.98` (on the
 //! rotation block only), optionally with `,mode=30` (a kernel per heading
-//! mode).
+//! mode); `moves=5` runs resample-move (the strategies' default) instead
+//! of the sequential filter.
 
 use std::path::Path;
 
@@ -133,17 +134,19 @@ fn main() -> Result<()> {
                     params.update.kernel_bandwidth_rot = Bandwidth::Discount(d.parse()?);
                 }
                 Some(("mode", d)) => params.update.kernel_mode_deg = d.parse()?,
+                Some(("moves", k)) => params.update.moves = k.parse()?,
                 _ => anyhow::bail!(
-                    "kernel: `{part}` is not silverman, delta=D, rot-delta=D or mode=DEG"
+                    "kernel: `{part}` is not silverman, delta=D, rot-delta=D, mode=DEG or moves=K"
                 ),
             }
         }
         println!(
-            "`cargo run --release --example posterior_spread -- {} {trials} {cm} {k}`: the update's kernel with bandwidth {:?} on position and {:?} on rotation, mode {}°.\n",
+            "`cargo run --release --example posterior_spread -- {} {trials} {cm} {k}`: the update's kernel with bandwidth {:?} on position and {:?} on rotation, mode {}°, {} resample-move sweeps (0: the sequential filter).\n",
             objects,
             params.update.kernel_bandwidth,
             params.update.kernel_bandwidth_rot,
-            params.update.kernel_mode_deg
+            params.update.kernel_mode_deg,
+            params.update.moves
         );
     }
     println!(
