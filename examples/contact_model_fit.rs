@@ -18,6 +18,9 @@
 //! `cargo run --release --example contact_model_fit -- [TRIALS_PER_OBJECT]`
 //! (default 24; 4 objects, about 4 minutes on 2 cores).
 
+#[path = "common/sequential.rs"]
+mod sequential;
+use sequential::sequential_defaults;
 use std::path::Path;
 
 use anyhow::Result;
@@ -91,14 +94,12 @@ fn fit(readings: &[Reading], links: bool, eps: f64) -> (ObservationParams, f64) 
 fn main() -> Result<()> {
     let trials: usize = std::env::args().nth(1).map_or(Ok(24), |s| s.parse())?;
     let calibration = Calibration::new(6.0);
-    let mut params = StrategyParams {
+    let params = StrategyParams {
         keep_beliefs: true,
-        ..StrategyParams::default()
+        ..sequential_defaults()
             .with_contact_model(ContactModel::Fingertip)
             .with_information_model(ContactModel::Fingertip)
     };
-    // the sequential filter, as its quoted figures were measured (`DEFAULT_MOVES`)
-    params.update.moves = 0;
     let mut readings = Vec::new();
     for name in OBJECTS {
         let m = ObjectModel::new(name, Path::new("mjcf"), model_seed(1, name))?;

@@ -2,6 +2,9 @@
 //!
 //! `cargo run --release --example grasp_strategies -- [OBJECT] [VIEWS|truth] [SEEDS] [FIRST_SEED]`
 
+#[path = "common/sequential.rs"]
+mod sequential;
+use sequential::sequential_defaults;
 use std::path::Path;
 
 use anyhow::Result;
@@ -9,7 +12,7 @@ use spamplan::grasp::episode::run_strategy;
 use spamplan::grasp::holding;
 use spamplan::grasp::scenario::{ObjectModel, Scenario};
 use spamplan::grasp::scoring::fmt_error;
-use spamplan::grasp::strategy::{Strategy, StrategyParams};
+use spamplan::grasp::strategy::Strategy;
 
 fn main() -> Result<()> {
     let a: Vec<String> = std::env::args().collect();
@@ -23,9 +26,7 @@ fn main() -> Result<()> {
         .and_then(|v| v.parse().ok())
         .unwrap_or(7);
     let mut m = ObjectModel::new(name, mjcf, model_seed)?;
-    let mut params = StrategyParams::default();
-    // the sequential filter, as its quoted figures were measured (`DEFAULT_MOVES`)
-    params.update.moves = 0;
+    let params = sequential_defaults();
     // the finger test's holding fingers, measured as the bench measures them
     if let Some(r) = holding::prepare(&mut m, &params, model_seed) {
         eprintln!("{}", holding::report(name, &r));

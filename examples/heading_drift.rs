@@ -13,6 +13,9 @@
 //! `cargo run --release --example heading_drift -- OBJECT TRIALS CM MODEL`
 //! (defaults jug, 10, 6, links).
 
+#[path = "common/sequential.rs"]
+mod sequential;
+use sequential::sequential_defaults;
 use std::path::Path;
 
 use anyhow::Result;
@@ -47,14 +50,12 @@ fn main() -> Result<()> {
         "fingertip" => ContactModel::Fingertip,
         other => anyhow::bail!("unknown contact model {other:?} (links or fingertip)"),
     };
-    let mut params = StrategyParams {
+    let params = StrategyParams {
         keep_beliefs: true,
-        ..StrategyParams::default()
+        ..sequential_defaults()
             .with_contact_model(model)
             .with_information_model(model)
     };
-    // the sequential filter, as its quoted figures were measured (`DEFAULT_MOVES`)
-    params.update.moves = 0;
     // the finger test's holding fingers, measured as the bench measures them
     if let Some(r) = holding::prepare(&mut m, &params, model_seed(1, &name)) {
         eprintln!("{}", holding::report(&name, &r));

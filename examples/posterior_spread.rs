@@ -19,6 +19,9 @@
 //! mode); `moves=5` runs resample-move (the strategies' default) instead
 //! of the sequential filter.
 
+#[path = "common/sequential.rs"]
+mod sequential;
+use sequential::sequential_defaults;
 use std::path::Path;
 
 use anyhow::Result;
@@ -115,10 +118,8 @@ fn main() -> Result<()> {
     let calibration = Calibration::new(cm);
     let mut params = StrategyParams {
         keep_beliefs: true,
-        ..StrategyParams::default()
+        ..sequential_defaults()
     };
-    // the sequential filter, as its quoted figures were measured (`DEFAULT_MOVES`)
-    params.update.moves = 0;
     if let Some(k) = a.get(4) {
         for part in k.split(',') {
             match part.split_once('=') {

@@ -56,6 +56,9 @@
 //! (`… 20 6 1 stapler probe 20`: its trials 20–39), for a confirmation on
 //! scenarios a study's first run has not seen.
 
+#[path = "common/sequential.rs"]
+mod sequential;
+use sequential::sequential_defaults;
 use std::path::Path;
 
 use anyhow::Result;
@@ -89,16 +92,6 @@ use spamplan::perception::calibration::Calibration;
 
 /// One variant: its name, strategy and parameters.
 type Variant = (String, Strategy, StrategyParams);
-
-/// The strategies' defaults with the sequential filter, the belief update
-/// every study here was measured with (`spamplan::grasp::strategy::DEFAULT_MOVES`
-/// turned resample-move on afterwards, by the `resample-move` study's
-/// result), so each committed table stays what its command prints.
-fn sequential_defaults() -> StrategyParams {
-    let mut p = StrategyParams::default();
-    p.update.moves = 0;
-    p
-}
 
 /// The paired studies' four variants: MYCROFT then IR3ne, each with `a`
 /// (the one its other variant is compared with) and then `b`, named

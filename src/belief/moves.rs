@@ -138,11 +138,11 @@ fn accept(
     target: &impl Fn(&Isometry3<f64>, f64, f64) -> Option<f64>,
     rng: &mut impl Rng,
 ) -> bool {
-    let u: f64 = rng.gen();
-    let Some(l) = target(proposal, *lt, u.ln()) else {
+    let ln_u = rng.gen::<f64>().ln();
+    let Some(l) = target(proposal, *lt, ln_u) else {
         return false;
     };
-    if l.is_finite() && (l - *lt >= 0.0 || u.ln() < l - *lt) {
+    if l.is_finite() && (l - *lt >= 0.0 || ln_u < l - *lt) {
         *pose = *proposal;
         *lt = l;
         true
