@@ -21,7 +21,7 @@
 //! `results/posterior_spread.md` against
 //! `results/posterior_spread_liu_west.md`) it keeps the heading: the
 //! belief's mass within 10° of the true heading after the last update is
-//! 43 % against 18 % (jug) and 65 % against 22 % (stapler). On success
+//! 41 % against 17 % (jug) and 64 % against 29 % (stapler). On success
 //! (`examples/sensor_ablation.rs`, study `bandwidth`, 80 paired scenarios,
 //! `results/bandwidth_ablation.md`) there is no detectable difference:
 //! MYCROFT 38/80 against 40/80 (McNemar p = 0.80), IR3ne 34/80 against

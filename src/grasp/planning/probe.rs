@@ -5,7 +5,7 @@
 //! Some pose errors do not show in any closing at the target grasp: the
 //! stapler's fingers close across its top arm, so every closing measures
 //! the arm's width and height, and none where along its 17 cm length it
-//! sits (`results/posterior_spread.md`: the belief stays 2.7 cm wide along
+//! sits (`results/posterior_spread.md`: the belief stays 2.5 cm wide along
 //! it). A closing that straddles an end of the object does measure it:
 //! the fingers beyond the end close on nothing, the others on the object.
 //!
