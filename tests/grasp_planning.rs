@@ -242,6 +242,70 @@ fn observation_model_range_and_facing() {
     }
 }
 
+/// The bounding-box shortcuts of the observation model give the numbers
+/// of the plain queries, bit for bit: the box distance never exceeds the
+/// nearest point's, a fingertip is scored as the nearest point says, and a
+/// finger's likelihood is `hit_probability` of its full gap.
+#[test]
+fn box_bounds_leave_every_likelihood_unchanged() {
+    let (pts, nrm) = box_surface(Vector3::new(0.03, 0.03, 0.1), 0.005);
+    let tree = Arc::new(CloudTree::new(&pts, &nrm).unwrap());
+    let mut rng = ChaCha8Rng::seed_from_u64(17);
+    let mut skipped = 0;
+    for params in [
+        spamplan::belief::observation::FITTED_FINGER_OBSERVATION,
+        spamplan::belief::observation::CONTACT_OBSERVATION,
+    ] {
+        let obs = ObservationModel::new(tree.clone(), params).unwrap();
+        for _ in 0..2000 {
+            let pose = Isometry3::from_parts(
+                Translation3::new(rng.gen_range(-0.03..0.03), rng.gen_range(-0.03..0.03), 0.0),
+                random_rotation(&mut rng),
+            );
+            let p = Point3::new(
+                rng.gen_range(-0.08..0.08),
+                rng.gen_range(-0.08..0.08),
+                rng.gen_range(-0.14..0.14),
+            );
+            let q = pose.inverse_transform_point(&p);
+            let (i, d) = tree.nearest(&q);
+            let b = tree.box_distance(&q);
+            assert!(
+                b <= d + 1e-12,
+                "box distance {b} above the nearest point's {d}"
+            );
+            let tip =
+                Isometry3::from_parts(Translation3::from(p.coords), random_rotation(&mut rng));
+            let facing =
+                (tip.rotation * Vector3::z()).dot(&(pose.rotation * tree.normals()[i])) < 0.0;
+            let plain = if facing {
+                params.hit_probability(d)
+            } else {
+                0.0
+            };
+            assert_eq!(
+                obs.contact_likelihood(&tip, &pose).to_bits(),
+                plain.to_bits()
+            );
+            if b - 1e-9 > params.d_max {
+                skipped += 1;
+            }
+            // a finger: four spheres along a random direction
+            let dir = random_rotation(&mut rng) * Vector3::x();
+            let spheres: Vec<(Point3<f64>, f64)> = (0..4)
+                .map(|k| (p + dir * (0.012 * k as f64), 0.009 - 0.001 * k as f64))
+                .collect();
+            let gap = obs.finger_gap(&spheres, &pose).0;
+            assert_eq!(
+                obs.finger_likelihood(&spheres, &pose).to_bits(),
+                params.hit_probability(gap).to_bits(),
+                "finger gap {gap}"
+            );
+        }
+    }
+    assert!(skipped > 500, "the box skipped only {skipped} queries");
+}
+
 #[test]
 fn information_factor_one_for_identical_hypotheses() {
     assert_eq!(information_factor(&[vec![0.3, 0.0]]), 1.0);

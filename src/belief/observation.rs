@@ -186,6 +186,10 @@ impl ObservationModel {
     pub fn contact_likelihood(&self, tip: &Isometry3<f64>, pose: &Isometry3<f64>) -> f64 {
         // fingertip in the object frame of this hypothesis: one tree for all
         let q = pose.inverse_transform_point(&tip.translation.vector.into());
+        // beyond d_max of the bounding box is beyond d_max of every point
+        if self.cloud.box_distance(&q) - BOUND_MARGIN > self.params.d_max {
+            return 0.0;
+        }
         let (i, d) = self.cloud.nearest(&q);
         if d > self.params.d_max {
             return 0.0;
@@ -233,8 +237,10 @@ impl ObservationModel {
     /// only if it could still lower the gap below both `limit` and the
     /// least gap found: the distance to the cloud is 1-Lipschitz, so a
     /// sphere's gap is at least the previous sphere's (found or bounded)
-    /// less the distance between their centres and the growth of the radius.
-    /// [`BOUND_MARGIN`] keeps the bound below the computed distances.
+    /// less the distance between their centres and the growth of the radius,
+    /// and at least its centre's distance to the cloud's bounding box less
+    /// its radius. [`BOUND_MARGIN`] keeps the bound below the computed
+    /// distances.
     fn finger_gap_within(
         &self,
         spheres: &[(Point3<f64>, f64)],
@@ -253,7 +259,12 @@ impl ObservationModel {
             if bound - BOUND_MARGIN >= best.min(limit) {
                 continue;
             }
-            let (_, d) = self.cloud.nearest(&pose.inverse_transform_point(c));
+            let q = pose.inverse_transform_point(c);
+            bound = bound.max(self.cloud.box_distance(&q) - r);
+            if bound - BOUND_MARGIN >= best.min(limit) {
+                continue;
+            }
+            let (_, d) = self.cloud.nearest(&q);
             let gap = d - r;
             if gap < best {
                 best = gap;

@@ -93,6 +93,14 @@ impl CloudTree {
         (self.lo, self.hi)
     }
 
+    /// Distance (m) from `q` (object frame) to the bounding box, 0 inside:
+    /// a lower bound on the distance to every point of the cloud.
+    pub fn box_distance(&self, q: &Point3<f64>) -> f64 {
+        let below = self.lo - q.coords;
+        let above = q.coords - self.hi;
+        below.sup(&above).sup(&Vector3::zeros()).norm()
+    }
+
     /// Indices of the points within `radius` (m) of `q` (object frame).
     /// kiddo's `SquaredEuclidean` takes the *squared* radius.
     pub fn within(&self, q: &Point3<f64>, radius: f64) -> Vec<usize> {
