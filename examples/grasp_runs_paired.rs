@@ -4,10 +4,12 @@
 //! pairs with the exact McNemar test and a 95 % interval on the difference,
 //! mean iterations with the sign test, and success per object.
 //!
-//! `cargo run --release --example grasp_runs_paired -- DIR_A DIR_B [FIRST_TRIAL]`
+//! `cargo run --release --example grasp_runs_paired -- DIR_A DIR_B [FIRST_TRIAL [POSE_ERROR_CM]]`
 //! (e.g. `results/grasp_6cm_40 results/grasp_6cm_40_no_holding`); with
 //! FIRST_TRIAL only the trials numbered from it on are paired (e.g. 10:
-//! leave out the first 10 per object, those a study was designed on).
+//! leave out the first 10 per object, those a study was designed on); with
+//! POSE_ERROR_CM only that calibration condition's (e.g. `0 6`: the 6 cm
+//! trials of a sweep over pose errors).
 
 use std::collections::BTreeMap;
 
@@ -41,7 +43,7 @@ fn key(r: &Row) -> (String, String, String, String, String, String) {
 fn main() -> Result<()> {
     let a: Vec<String> = std::env::args().collect();
     let (Some(da), Some(db)) = (a.get(1), a.get(2)) else {
-        bail!("usage: grasp_runs_paired DIR_A DIR_B [FIRST_TRIAL]");
+        bail!("usage: grasp_runs_paired DIR_A DIR_B [FIRST_TRIAL [POSE_ERROR_CM]]");
     };
     let first: usize = match a.get(3) {
         Some(k) => k
@@ -49,7 +51,21 @@ fn main() -> Result<()> {
             .with_context(|| format!("FIRST_TRIAL {k:?} is not a trial number"))?,
         None => 0,
     };
-    let from = |r: &Row| r["trial"].parse::<usize>().is_ok_and(|t| t >= first);
+    let pose_error: Option<f64> = match a.get(4) {
+        Some(k) => Some(
+            k.parse()
+                .with_context(|| format!("POSE_ERROR_CM {k:?} is not a number of cm"))?,
+        ),
+        None => None,
+    };
+    let from = |r: &Row| {
+        r["trial"].parse::<usize>().is_ok_and(|t| t >= first)
+            && pose_error.map_or(true, |pe| {
+                r["pose_error_cm"]
+                    .parse::<f64>()
+                    .is_ok_and(|v| (v - pe).abs() < 1e-9)
+            })
+    };
     let (ra, rb) = (read(da)?, read(db)?);
     let b_of: BTreeMap<_, &Row> = rb.iter().map(|r| (key(r), r)).collect();
     let mut strategies: Vec<String> = ra.iter().map(|r| r["strategy"].clone()).collect();
@@ -72,7 +88,8 @@ fn main() -> Result<()> {
             y.get("seed").map_or("(none)", |s| s.as_str()),
         );
     }
-    println!("A = {da}, B = {db}; pairs matched by object, views, pose error, estimator and trial; trials from {first} on");
+    let condition = pose_error.map_or(String::new(), |pe| format!(", pose error {pe} cm only"));
+    println!("A = {da}, B = {db}; pairs matched by object, views, pose error, estimator and trial; trials from {first} on{condition}");
     for st in strategies {
         let pairs: Vec<(&Row, &Row)> = ra
             .iter()
