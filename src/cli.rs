@@ -289,6 +289,9 @@ pub struct TerminalArgs {
     /// A contact on the approach with the wrist already within the grasp tolerance (2 cm, 10°) of the planned grasp does not stop the motion: the hand closes there and the terminal tests judge it (by default every contact before the closing stops the approach and the robot re-plans, thesis Alg. 5; §6.3.4 names this case as the limitation).
     #[arg(long)]
     pub close_near_grasp: bool,
+    /// After an approach stopped on a contact the belief had predicted alike over its poses (the update kept at least 90 % of the particles' effective sample size, so the estimate hardly moved), the next approach lets contacts pass: the hand goes on, closes, and the terminal tests judge it (off by default: every contact re-plans, thesis Alg. 5).
+    #[arg(long)]
+    pub pass_explained_contacts: bool,
     /// A closing that passes the finger test also updates the belief, and the robot lifts only if the updated estimate stays within the grasp tolerance (2 cm, 10°) of the one the grasp was planned for; otherwise it re-plans (off by default).
     #[arg(long)]
     pub confirm_grasp: bool,

@@ -15,7 +15,7 @@ use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, Normal};
 use spamplan::belief::hypotheses::Hypotheses;
 use spamplan::belief::observation::{
-    ObservationModel, CONTACT_OBSERVATION, FITTED_FINGER_OBSERVATION,
+    ObservationModel, Touched, CONTACT_OBSERVATION, FITTED_FINGER_OBSERVATION,
 };
 use spamplan::belief::update::{finger_log_likelihood, log_likelihood};
 use spamplan::belief::{Belief, Particle};
@@ -386,6 +386,50 @@ fn a_contact_near_the_grasp_closes_the_hand_only_when_asked_to() {
     );
     assert_ne!(loose.end, IterationEnd::Contact, "{:?}", loose.end);
     assert!(loose.exec_steps > default.exec_steps);
+}
+
+#[test]
+#[ignore = "slow (minutes): run with --include-ignored, as CI does"]
+fn a_contact_the_belief_explained_lets_the_next_approach_through_only_when_asked_to() {
+    let m = ObjectModel::new("stapler", mjcf(), 1).unwrap();
+    let s = offset_scenario(&m, 11, 1.0);
+    let two = |pass: Option<f64>| {
+        let p = StrategyParams {
+            max_iterations: 2,
+            pass_explained_contact: pass,
+            ..StrategyParams::default()
+        };
+        run_strategy(&s, Strategy::MYCROFT, &p, 11).iterations
+    };
+    let default = two(None);
+    assert_eq!(
+        default[0].end,
+        IterationEnd::Contact,
+        "the fixture's first approach must meet the object"
+    );
+    assert!(default[0].updated && default[0].touched == Some(Touched::Object));
+    assert_eq!(
+        default[1].end,
+        IterationEnd::Contact,
+        "by default the second approach meets the object again"
+    );
+    // a fraction no update reaches (ESS ≤ N): the runs of the default
+    let never = two(Some(1.1));
+    assert_eq!(never.len(), default.len());
+    for (a, b) in never.iter().zip(&default) {
+        assert_eq!((a.end, a.exec_steps), (b.end, b.exec_steps));
+    }
+    // every updated object contact counts as explained: the first iteration
+    // is the default's, the second goes through its contact and closes
+    let always = two(Some(0.0));
+    assert_eq!(always[0].end, IterationEnd::Contact);
+    assert_eq!(always[0].exec_steps, default[0].exec_steps);
+    assert!(
+        always[1].truth_contact,
+        "the second approach touched the object"
+    );
+    assert_ne!(always[1].end, IterationEnd::Contact, "{:?}", always[1].end);
+    assert!(always[1].exec_steps > default[1].exec_steps);
 }
 
 #[test]

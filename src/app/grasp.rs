@@ -14,7 +14,9 @@ use crate::grasp::planning::planner::goal_config;
 use crate::grasp::planning::probe::ProbeParams;
 use crate::grasp::scenario::{ObjectModel, Scenario};
 use crate::grasp::scoring::{fmt_error, GRASP_TOLERANCE_DEG, GRASP_TOLERANCE_M};
-use crate::grasp::strategy::{Iteration, ReplanFrom, Strategy, StrategyOutcome, StrategyParams};
+use crate::grasp::strategy::{
+    Iteration, ReplanFrom, Strategy, StrategyOutcome, StrategyParams, EXPLAINED_CONTACT_ESS,
+};
 use crate::grasp::trial::{run_trial, GraspTrial, TrialCondition};
 use crate::perception::calibration::Calibration;
 use crate::plot::belief::draw_update;
@@ -38,9 +40,9 @@ fn params_of(a: &GraspArgs) -> Result<(Vec<Strategy>, StrategyParams)> {
     Ok((strategies, p))
 }
 
-/// `--grasp-check MM`, `--no-holding-check`, `--close-near-grasp` and
-/// `--confirm-grasp` (at the bench's grasp tolerance) onto `p` (`grasp` and
-/// `bench`).
+/// `--grasp-check MM`, `--no-holding-check`, `--close-near-grasp`,
+/// `--confirm-grasp` (at the bench's grasp tolerance) and
+/// `--pass-explained-contacts` onto `p` (`grasp` and `bench`).
 pub(super) fn terminal(p: &mut StrategyParams, t: &TerminalArgs) {
     if let Some(mm) = t.grasp_check {
         p.grasp_check_m = mm * 1e-3;
@@ -51,6 +53,9 @@ pub(super) fn terminal(p: &mut StrategyParams, t: &TerminalArgs) {
     }
     if t.confirm_grasp {
         p.confirm_grasp = Some((GRASP_TOLERANCE_M, GRASP_TOLERANCE_DEG));
+    }
+    if t.pass_explained_contacts {
+        p.pass_explained_contact = Some(EXPLAINED_CONTACT_ESS);
     }
 }
 

@@ -234,6 +234,20 @@ pub struct StrategyParams {
     /// `results/grasp_6cm_40_fingertip`, both with the fingertip contact
     /// model): no detectable difference, so it stays off.
     pub close_near_grasp: Option<(f64, f64)>,
+    /// A contact the belief had explained does not stop the next approach
+    /// (a fraction of the particles; None = off, the default, thesis Alg.
+    /// 5). When an approach stopped on a detection whose update kept the
+    /// effective sample size at or above this fraction of the particles,
+    /// the belief's poses had predicted that contact alike: the update
+    /// learned almost nothing, the estimate hardly moved, and a re-plan
+    /// from it meets the same contact again (the 6 cm runs show such
+    /// loops until the iterations run out, e.g. a thumb touching the jug's
+    /// rim at ESS 490 of 500, iteration after iteration). The next approach
+    /// then lets detections pass, as [`StrategyParams::close_near_grasp`]
+    /// does at the grasp: the hand goes on and closes, and the terminal
+    /// tests judge the closing. `--pass-explained-contacts` sets
+    /// [`EXPLAINED_CONTACT_ESS`].
+    pub pass_explained_contact: Option<f64>,
     /// The terminal condition judged under the updated belief, (m,
     /// degrees; None = off, the default): a closing that passes the finger
     /// test is also an observation; the belief is updated with its
@@ -291,6 +305,11 @@ pub struct StrategyParams {
 /// [`StrategyParams::check_holding`], which needs no tolerance.
 pub const GRASP_CHECK_M: f64 = 0.004;
 
+/// [`StrategyParams::pass_explained_contact`]'s fraction: 0.9, a contact
+/// that rules out at most about a tenth of the belief's weight (set before
+/// any run, not fitted).
+pub const EXPLAINED_CONTACT_ESS: f64 = 0.9;
+
 /// The strategies' belief update: resample-move with this many
 /// Metropolis–Hastings sweeps per update ([`crate::belief::moves`]), against
 /// the perception prior times every reading so far; `--moves 0` is the
@@ -329,6 +348,7 @@ impl Default for StrategyParams {
             grasp_check_m: f64::INFINITY,
             check_holding: true,
             close_near_grasp: None,
+            pass_explained_contact: None,
             confirm_grasp: None,
             probe: None,
             plan_attempts: 2,

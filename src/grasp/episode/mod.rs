@@ -45,7 +45,7 @@ use rand_chacha::ChaCha8Rng;
 
 use crate::belief::history::ObservationHistory;
 use crate::belief::hypotheses::Hypotheses;
-use crate::belief::observation::ObservationModel;
+use crate::belief::observation::{ObservationModel, Touched};
 use crate::belief::reset::PriorReset;
 use crate::belief::Belief;
 use crate::grasp::execution::contact::{ContactDetector, Detection};
@@ -192,6 +192,9 @@ struct Episode<'a> {
     out: StrategyOutcome,
     /// Probing closings chosen so far ([`StrategyParams::probe`]).
     probes_taken: usize,
+    /// The next approach lets detections pass: the last one stopped on a
+    /// contact the belief had explained ([`StrategyParams::pass_explained_contact`]).
+    pass_contacts: bool,
 }
 
 impl<'a> Episode<'a> {
@@ -266,6 +269,7 @@ impl<'a> Episode<'a> {
             score: (initial_estimate, s.truth),
             out,
             probes_taken: 0,
+            pass_contacts: false,
         })
     }
 
@@ -326,7 +330,17 @@ impl<'a> Episode<'a> {
             self.lift();
             return Next::Stop;
         };
+        let particles = self.belief.len() as f64;
         let est_after = self.update(&obs, &est, &mut it);
+        // a contact the belief had predicted alike over its poses: re-planning
+        // from the estimate it barely moved meets it again, so go through it
+        self.pass_contacts = it.end == IterationEnd::Contact
+            && it.touched == Some(Touched::Object)
+            && it.updated
+            && self
+                .params
+                .pass_explained_contact
+                .is_some_and(|f| it.ess >= f * particles);
         if let (IterationEnd::GraspReached, Some((m, deg))) = (it.end, self.params.confirm_grasp) {
             // the closing passed the finger test: the target grasp if the
             // updated estimate is still the one it was planned for
@@ -449,13 +463,15 @@ impl<'a> Episode<'a> {
         let exec = if self.strategy.replans() {
             let world = &s.world;
             let grasp_wrist = self.score.0 * s.object.grasp.wrist_pose();
+            let pass_contacts = std::mem::take(&mut self.pass_contacts);
             let near_grasp = |data: &Data| {
-                params.close_near_grasp.is_some_and(|(m, deg)| {
-                    world.hand_base_pose(data).is_ok_and(|w| {
-                        (w.translation.vector - grasp_wrist.translation.vector).norm() <= m
-                            && w.rotation.angle_to(&grasp_wrist.rotation).to_degrees() <= deg
+                pass_contacts
+                    || params.close_near_grasp.is_some_and(|(m, deg)| {
+                        world.hand_base_pose(data).is_ok_and(|w| {
+                            (w.translation.vector - grasp_wrist.translation.vector).norm() <= m
+                                && w.rotation.angle_to(&grasp_wrist.rotation).to_degrees() <= deg
+                        })
                     })
-                })
             };
             let mut monitor = |st: &StepInfo| -> Verdict {
                 if recent.len() > lookback {
@@ -468,7 +484,9 @@ impl<'a> Episode<'a> {
                 }
                 if let Some(d) = d {
                     if near_grasp(st.data) {
-                        return Verdict::Continue; // at the grasp already: close
+                        // at the grasp already, or a contact the belief had
+                        // explained: go on and close
+                        return Verdict::Continue;
                     }
                     detection = Some(d);
                     // the oldest kept, or the motion's start if it is younger
