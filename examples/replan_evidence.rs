@@ -14,7 +14,9 @@
 //! whether IR3ne's first plans gather more expected information Σ(1−J)
 //! than MYCROFT's on the same scenarios, and the approach stops with no
 //! MuJoCo contact before the closing (by the iteration before; how the
-//! strategy's one-finger updates on them moved the estimate).
+//! strategy's one-finger updates on them moved the estimate), and how the
+//! iterations after an explained contact ended (an object contact whose
+//! update kept at least 90 % of the effective sample size).
 //!
 //! `cargo run --release --example replan_evidence -- DIR [STRATEGY [TRIALS]]`
 //! (e.g. `results/grasp_6cm_40 mycroft`; default mycroft); with TRIALS only
@@ -25,6 +27,7 @@ use std::collections::BTreeMap;
 use anyhow::{Context, Result};
 use spamplan::bench::paired::{p_is, sign_test};
 use spamplan::grasp::scoring::{GRASP_TOLERANCE_DEG, GRASP_TOLERANCE_M};
+use spamplan::grasp::strategy::EXPLAINED_CONTACT_ESS;
 
 #[path = "common/csv_rows.rs"]
 mod csv_rows;
@@ -254,7 +257,43 @@ fn main() -> Result<()> {
     );
     first_plan_information(&its);
     stops_without_contact(&its, strategy);
+    after_explained_contacts(&its);
     Ok(())
+}
+
+/// How the iteration after an explained contact ended, per re-planning
+/// strategy: an approach stopped on an object contact whose update kept at
+/// least [`EXPLAINED_CONTACT_ESS`] of the particles' effective sample size
+/// (the belief's poses had predicted the contact alike;
+/// `StrategyParams::pass_explained_contact`).
+fn after_explained_contacts(its: &[Row]) {
+    // the default belief's size (`--belief-draws 1`)
+    let particles = spamplan::perception::params::FittingParams::default().particles as f64;
+    let mut next = BTreeMap::<(String, String), usize>::new();
+    for w in its.windows(2) {
+        let (a, b) = (&w[0], &w[1]);
+        if a["strategy"] == "elementary" || run_key(a) != run_key(b) {
+            continue;
+        }
+        let explained = a["end"] == "contact"
+            && a["touched"] == "object"
+            && a["updated"] == "true"
+            && num(a, "ess") >= EXPLAINED_CONTACT_ESS * particles;
+        if explained {
+            *next
+                .entry((a["strategy"].clone(), b["end"].clone()))
+                .or_default() += 1;
+        }
+    }
+    let parts: Vec<String> = next
+        .iter()
+        .map(|((s, end), n)| format!("{s} {end} {n}"))
+        .collect();
+    println!(
+        "iterations after an explained contact (an object contact whose update kept >= {:.0} % of the ESS), by how they ended: {}",
+        100.0 * EXPLAINED_CONTACT_ESS,
+        if parts.is_empty() { "none".to_string() } else { parts.join(", ") }
+    );
 }
 
 /// Approach stops (`end` = contact) of the re-planning strategies with no

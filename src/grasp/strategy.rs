@@ -246,7 +246,10 @@ pub struct StrategyParams {
     /// then lets detections pass, as [`StrategyParams::close_near_grasp`]
     /// does at the grasp: the hand goes on and closes, and the terminal
     /// tests judge the closing. `--pass-explained-contacts` sets
-    /// [`EXPLAINED_CONTACT_ESS`].
+    /// [`EXPLAINED_CONTACT_ESS`]. Measured on the bench's 160 scenarios at
+    /// 6 cm, 1 view (`results/grasp_6cm_40_explained` paired with
+    /// `results/grasp_6cm_40_moves`): MYCROFT 94 against 93, IR3ne 99
+    /// against 97 (McNemar p = 1.0 and 0.5), so off.
     pub pass_explained_contact: Option<f64>,
     /// The terminal condition judged under the updated belief, (m,
     /// degrees; None = off, the default): a closing that passes the finger
