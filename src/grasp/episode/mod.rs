@@ -192,9 +192,6 @@ struct Episode<'a> {
     out: StrategyOutcome,
     /// Probing closings chosen so far ([`StrategyParams::probe`]).
     probes_taken: usize,
-    /// The next approach lets detections pass: the last one stopped on a
-    /// contact the belief had explained ([`StrategyParams::pass_explained_contact`]).
-    pass_contacts: bool,
 }
 
 impl<'a> Episode<'a> {
@@ -269,7 +266,6 @@ impl<'a> Episode<'a> {
             score: (initial_estimate, s.truth),
             out,
             probes_taken: 0,
-            pass_contacts: false,
         })
     }
 
@@ -330,17 +326,7 @@ impl<'a> Episode<'a> {
             self.lift();
             return Next::Stop;
         };
-        let particles = self.belief.len() as f64;
         let est_after = self.update(&obs, &est, &mut it);
-        // a contact the belief had predicted alike over its poses: re-planning
-        // from the estimate it barely moved meets it again, so go through it
-        self.pass_contacts = it.end == IterationEnd::Contact
-            && it.touched == Some(Touched::Object)
-            && it.updated
-            && self
-                .params
-                .pass_explained_contact
-                .is_some_and(|f| it.ess >= f * particles);
         if let (IterationEnd::GraspReached, Some((m, deg))) = (it.end, self.params.confirm_grasp) {
             // the closing passed the finger test: the target grasp if the
             // updated estimate is still the one it was planned for
@@ -463,7 +449,7 @@ impl<'a> Episode<'a> {
         let exec = if self.strategy.replans() {
             let world = &s.world;
             let grasp_wrist = self.score.0 * s.object.grasp.wrist_pose();
-            let pass_contacts = std::mem::take(&mut self.pass_contacts);
+            let pass_contacts = self.last_contact_explained();
             let near_grasp = |data: &Data| {
                 pass_contacts
                     || params.close_near_grasp.is_some_and(|(m, deg)| {
@@ -529,6 +515,22 @@ impl<'a> Episode<'a> {
             path,
             clear_progress,
         }
+    }
+
+    /// Did the last iteration stop on an object contact the belief had
+    /// explained ([`StrategyParams::pass_explained_contact`])? Its poses had
+    /// predicted it alike, so the update kept its effective sample size and
+    /// a re-plan from the estimate it barely moved meets it again.
+    fn last_contact_explained(&self) -> bool {
+        let Some(f) = self.params.pass_explained_contact else {
+            return false;
+        };
+        self.out.iterations.last().is_some_and(|it| {
+            it.end == IterationEnd::Contact
+                && it.touched == Some(Touched::Object)
+                && it.updated
+                && it.ess >= f * self.belief.len() as f64
+        })
     }
 
     /// Ends iteration `it` (started at `ti`): its time, the observer, the record.
