@@ -274,16 +274,6 @@ fn box_bounds_leave_every_likelihood_unchanged() {
                 b <= d + 1e-12,
                 "box distance {b} above the nearest point's {d}"
             );
-            // the radius-bounded search finds the same distance, bit for bit,
-            // exactly when it is below the radius
-            for radius in [d * 0.999, d * 1.001, params.d_max] {
-                let below = tree.nearest_distance_below(&q, radius);
-                if d < radius * (1.0 - 1e-12) {
-                    assert_eq!(below.map(f64::to_bits), Some(d.to_bits()));
-                } else if d > radius {
-                    assert_eq!(below, None, "found below {radius}, nearest {d}");
-                }
-            }
             let tip =
                 Isometry3::from_parts(Translation3::from(p.coords), random_rotation(&mut rng));
             let facing =

@@ -264,19 +264,12 @@ impl ObservationModel {
             if bound - BOUND_MARGIN >= best.min(limit) {
                 continue;
             }
-            // only a gap below `cap` can change the result: search no farther
-            let cap = best.min(limit) + BOUND_MARGIN;
-            match self.cloud.nearest_distance_below(&q, cap + r) {
-                Some(d) => {
-                    let gap = d - r;
-                    if gap < best {
-                        best = gap;
-                    }
-                    bound = gap;
-                }
-                // every point is at least cap + r away
-                None => bound = bound.max(cap - BOUND_MARGIN),
+            let (_, d) = self.cloud.nearest(&q);
+            let gap = d - r;
+            if gap < best {
+                best = gap;
             }
+            bound = gap;
         }
         best
     }

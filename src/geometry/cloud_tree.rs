@@ -111,20 +111,6 @@ impl CloudTree {
             .collect()
     }
 
-    /// The distance (m) from `q` (object frame) to its nearest point when
-    /// that is below `radius`; None when no point is. The same squared
-    /// distances as [`CloudTree::nearest`] (kiddo sums the same terms in the
-    /// same order), so a found distance equals its `.1` bit for bit; the
-    /// search prunes every cell beyond `radius`, which is what makes it
-    /// cheaper for a query far from the cloud. Ties may realise the distance
-    /// at another point, hence no index.
-    pub fn nearest_distance_below(&self, q: &Point3<f64>, radius: f64) -> Option<f64> {
-        self.tree
-            .nearest_n_within::<SquaredEuclidean>(&tree_coords(q), radius * radius, 1, true)
-            .first()
-            .map(|n| n.distance.sqrt())
-    }
-
     /// The nearest point to `q` (object frame): (index, distance in m).
     pub fn nearest(&self, q: &Point3<f64>) -> (usize, f64) {
         let n = self.tree.nearest_one::<SquaredEuclidean>(&tree_coords(q));
