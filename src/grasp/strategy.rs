@@ -242,7 +242,8 @@ pub struct StrategyParams {
     /// learned almost nothing, the estimate hardly moved, and a re-plan
     /// from it meets the same contact again (the 6 cm runs show such
     /// loops until the iterations run out, e.g. the thumb touching the jug
-    /// at an ESS of 490 of 500, iteration after iteration). The next approach
+    /// at an ESS of 440–499 of 500, iteration after iteration, in
+    /// `results/grasp_full`'s jug trial 7, 3 views, 6 cm). The next approach
     /// then lets detections pass, as [`StrategyParams::close_near_grasp`]
     /// does at the grasp: the hand goes on and closes, and the terminal
     /// tests judge the closing. `--pass-explained-contacts` sets
